@@ -1,0 +1,7 @@
+# The planning core: one library per layer, no DDS anywhere below this folder.
+add_subdirectory(core)
+add_subdirectory(kinematics)
+add_subdirectory(collision)
+add_subdirectory(motion)
+add_subdirectory(problem)
+# add_subdirectory(validator)

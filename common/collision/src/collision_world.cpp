@@ -1,0 +1,387 @@
+#include "gtamp/collision/collision_world.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+
+#include <cstdint>
+
+#include "gtamp/core/rng.hpp"
+
+namespace gtamp {
+namespace {
+
+using FclObject = fcl::CollisionObjectd;
+using FclGeometry = std::shared_ptr<fcl::CollisionGeometryd>;
+using Manager = fcl::DynamicAABBTreeCollisionManagerd;
+
+FclGeometry make_geometry(const Shape& s) {
+  switch (s.kind) {
+    case Shape::Kind::kBox: return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+    case Shape::Kind::kCylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case Shape::Kind::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
+  }
+  return nullptr;
+}
+
+bool narrow_collide(const FclObject* a, const FclObject* b) {
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  return fcl::collide(a, b, request, result) > 0;
+}
+
+// World objects carry (index + 1) as user data; query objects carry none.
+int object_index(const FclObject* a, const FclObject* b) {
+  const void* tag = a->getUserData() ? a->getUserData() : b->getUserData();
+  return static_cast<int>(reinterpret_cast<std::intptr_t>(tag)) - 1;
+}
+
+void* tag_of(int index) { return reinterpret_cast<void*>(static_cast<std::intptr_t>(index + 1)); }
+
+struct Query {
+  const ObstacleSet* obstacles = nullptr;
+  int exclude = -1;
+  std::vector<char>* hit = nullptr;  // collect all when set, else stop at the first
+  int found = 0;
+};
+
+bool query_callback(FclObject* a, FclObject* b, void* data) {
+  auto* q = static_cast<Query*>(data);
+  const int index = object_index(a, b);
+  if (index == q->exclude || !q->obstacles->contains(index)) return false;
+  if (q->hit && (*q->hit)[index]) return false;
+  if (!narrow_collide(a, b)) return false;
+  ++q->found;
+  if (!q->hit) return true;
+  (*q->hit)[index] = 1;
+  return false;
+}
+
+}  // namespace
+
+struct CollisionWorld::Body {
+  std::vector<FclGeometry> object_geometry;
+  std::vector<std::unique_ptr<FclObject>> objects;
+  Manager manager;
+  std::vector<std::vector<std::unique_ptr<FclObject>>> robot_shapes;  // per robot, per link shape
+  std::vector<Pose3> link_buffer;
+};
+
+CollisionWorld::CollisionWorld(double link_padding) : link_padding_(link_padding), fcl_(std::make_unique<Body>()) {}
+CollisionWorld::CollisionWorld(const CollisionWorld& other)
+    : link_padding_(other.link_padding_), objects_(other.objects_), robots_(other.robots_) {
+  rebuild_fcl();
+}
+CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
+  if (this != &other) {
+    link_padding_ = other.link_padding_;
+    objects_ = other.objects_;
+    robots_ = other.robots_;
+    rebuild_fcl();
+  }
+  return *this;
+}
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+CollisionWorld::~CollisionWorld() = default;
+
+void CollisionWorld::rebuild_fcl() {
+  fcl_ = std::make_unique<Body>();
+  for (std::size_t i = 0; i < objects_.size(); ++i) {
+    fcl_->object_geometry.push_back(make_geometry(objects_[i].shape));
+    auto obj = std::make_unique<FclObject>(fcl_->object_geometry.back(), objects_[i].pose);
+    obj->setUserData(tag_of(static_cast<int>(i)));
+    obj->computeAABB();
+    fcl_->manager.registerObject(obj.get());
+    fcl_->objects.push_back(std::move(obj));
+  }
+  fcl_->manager.setup();
+  for (const Robot& r : robots_) {
+    std::vector<std::unique_ptr<FclObject>> shapes;
+    for (const LinkShape& ls : r.model->shapes())
+      shapes.push_back(std::make_unique<FclObject>(make_geometry(ls.shape.inflated(link_padding_))));
+    fcl_->robot_shapes.push_back(std::move(shapes));
+  }
+}
+
+int CollisionWorld::add_object(const std::string& name, const Shape& shape, const Pose3& pose, bool movable) {
+  objects_.push_back({name, shape, pose, movable});
+  const int index = static_cast<int>(objects_.size()) - 1;
+  fcl_->object_geometry.push_back(make_geometry(shape));
+  auto obj = std::make_unique<FclObject>(fcl_->object_geometry.back(), pose);
+  obj->setUserData(tag_of(index));
+  obj->computeAABB();
+  fcl_->manager.registerObject(obj.get());
+  fcl_->manager.update();
+  fcl_->objects.push_back(std::move(obj));
+  return index;
+}
+
+void CollisionWorld::set_object_pose(int object, const Pose3& pose) {
+  objects_.at(object).pose = pose;
+  FclObject* obj = fcl_->objects[object].get();
+  obj->setTransform(pose);
+  obj->computeAABB();
+  fcl_->manager.update(obj);
+}
+
+int CollisionWorld::find_object(const std::string& name) const {
+  for (int i = 0; i < object_count(); ++i)
+    if (objects_[i].name == name) return i;
+  return -1;
+}
+
+int CollisionWorld::find_robot(const std::string& name) const {
+  for (int i = 0; i < robot_count(); ++i)
+    if (robots_[i].name == name) return i;
+  return -1;
+}
+
+int CollisionWorld::add_robot(const std::string& name, std::shared_ptr<const RobotModel> model, const Pose3& base) {
+  Robot r;
+  r.name = name;
+  r.model = std::move(model);
+  r.base = base;
+  const auto& shapes = r.model->shapes();
+  const auto& adjacent = r.model->adjacent_links();
+  auto is_adjacent = [&](int la, int lb) {
+    if (la == lb) return true;
+    for (const auto& [a, b] : adjacent)
+      if ((a == la && b == lb) || (a == lb && b == la)) return true;
+    return false;
+  };
+  const int tool = r.model->tool_link();
+  for (const LinkShape& ls : shapes) r.holds_carried.push_back(is_adjacent(ls.link, tool) ? 1 : 0);
+  std::vector<std::pair<int, int>> candidates;
+  for (std::size_t a = 0; a < shapes.size(); ++a)
+    for (std::size_t b = a + 1; b < shapes.size(); ++b)
+      if (!is_adjacent(shapes[a].link, shapes[b].link)) candidates.emplace_back(a, b);
+
+  // Pairs that touch in every sampled configuration are modelling overlaps, not collisions.
+  std::vector<std::unique_ptr<FclObject>> objs;
+  for (const LinkShape& ls : shapes) objs.push_back(std::make_unique<FclObject>(make_geometry(ls.shape)));
+  Eigen::VectorXd lo, hi;
+  r.model->finite_bounds(lo, hi, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  Rng rng(0x5e1fULL);
+  std::vector<int> touching(candidates.size(), 0);
+  constexpr int kSamples = 100;
+  std::vector<Pose3> poses;
+  for (int s = 0; s < kSamples; ++s) {
+    Eigen::VectorXd q(r.model->dof());
+    for (int i = 0; i < q.size(); ++i) q[i] = rng.uniform(lo[i], hi[i]);
+    r.model->link_poses(q, poses);
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+      objs[k]->setTransform(poses[shapes[k].link] * shapes[k].origin);
+      objs[k]->computeAABB();
+    }
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+      touching[c] += narrow_collide(objs[candidates[c].first].get(), objs[candidates[c].second].get());
+  }
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    if (touching[c] < kSamples) r.self_pairs.push_back(candidates[c]);
+
+  robots_.push_back(std::move(r));
+  std::vector<std::unique_ptr<FclObject>> padded;
+  for (const LinkShape& ls : shapes)
+    padded.push_back(std::make_unique<FclObject>(make_geometry(ls.shape.inflated(link_padding_))));
+  fcl_->robot_shapes.push_back(std::move(padded));
+  return static_cast<int>(robots_.size()) - 1;
+}
+
+Pose3 CollisionWorld::tool_pose(int robot, const Eigen::VectorXd& q) const {
+  return robots_.at(robot).base * robots_[robot].model->tool_pose(q);
+}
+
+Pose3 CollisionWorld::carried_pose(int robot, const Eigen::VectorXd& q, const Carried& carried) const {
+  return tool_pose(robot, q) * carried.object_in_tool;
+}
+
+ObstacleSet CollisionWorld::all_objects() const { return {std::vector<char>(objects_.size(), 1)}; }
+ObstacleSet CollisionWorld::no_objects() const { return {std::vector<char>(objects_.size(), 0)}; }
+ObstacleSet CollisionWorld::fixed_objects() const {
+  ObstacleSet set = no_objects();
+  for (std::size_t i = 0; i < objects_.size(); ++i) set.active[i] = objects_[i].movable ? 0 : 1;
+  return set;
+}
+
+void CollisionWorld::pose_robot(int robot, const Eigen::VectorXd& q) {
+  const Robot& r = robots_.at(robot);
+  r.model->link_poses(q, fcl_->link_buffer);
+  const auto& shapes = r.model->shapes();
+  auto& objs = fcl_->robot_shapes[robot];
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    objs[k]->setTransform(r.base * fcl_->link_buffer[shapes[k].link] * shapes[k].origin);
+    objs[k]->computeAABB();
+  }
+}
+
+bool CollisionWorld::robot_collides(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
+                                    const std::optional<Carried>& carried) {
+  if (robot_self_collides(robot, q, carried)) return true;  // also poses the robot
+  Query query{&obstacles, carried ? carried->object : -1, nullptr, 0};
+  for (auto& obj : fcl_->robot_shapes[robot]) {
+    fcl_->manager.collide(obj.get(), &query, query_callback);
+    if (query.found) return true;
+  }
+  if (carried) {
+    FclObject held(fcl_->object_geometry.at(carried->object), carried_pose(robot, q, *carried));
+    held.computeAABB();
+    fcl_->manager.collide(&held, &query, query_callback);
+    if (query.found) return true;
+  }
+  return false;
+}
+
+bool CollisionWorld::robot_self_collides(int robot, const Eigen::VectorXd& q, const std::optional<Carried>& carried) {
+  pose_robot(robot, q);
+  const Robot& r = robots_[robot];
+  auto& objs = fcl_->robot_shapes[robot];
+  for (const auto& [a, b] : r.self_pairs)
+    if (objs[a]->getAABB().overlap(objs[b]->getAABB()) && narrow_collide(objs[a].get(), objs[b].get())) return true;
+  if (carried) {
+    FclObject held(fcl_->object_geometry.at(carried->object), carried_pose(robot, q, *carried));
+    held.computeAABB();
+    for (std::size_t k = 0; k < objs.size(); ++k)
+      if (!r.holds_carried[k] && held.getAABB().overlap(objs[k]->getAABB()) && narrow_collide(&held, objs[k].get()))
+        return true;
+  }
+  return false;
+}
+
+int CollisionWorld::mark_objects_hit(int robot, const Eigen::VectorXd& q, const ObstacleSet& candidates,
+                                     const std::optional<Carried>& carried, std::vector<char>& hit) {
+  hit.resize(objects_.size(), 0);
+  pose_robot(robot, q);
+  Query query{&candidates, carried ? carried->object : -1, &hit, 0};
+  for (auto& obj : fcl_->robot_shapes[robot]) fcl_->manager.collide(obj.get(), &query, query_callback);
+  if (carried) {
+    FclObject held(fcl_->object_geometry.at(carried->object), carried_pose(robot, q, *carried));
+    held.computeAABB();
+    fcl_->manager.collide(&held, &query, query_callback);
+  }
+  return query.found;
+}
+
+bool CollisionWorld::robots_collide(int a, const Eigen::VectorXd& qa, const std::optional<Carried>& carried_a, int b,
+                                    const Eigen::VectorXd& qb, const std::optional<Carried>& carried_b) {
+  // Pose both robots into shape lists (pose_robot reuses one buffer per robot).
+  auto collect = [&](int robot, const Eigen::VectorXd& q, const std::optional<Carried>& carried) {
+    pose_robot(robot, q);
+    std::vector<std::unique_ptr<FclObject>> out;
+    for (auto& obj : fcl_->robot_shapes[robot]) {
+      out.push_back(std::make_unique<FclObject>(std::const_pointer_cast<fcl::CollisionGeometryd>(obj->collisionGeometry()),
+                                                obj->getTransform()));
+      out.back()->computeAABB();
+    }
+    if (carried) {
+      out.push_back(std::make_unique<FclObject>(fcl_->object_geometry.at(carried->object),
+                                                carried_pose(robot, q, *carried)));
+      out.back()->computeAABB();
+    }
+    return out;
+  };
+  const auto shapes_a = collect(a, qa, carried_a);
+  const auto shapes_b = collect(b, qb, carried_b);
+  for (const auto& sa : shapes_a)
+    for (const auto& sb : shapes_b)
+      if (sa->getAABB().overlap(sb->getAABB()) && narrow_collide(sa.get(), sb.get())) return true;
+  return false;
+}
+
+bool CollisionWorld::shape_collides(const Shape& shape, const Pose3& pose, const ObstacleSet& obstacles) {
+  FclObject query_obj(make_geometry(shape), pose);
+  query_obj.computeAABB();
+  Query query{&obstacles, -1, nullptr, 0};
+  fcl_->manager.collide(&query_obj, &query, query_callback);
+  return query.found > 0;
+}
+
+std::vector<std::pair<Shape, Pose3>> CollisionWorld::robot_shapes(int robot, const Eigen::VectorXd& q) const {
+  const Robot& r = robots_.at(robot);
+  std::vector<Pose3> poses;
+  r.model->link_poses(q, poses);
+  std::vector<std::pair<Shape, Pose3>> out;
+  for (const LinkShape& ls : r.model->shapes()) out.emplace_back(ls.shape, r.base * poses[ls.link] * ls.origin);
+  return out;
+}
+
+SweptVolume CollisionWorld::sweep(int robot, const std::vector<Eigen::VectorXd>& path,
+                                  const std::optional<Carried>& carried) {
+  SweptVolume volume;
+  for (const auto& q : path) {
+    for (const auto& [shape, pose] : robot_shapes(robot, q)) volume.add(shape, pose);
+    if (carried) volume.add(objects_.at(carried->object).shape, carried_pose(robot, q, *carried));
+  }
+  return volume;
+}
+
+// ---- SweptVolume ------------------------------------------------------------------------
+
+struct SweptVolume::Index {
+  std::vector<std::unique_ptr<FclObject>> objects;
+  Manager manager;
+};
+
+SweptVolume::SweptVolume() = default;
+SweptVolume::SweptVolume(const SweptVolume& other) : shapes_(other.shapes_) {}
+SweptVolume& SweptVolume::operator=(const SweptVolume& other) {
+  if (this != &other) {
+    shapes_ = other.shapes_;
+    index_.reset();
+  }
+  return *this;
+}
+SweptVolume::SweptVolume(SweptVolume&&) noexcept = default;
+SweptVolume& SweptVolume::operator=(SweptVolume&&) noexcept = default;
+SweptVolume::~SweptVolume() = default;
+
+void SweptVolume::add(const Shape& shape, const Pose3& pose) {
+  shapes_.emplace_back(shape, pose);
+  index_.reset();
+}
+
+void SweptVolume::append(const SweptVolume& other) {
+  shapes_.insert(shapes_.end(), other.shapes_.begin(), other.shapes_.end());
+  index_.reset();
+}
+
+void SweptVolume::ensure_index() const {
+  if (index_) return;
+  index_ = std::make_unique<Index>();
+  for (const auto& [shape, pose] : shapes_) {
+    auto obj = std::make_unique<FclObject>(make_geometry(shape), pose);
+    obj->computeAABB();
+    index_->manager.registerObject(obj.get());
+    index_->objects.push_back(std::move(obj));
+  }
+  index_->manager.setup();
+}
+
+namespace {
+bool any_callback(FclObject* a, FclObject* b, void* data) {
+  if (!narrow_collide(a, b)) return false;
+  *static_cast<bool*>(data) = true;
+  return true;
+}
+}  // namespace
+
+bool SweptVolume::overlaps(const Shape& shape, const Pose3& pose) const {
+  if (shapes_.empty()) return false;
+  ensure_index();
+  FclObject query(make_geometry(shape), pose);
+  query.computeAABB();
+  bool found = false;
+  index_->manager.collide(&query, &found, any_callback);
+  return found;
+}
+
+std::vector<int> SweptVolume::objects_overlapping(const CollisionWorld& world, const ObstacleSet& candidates) const {
+  std::vector<int> out;
+  for (int i = 0; i < world.object_count(); ++i)
+    if (candidates.contains(i) && overlaps(world.object_shape(i), world.object_pose(i))) out.push_back(i);
+  return out;
+}
+
+}  // namespace gtamp

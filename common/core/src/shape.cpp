@@ -1,0 +1,77 @@
+#include "gtamp/core/shape.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace gtamp {
+
+Shape Shape::box(const Eigen::Vector3d& full_size) {
+  Shape s;
+  s.kind = Kind::kBox;
+  s.size = full_size;
+  return s;
+}
+
+Shape Shape::cylinder(double r, double l) {
+  Shape s;
+  s.kind = Kind::kCylinder;
+  s.radius = r;
+  s.length = l;
+  return s;
+}
+
+Shape Shape::sphere(double r) {
+  Shape s;
+  s.kind = Kind::kSphere;
+  s.radius = r;
+  return s;
+}
+
+Shape Shape::inflated(double margin) const {
+  Shape s = *this;
+  s.size += Eigen::Vector3d::Constant(2.0 * margin);
+  if (kind != Kind::kBox) s.radius += margin;
+  if (kind == Kind::kCylinder) s.length += 2.0 * margin;
+  return s;
+}
+
+double Shape::half_height() const {
+  switch (kind) {
+    case Kind::kBox: return 0.5 * size.z();
+    case Kind::kCylinder: return 0.5 * length;
+    case Kind::kSphere: return radius;
+  }
+  return 0.0;
+}
+
+std::vector<Eigen::Vector3d> Shape::hull_points() const {
+  std::vector<Eigen::Vector3d> points;
+  switch (kind) {
+    case Kind::kBox: {
+      const Eigen::Vector3d h = 0.5 * size;
+      for (int i = 0; i < 8; ++i)
+        points.emplace_back((i & 1 ? 1 : -1) * h.x(), (i & 2 ? 1 : -1) * h.y(), (i & 4 ? 1 : -1) * h.z());
+      break;
+    }
+    case Kind::kCylinder: {
+      for (int k = 0; k < 24; ++k) {
+        const double a = k * std::numbers::pi / 12.0;
+        for (double z : {-0.5 * length, 0.5 * length})
+          points.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
+      }
+      break;
+    }
+    case Kind::kSphere: {
+      for (int k = 0; k < 24; ++k) {
+        const double a = k * std::numbers::pi / 12.0;
+        points.emplace_back(radius * std::cos(a), radius * std::sin(a), 0.0);
+        points.emplace_back(radius * std::cos(a), 0.0, radius * std::sin(a));
+        points.emplace_back(0.0, radius * std::cos(a), radius * std::sin(a));
+      }
+      break;
+    }
+  }
+  return points;
+}
+
+}  // namespace gtamp

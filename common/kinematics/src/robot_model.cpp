@@ -1,0 +1,346 @@
+#include "gtamp/kinematics/robot_model.hpp"
+
+#include <console_bridge/console.h>
+#include <kdl/chain.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/jntarray.hpp>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "gtamp/core/error.hpp"
+
+namespace gtamp {
+
+struct RobotModel::Step {
+  KDL::Segment segment;
+  int coordinate = -1;
+};
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Collects urdfdom's console messages while a parse runs, so errors can name the cause.
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
+  }
+  std::string messages;
+};
+
+std::mutex& parse_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+KDL::Frame to_kdl(const urdf::Pose& p) {
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  return KDL::Frame(KDL::Rotation::Quaternion(x, y, z, w), KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+Pose3 to_eigen(const KDL::Frame& f) {
+  Pose3 pose = Pose3::Identity();
+  for (int r = 0; r < 3; ++r) {
+    pose.translation()[r] = f.p[r];
+    for (int c = 0; c < 3; ++c) pose.linear()(r, c) = f.M(r, c);
+  }
+  return pose;
+}
+
+KDL::Frame to_kdl(const Pose3& p) {
+  KDL::Rotation rot(p.linear()(0, 0), p.linear()(0, 1), p.linear()(0, 2), p.linear()(1, 0), p.linear()(1, 1),
+                    p.linear()(1, 2), p.linear()(2, 0), p.linear()(2, 1), p.linear()(2, 2));
+  return KDL::Frame(rot, KDL::Vector(p.translation().x(), p.translation().y(), p.translation().z()));
+}
+
+Pose3 to_eigen(const urdf::Pose& p) { return to_eigen(to_kdl(p)); }
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open URDF file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+}  // namespace
+
+RobotModel::~RobotModel() = default;
+
+std::shared_ptr<const RobotModel> RobotModel::load(const std::string& urdf_path, const std::string& tool_link) {
+  return from_xml(read_file(urdf_path), urdf_path, tool_link);
+}
+
+std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, const std::string& source,
+                                                       const std::string& tool_link) {
+  urdf::ModelInterfaceSharedPtr urdf_model;
+  {
+    std::lock_guard lock(parse_mutex());
+    CapturingHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    urdf_model = urdf::parseURDF(xml);
+    console_bridge::restorePreviousOutputHandler();
+    if (!urdf_model)
+      throw InputError(source, "", "URDF does not parse" + (handler.messages.empty() ? "" : ": " + handler.messages));
+  }
+  auto model = std::shared_ptr<RobotModel>(new RobotModel());
+  model->name_ = urdf_model->getName();
+  model->source_ = source;
+
+  const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
+  if (!root) throw InputError(source, "robot", "URDF has no root link");
+  if (!urdf_model->getLink(tool_link))
+    throw InputError(source, "tool_link", "no link named '" + tool_link + "' in the URDF");
+
+  // Links in breadth-first order so that parents precede children.
+  std::map<std::string, int> link_index;
+  std::vector<urdf::LinkConstSharedPtr> order{root};
+  for (std::size_t i = 0; i < order.size(); ++i)
+    for (const auto& child : order[i]->child_links) order.push_back(child);
+
+  // Links on the chain root -> tool: the only place movable joints may be.
+  std::set<std::string> chain_links;
+  for (auto l = urdf_model->getLink(tool_link); l; l = l->getParent()) chain_links.insert(l->name);
+
+  model->link_steps_.resize(order.size());
+  model->link_parent_.assign(order.size(), -1);
+  std::vector<int> rigid_group(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const auto& link = order[i];
+    link_index[link->name] = static_cast<int>(i);
+    model->link_names_.push_back(link->name);
+    rigid_group[i] = static_cast<int>(i);
+    if (i > 0) {
+      const urdf::JointConstSharedPtr joint = link->parent_joint;
+      const int parent = link_index.at(joint->parent_link_name);
+      model->link_parent_[i] = parent;
+      const KDL::Frame origin = to_kdl(joint->parent_to_joint_origin_transform);
+      const KDL::Vector axis(joint->axis.x, joint->axis.y, joint->axis.z);
+      const std::string where = "joint '" + joint->name + "'";
+      const bool movable = joint->type != urdf::Joint::FIXED;
+      if (movable && !chain_links.count(link->name))
+        throw InputError(source, where,
+                         "movable joint is not on the chain from '" + root->name + "' to '" + tool_link +
+                             "'; only fixed joints may branch off it");
+      auto add_coordinate = [&](const std::string& name, Joint::Kind kind, double lo, double hi) {
+        Joint j;
+        j.name = name;
+        j.kind = kind;
+        j.lower = lo;
+        j.upper = hi;
+        if (joint->limits && joint->limits->velocity > 0) j.max_velocity = joint->limits->velocity;
+        model->joints_.push_back(j);
+        return static_cast<int>(model->joints_.size()) - 1;
+      };
+      auto& steps = model->link_steps_[i];
+      switch (joint->type) {
+        case urdf::Joint::FIXED:
+          steps.push_back({KDL::Segment(link->name, KDL::Joint(joint->name, KDL::Joint::None), origin), -1});
+          rigid_group[i] = rigid_group[parent];
+          break;
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::CONTINUOUS:
+        case urdf::Joint::PRISMATIC: {
+          if (axis.Norm() < 1e-9) throw InputError(source, where, "joint axis is zero");
+          const bool prismatic = joint->type == urdf::Joint::PRISMATIC;
+          Joint::Kind kind = prismatic ? Joint::Kind::kPrismatic
+                                       : (joint->type == urdf::Joint::CONTINUOUS ? Joint::Kind::kContinuous
+                                                                                 : Joint::Kind::kRevolute);
+          double lo = -kInf, hi = kInf;
+          if (kind != Joint::Kind::kContinuous) {
+            if (!joint->limits) throw InputError(source, where, "revolute and prismatic joints need <limit>");
+            lo = joint->limits->lower;
+            hi = joint->limits->upper;
+            if (!(lo <= hi))
+              throw InputError(source, where, "limit lower " + std::to_string(lo) + " > upper " + std::to_string(hi));
+          }
+          const int c = add_coordinate(joint->name, kind, lo, hi);
+          KDL::Joint kdl_joint(joint->name, origin.p, origin.M * (axis / axis.Norm()),
+                               prismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
+          steps.push_back({KDL::Segment(link->name, kdl_joint, origin), c});
+          break;
+        }
+        case urdf::Joint::PLANAR: {
+          if (std::abs(axis.z()) < 1.0 - 1e-9)
+            throw InputError(source, where, "planar joints must have axis 0 0 1 (motion in the joint frame's xy plane)");
+          if (!model->joints_.empty())
+            throw InputError(source, where, "a planar joint must be the first movable joint of the chain");
+          const int cx = add_coordinate(joint->name + "/x", Joint::Kind::kPlanarX, -kInf, kInf);
+          const int cy = add_coordinate(joint->name + "/y", Joint::Kind::kPlanarY, -kInf, kInf);
+          const int cyaw = add_coordinate(joint->name + "/yaw", Joint::Kind::kPlanarYaw, -kInf, kInf);
+          steps.push_back({KDL::Segment(link->name + "/x",
+                                        KDL::Joint(joint->name + "/x", origin.p, origin.M * KDL::Vector(1, 0, 0),
+                                                   KDL::Joint::TransAxis),
+                                        origin),
+                           cx});
+          steps.push_back({KDL::Segment(link->name + "/y", KDL::Joint(joint->name + "/y", KDL::Joint::TransY)), cy});
+          steps.push_back({KDL::Segment(link->name, KDL::Joint(joint->name + "/yaw", KDL::Joint::RotZ)), cyaw});
+          model->planar_base_ = true;
+          break;
+        }
+        default:
+          throw InputError(source, where, "joint type is not supported (use fixed, revolute, continuous, prismatic or planar)");
+      }
+    }
+    for (std::size_t k = 0; k < link->collision_array.size(); ++k) {
+      const auto& collision = link->collision_array[k];
+      if (!collision || !collision->geometry) continue;
+      const std::string where = "link '" + link->name + "' collision " + std::to_string(k);
+      LinkShape ls;
+      ls.link = static_cast<int>(i);
+      ls.origin = to_eigen(collision->origin);
+      switch (collision->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto& b = static_cast<const urdf::Box&>(*collision->geometry);
+          ls.shape = Shape::box({b.dim.x, b.dim.y, b.dim.z});
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& c = static_cast<const urdf::Cylinder&>(*collision->geometry);
+          ls.shape = Shape::cylinder(c.radius, c.length);
+          break;
+        }
+        case urdf::Geometry::SPHERE:
+          ls.shape = Shape::sphere(static_cast<const urdf::Sphere&>(*collision->geometry).radius);
+          break;
+        default:
+          throw InputError(source, where, "only box, cylinder and sphere collision geometry is supported");
+      }
+      model->shapes_.push_back(ls);
+    }
+  }
+  model->tool_link_ = link_index.at(tool_link);
+
+  // Adjacent: same rigid group, or rigid groups joined by one movable joint.
+  for (std::size_t a = 0; a < order.size(); ++a)
+    for (std::size_t b = a + 1; b < order.size(); ++b) {
+      const int ga = rigid_group[a], gb = rigid_group[b];
+      const int pa = model->link_parent_[ga], pb = model->link_parent_[gb];
+      const bool joined = ga == gb || (pb >= 0 && rigid_group[pb] == ga) || (pa >= 0 && rigid_group[pa] == gb);
+      if (joined) model->adjacent_.emplace_back(static_cast<int>(a), static_cast<int>(b));
+    }
+
+  // The IK chain root -> tool, in coordinate order.
+  model->chain_ = std::make_unique<KDL::Chain>();
+  std::vector<int> path;
+  for (int l = model->tool_link_; l > 0; l = model->link_parent_[l]) path.push_back(l);
+  int expected = 0;
+  for (auto it = path.rbegin(); it != path.rend(); ++it)
+    for (const auto& step : model->link_steps_[*it]) {
+      if (step.coordinate >= 0 && step.coordinate != expected++)
+        throw InputError(source, "joints", "internal: chain coordinates out of order");
+      model->chain_->addSegment(step.segment);
+    }
+  return model;
+}
+
+int RobotModel::joint_index(const std::string& name) const {
+  for (int i = 0; i < dof(); ++i)
+    if (joints_[i].name == name) return i;
+  return -1;
+}
+
+void RobotModel::link_poses(const Eigen::VectorXd& q, std::vector<Pose3>& out) const {
+  out.resize(link_names_.size());
+  out[0] = Pose3::Identity();
+  for (std::size_t i = 1; i < link_names_.size(); ++i) {
+    KDL::Frame f = KDL::Frame::Identity();
+    for (const auto& step : link_steps_[i]) f = f * step.segment.pose(step.coordinate >= 0 ? q[step.coordinate] : 0.0);
+    out[i] = out[link_parent_[i]] * to_eigen(f);
+  }
+}
+
+Pose3 RobotModel::tool_pose(const Eigen::VectorXd& q) const {
+  std::vector<Pose3> poses;
+  link_poses(q, poses);
+  return poses[tool_link_];
+}
+
+void RobotModel::finite_bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper, const Eigen::Vector2d& xy_min,
+                               const Eigen::Vector2d& xy_max) const {
+  lower.resize(dof());
+  upper.resize(dof());
+  for (int i = 0; i < dof(); ++i) {
+    const Joint& j = joints_[i];
+    switch (j.kind) {
+      case Joint::Kind::kPlanarX: lower[i] = xy_min.x(); upper[i] = xy_max.x(); break;
+      case Joint::Kind::kPlanarY: lower[i] = xy_min.y(); upper[i] = xy_max.y(); break;
+      case Joint::Kind::kContinuous:
+      case Joint::Kind::kPlanarYaw: lower[i] = -std::numbers::pi; upper[i] = std::numbers::pi; break;
+      default: lower[i] = j.lower; upper[i] = j.upper;
+    }
+  }
+}
+
+Eigen::VectorXd RobotModel::normalized(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd out = q;
+  for (int i = 0; i < dof(); ++i) {
+    const Joint& j = joints_[i];
+    if (j.is_bounded()) out[i] = std::clamp(q[i], j.lower, j.upper);
+    else if (j.is_angular()) out[i] = wrap_angle(q[i]);
+  }
+  return out;
+}
+
+std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in_root, const IkOptions& options,
+                                                            Rng& rng) const {
+  Eigen::VectorXd lower = options.lower, upper = options.upper;
+  if (lower.size() != dof() || upper.size() != dof())
+    finite_bounds(lower, upper, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
+
+  Eigen::Matrix<double, 6, 1> weights;
+  weights << 1.0, 1.0, 1.0, 0.1, 0.1, 0.1;
+  KDL::ChainIkSolverPos_LMA solver(*chain_, weights, 1e-10, 300);
+  const KDL::Frame goal = to_kdl(tool_in_root);
+  KDL::JntArray seed(dof()), result(dof());
+  std::vector<Eigen::VectorXd> solutions;
+
+  // Brings a converged solution into the bounds by whole turns of angular joints.
+  auto fit = [&](Eigen::VectorXd& q) {
+    for (int i = 0; i < dof(); ++i) {
+      if (joints_[i].is_angular()) {
+        q[i] = wrap_angle(q[i]);
+        const double two_pi = 2.0 * std::numbers::pi;
+        while (q[i] < lower[i] - 1e-9 && q[i] + two_pi <= upper[i] + 1e-9) q[i] += two_pi;
+        while (q[i] > upper[i] + 1e-9 && q[i] - two_pi >= lower[i] - 1e-9) q[i] -= two_pi;
+      }
+      if (q[i] < lower[i] - 1e-9 || q[i] > upper[i] + 1e-9) return false;
+      q[i] = std::clamp(q[i], lower[i], upper[i]);
+    }
+    return true;
+  };
+
+  const int total = static_cast<int>(options.seeds.size()) + options.restarts;
+  for (int attempt = 0; attempt < total && static_cast<int>(solutions.size()) < options.max_solutions; ++attempt) {
+    for (int i = 0; i < dof(); ++i)
+      seed(i) = attempt < static_cast<int>(options.seeds.size()) ? options.seeds[attempt][i]
+                                                                  : rng.uniform(lower[i], upper[i]);
+    solver.CartToJnt(seed, goal, result);
+    Eigen::VectorXd q = result.data;
+    if (!fit(q)) continue;
+    const Pose3 reached = tool_pose(q);
+    if (translation_error(reached, tool_in_root) > options.position_tolerance ||
+        rotation_error(reached, tool_in_root) > options.rotation_tolerance)
+      continue;
+    bool distinct = true;
+    for (const auto& s : solutions)
+      if ((s - q).cwiseAbs().maxCoeff() < options.distinct_tolerance) distinct = false;
+    if (distinct) solutions.push_back(q);
+  }
+  return solutions;
+}
+
+}  // namespace gtamp

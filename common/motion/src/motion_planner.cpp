@@ -1,0 +1,248 @@
+#include "gtamp/motion/motion_planner.hpp"
+
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/base/spaces/SO2StateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include <cmath>
+#include <mutex>
+#include <numbers>
+
+#include "gtamp/core/rng.hpp"
+
+namespace gtamp {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+// Samplers and simplifier seeded per query, so a query's result depends only on its seed.
+class SeededRealVectorSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededRealVectorSampler(const ob::StateSpace* space, std::uint64_t seed) : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed));
+  }
+};
+
+class SeededSO2Sampler : public ob::SO2StateSampler {
+ public:
+  SeededSO2Sampler(const ob::StateSpace* space, std::uint64_t seed) : ob::SO2StateSampler(space) {
+    rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed));
+  }
+};
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint64_t seed) : og::PathSimplifier(si) {
+    rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed));
+  }
+};
+
+ob::StateSamplerPtr seeded_sampler(const ob::StateSpace* space, std::uint64_t seed) {
+  if (const auto* compound = dynamic_cast<const ob::CompoundStateSpace*>(space)) {
+    auto sampler = std::make_shared<ob::CompoundStateSampler>(space);
+    for (unsigned i = 0; i < compound->getSubspaceCount(); ++i)
+      sampler->addSampler(seeded_sampler(compound->getSubspace(i).get(), mix_seed(seed, i)), 1.0);
+    return sampler;
+  }
+  if (dynamic_cast<const ob::SO2StateSpace*>(space)) return std::make_shared<SeededSO2Sampler>(space, seed);
+  return std::make_shared<SeededRealVectorSampler>(space, seed);
+}
+
+/// Maps configuration vectors to OMPL states: SE(2) [x R^(n-3)] for planar bases, R^n else.
+struct SpaceMap {
+  bool planar = false;
+  int dof = 0;
+  ob::StateSpacePtr space;
+
+  SpaceMap(const RobotModel& model, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+    planar = model.has_planar_base();
+    dof = model.dof();
+    if (!planar) {
+      auto rv = std::make_shared<ob::RealVectorStateSpace>(dof);
+      ob::RealVectorBounds b(dof);
+      for (int i = 0; i < dof; ++i) { b.setLow(i, lower[i]); b.setHigh(i, upper[i]); }
+      rv->setBounds(b);
+      space = rv;
+      return;
+    }
+    auto se2 = std::make_shared<ob::SE2StateSpace>();
+    ob::RealVectorBounds b2(2);
+    b2.setLow(0, lower[0]); b2.setHigh(0, upper[0]);
+    b2.setLow(1, lower[1]); b2.setHigh(1, upper[1]);
+    se2->setBounds(b2);
+    if (dof == 3) { space = se2; return; }
+    auto rv = std::make_shared<ob::RealVectorStateSpace>(dof - 3);
+    ob::RealVectorBounds b(dof - 3);
+    for (int i = 3; i < dof; ++i) { b.setLow(i - 3, lower[i]); b.setHigh(i - 3, upper[i]); }
+    rv->setBounds(b);
+    auto compound = std::make_shared<ob::CompoundStateSpace>();
+    compound->addSubspace(se2, 1.0);
+    compound->addSubspace(rv, 1.0);
+    space = compound;
+  }
+
+  void to_state(const Eigen::VectorXd& q, ob::State* s) const {
+    if (!planar) {
+      auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+      for (int i = 0; i < dof; ++i) rv->values[i] = q[i];
+      return;
+    }
+    ob::SE2StateSpace::StateType* se2 = dof == 3 ? s->as<ob::SE2StateSpace::StateType>()
+                                                 : s->as<ob::CompoundState>()->as<ob::SE2StateSpace::StateType>(0);
+    se2->setXY(q[0], q[1]);
+    se2->setYaw(std::remainder(q[2], 2.0 * std::numbers::pi));
+    if (dof > 3) {
+      auto* rv = s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1);
+      for (int i = 3; i < dof; ++i) rv->values[i - 3] = q[i];
+    }
+  }
+
+  Eigen::VectorXd from_state(const ob::State* s) const {
+    Eigen::VectorXd q(dof);
+    if (!planar) {
+      const auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+      for (int i = 0; i < dof; ++i) q[i] = rv->values[i];
+      return q;
+    }
+    const ob::SE2StateSpace::StateType* se2 =
+        dof == 3 ? s->as<ob::SE2StateSpace::StateType>() : s->as<ob::CompoundState>()->as<ob::SE2StateSpace::StateType>(0);
+    q[0] = se2->getX();
+    q[1] = se2->getY();
+    q[2] = se2->getYaw();
+    if (dof > 3) {
+      const auto* rv = s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1);
+      for (int i = 3; i < dof; ++i) q[i] = rv->values[i - 3];
+    }
+    return q;
+  }
+};
+
+void quiet_ompl() {
+  static std::once_flag once;
+  std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
+}
+
+}  // namespace
+
+bool configuration_valid(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& q) {
+  if (world.robot_collides(request.robot, q, request.obstacles, request.carried)) return false;
+  for (const auto& [other, q_other] : request.static_robots)
+    if (world.robots_collide(request.robot, q, request.carried, other, q_other, std::nullopt)) return false;
+  return true;
+}
+
+JointPath densify(const JointPath& path, double step) {
+  if (path.size() < 2) return path;
+  JointPath out{path.front()};
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Eigen::VectorXd delta = path[i] - path[i - 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(delta.cwiseAbs().maxCoeff() / step)));
+    for (int k = 1; k <= n; ++k) out.push_back(path[i - 1] + delta * (static_cast<double>(k) / n));
+  }
+  return out;
+}
+
+MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
+  quiet_ompl();
+  MotionResult result;
+  if (!configuration_valid(world, request, request.start)) {
+    result.status = MotionResult::Status::kStartInCollision;
+    return result;
+  }
+  std::vector<int> valid_goals;
+  for (std::size_t g = 0; g < request.goals.size(); ++g)
+    if (configuration_valid(world, request, request.goals[g])) valid_goals.push_back(static_cast<int>(g));
+  if (valid_goals.empty()) {
+    result.status = MotionResult::Status::kNoValidGoal;
+    return result;
+  }
+
+  // The straight segment is tried first: most queries in open space need no search.
+  const RobotModel& model = world.robot_model(request.robot);
+  for (int g : valid_goals) {
+    const JointPath straight = densify({request.start, request.goals[g]}, request.resolution);
+    bool ok = true;
+    for (std::size_t i = 1; ok && i + 1 < straight.size(); ++i) ok = configuration_valid(world, request, straight[i]);
+    if (ok) {
+      result.status = MotionResult::Status::kSolved;
+      result.path = {request.start, request.goals[g]};
+      result.goal_index = g;
+      return result;
+    }
+  }
+
+  const SpaceMap map(model, request.lower, request.upper);
+  auto si = std::make_shared<ob::SpaceInformation>(map.space);
+  si->setStateValidityChecker([&](const ob::State* s) {
+    return si->satisfiesBounds(s) && configuration_valid(world, request, map.from_state(s));
+  });
+  // Longest checked segment: `resolution` measured in the space's own distance.
+  si->setStateValidityCheckingResolution(request.resolution / map.space->getMaximumExtent());
+  map.space->setStateSamplerAllocator(
+      [seed = request.seed](const ob::StateSpace* space) { return seeded_sampler(space, seed); });
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(map.space);
+  map.to_state(request.start, start.get());
+  pdef->addStartState(start);
+  auto goals = std::make_shared<ob::GoalStates>(si);
+  for (int g : valid_goals) {
+    ob::ScopedState<> goal(map.space);
+    map.to_state(request.goals[g], goal.get());
+    goals->addState(goal);
+  }
+  pdef->setGoal(goals);
+
+  auto planner = std::make_shared<og::RRTConnect>(si);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const Deadline deadline = request.deadline;
+  const ob::PlannerStatus status =
+      planner->solve(ob::PlannerTerminationCondition([&deadline] { return deadline.expired(); }));
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    result.status = MotionResult::Status::kNoPath;
+    return result;
+  }
+  auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
+  if (request.simplify) {
+    SeededSimplifier simplifier(si, mix_seed(request.seed, 77));
+    simplifier.reduceVertices(path);
+    simplifier.shortcutPath(path);
+    simplifier.collapseCloseVertices(path);
+  }
+  // Map back, unwrapping the planar yaw so that linear interpolation follows SE(2).
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+    Eigen::VectorXd q = map.from_state(path.getState(i));
+    if (map.planar && !result.path.empty())
+      q[2] = result.path.back()[2] + std::remainder(q[2] - result.path.back()[2], 2.0 * std::numbers::pi);
+    result.path.push_back(q);
+  }
+  // Exact endpoints (the planner may have wrapped the yaw of start and goal).
+  const Eigen::VectorXd& last = result.path.back();
+  int best = valid_goals.front();
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int g : valid_goals) {
+    Eigen::VectorXd d = request.goals[g] - last;
+    if (map.planar) d[2] = std::remainder(d[2], 2.0 * std::numbers::pi);
+    if (d.norm() < best_distance) { best_distance = d.norm(); best = g; }
+  }
+  result.path.front() = request.start;
+  Eigen::VectorXd goal = request.goals[best];
+  if (map.planar && result.path.size() > 1) {
+    const double prev = result.path[result.path.size() - 2][2];
+    goal[2] = prev + std::remainder(goal[2] - prev, 2.0 * std::numbers::pi);
+  }
+  result.path.back() = goal;
+  result.goal_index = best;
+  result.status = MotionResult::Status::kSolved;
+  return result;
+}
+
+}  // namespace gtamp

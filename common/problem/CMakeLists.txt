@@ -1,0 +1,3 @@
+add_library(gtamp_problem STATIC src/scene.cpp)
+target_include_directories(gtamp_problem PUBLIC include)
+target_link_libraries(gtamp_problem PUBLIC gtamp_proto gtamp_collision PRIVATE gtamp_warnings)

@@ -1,0 +1,130 @@
+#pragma once
+/// The problem model: a problem file read, checked and resolved into robots, objects,
+/// regions and grasps that the planning layers use by index.
+#include <Eigen/Core>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gtamp.pb.h"
+#include "gtamp/collision/collision_world.hpp"
+#include "gtamp/core/pose.hpp"
+#include "gtamp/kinematics/robot_model.hpp"
+
+namespace gtamp {
+
+struct GraspInfo {
+  std::string name;           ///< unique per robot
+  Pose3 tool_in_object;
+};
+
+struct RobotInstance {
+  std::string name;
+  std::shared_ptr<const RobotModel> model;
+  Pose3 base;
+  Eigen::VectorXd home;
+  Eigen::VectorXd lower, upper;  ///< finite search bounds (planar x/y from the workspace)
+  std::map<std::string, std::vector<GraspInfo>> grasps_by_class;
+};
+
+struct RegionInfo {
+  std::string name;
+  Pose3 pose;
+  Eigen::Vector3d size;
+  /// True when every hull point of `shape` at `pose` lies inside the box (tolerance 1e-6).
+  bool contains(const Shape& shape, const Pose3& shape_pose) const;
+};
+
+struct ObjectInfo {
+  std::string name;
+  std::string object_class;
+  Shape shape;
+  Pose3 pose;   ///< initial pose
+  bool movable = false;
+};
+
+struct HandoverInfo {
+  std::string name;
+  Pose3 object_pose;
+  std::vector<std::string> object_classes;  ///< empty: any
+};
+
+/// Planner settings with every default filled in.
+struct Settings {
+  std::uint64_t seed = 1;
+  double time_budget_s = 60.0;
+  int max_time_steps = 6;
+  int max_skeletons = 5;
+  double mcts_c = 1.0;
+  double mcts_alpha = 1.0;
+  proto::MotionMode motion_mode = proto::TRAJECTORIES;
+  double motion_timeout_s = 1.0;
+  int ik_seeds = 24;
+  double collision_margin = 0.005;
+  int placement_samples = 50;
+};
+
+class Scene {
+ public:
+  /// Reads a problem JSON file. Throws InputError naming the file, the field and the bad
+  /// value for malformed JSON, unknown names, missing or unparsable URDFs.
+  static Scene load(const std::string& path);
+  /// Resolves a parsed problem; URDF paths relative to `base_dir`; `source` names it in errors.
+  static Scene from_proto(const proto::Problem& problem, const std::string& source, const std::string& base_dir);
+
+  const proto::Problem& problem() const { return problem_; }
+  const std::string& source() const { return source_; }
+  const Settings& settings() const { return settings_; }
+  const std::vector<RobotInstance>& robots() const { return robots_; }
+  /// Objects in world order: fixed objects first, then movable ones.
+  const std::vector<ObjectInfo>& objects() const { return objects_; }
+  const std::vector<int>& movable_objects() const { return movable_; }
+  const std::vector<RegionInfo>& regions() const { return regions_; }
+  const std::vector<HandoverInfo>& handover_points() const { return handovers_; }
+  /// Goal as (object index, region index) pairs.
+  const std::vector<std::pair<int, int>>& goal() const { return goal_; }
+  /// The goal region of an object, or -1 when the goal does not name it.
+  int goal_region(int object) const;
+  /// The region that contains the object at its initial pose, or -1.
+  int initial_region(int object) const;
+
+  int find_robot(const std::string& name) const;
+  int find_object(const std::string& name) const;
+  int find_region(const std::string& name) const;
+  int find_handover(const std::string& name) const;
+  /// The grasps robot `robot` has for `object` (empty when it has none for its class).
+  const std::vector<GraspInfo>& grasps(int robot, int object) const;
+  /// A grasp by name, or nullptr.
+  const GraspInfo* find_grasp(int robot, int object, const std::string& name) const;
+  /// Handover points usable for an object.
+  std::vector<int> handovers_for(int object) const;
+
+  /// A collision world with every object at its initial pose and every robot placed; robot
+  /// links inflated by `link_padding`. Robot i of the world is robot i of the scene.
+  CollisionWorld make_world(double link_padding) const;
+
+ private:
+  proto::Problem problem_;
+  std::string source_;
+  Settings settings_;
+  std::vector<RobotInstance> robots_;
+  std::vector<ObjectInfo> objects_;
+  std::vector<int> movable_;
+  std::vector<RegionInfo> regions_;
+  std::vector<HandoverInfo> handovers_;
+  std::vector<std::pair<int, int>> goal_;
+};
+
+/// Protobuf pose to transform; throws InputError (naming `source` and `field`) when xyz
+/// or rpy has neither 0 nor 3 values or holds a non-finite number.
+Pose3 pose_from_proto(const proto::Pose& pose, const std::string& source, const std::string& field);
+proto::Pose pose_to_proto(const Pose3& pose);
+
+/// Parses a JSON file into a message; throws InputError naming the file and the problem.
+void read_json_file(const std::string& path, google::protobuf::Message& message);
+/// Writes a message as indented JSON; throws InputError when the file cannot be written.
+void write_json_file(const std::string& path, const google::protobuf::Message& message);
+std::string to_json(const google::protobuf::Message& message);
+
+}  // namespace gtamp

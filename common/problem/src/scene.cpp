@@ -1,0 +1,346 @@
+#include "gtamp/problem/scene.hpp"
+
+#include <google/protobuf/util/json_util.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "gtamp/core/error.hpp"
+
+namespace gtamp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string indexed(const std::string& field, int i) { return field + "[" + std::to_string(i) + "]"; }
+
+Eigen::Vector3d vec3(const google::protobuf::RepeatedField<double>& values, const std::string& source,
+                     const std::string& field, bool allow_empty) {
+  if (values.empty() && allow_empty) return Eigen::Vector3d::Zero();
+  if (values.size() != 3)
+    throw InputError(source, field, "expected 3 numbers, got " + std::to_string(values.size()));
+  Eigen::Vector3d v(values[0], values[1], values[2]);
+  if (!v.allFinite()) throw InputError(source, field, "values must be finite numbers");
+  return v;
+}
+
+Shape shape_from_proto(const proto::Shape& s, const std::string& source, const std::string& field) {
+  auto positive = [&](double v, const std::string& what) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw InputError(source, field + "." + what, "must be a positive number, got " + std::to_string(v));
+  };
+  switch (s.kind_case()) {
+    case proto::Shape::kBox: {
+      const Eigen::Vector3d size = vec3(s.box().size(), source, field + ".box.size", false);
+      for (int i = 0; i < 3; ++i) positive(size[i], "box.size");
+      return Shape::box(size);
+    }
+    case proto::Shape::kCylinder:
+      positive(s.cylinder().radius(), "cylinder.radius");
+      positive(s.cylinder().length(), "cylinder.length");
+      return Shape::cylinder(s.cylinder().radius(), s.cylinder().length());
+    case proto::Shape::kSphere:
+      positive(s.sphere().radius(), "sphere.radius");
+      return Shape::sphere(s.sphere().radius());
+    default:
+      throw InputError(source, field, "shape needs one of box, cylinder or sphere");
+  }
+}
+
+template <typename T>
+void check_unique(const std::set<std::string>& seen, const std::string& name, const std::string& source,
+                  const std::string& field, const T& what) {
+  if (name.empty()) throw InputError(source, field + ".name", std::string(what) + " needs a name");
+  if (seen.count(name)) throw InputError(source, field + ".name", "duplicate name '" + name + "'");
+}
+
+Settings settings_from_proto(const proto::PlannerSettings& s, const std::string& source) {
+  Settings out;
+  auto positive_or_default = [&](double v, double& target, const std::string& field) {
+    if (v < 0.0 || !std::isfinite(v)) throw InputError(source, "settings." + field, "must be >= 0, got " + std::to_string(v));
+    if (v > 0.0) target = v;
+  };
+  auto count_or_default = [&](int v, int& target, const std::string& field) {
+    if (v < 0) throw InputError(source, "settings." + field, "must be >= 0, got " + std::to_string(v));
+    if (v > 0) target = v;
+  };
+  out.seed = s.seed();
+  positive_or_default(s.time_budget_s(), out.time_budget_s, "time_budget_s");
+  count_or_default(s.max_time_steps(), out.max_time_steps, "max_time_steps");
+  count_or_default(s.max_skeletons(), out.max_skeletons, "max_skeletons");
+  positive_or_default(s.mcts_c(), out.mcts_c, "mcts_c");
+  positive_or_default(s.mcts_alpha(), out.mcts_alpha, "mcts_alpha");
+  if (s.motion_mode() != proto::MOTION_MODE_UNSPECIFIED) out.motion_mode = s.motion_mode();
+  positive_or_default(s.motion_timeout_s(), out.motion_timeout_s, "motion_timeout_s");
+  count_or_default(s.ik_seeds(), out.ik_seeds, "ik_seeds");
+  positive_or_default(s.collision_margin(), out.collision_margin, "collision_margin");
+  count_or_default(s.placement_samples(), out.placement_samples, "placement_samples");
+  return out;
+}
+
+}  // namespace
+
+Pose3 pose_from_proto(const proto::Pose& pose, const std::string& source, const std::string& field) {
+  return make_pose(vec3(pose.xyz(), source, field + ".xyz", true), vec3(pose.rpy(), source, field + ".rpy", true));
+}
+
+proto::Pose pose_to_proto(const Pose3& pose) {
+  proto::Pose out;
+  for (int i = 0; i < 3; ++i) out.add_xyz(pose.translation()[i]);
+  const Eigen::Vector3d rpy = rpy_of(pose.linear());
+  for (int i = 0; i < 3; ++i) out.add_rpy(rpy[i]);
+  return out;
+}
+
+void read_json_file(const std::string& path, google::protobuf::Message& message) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const auto status = google::protobuf::util::JsonStringToMessage(buffer.str(), &message, options);
+  if (!status.ok()) throw InputError(path, "", "not a valid " + message.GetTypeName() + " JSON: " + std::string(status.message()));
+}
+
+std::string to_json(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.preserve_proto_field_names = true;
+  std::string text;
+  const auto status = google::protobuf::util::MessageToJsonString(message, &text, options);
+  if (!status.ok()) throw std::runtime_error("JSON conversion failed: " + std::string(status.message()));
+  return text;
+}
+
+void write_json_file(const std::string& path, const google::protobuf::Message& message) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "", "cannot open file for writing");
+  out << to_json(message);
+  if (!out) throw InputError(path, "", "write failed");
+}
+
+bool RegionInfo::contains(const Shape& shape, const Pose3& shape_pose) const {
+  const Pose3 to_region = pose.inverse() * shape_pose;
+  const Eigen::Vector3d half = 0.5 * size + Eigen::Vector3d::Constant(1e-6);
+  for (const auto& p : shape.hull_points()) {
+    const Eigen::Vector3d local = to_region * p;
+    if ((local.cwiseAbs() - half).maxCoeff() > 0.0) return false;
+  }
+  return true;
+}
+
+Scene Scene::load(const std::string& path) {
+  proto::Problem problem;
+  read_json_file(path, problem);
+  const fs::path dir = fs::absolute(fs::path(path)).parent_path();
+  return from_proto(problem, path, dir.string());
+}
+
+Scene Scene::from_proto(const proto::Problem& problem, const std::string& source, const std::string& base_dir) {
+  Scene scene;
+  scene.problem_ = problem;
+  scene.source_ = source;
+  scene.settings_ = settings_from_proto(problem.settings(), source);
+
+  Eigen::Vector3d ws_min(-5, -5, -1), ws_max(5, 5, 4);
+  if (problem.has_workspace()) {
+    ws_min = vec3(problem.workspace().min(), source, "workspace.min", false);
+    ws_max = vec3(problem.workspace().max(), source, "workspace.max", false);
+    if ((ws_max - ws_min).minCoeff() <= 0.0) throw InputError(source, "workspace", "max must exceed min on every axis");
+  }
+
+  // Objects: fixed first, then movable.
+  std::set<std::string> names;
+  auto add_objects = [&](const auto& list, const std::string& field, bool movable) {
+    for (int i = 0; i < list.size(); ++i) {
+      const proto::Object& o = list[i];
+      const std::string f = indexed(field, i);
+      check_unique(names, o.name(), source, f, "an object");
+      names.insert(o.name());
+      ObjectInfo info;
+      info.name = o.name();
+      info.object_class = o.object_class().empty() ? o.name() : o.object_class();
+      info.shape = shape_from_proto(o.shape(), source, f + ".shape");
+      info.pose = pose_from_proto(o.pose(), source, f + ".pose");
+      info.movable = movable;
+      if (movable) scene.movable_.push_back(static_cast<int>(scene.objects_.size()));
+      scene.objects_.push_back(info);
+    }
+  };
+  add_objects(problem.fixed_objects(), "fixed_objects", false);
+  add_objects(problem.movable_objects(), "movable_objects", true);
+
+  std::set<std::string> region_names;
+  for (int i = 0; i < problem.regions_size(); ++i) {
+    const auto& r = problem.regions(i);
+    const std::string f = indexed("regions", i);
+    check_unique(region_names, r.name(), source, f, "a region");
+    region_names.insert(r.name());
+    RegionInfo info;
+    info.name = r.name();
+    info.pose = pose_from_proto(r.pose(), source, f + ".pose");
+    info.size = vec3(r.size(), source, f + ".size", false);
+    if (info.size.minCoeff() <= 0.0) throw InputError(source, f + ".size", "region sizes must be positive");
+    scene.regions_.push_back(info);
+  }
+
+  for (int i = 0; i < problem.goal_size(); ++i) {
+    const auto& g = problem.goal(i);
+    const std::string f = indexed("goal", i);
+    const int object = scene.find_object(g.object());
+    if (object < 0) throw InputError(source, f + ".object", "no object named '" + g.object() + "'");
+    if (!scene.objects_[object].movable)
+      throw InputError(source, f + ".object", "'" + g.object() + "' is a fixed object; goals name movable objects");
+    const int region = scene.find_region(g.region());
+    if (region < 0) throw InputError(source, f + ".region", "no region named '" + g.region() + "'");
+    for (const auto& [o, r] : scene.goal_)
+      if (o == object) throw InputError(source, f + ".object", "object '" + g.object() + "' is named twice in the goal");
+    scene.goal_.emplace_back(object, region);
+  }
+  if (scene.goal_.empty()) throw InputError(source, "goal", "the goal is empty: name at least one INREGION(object, region)");
+
+  std::set<std::string> handover_names;
+  for (int i = 0; i < problem.handover_points_size(); ++i) {
+    const auto& h = problem.handover_points(i);
+    const std::string f = indexed("handover_points", i);
+    check_unique(handover_names, h.name(), source, f, "a handover point");
+    handover_names.insert(h.name());
+    scene.handovers_.push_back({h.name(), pose_from_proto(h.object_pose(), source, f + ".object_pose"),
+                                {h.object_classes().begin(), h.object_classes().end()}});
+  }
+
+  std::set<std::string> robot_names;
+  std::map<std::pair<std::string, std::string>, std::shared_ptr<const RobotModel>> models;
+  if (problem.robots().empty()) throw InputError(source, "robots", "a problem needs at least one robot");
+  for (int i = 0; i < problem.robots_size(); ++i) {
+    const auto& r = problem.robots(i);
+    const std::string f = indexed("robots", i);
+    check_unique(robot_names, r.name(), source, f, "a robot");
+    robot_names.insert(r.name());
+    if (r.urdf().empty()) throw InputError(source, f + ".urdf", "missing URDF path");
+    fs::path urdf = r.urdf();
+    if (urdf.is_relative()) urdf = fs::path(base_dir) / urdf;
+    if (!fs::exists(urdf)) throw InputError(source, f + ".urdf", "URDF file '" + urdf.string() + "' does not exist");
+    const std::string tool = r.tool_link().empty() ? "tool0" : r.tool_link();
+    auto& model = models[{fs::weakly_canonical(urdf).string(), tool}];
+    try {
+      if (!model) model = RobotModel::load(urdf.string(), tool);
+    } catch (const InputError& e) {
+      throw InputError(source, f + ".urdf", e.what());
+    }
+    RobotInstance inst;
+    inst.name = r.name();
+    inst.model = model;
+    inst.base = pose_from_proto(r.base_pose(), source, f + ".base_pose");
+    // Planar coordinates are bounded by the workspace, expressed in the base frame.
+    const Eigen::Vector3d lo = inst.base.inverse() * ws_min, hi = inst.base.inverse() * ws_max;
+    model->finite_bounds(inst.lower, inst.upper, lo.head<2>().cwiseMin(hi.head<2>()), lo.head<2>().cwiseMax(hi.head<2>()));
+    inst.home = Eigen::VectorXd::Zero(model->dof());
+    for (const auto& [joint, value] : r.home()) {
+      const int j = model->joint_index(joint);
+      if (j < 0) throw InputError(source, f + ".home", "robot '" + r.name() + "' has no joint '" + joint + "'");
+      if (!std::isfinite(value)) throw InputError(source, f + ".home." + joint, "value must be finite");
+      inst.home[j] = value;
+    }
+    for (int j = 0; j < model->dof(); ++j)
+      if (inst.home[j] < inst.lower[j] - 1e-9 || inst.home[j] > inst.upper[j] + 1e-9)
+        throw InputError(source, f + ".home." + model->joints()[j].name,
+                         "value " + std::to_string(inst.home[j]) + " is outside [" + std::to_string(inst.lower[j]) +
+                             ", " + std::to_string(inst.upper[j]) + "]");
+    for (int k = 0; k < r.grasp_sets_size(); ++k) {
+      const auto& gs = r.grasp_sets(k);
+      const std::string gf = indexed(f + ".grasp_sets", k);
+      if (gs.object_class().empty()) throw InputError(source, gf + ".object_class", "missing object class");
+      auto& list = inst.grasps_by_class[gs.object_class()];
+      if (!list.empty()) throw InputError(source, gf + ".object_class", "duplicate grasp set for class '" + gs.object_class() + "'");
+      if (gs.symmetric_about_z() < 0) throw InputError(source, gf + ".symmetric_about_z", "must be >= 0");
+      const int copies = std::max(1, gs.symmetric_about_z());
+      std::set<std::string> grasp_names;
+      for (int g = 0; g < gs.grasps_size(); ++g) {
+        const auto& grasp = gs.grasps(g);
+        const std::string name = grasp.name().empty() ? "g" + std::to_string(g) : grasp.name();
+        const Pose3 base_grasp = pose_from_proto(grasp.tool_in_object(), source, indexed(gf + ".grasps", g) + ".tool_in_object");
+        for (int c = 0; c < copies; ++c) {
+          const std::string n = c == 0 ? name : name + "@" + std::to_string(c);
+          if (grasp_names.count(n)) throw InputError(source, indexed(gf + ".grasps", g) + ".name", "duplicate grasp name '" + n + "'");
+          grasp_names.insert(n);
+          Pose3 rot = Pose3::Identity();
+          rot.linear() = Eigen::AngleAxisd(c * 2.0 * std::numbers::pi / copies, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          list.push_back({n, rot * base_grasp});
+        }
+      }
+    }
+    scene.robots_.push_back(std::move(inst));
+  }
+  return scene;
+}
+
+int Scene::goal_region(int object) const {
+  for (const auto& [o, r] : goal_)
+    if (o == object) return r;
+  return -1;
+}
+
+int Scene::initial_region(int object) const {
+  for (std::size_t r = 0; r < regions_.size(); ++r)
+    if (regions_[r].contains(objects_[object].shape, objects_[object].pose)) return static_cast<int>(r);
+  return -1;
+}
+
+int Scene::find_robot(const std::string& name) const {
+  for (std::size_t i = 0; i < robots_.size(); ++i)
+    if (robots_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+int Scene::find_object(const std::string& name) const {
+  for (std::size_t i = 0; i < objects_.size(); ++i)
+    if (objects_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+int Scene::find_region(const std::string& name) const {
+  for (std::size_t i = 0; i < regions_.size(); ++i)
+    if (regions_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+int Scene::find_handover(const std::string& name) const {
+  for (std::size_t i = 0; i < handovers_.size(); ++i)
+    if (handovers_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+const std::vector<GraspInfo>& Scene::grasps(int robot, int object) const {
+  static const std::vector<GraspInfo> kNone;
+  const auto& by_class = robots_.at(robot).grasps_by_class;
+  const auto it = by_class.find(objects_.at(object).object_class);
+  return it == by_class.end() ? kNone : it->second;
+}
+
+const GraspInfo* Scene::find_grasp(int robot, int object, const std::string& name) const {
+  for (const auto& g : grasps(robot, object))
+    if (g.name == name) return &g;
+  return nullptr;
+}
+
+std::vector<int> Scene::handovers_for(int object) const {
+  std::vector<int> out;
+  for (std::size_t h = 0; h < handovers_.size(); ++h) {
+    const auto& classes = handovers_[h].object_classes;
+    if (classes.empty() || std::find(classes.begin(), classes.end(), objects_[object].object_class) != classes.end())
+      out.push_back(static_cast<int>(h));
+  }
+  return out;
+}
+
+CollisionWorld Scene::make_world(double link_padding) const {
+  CollisionWorld world(link_padding);
+  for (const auto& o : objects_) world.add_object(o.name, o.shape, o.pose, o.movable);
+  for (const auto& r : robots_) world.add_robot(r.name, r.model, r.base);
+  return world;
+}
+
+}  // namespace gtamp
