@@ -218,9 +218,29 @@ void CollisionWorld::pose_robot(int robot, const Eigen::VectorXd& q) {
 }
 
 bool CollisionWorld::robot_collides(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
-                                    const std::optional<Carried>& carried) {
+                                    const std::optional<Carried>& carried, int grasp_target) {
   if (robot_self_collides(robot, q, carried)) return true;  // also poses the robot
-  Query query{&obstacles, carried ? carried->object : -1, nullptr, 0};
+  if (grasp_target >= 0 && grasp_target != (carried ? carried->object : -1)) {
+    FclObject target(fcl_->object_geometry.at(grasp_target), objects_[grasp_target].pose);
+    target.computeAABB();
+    const Robot& r = robots_[robot];
+    auto& objs = fcl_->robot_shapes[robot];
+    for (std::size_t k = 0; k < objs.size(); ++k)
+      if (!r.holds_carried[k] && target.getAABB().overlap(objs[k]->getAABB()) && narrow_collide(&target, objs[k].get()))
+        return true;
+  }
+  if (carried && carried->object != grasp_target) {
+    // Neither the carried object nor the grasp target is an obstacle here.
+    ObstacleSet filtered = obstacles;
+    if (filtered.contains(carried->object)) filtered.remove(carried->object);
+    return collides_filtered(robot, q, filtered, carried, grasp_target);
+  }
+  return collides_filtered(robot, q, obstacles, carried, grasp_target);
+}
+
+bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
+                                       const std::optional<Carried>& carried, int exclude) {
+  Query query{&obstacles, exclude, nullptr, 0};
   for (auto& obj : fcl_->robot_shapes[robot]) {
     fcl_->manager.collide(obj.get(), &query, query_callback);
     if (query.found) return true;
@@ -230,6 +250,20 @@ bool CollisionWorld::robot_collides(int robot, const Eigen::VectorXd& q, const O
     held.computeAABB();
     fcl_->manager.collide(&held, &query, query_callback);
     if (query.found) return true;
+  }
+  return false;
+}
+
+bool CollisionWorld::robot_touches(int robot, const Eigen::VectorXd& q, const Shape& shape, const Pose3& pose,
+                                   bool gripper_may_touch) {
+  pose_robot(robot, q);
+  FclObject other(make_geometry(shape), pose);
+  other.computeAABB();
+  const Robot& r = robots_[robot];
+  auto& objs = fcl_->robot_shapes[robot];
+  for (std::size_t k = 0; k < objs.size(); ++k) {
+    if (gripper_may_touch && r.holds_carried[k]) continue;
+    if (other.getAABB().overlap(objs[k]->getAABB()) && narrow_collide(&other, objs[k].get())) return true;
   }
   return false;
 }

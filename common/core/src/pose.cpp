@@ -19,7 +19,11 @@ Eigen::Vector3d rpy_of(const Eigen::Matrix3d& r) {
   if (std::abs(std::cos(pitch)) < 1e-9) {  // gimbal lock: put everything in yaw
     return {0.0, pitch, std::atan2(-r(0, 1), r(1, 1))};
   }
-  return {std::atan2(r(2, 1), r(2, 2)), pitch, std::atan2(r(1, 0), r(0, 0))};
+  // Roll from the order-one entries of Rz(yaw)^T * R rather than from r(2,1), r(2,2), which
+  // shrink with cos(pitch): near gimbal lock their rounding would make roll and yaw disagree.
+  const double yaw = std::atan2(r(1, 0), r(0, 0));
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  return {std::atan2(sy * r(0, 2) - cy * r(1, 2), cy * r(1, 1) - sy * r(0, 1)), pitch, yaw};
 }
 
 double translation_error(const Pose3& a, const Pose3& b) { return (a.translation() - b.translation()).norm(); }

@@ -131,7 +131,7 @@ void quiet_ompl() {
 }  // namespace
 
 bool configuration_valid(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& q) {
-  if (world.robot_collides(request.robot, q, request.obstacles, request.carried)) return false;
+  if (world.robot_collides(request.robot, q, request.obstacles, request.carried, request.grasp_target)) return false;
   for (const auto& [other, q_other] : request.static_robots)
     if (world.robots_collide(request.robot, q, request.carried, other, q_other, std::nullopt)) return false;
   return true;

@@ -78,8 +78,14 @@ class CollisionWorld {
   /// True when robot `robot` at q, with `carried` in hand, hits an active obstacle, hits
   /// itself, or the carried object hits the robot's own links (except the tool link and
   /// the links next to it). The carried object itself is never an obstacle.
+  /// `grasp_target` (an object index, or -1) is an object the robot is about to grasp or has
+  /// just released: only the tool link and the links next to it may touch it.
   bool robot_collides(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
-                      const std::optional<Carried>& carried = std::nullopt);
+                      const std::optional<Carried>& carried = std::nullopt, int grasp_target = -1);
+  /// True when the robot at q overlaps `shape` at `pose`; with `gripper_may_touch` the tool
+  /// link and the links next to it are left out.
+  bool robot_touches(int robot, const Eigen::VectorXd& q, const Shape& shape, const Pose3& pose,
+                     bool gripper_may_touch);
   /// Self-collision only (non-adjacent links, plus the carried object as above).
   bool robot_self_collides(int robot, const Eigen::VectorXd& q, const std::optional<Carried>& carried = std::nullopt);
   /// Marks in `hit` (resized to object_count()) every active object that the robot or its
@@ -118,6 +124,9 @@ class CollisionWorld {
   };
 
   void pose_robot(int robot, const Eigen::VectorXd& q);
+  /// Robot (posed already) and carried object against the active obstacles but `exclude`.
+  bool collides_filtered(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
+                         const std::optional<Carried>& carried, int exclude);
   void rebuild_fcl();
 
   double link_padding_ = 0.0;

@@ -19,6 +19,7 @@ struct MotionRequest {
   std::vector<Eigen::VectorXd> goals;  ///< reaching any one is a solution
   ObstacleSet obstacles;
   std::optional<Carried> carried;
+  int grasp_target = -1;  ///< object only the gripper may touch (see CollisionWorld::robot_collides)
   /// Other robots standing still at the given configurations (obstacles too).
   std::vector<std::pair<int, Eigen::VectorXd>> static_robots;
   Eigen::VectorXd lower, upper;        ///< search bounds per coordinate (finite)

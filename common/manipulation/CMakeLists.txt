@@ -1,0 +1,3 @@
+add_library(gtamp_manipulation STATIC src/manipulator.cpp)
+target_include_directories(gtamp_manipulation PUBLIC include)
+target_link_libraries(gtamp_manipulation PUBLIC gtamp_problem gtamp_motion PRIVATE gtamp_warnings)

@@ -1,0 +1,110 @@
+#include "gtamp/manipulation/manipulator.hpp"
+
+#include <numbers>
+
+namespace gtamp {
+
+Manipulator::Manipulator(const Scene& scene, std::uint64_t seed)
+    : scene_(&scene), world_(scene.make_world(scene.settings().collision_margin)), rng_(seed) {}
+
+Carried Manipulator::carried(int object, const GraspInfo& grasp) { return {object, grasp.tool_in_object.inverse()}; }
+
+std::vector<Eigen::VectorXd> Manipulator::grasp_configurations(
+    int robot, int object, const Pose3& object_pose, const GraspInfo& grasp, const ObstacleSet& obstacles,
+    const std::vector<std::pair<int, Eigen::VectorXd>>& other_robots) {
+  const RobotInstance& r = scene_->robots().at(robot);
+  IkOptions options;
+  options.restarts = scene_->settings().ik_seeds;
+  options.seeds = {r.home};
+  options.lower = r.lower;
+  options.upper = r.upper;
+  const Pose3 tool_in_root = r.base.inverse() * object_pose * grasp.tool_in_object;
+  // The world holds the object at its current pose; the held copy is posed by the grasp.
+  const Carried held = carried(object, grasp);
+  ObstacleSet without_object = obstacles;
+  if (without_object.contains(object)) without_object.remove(object);
+  std::vector<Eigen::VectorXd> out;
+  for (auto& q : r.model->inverse_kinematics(tool_in_root, options, rng_)) {
+    if (world_.robot_collides(robot, q, without_object, held)) continue;
+    bool clear = true;
+    for (const auto& [other, q_other] : other_robots)
+      if (world_.robots_collide(robot, q, held, other, q_other, std::nullopt)) clear = false;
+    if (clear) out.push_back(std::move(q));
+  }
+  return out;
+}
+
+MotionResult Manipulator::move(int robot, const Eigen::VectorXd& start, const std::vector<Eigen::VectorXd>& goals,
+                               const ObstacleSet& obstacles, const std::optional<Carried>& carried,
+                               const Deadline& deadline,
+                               const std::vector<std::pair<int, Eigen::VectorXd>>& other_robots, int grasp_target) {
+  const RobotInstance& r = scene_->robots().at(robot);
+  MotionRequest request;
+  request.robot = robot;
+  request.start = start;
+  request.goals = goals;
+  request.obstacles = obstacles;
+  if (carried && request.obstacles.contains(carried->object)) request.obstacles.remove(carried->object);
+  request.carried = carried;
+  request.static_robots = other_robots;
+  request.grasp_target = grasp_target;
+  request.lower = r.lower;
+  request.upper = r.upper;
+  request.resolution = kPlannerResolution;
+  request.deadline = deadline.capped(scene_->settings().motion_timeout_s);
+  request.seed = rng_.fork();
+  if (scene_->settings().motion_mode != proto::CONFIGURATIONS) return plan_motion(world_, request);
+
+  MotionResult result;
+  result.status = MotionResult::Status::kNoValidGoal;
+  for (std::size_t g = 0; g < goals.size(); ++g)
+    if (configuration_valid(world_, request, goals[g])) {
+      result.status = MotionResult::Status::kSolved;
+      result.path = {start, goals[g]};
+      result.goal_index = static_cast<int>(g);
+      break;
+    }
+  return result;
+}
+
+std::vector<Pose3> Manipulator::sample_placements(int object, int region, const ObstacleSet& obstacles, int count,
+                                                  const SweptVolume* avoid, int attempts) {
+  const ObjectInfo& o = scene_->objects().at(object);
+  const RegionInfo& re = scene_->regions().at(region);
+  ObstacleSet others = obstacles;
+  if (others.contains(object)) others.remove(object);
+  const Eigen::Vector3d rpy0 = rpy_of(o.pose.linear());
+  std::vector<Pose3> out;
+  for (int a = 0; a < attempts && static_cast<int>(out.size()) < count; ++a) {
+    const double yaw = rng_.uniform(-std::numbers::pi, std::numbers::pi);
+    Pose3 local = make_pose(Eigen::Vector3d::Zero(), {rpy0.x(), rpy0.y(), yaw});
+    // Rest the object's lowest hull point on the region floor.
+    double min_z = 1e9;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
+    for (const auto& p : o.shape.hull_points()) {
+      const Eigen::Vector3d v = local.linear() * p;
+      min_z = std::min(min_z, v.z());
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    const Eigen::Vector3d half = 0.5 * re.size;
+    if (hi.x() - lo.x() > re.size.x() || hi.y() - lo.y() > re.size.y()) continue;
+    const double x = rng_.uniform(-half.x() - lo.x(), half.x() - hi.x());
+    const double y = rng_.uniform(-half.y() - lo.y(), half.y() - hi.y());
+    local.translation() = Eigen::Vector3d(x, y, -half.z() - min_z + kPlacementClearance);
+    const Pose3 pose = re.pose * local;
+    if (!re.contains(o.shape, pose)) continue;
+    if (world_.shape_collides(o.shape, pose, others)) continue;
+    if (avoid && avoid->overlaps(o.shape, pose)) continue;
+    out.push_back(pose);
+  }
+  return out;
+}
+
+SweptVolume Manipulator::sweep(int robot, const JointPath& path, const std::optional<Carried>& carried) {
+  if (path.empty()) return {};
+  if (scene_->settings().motion_mode == proto::CONFIGURATIONS) return world_.sweep(robot, {path.back()}, carried);
+  return world_.sweep(robot, densify(path, kPlannerResolution), carried);
+}
+
+}  // namespace gtamp

@@ -1,0 +1,180 @@
+<?xml version="1.0"?>
+<!-- kinova placeholder -->
+<robot name="kinova_gen2_6dof">
+  <material name="grey"><color rgba="0.3 0.3 0.32 1"/></material>
+  <material name="dark"><color rgba="0.15 0.15 0.15 1"/></material>
+  <!-- base: 0.157 m tall actuator housing; root, placed in the world by the problem file -->
+  <link name="base_link">
+    <visual>
+      <origin xyz="0 0 0.0785" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.041" length="0.157"/></geometry>
+      <material name="grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0.0785" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.041" length="0.157"/></geometry>
+    </collision>
+  </link>
+  <!-- DH row 1 has theta = -q1: the axis is -z -->
+  <joint name="joint_1" type="continuous">
+    <parent link="base_link"/>
+    <child link="link_1"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 -1"/>
+    <limit effort="40" velocity="0.6283185307179586"/>
+  </joint>
+  <!-- shoulder actuator (joint 1 rotor up to joint 2) -->
+  <link name="link_1">
+    <visual>
+      <origin xyz="0 0 0.23675" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.041" length="0.1595"/></geometry>
+      <material name="grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0.23675" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.041" length="0.1595"/></geometry>
+    </collision>
+  </link>
+  <!-- DH row 1 fixed part Tz(0.2755) Rx(pi/2), then theta offset Rz(-pi/2) of row 2 -->
+  <joint name="joint_2" type="revolute">
+    <parent link="link_1"/>
+    <child link="link_2"/>
+    <origin xyz="0 0 0.2755" rpy="0 1.5707963267948966 -1.5707963267948966"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="0.8203047484373349" upper="5.462880558742251" effort="80" velocity="0.6283185307179586"/>
+  </joint>
+  <!-- upper arm, joint 2 to joint 3 (a2 = 0.410 along x) -->
+  <link name="link_2">
+    <visual>
+      <origin xyz="0.205 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.041" length="0.45"/></geometry>
+      <material name="dark"/>
+    </visual>
+    <collision>
+      <origin xyz="0.205 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.041" length="0.45"/></geometry>
+    </collision>
+  </link>
+  <!-- row 2: Tx(0.410) Rx(pi); row 3 offset Rz(+pi/2) -->
+  <joint name="joint_3" type="revolute">
+    <parent link="link_2"/>
+    <child link="link_3"/>
+    <origin xyz="0.41 0 0" rpy="3.141592653589793 0 -1.5707963267948966"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="0.3316125578789226" upper="5.951572749300663" effort="40" velocity="0.6283185307179586"/>
+  </joint>
+  <!-- elbow actuator + forearm tube to the end of the forearm P_a (D3 = 0.2073 along the joint-4 axis) -->
+  <link name="link_3">
+    <visual>
+      <origin xyz="0 0.08865 -0.0098" rpy="0 -1.5707963267948966 -1.5707963267948966"/>
+      <geometry><cylinder radius="0.041" length="0.2373"/></geometry>
+      <material name="grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0.08865 -0.0098" rpy="0 -1.5707963267948966 -1.5707963267948966"/>
+      <geometry><cylinder radius="0.041" length="0.2373"/></geometry>
+    </collision>
+  </link>
+  <!-- row 3: Tz(-0.0098) Rx(pi/2); row 4 offset 0 -->
+  <joint name="joint_4" type="continuous">
+    <parent link="link_3"/>
+    <child link="link_4"/>
+    <origin xyz="0 0 -0.0098" rpy="1.5707963267948966 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="20" velocity="0.8377580409572781"/>
+  </joint>
+  <!-- first 60-degree wrist segment, P_a to actuator 5 (P_b), extended 0.02 m at both ends -->
+  <link name="link_4">
+    <visual>
+      <origin xyz="0 0.013524 -0.230725" rpy="3.141592653589793 -0.5235987755982988 1.5707963267948966"/>
+      <geometry><cylinder radius="0.0315" length="0.0940971335477966"/></geometry>
+      <material name="dark"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0.013524 -0.230725" rpy="3.141592653589793 -0.5235987755982988 1.5707963267948966"/>
+      <geometry><cylinder radius="0.0315" length="0.0940971335477966"/></geometry>
+    </collision>
+  </link>
+  <!-- row 4: Tz(-0.25008) Rx(pi/3); row 5 offset Rz(-pi) -->
+  <joint name="joint_5" type="continuous">
+    <parent link="link_4"/>
+    <child link="link_5"/>
+    <origin xyz="0 0 -0.25008" rpy="-1.0471975511965976 0 -3.141592653589793"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="20" velocity="0.8377580409572781"/>
+  </joint>
+  <!-- second 60-degree wrist segment, P_b to actuator 6 (P_c), extended 0.02 m at both ends -->
+  <link name="link_5">
+    <visual>
+      <origin xyz="0 0.023524 -0.083525" rpy="3.141592653589793 -0.5235987755982988 1.5707963267948966"/>
+      <geometry><cylinder radius="0.0315" length="0.09409713354779657"/></geometry>
+      <material name="grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0.023524 -0.083525" rpy="3.141592653589793 -0.5235987755982988 1.5707963267948966"/>
+      <geometry><cylinder radius="0.0315" length="0.09409713354779657"/></geometry>
+    </collision>
+  </link>
+  <!-- row 5: Tz(-0.08556) Rx(pi/3); row 6 offset Rz(+pi/2) -->
+  <joint name="joint_6" type="continuous">
+    <parent link="link_5"/>
+    <child link="link_6"/>
+    <origin xyz="0 0 -0.08556" rpy="0 -1.0471975511965976 1.5707963267948966"/>
+    <axis xyz="0 0 1"/>
+    <limit effort="20" velocity="0.8377580409572781"/>
+  </joint>
+  <!-- actuator 6 and palm: 0.035 m behind P_c to 0.11 m beyond it (approach = -z of this frame) -->
+  <link name="link_6">
+    <visual>
+      <origin xyz="0 0 -0.09278" rpy="0 0 0"/>
+      <geometry><box size="0.112 0.093 0.12"/></geometry>
+      <material name="dark"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0 -0.09278" rpy="0 0 0"/>
+      <geometry><box size="0.112 0.093 0.12"/></geometry>
+    </collision>
+  </link>
+  <joint name="link_6_to_finger_a" type="fixed">
+    <parent link="link_6"/>
+    <child link="finger_a"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
+  <!-- finger plate (fingers open), 0.11 to 0.18 m beyond P_c; the slot between the plates is 0.085 m wide along tool0 x -->
+  <link name="finger_a">
+    <visual>
+      <origin xyz="0.051 0 -0.18778" rpy="0 0 0"/>
+      <geometry><box size="0.01 0.05 0.07"/></geometry>
+      <material name="grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0.051 0 -0.18778" rpy="0 0 0"/>
+      <geometry><box size="0.01 0.05 0.07"/></geometry>
+    </collision>
+  </link>
+  <joint name="link_6_to_finger_b" type="fixed">
+    <parent link="link_6"/>
+    <child link="finger_b"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+  </joint>
+  <!-- finger plate (fingers open), 0.11 to 0.18 m beyond P_c; the slot between the plates is 0.085 m wide along tool0 x -->
+  <link name="finger_b">
+    <visual>
+      <origin xyz="-0.051 0 -0.18778" rpy="0 0 0"/>
+      <geometry><box size="0.01 0.05 0.07"/></geometry>
+      <material name="grey"/>
+    </visual>
+    <collision>
+      <origin xyz="-0.051 0 -0.18778" rpy="0 0 0"/>
+      <geometry><box size="0.01 0.05 0.07"/></geometry>
+    </collision>
+  </link>
+  <!-- DH row 6 fixed part Tz(-0.20278) Rx(pi): tool0 IS DH frame 6 (tool offset = identity), 0.16 m beyond P_c, z = approach -->
+  <joint name="link_6_to_tool0" type="fixed">
+    <parent link="link_6"/>
+    <child link="tool0"/>
+    <origin xyz="0 0 -0.20278" rpy="3.141592653589793 0 0"/>
+  </joint>
+  <!-- grasp centre between the fingers; +z out of the hand; fingers close along +-x -->
+  <link name="tool0"/>
+</robot>

@@ -1,0 +1,98 @@
+// gtamp: the one command-line entry point.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "gtamp/core/error.hpp"
+#include "gtamp/predicates/predicates.hpp"
+#include "gtamp/problem/scene.hpp"
+#include "gtamp/validator/validator.hpp"
+
+namespace {
+
+/// Exit codes a script can rely on.
+enum Exit { kOk = 0, kRejected = 1, kBadInput = 2 };
+
+int run_check(const std::string& problem_path) {
+  const gtamp::Scene scene = gtamp::Scene::load(problem_path);
+  std::printf("%s: problem '%s' is well formed: %zu robots, %zu objects (%zu movable), %zu regions, %zu goal terms\n",
+              problem_path.c_str(), scene.problem().name().c_str(), scene.robots().size(), scene.objects().size(),
+              scene.movable_objects().size(), scene.regions().size(), scene.goal().size());
+  for (const auto& r : scene.robots())
+    std::printf("  robot %s: %s, %d coordinates\n", r.name.c_str(), r.model->source().c_str(), r.model->dof());
+  return kOk;
+}
+
+int run_predicates(const std::string& problem_path, const std::string& json_out, int threads) {
+  const gtamp::Scene scene = gtamp::Scene::load(problem_path);
+  const auto start = std::chrono::steady_clock::now();
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(scene.settings().time_budget_s), threads);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("# predicate table of '%s' (%zu robots, seed %llu)\n", scene.problem().name().c_str(),
+              scene.robots().size(), static_cast<unsigned long long>(scene.settings().seed));
+  std::fputs(gtamp::format_predicates(table).c_str(), stdout);
+  for (const auto& [robot, s] : table.robot_seconds()) std::printf("# robot %s: %.3f s\n", robot.c_str(), s);
+  std::printf("# wall time %.3f s\n", seconds);
+  if (!json_out.empty()) gtamp::write_json_file(json_out, table);
+  return kOk;
+}
+
+int run_validate(const std::string& problem_path, const std::string& plan_path, bool all) {
+  const gtamp::Scene scene = gtamp::Scene::load(problem_path);
+  gtamp::proto::Plan plan;
+  gtamp::read_json_file(plan_path, plan);
+  gtamp::ValidatorOptions options;
+  options.stop_at_first = !all;
+  const auto report = gtamp::validate_plan(scene, plan, options);
+  if (report.valid) {
+    std::printf("VALID: %d time steps, %d objects moved, %d instants checked\n", report.steps, report.objects_moved,
+                report.samples_checked);
+    return kOk;
+  }
+  std::printf("INVALID: %s\n", report.violations.front().to_string().c_str());
+  for (std::size_t i = 1; i < report.violations.size(); ++i)
+    std::printf("         %s\n", report.violations[i].to_string().c_str());
+  return kRejected;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gtamp: multi-robot task-and-motion planning"};
+  app.require_subcommand(1);
+  spdlog::set_level(spdlog::level::warn);
+
+  std::string problem, plan, json_out;
+  int threads = 0;
+  bool all = false;
+
+  auto* check = app.add_subcommand("check", "Read a problem file and report what it holds");
+  check->add_option("problem", problem, "problem JSON")->required();
+
+  auto* predicates = app.add_subcommand("predicates", "Compute and print the predicate table (Sec. 4.1)");
+  predicates->add_option("problem", problem, "problem JSON")->required();
+  predicates->add_option("--json", json_out, "also write the table as JSON");
+  predicates->add_option("--threads", threads, "robots computed at once (default: one thread per robot)");
+
+  auto* validate = app.add_subcommand("validate", "Check a plan against its problem; exit 1 when invalid");
+  validate->add_option("problem", problem, "problem JSON")->required();
+  validate->add_option("plan", plan, "plan JSON")->required();
+  validate->add_flag("--all", all, "report every violation, not only the first");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*check) return run_check(problem);
+    if (*predicates) return run_predicates(problem, json_out, threads);
+    if (*validate) return run_validate(problem, plan, all);
+  } catch (const gtamp::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return 3;
+  }
+  return kOk;
+}
