@@ -1,0 +1,203 @@
+// Problem files: loading, defaults, and a clear error naming file, field and value for
+// every kind of bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gtamp/core/error.hpp"
+#include "gtamp/problem/scene.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kArmUrdf = R"(<?xml version="1.0"?>
+<robot name="arm2">
+  <link name="base_link"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="base_link"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <link name="l1"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0.5 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <link name="l2"><collision><origin xyz="0.15 0 0"/><geometry><box size="0.3 0.05 0.05"/></geometry></collision></link>
+  <joint name="jt" type="fixed"><parent link="l2"/><child link="tool0"/><origin xyz="0.3 0 0"/></joint>
+  <link name="tool0"/>
+</robot>)";
+
+constexpr const char* kProblem = R"({
+  "name": "tiny",
+  "robots": [{"name": "R1", "urdf": "arm.urdf", "base_pose": {"xyz": [0, 0, 0]},
+              "home": {"j1": 0.5},
+              "grasp_sets": [{"object_class": "cube", "grasps": [{"name": "top", "tool_in_object": {"rpy": [3.14159265, 0, 0]}}],
+                              "symmetric_about_z": 4}]}],
+  "fixed_objects": [{"name": "table", "shape": {"box": {"size": [2, 2, 0.1]}}, "pose": {"xyz": [0, 0, -0.2]}}],
+  "movable_objects": [{"name": "M1", "object_class": "cube", "shape": {"box": {"size": [0.05, 0.05, 0.05]}}, "pose": {"xyz": [0.6, 0, 0]}}],
+  "regions": [{"name": "Re1", "pose": {"xyz": [0.6, 0.3, 0]}, "size": [0.3, 0.3, 0.3]}],
+  "goal": [{"object": "M1", "region": "Re1"}]
+})";
+
+class SceneFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("gtamp_scene_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    write("arm.urdf", kArmUrdf);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  // The problem text with `from` replaced by `to` (must occur).
+  std::string variant(const std::string& from, const std::string& to) {
+    std::string text = kProblem;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    return write("problem.json", text);
+  }
+  std::string error_of(const std::string& path) {
+    try {
+      gtamp::Scene::load(path);
+    } catch (const gtamp::InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SceneFiles, LoadsAndFillsDefaults) {
+  const auto scene = gtamp::Scene::load(write("problem.json", kProblem));
+  ASSERT_EQ(scene.robots().size(), 1u);
+  EXPECT_EQ(scene.robots()[0].model->dof(), 2);
+  EXPECT_DOUBLE_EQ(scene.robots()[0].home[0], 0.5);
+  EXPECT_DOUBLE_EQ(scene.robots()[0].home[1], 0.0);
+  EXPECT_EQ(scene.objects().size(), 2u);
+  EXPECT_FALSE(scene.objects()[0].movable);
+  EXPECT_TRUE(scene.objects()[1].movable);
+  EXPECT_EQ(scene.movable_objects(), std::vector<int>{1});
+  ASSERT_EQ(scene.goal().size(), 1u);
+  EXPECT_EQ(scene.goal_region(1), 0);
+  EXPECT_EQ(scene.initial_region(1), -1);  // M1 is not inside Re1 at the start
+  EXPECT_EQ(scene.grasps(0, 1).size(), 4u);  // one grasp, four-fold symmetric
+  EXPECT_NE(scene.find_grasp(0, 1, "top@3"), nullptr);
+  EXPECT_EQ(scene.settings().max_time_steps, 6);
+  EXPECT_EQ(scene.settings().motion_mode, gtamp::proto::TRAJECTORIES);
+  auto world = scene.make_world(0.0);
+  EXPECT_EQ(world.object_count(), 2);
+  EXPECT_EQ(world.robot_count(), 1);
+}
+
+TEST_F(SceneFiles, SymmetricGraspsAreRotationsAboutObjectZ) {
+  const auto scene = gtamp::Scene::load(write("problem.json", kProblem));
+  const auto& g = scene.grasps(0, 1);
+  const Eigen::Vector3d x0 = g[0].tool_in_object.linear().col(0), x1 = g[1].tool_in_object.linear().col(0);
+  EXPECT_NEAR(x0.dot(x1), 0.0, 1e-6);  // 90 degrees apart
+  EXPECT_NEAR(g[1].tool_in_object.linear().col(2).z(), -1.0, 1e-6);  // still approaching from above
+}
+
+TEST_F(SceneFiles, MalformedJsonNamesTheFile) {
+  const std::string path = write("problem.json", "{ \"name\": \"x\", ");
+  const std::string e = error_of(path);
+  EXPECT_NE(e.find(path), std::string::npos) << e;
+  EXPECT_NE(e.find("not a valid"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, UnknownFieldIsNamed) {
+  const std::string e = error_of(variant("\"name\": \"tiny\"", "\"name\": \"tiny\", \"robtos\": []"));
+  EXPECT_NE(e.find("robtos"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, MissingUrdfNamesFieldAndPath) {
+  const std::string e = error_of(variant("arm.urdf", "missing.urdf"));
+  EXPECT_NE(e.find("robots[0].urdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing.urdf"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, UnparsableUrdfNamesTheUrdf) {
+  write("broken.urdf", "<robot name=\"x\"><link name=\"a\"></robot>");
+  const std::string e = error_of(variant("arm.urdf", "broken.urdf"));
+  EXPECT_NE(e.find("robots[0].urdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("broken.urdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("does not parse"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, GoalRegionThatDoesNotExist) {
+  const std::string e = error_of(variant("\"region\": \"Re1\"", "\"region\": \"Re9\""));
+  EXPECT_NE(e.find("goal[0].region"), std::string::npos) << e;
+  EXPECT_NE(e.find("Re9"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, GoalObjectThatDoesNotExist) {
+  const std::string e = error_of(variant("\"object\": \"M1\"", "\"object\": \"M7\""));
+  EXPECT_NE(e.find("goal[0].object"), std::string::npos) << e;
+  EXPECT_NE(e.find("M7"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, GoalOnAFixedObject) {
+  const std::string e = error_of(variant("\"object\": \"M1\"", "\"object\": \"table\""));
+  EXPECT_NE(e.find("fixed object"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, UnknownJointInHome) {
+  const std::string e = error_of(variant("\"j1\": 0.5", "\"elbow\": 0.5"));
+  EXPECT_NE(e.find("robots[0].home"), std::string::npos) << e;
+  EXPECT_NE(e.find("elbow"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, HomeOutsideLimits) {
+  const std::string e = error_of(variant("\"j1\": 0.5", "\"j1\": 4.0"));
+  EXPECT_NE(e.find("robots[0].home.j1"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, UnknownToolLink) {
+  const std::string e = error_of(variant("\"urdf\": \"arm.urdf\"", "\"urdf\": \"arm.urdf\", \"tool_link\": \"flange\""));
+  EXPECT_NE(e.find("flange"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, BadVectorLength) {
+  const std::string e = error_of(variant("\"xyz\": [0.6, 0, 0]", "\"xyz\": [0.6, 0]"));
+  EXPECT_NE(e.find("movable_objects[0].pose.xyz"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected 3 numbers, got 2"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, NonPositiveShape) {
+  const std::string e = error_of(variant("\"size\": [0.05, 0.05, 0.05]", "\"size\": [0.05, -0.05, 0.05]"));
+  EXPECT_NE(e.find("movable_objects[0].shape.box.size"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, DuplicateObjectName) {
+  const std::string e = error_of(variant("\"name\": \"table\"", "\"name\": \"M1\""));
+  EXPECT_NE(e.find("duplicate name 'M1'"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, MissingShape) {
+  const std::string e = error_of(variant("\"shape\": {\"box\": {\"size\": [2, 2, 0.1]}}, ", ""));
+  EXPECT_NE(e.find("fixed_objects[0].shape"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, EmptyGoal) {
+  const std::string e = error_of(variant("\"goal\": [{\"object\": \"M1\", \"region\": \"Re1\"}]", "\"goal\": []"));
+  EXPECT_NE(e.find("goal"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, NegativeSetting) {
+  const std::string e = error_of(variant("\"name\": \"tiny\"", "\"name\": \"tiny\", \"settings\": {\"time_budget_s\": -1}"));
+  EXPECT_NE(e.find("settings.time_budget_s"), std::string::npos) << e;
+}
+
+TEST(Region, ContainsChecksEveryHullPoint) {
+  gtamp::RegionInfo r{"Re", gtamp::make_pose({0, 0, 0}, {0, 0, 0}), {1.0, 1.0, 1.0}};
+  const auto cube = gtamp::Shape::box({0.2, 0.2, 0.2});
+  EXPECT_TRUE(r.contains(cube, gtamp::make_pose({0.3, 0.3, 0}, {0, 0, 0})));
+  EXPECT_FALSE(r.contains(cube, gtamp::make_pose({0.45, 0, 0}, {0, 0, 0})));  // pokes out by 5 cm
+  EXPECT_FALSE(r.contains(cube, gtamp::make_pose({0.38, 0, 0}, {0, 0, 0.785})));  // rotated corner pokes out
+}
+
+}  // namespace
