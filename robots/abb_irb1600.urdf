@@ -1,5 +1,41 @@
 <?xml version="1.0"?>
-<!-- abb placeholder -->
+<!--
+  ABB IRB 1600, 1.45 m reach version (IRB 1600-6/1.45, -10/1.45), the roof-bolting arm.
+
+  Kinematics from shared/notes/robots.md (ROS-Industrial abb_irb1600_support and the ABB
+  data sheet): joint 2 is 0.4865 m above and 0.150 m in front of joint 1; upper arm
+  (joint 2 to joint 3) 0.700 m; joint 3 to the wrist centre 0.600 m along the forearm with no
+  vertical elbow offset; wrist centre to the mounting flange 0.065 m. Frames follow the
+  ROS-Industrial convention: all link frames are parallel to base_link at the zero
+  configuration (upper arm vertical, forearm horizontal along +x); axes 1 z, 2 y, 3 y, 4 x,
+  5 y, 6 x. Positive axis 2 tilts the upper arm forward, positive axis 3 and axis 5 turn the
+  forearm / flange down (ABB sign convention). The joint_4 origin sits 0.300 m along the
+  forearm (as in ROS-Industrial); only its position on the axis differs, not the kinematics.
+  tests/kinematics/fk_reference.py checks this file against an independent DH model built
+  from the same lengths.
+
+  Joint ranges: the DATA SHEET column of robots.md for the 1.45 m version:
+    axis 1 +-180, axis 2 -90/+150, axis 3 -245/+65, axis 4 +-200, axis 5 +-115, axis 6 +-400 deg.
+  (The ROS-Industrial URDF limits axis 2 to -90/+120; we use the data sheet's +150.)
+  Speeds (rad/s) are the ROS-Industrial irb1600_8_145 values: 180, 180, 200, 400, 400,
+  460 deg/s. Efforts (N m) are estimates; the data sheet gives none.
+
+  Recommended home: q = (0, 0, 0, 0, 90 deg, 0): upper arm vertical, forearm horizontal,
+  flange pointing straight down; tool0 at (0.75, 0, 0.9715). The all-zero configuration
+  (flange pointing along +x, tool0 at (0.965, 0, 1.1865)) is collision-free as well.
+
+  Collision model: base foot 0.484 x 0.648 x 0.16 m (the data sheet footprint, 0.484 along
+  x assumed), turret box, upper-arm box, elbow/forearm box, rotating forearm cylinder
+  (r 0.065, ends 0.06 m before the wrist centre), wrist housing cylinder (r 0.058 along
+  axis 5), gripper body 0.08 m long on the flange (on link_6) and two finger plates
+  (0.08 to 0.17 m beyond the flange) leaving a 0.06 m slot along tool0 x, open along
+  tool0 y, for bolts, resin cartridges and drill steels up to ~0.05 m thick.
+
+  flange: the ROS-Industrial flange/tool0 frame (+z out of the flange; +x points down at
+  the zero configuration). tool0 = flange + 0.15 m along its z: grasp centre between the
+  fingers, +z = approach, fingers close along +-x. A bolt held across the fingers lies
+  along tool0 y.
+-->
 <robot name="abb_irb1600_145">
   <material name="orange"><color rgba="0.93 0.45 0.1 1"/></material>
   <material name="grey"><color rgba="0.3 0.3 0.32 1"/></material>

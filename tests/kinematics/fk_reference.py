@@ -169,8 +169,8 @@ ROBOTS = [
         "fk": kinova_fk,
         "joints": ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"],
         "cases": [
-            # home (recommended): retracted, hand 0.33 m in front of the base axis, pointing down
-            ([deg(v) for v in (0, 200, 50, 180, 110, 0)], True),
+            # home (recommended): upper arm vertical, hand straight down 0.29 m in front
+            ([0.0, PI, 4 * PI / 3, PI / 2, PI, 0.0], True),
             ([0.0, PI, PI, 0.0, 0.0, 0.0], True),  # "candle": arm straight up
             ([0.7, 2.3, 1.4, -1.1, 2.6, 0.4], False),
             ([4.2, 4.1, 5.2, 2.0, -0.8, 3.9], False),
@@ -195,7 +195,7 @@ ROBOTS = [
             ([0.0, 0.0, 0.0, 0.0], True),  # home = all-zero
             ([0.6, 0.4, 0.5, -1.0], False),
             ([-1.4, 1.1, 0.8, 2.9], False),
-            ([PI / 2, 0.615, 0.58, 0.3], False),  # 1.2 m bolt tip at the roof, sideways
+            ([0.0, 0.605, 0.58, 0.3], False),  # 1.2 m bolt, tip 0.01 below the 2.4 m roof, 1.5 m ahead
         ],
     },
     {
@@ -491,8 +491,23 @@ def within_limits(model, names, q):
 
 
 def clean(v):
-    v = round(v, 12)
+    """Round away float noise (|v| < 1e-12 -> 0.0) so the JSON stays readable."""
+    v = float(round(v, 12))
     return 0.0 if v == 0 else v
+
+
+def dump(out):
+    """The JSON with one line per case."""
+    lines = ['{"robots": [']
+    for i, r in enumerate(out["robots"]):
+        lines.append('  {"urdf": %s, "tool_link": %s,' % (json.dumps(r["urdf"]), json.dumps(r["tool_link"])))
+        lines.append('   "joints": %s,' % json.dumps(r["joints"]))
+        lines.append('   "cases": [')
+        for k, c in enumerate(r["cases"]):
+            lines.append("    " + json.dumps(c) + ("," if k + 1 < len(r["cases"]) else ""))
+        lines.append("   ]}" + ("," if i + 1 < len(out["robots"]) else ""))
+    lines.append("]}")
+    return "\n".join(lines) + "\n"
 
 
 def main():
@@ -518,7 +533,7 @@ def main():
                 failures.append("%s config %d %s: error %.3g" % (rob["urdf"], k, q, e))
             if k < len(rob["cases"]):
                 entry["cases"].append({
-                    "q": [clean(v) for v in q],
+                    "q": [float(v) for v in q],
                     "position": [clean(ref[i][3]) for i in range(3)],
                     "rotation": [clean(ref[i][j]) for i in range(3) for j in range(3)],
                 })
@@ -545,8 +560,8 @@ def main():
     if write:
         path = os.path.join(HERE, "fk_reference.json")
         with open(path, "w") as f:
-            json.dump(out, f, indent=1)
-            f.write("\n")
+            f.write(dump(out))
+        assert json.load(open(path)) == out
         print("wrote", os.path.relpath(path, ROOT))
 
 
