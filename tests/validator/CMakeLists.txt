@@ -1,0 +1,1 @@
+gtamp_add_test(validator_test SOURCES validator_test.cpp LIBS gtamp_validator)

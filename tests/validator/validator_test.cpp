@@ -1,0 +1,154 @@
+// The plan validator accepts a hand-written valid plan and rejects each kind of invalid
+// one with the first violation named.
+#include <gtest/gtest.h>
+
+#include "gtamp/problem/scene.hpp"
+#include "gtamp/validator/validator.hpp"
+
+namespace {
+
+const std::string kData = std::string(GTAMP_SOURCE_DIR) + "/tests/validator/data/";
+
+class CarryPlan : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    gtamp::read_json_file(kData + "carry_problem.json", problem_);
+    gtamp::read_json_file(kData + "carry_valid.json", plan_);
+  }
+  gtamp::Scene scene() const { return gtamp::Scene::from_proto(problem_, "carry_problem.json", kData); }
+  gtamp::proto::Trajectory& r1_trajectory(int step = 0) { return *plan_.mutable_steps(step)->mutable_motions(0)->mutable_trajectory(); }
+  gtamp::ValidationReport validate() const { return gtamp::validate_plan(scene(), plan_); }
+  static std::string first(const gtamp::ValidationReport& r) {
+    return r.violations.empty() ? "" : r.violations.front().to_string();
+  }
+
+  gtamp::proto::Problem problem_;
+  gtamp::proto::Plan plan_;
+};
+
+TEST_F(CarryPlan, HandWrittenPlanIsValid) {
+  const auto report = validate();
+  EXPECT_TRUE(report.valid) << first(report);
+  EXPECT_EQ(report.objects_moved, 1);
+  EXPECT_GT(report.samples_checked, 100);  // replayed finely, not only at waypoints
+}
+
+TEST_F(CarryPlan, RejectsRobotHittingAnObstacle) {
+  // M2 stands on the transport route: the body of R1 drives into it.
+  auto* m2 = problem_.mutable_movable_objects(1)->mutable_pose();
+  m2->set_xyz(0, 0.485), m2->set_xyz(1, 0.75);
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  const auto& v = report.violations.front();
+  EXPECT_EQ(v.kind, "collision");
+  EXPECT_EQ(v.step, 1);
+  EXPECT_EQ(v.robots, std::vector<std::string>{"R1"});
+  EXPECT_NE(std::find(v.objects.begin(), v.objects.end(), "M2"), v.objects.end()) << v.to_string();
+  EXPECT_GT(v.time, 44.0);  // during the transport, after the lift went up
+  EXPECT_LT(v.time, 52.0);
+}
+
+TEST_F(CarryPlan, RejectsObjectMovedTwice) {
+  auto* second = plan_.add_steps();
+  *second = plan_.steps(0);
+  // Step 2 starts where step 1 ended.
+  auto* t = second->mutable_motions(0)->mutable_trajectory();
+  for (auto& wp : *t->mutable_waypoints()) wp.set_positions(1, 1.5);
+  t->mutable_waypoints(0)->set_positions(0, 0.0);
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  EXPECT_EQ(report.violations.front().kind, "moved-twice") << first(report);
+  EXPECT_EQ(report.violations.front().step, 2);
+  EXPECT_EQ(report.violations.front().objects, std::vector<std::string>{"M1"});
+}
+
+TEST_F(CarryPlan, RejectsPlanThatMissesTheGoal) {
+  // Carry M1 1 m further along x instead of to the goal region.
+  auto* t = &r1_trajectory();
+  for (int w = 4; w < t->waypoints_size(); ++w) {
+    t->mutable_waypoints(w)->set_positions(1, 0.0);
+    t->mutable_waypoints(w)->set_positions(0, w == t->waypoints_size() - 1 ? 1.0 : 1.485);
+  }
+  auto* a = plan_.mutable_steps(0)->mutable_actions(0);
+  a->set_region("start");
+  a->mutable_place_pose()->set_xyz(0, 2.0), a->mutable_place_pose()->set_xyz(1, 0.0);
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  EXPECT_EQ(report.violations.front().kind, "goal") << first(report);
+  EXPECT_EQ(report.violations.front().objects, std::vector<std::string>{"M1"});
+}
+
+TEST_F(CarryPlan, RejectsPickWhereTheGripperIsNot) {
+  plan_.mutable_steps(0)->mutable_actions(0)->set_pick_time(8.0);  // lift still up
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  EXPECT_EQ(report.violations.front().kind, "grasp") << first(report);
+  EXPECT_NEAR(report.violations.front().time, 8.0, 1e-9);
+}
+
+TEST_F(CarryPlan, RejectsPlaceOutsideTheNamedRegion) {
+  plan_.mutable_steps(0)->mutable_actions(0)->set_region("other");
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  EXPECT_EQ(report.violations.front().kind, "placement") << first(report);
+}
+
+TEST_F(CarryPlan, RejectsRobotsCollidingWithEachOther) {
+  // R2 drives into the spot where R1 stands during the place.
+  auto* m = plan_.mutable_steps(0)->add_motions();
+  m->set_robot("R2");
+  *m->mutable_trajectory()->mutable_joint_names() = r1_trajectory().joint_names();
+  auto add = [&](double t, double x, double y) {
+    auto* wp = m->mutable_trajectory()->add_waypoints();
+    wp->set_time(t);
+    for (double v : {x, y, 0.0, 0.33}) wp->add_positions(v);
+  };
+  add(0.0, -1.0, 3.0);
+  add(40.0, -1.0, 1.5);
+  add(60.0, 0.4, 1.5);
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  const auto& v = report.violations.front();
+  EXPECT_EQ(v.kind, "collision") << v.to_string();
+  EXPECT_EQ(v.robots, (std::vector<std::string>{"R1", "R2"}));
+}
+
+TEST_F(CarryPlan, RejectsTrajectoryThatJumps) {
+  r1_trajectory().mutable_waypoints(0)->set_positions(0, 0.3);  // R1 is at x = 0
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  EXPECT_EQ(report.violations.front().kind, "continuity") << first(report);
+}
+
+TEST_F(CarryPlan, RejectsJointOutsideLimits) {
+  r1_trajectory().mutable_waypoints(2)->set_positions(3, -0.05);  // lift below 0
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  EXPECT_EQ(report.violations.front().kind, "joint-limit") << first(report);
+}
+
+TEST_F(CarryPlan, RejectsUnknownNames) {
+  plan_.mutable_steps(0)->mutable_actions(0)->set_pick_robot("R9");
+  auto report = validate();
+  ASSERT_FALSE(report.valid);
+  EXPECT_EQ(report.violations.front().kind, "format");
+  EXPECT_NE(first(report).find("R9"), std::string::npos);
+  SetUp();
+  r1_trajectory().set_joint_names(3, "elevator");
+  report = validate();
+  ASSERT_FALSE(report.valid);
+  EXPECT_NE(first(report).find("joint_names"), std::string::npos) << first(report);
+}
+
+TEST_F(CarryPlan, ReportsEveryViolationWhenAsked) {
+  auto* m2 = problem_.mutable_movable_objects(1)->mutable_pose();
+  m2->set_xyz(0, 0.485), m2->set_xyz(1, 0.75);
+  plan_.mutable_steps(0)->mutable_actions(0)->set_pick_time(8.0);
+  gtamp::ValidatorOptions options;
+  options.stop_at_first = false;
+  const auto report = gtamp::validate_plan(scene(), plan_, options);
+  ASSERT_GE(report.violations.size(), 2u);
+  EXPECT_EQ(report.violations.front().kind, "grasp");  // the earliest comes first
+}
+
+}  // namespace
