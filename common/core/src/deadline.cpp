@@ -5,8 +5,13 @@
 namespace gtamp {
 
 Deadline Deadline::in(double seconds, CancelToken token) {
+  const auto now = Clock::now();
+  // Beyond (half) the clock's range, or infinite: never. Converting such a duration to clock
+  // ticks would overflow and give a deadline in the past.
+  if (seconds >= 0.5 * std::chrono::duration<double>(Clock::time_point::max() - now).count())
+    return Deadline(Clock::time_point::max(), std::move(token));
   const auto delta = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(0.0, seconds)));
-  return Deadline(Clock::now() + delta, std::move(token));
+  return Deadline(now + delta, std::move(token));
 }
 
 double Deadline::remaining() const {

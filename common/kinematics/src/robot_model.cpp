@@ -2,7 +2,9 @@
 
 #include <console_bridge/console.h>
 #include <kdl/chain.hpp>
-#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_nr_jl.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
 #include <kdl/jntarray.hpp>
 #include <urdf_parser/urdf_parser.h>
 
@@ -174,7 +176,7 @@ std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, c
           break;
         }
         case urdf::Joint::PLANAR: {
-          if (std::abs(axis.z()) < 1.0 - 1e-9)
+          if (axis.Norm() < 1e-9 || std::abs(axis.z()) < (1.0 - 1e-9) * axis.Norm())  // urdfdom does not normalise
             throw InputError(source, where, "planar joints must have axis 0 0 1 (motion in the joint frame's xy plane)");
           if (!model->joints_.empty())
             throw InputError(source, where, "a planar joint must be the first movable joint of the chain");
@@ -244,6 +246,39 @@ std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, c
         throw InputError(source, "joints", "internal: chain coordinates out of order");
       model->chain_->addSegment(step.segment);
     }
+
+  // A sphere the tool cannot leave, centred where the first movable joint's axis passes:
+  // IK skips targets outside it at once.
+  KDL::Frame before = KDL::Frame::Identity();
+  bool moving = false;
+  double radius = 0.0;
+  for (unsigned s = 0; s < model->chain_->getNrOfSegments(); ++s) {
+    const KDL::Segment& seg = model->chain_->getSegment(s);
+    const KDL::Joint& j = seg.getJoint();
+    if (!moving && j.getType() == KDL::Joint::None) {
+      before = before * seg.getFrameToTip();
+      continue;
+    }
+    if (!moving) {
+      moving = true;
+      const KDL::Vector c = before * j.JointOrigin();
+      model->reach_center_ = Eigen::Vector3d(c.x(), c.y(), c.z());
+      radius = (seg.getFrameToTip().p - j.JointOrigin()).Norm();
+    } else {
+      radius += j.JointOrigin().Norm() + (seg.getFrameToTip().p - j.JointOrigin()).Norm();
+    }
+    if (j.getType() != KDL::Joint::None && j.getType() != KDL::Joint::RotAxis && j.getType() != KDL::Joint::RotX &&
+        j.getType() != KDL::Joint::RotY && j.getType() != KDL::Joint::RotZ) {
+      const int c = [&] {  // the coordinate of this prismatic segment
+        int n = 0;
+        for (unsigned k = 0; k < s; ++k) n += model->chain_->getSegment(k).getJoint().getType() != KDL::Joint::None;
+        return n;
+      }();
+      const Joint& coordinate = model->joints_[c];
+      radius += std::max(std::abs(coordinate.lower), std::abs(coordinate.upper));
+    }
+  }
+  model->reach_radius_ = radius + 1e-6;  // infinite for planar bases (unbounded x, y)
   return model;
 }
 
@@ -301,9 +336,18 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
   if (lower.size() != dof() || upper.size() != dof())
     finite_bounds(lower, upper, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
 
-  Eigen::Matrix<double, 6, 1> weights;
-  weights << 1.0, 1.0, 1.0, 0.1, 0.1, 0.1;
-  KDL::ChainIkSolverPos_LMA solver(*chain_, weights, 1e-10, 300);
+  // Newton-Raphson on the pseudo-inverse within the joint bounds (unbounded angles get two
+  // turns of room and are wrapped afterwards). KDL's LMA solver is not used: in Debian's
+  // build it aborts on an Eigen assertion for chains of fewer than six joints.
+  KDL::JntArray q_min(dof()), q_max(dof());
+  for (int i = 0; i < dof(); ++i) {
+    const bool wraps = joints_[i].is_angular() && !joints_[i].is_bounded();
+    q_min(i) = wraps ? lower[i] - 2.0 * std::numbers::pi : lower[i];
+    q_max(i) = wraps ? upper[i] + 2.0 * std::numbers::pi : upper[i];
+  }
+  KDL::ChainFkSolverPos_recursive fk_solver(*chain_);
+  KDL::ChainIkSolverVel_pinv velocity_solver(*chain_);
+  KDL::ChainIkSolverPos_NR_JL solver(*chain_, q_min, q_max, fk_solver, velocity_solver, 80, 1e-9);
   const KDL::Frame goal = to_kdl(tool_in_root);
   KDL::JntArray seed(dof()), result(dof());
   std::vector<Eigen::VectorXd> solutions;
@@ -323,6 +367,7 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
     return true;
   };
 
+  if ((tool_in_root.translation() - reach_center_).norm() > reach_radius_) return {};
   const int total = static_cast<int>(options.seeds.size()) + options.restarts;
   for (int attempt = 0; attempt < total && static_cast<int>(solutions.size()) < options.max_solutions; ++attempt) {
     for (int i = 0; i < dof(); ++i)

@@ -52,6 +52,7 @@ MotionResult Manipulator::move(int robot, const Eigen::VectorXd& start, const st
   request.upper = r.upper;
   request.resolution = kPlannerResolution;
   request.deadline = deadline.capped(scene_->settings().motion_timeout_s);
+  request.check_budget = scene_->settings().motion_check_budget;
   request.seed = rng_.fork();
   if (scene_->settings().motion_mode != proto::CONFIGURATIONS) return plan_motion(world_, request);
 

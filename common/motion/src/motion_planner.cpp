@@ -143,7 +143,8 @@ JointPath densify(const JointPath& path, double step) {
   for (std::size_t i = 1; i < path.size(); ++i) {
     const Eigen::VectorXd delta = path[i] - path[i - 1];
     const int n = std::max(1, static_cast<int>(std::ceil(delta.cwiseAbs().maxCoeff() / step)));
-    for (int k = 1; k <= n; ++k) out.push_back(path[i - 1] + delta * (static_cast<double>(k) / n));
+    for (int k = 1; k < n; ++k) out.push_back(path[i - 1] + delta * (static_cast<double>(k) / n));
+    out.push_back(path[i]);  // the waypoint itself, not a rounded reconstruction
   }
   return out;
 }
@@ -179,7 +180,9 @@ MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
 
   const SpaceMap map(model, request.lower, request.upper);
   auto si = std::make_shared<ob::SpaceInformation>(map.space);
+  long checks = 0;
   si->setStateValidityChecker([&](const ob::State* s) {
+    ++checks;
     return si->satisfiesBounds(s) && configuration_valid(world, request, map.from_state(s));
   });
   // Longest checked segment: `resolution` measured in the space's own distance.
@@ -204,8 +207,9 @@ MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
   planner->setProblemDefinition(pdef);
   planner->setup();
   const Deadline deadline = request.deadline;
-  const ob::PlannerStatus status =
-      planner->solve(ob::PlannerTerminationCondition([&deadline] { return deadline.expired(); }));
+  const long budget = request.check_budget;
+  const ob::PlannerStatus status = planner->solve(ob::PlannerTerminationCondition(
+      [&] { return deadline.expired() || (budget > 0 && checks > budget); }));
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
     result.status = MotionResult::Status::kNoPath;
     return result;
@@ -220,8 +224,10 @@ MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
   // Map back, unwrapping the planar yaw so that linear interpolation follows SE(2).
   for (std::size_t i = 0; i < path.getStateCount(); ++i) {
     Eigen::VectorXd q = map.from_state(path.getState(i));
-    if (map.planar && !result.path.empty())
-      q[2] = result.path.back()[2] + std::remainder(q[2] - result.path.back()[2], 2.0 * std::numbers::pi);
+    if (map.planar) {  // the first state against the request's start, whose yaw may lie outside [-pi, pi]
+      const double previous = result.path.empty() ? request.start[2] : result.path.back()[2];
+      q[2] = previous + std::remainder(q[2] - previous, 2.0 * std::numbers::pi);
+    }
     result.path.push_back(q);
   }
   // Exact endpoints (the planner may have wrapped the yaw of start and goal).

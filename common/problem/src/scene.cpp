@@ -76,6 +76,8 @@ Settings settings_from_proto(const proto::PlannerSettings& s, const std::string&
   positive_or_default(s.mcts_alpha(), out.mcts_alpha, "mcts_alpha");
   if (s.motion_mode() != proto::MOTION_MODE_UNSPECIFIED) out.motion_mode = s.motion_mode();
   positive_or_default(s.motion_timeout_s(), out.motion_timeout_s, "motion_timeout_s");
+  if (s.motion_check_budget() < 0) throw InputError(source, "settings.motion_check_budget", "must be >= 0");
+  if (s.motion_check_budget() > 0) out.motion_check_budget = s.motion_check_budget();
   count_or_default(s.ik_seeds(), out.ik_seeds, "ik_seeds");
   positive_or_default(s.collision_margin(), out.collision_margin, "collision_margin");
   count_or_default(s.placement_samples(), out.placement_samples, "placement_samples");

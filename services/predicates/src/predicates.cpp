@@ -34,38 +34,48 @@ class RobotPredicateComputer {
         fixed_(m_.world().fixed_objects()),
         home_(scene.robots().at(robot).home) {}
 
+  // The fixed-objects-only query runs first: when it fails the all-objects one must fail
+  // too, and when its path happens to miss every movable object it already is the
+  // all-objects answer. Only otherwise is the all-objects query run (Sec. 4.1 order of
+  // preference, fewer motion-planning calls).
   Reach pick(int object, const GraspInfo& grasp) {
     const Pose3& pose = scene_.objects()[object].pose;
     const ObstacleSet others = without(all_, object);
-    if (auto configs = m_.grasp_configurations(robot_, object, pose, grasp, others); !configs.empty())
-      if (m_.move(robot_, home_, configs, others, std::nullopt, deadline_, {}, object).solved()) return {true, {}};
-    auto configs = m_.grasp_configurations(robot_, object, pose, grasp, fixed_);
-    if (configs.empty()) return {};
-    const MotionResult r = m_.move(robot_, home_, configs, fixed_, std::nullopt, deadline_, {}, object);
+    const auto fixed_configs = m_.grasp_configurations(robot_, object, pose, grasp, fixed_);
+    if (fixed_configs.empty()) return {};
+    const MotionResult r = m_.move(robot_, home_, fixed_configs, fixed_, std::nullopt, deadline_, {}, object);
     if (!r.solved()) return {};
-    return {true, m_.sweep(robot_, r.path, std::nullopt).objects_overlapping(m_.world(), others)};
+    Reach reach{true, m_.sweep(robot_, r.path, std::nullopt).objects_overlapping(m_.world(), others)};
+    if (reach.occluders.empty()) return reach;
+    if (auto configs = m_.grasp_configurations(robot_, object, pose, grasp, others); !configs.empty())
+      if (m_.move(robot_, home_, configs, others, std::nullopt, deadline_, {}, object).solved()) reach.occluders.clear();
+    return reach;
   }
 
   Reach place(int object, int region, const GraspInfo& grasp) {
     const ObstacleSet others = without(all_, object);
     const Carried held = Manipulator::carried(object, grasp);
     const int samples = scene_.settings().placement_samples;
-    for (const ObstacleSet* obstacles : std::initializer_list<const ObstacleSet*>{&others, &fixed_}) {
+    // Tries placements free of `obstacles`; returns the first reached with what it hits.
+    auto attempt = [&](const ObstacleSet& obstacles) -> Reach {
       int planned = 0;
-      for (const Pose3& p : m_.sample_placements(object, region, *obstacles, samples, nullptr, 4 * samples)) {
+      for (const Pose3& p : m_.sample_placements(object, region, obstacles, samples, nullptr, 4 * samples)) {
         if (planned >= kPlacementsPlanned || deadline_.expired()) break;
-        auto configs = m_.grasp_configurations(robot_, object, p, grasp, *obstacles);
+        auto configs = m_.grasp_configurations(robot_, object, p, grasp, obstacles);
         if (configs.empty()) continue;
         ++planned;
-        const MotionResult r = m_.move(robot_, home_, configs, *obstacles, held, deadline_);
+        const MotionResult r = m_.move(robot_, home_, configs, obstacles, held, deadline_);
         if (!r.solved()) continue;
-        if (obstacles == &others) return {true, {}};
         SweptVolume volume = m_.sweep(robot_, r.path, held);
         volume.add(scene_.objects()[object].shape, p);
         return {true, volume.objects_overlapping(m_.world(), others)};
       }
-    }
-    return {};
+      return {};
+    };
+    Reach reach = attempt(fixed_);
+    if (!reach.reachable || reach.occluders.empty()) return reach;
+    if (attempt(others).reachable) reach.occluders.clear();
+    return reach;
   }
 
   std::vector<Eigen::VectorXd> handover(int object, int point, const GraspInfo& grasp) {

@@ -2,6 +2,7 @@
 /// Robot models from URDF: joint space, forward kinematics of every link and inverse
 /// kinematics of the tool frame (Orocos KDL, chain built from the urdfdom model).
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -109,6 +110,8 @@ class RobotModel {
   std::vector<std::pair<int, int>> adjacent_;
   int tool_link_ = -1;
   std::unique_ptr<KDL::Chain> chain_;  ///< root -> tool link, coordinates in order
+  Eigen::Vector3d reach_center_ = Eigen::Vector3d::Zero();
+  double reach_radius_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace gtamp

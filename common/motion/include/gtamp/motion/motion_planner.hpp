@@ -25,6 +25,9 @@ struct MotionRequest {
   Eigen::VectorXd lower, upper;        ///< search bounds per coordinate (finite)
   double resolution = 0.01;            ///< largest coordinate step between checked states
   Deadline deadline = Deadline::in(1.0);
+  /// Collision checks the search may spend (0 = no limit). Unlike the deadline, this bound
+  /// makes the outcome independent of machine load: same seed, same answer.
+  long check_budget = 0;
   std::uint64_t seed = 1;
   bool simplify = true;
 };

@@ -60,6 +60,7 @@ struct Settings {
   double mcts_alpha = 1.0;
   proto::MotionMode motion_mode = proto::TRAJECTORIES;
   double motion_timeout_s = 1.0;
+  long motion_check_budget = 20000;
   int ik_seeds = 24;
   double collision_margin = 0.005;
   int placement_samples = 50;
