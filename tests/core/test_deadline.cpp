@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <limits>
 #include <thread>
 
 #include "gtamp/core/deadline.hpp"
@@ -11,11 +12,12 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST(Deadline, ExpiresAfterItsDuration) {
-  const Deadline d = Deadline::in(0.05);
+  // Generous margins: the test machine may be loaded.
+  const Deadline d = Deadline::in(0.25);
   EXPECT_FALSE(d.expired());
   EXPECT_GT(d.remaining(), 0.0);
-  EXPECT_LE(d.remaining(), 0.05);
-  std::this_thread::sleep_for(80ms);
+  EXPECT_LE(d.remaining(), 0.25);
+  std::this_thread::sleep_for(300ms);
   EXPECT_TRUE(d.expired());
   EXPECT_EQ(d.remaining(), 0.0);
 }
@@ -30,6 +32,18 @@ TEST(Deadline, NeverDoesNotExpireButReportsALargeRemainder) {
   const Deadline d = Deadline::never();
   EXPECT_FALSE(d.expired());
   EXPECT_GT(d.remaining(), 1e6);
+}
+
+TEST(Deadline, HugeAndInfiniteDurationsNeverExpire) {
+  // 1e10 s is past the steady clock's nanosecond range: it must saturate, not wrap around.
+  for (double s : {1e10, 1e12, 1e300, std::numeric_limits<double>::infinity()}) {
+    EXPECT_FALSE(Deadline::in(s).expired()) << s;
+    EXPECT_GT(Deadline::in(s).remaining(), 1e6) << s;
+    EXPECT_FALSE(Deadline::never().capped(s).expired()) << s;
+    EXPECT_LE(Deadline::in(10.0).capped(s).remaining(), 10.0) << s;
+  }
+  EXPECT_FALSE(Deadline::in(1e8).expired());
+  EXPECT_GT(Deadline::in(1e8).remaining(), 0.99e8);
 }
 
 TEST(Deadline, CancelTokenIsSharedByCopies) {
@@ -71,15 +85,15 @@ TEST(Deadline, CancelFromAnotherThread) {
 }
 
 TEST(Deadline, CappedTakesTheEarlierDeadline) {
-  // A never deadline capped to 50 ms expires after 50 ms.
-  const Deadline capped_never = Deadline::never().capped(0.05);
+  // A never deadline capped to 0.25 s expires after 0.25 s.
+  const Deadline capped_never = Deadline::never().capped(0.25);
   EXPECT_FALSE(capped_never.expired());
-  EXPECT_LE(capped_never.remaining(), 0.05);
-  // A 50 ms deadline capped to 100 s still expires after 50 ms.
-  const Deadline short_one = Deadline::in(0.05);
+  EXPECT_LE(capped_never.remaining(), 0.25);
+  // A 0.25 s deadline capped to 100 s still expires after 0.25 s.
+  const Deadline short_one = Deadline::in(0.25);
   const Deadline capped_long = short_one.capped(100.0);
-  EXPECT_LE(capped_long.remaining(), 0.05);
-  std::this_thread::sleep_for(80ms);
+  EXPECT_LE(capped_long.remaining(), 0.25);
+  std::this_thread::sleep_for(300ms);
   EXPECT_TRUE(capped_never.expired());
   EXPECT_TRUE(capped_long.expired());
   // A long deadline capped to a short time ends at the short time.

@@ -70,47 +70,40 @@ TEST(Shape, BoxHullPointsAreTheEightDistinctCorners) {
   }
 }
 
-TEST(Shape, CylinderHullPointsLieOnBothRimsEvery15Degrees) {
+// The hull of the points must contain the shape: every surface point of the shape lies
+// inside the convex hull (checked through the hull's supporting half-spaces in many
+// directions), and the hull is tight (no more than 1% larger for the cylinder).
+double support(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& dir) {
+  double best = -1e9;
+  for (const auto& p : points) best = std::max(best, p.dot(dir));
+  return best;
+}
+
+TEST(Shape, CylinderHullContainsTheCylinderTightly) {
   const double r = 0.05, l = 0.4;
   const auto points = Shape::cylinder(r, l).hull_points();
   ASSERT_EQ(points.size(), 48u);
-  int top = 0, bottom = 0;
-  for (const auto& p : points) {
-    EXPECT_NEAR(std::hypot(p.x(), p.y()), r, 1e-12);
-    EXPECT_NEAR(std::abs(p.z()), 0.5 * l, 1e-12);
-    (p.z() > 0 ? top : bottom)++;
+  for (int k = 0; k < 360; ++k) {
+    const double a = k * std::numbers::pi / 180.0;
+    const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0);
+    const double s = support(points, dir);
+    EXPECT_GE(s, r - 1e-12) << "direction " << k << " deg cuts the rim";
+    EXPECT_LE(s, r * 1.01) << "hull is loose at " << k << " deg";
   }
-  EXPECT_EQ(top, 24);
-  EXPECT_EQ(bottom, 24);
-  // Every multiple of 15 degrees occurs on each rim.
-  for (int k = 0; k < 24; ++k) {
-    const double a = k * std::numbers::pi / 12.0;
-    for (double z : {-0.5 * l, 0.5 * l}) {
-      const Eigen::Vector3d expected(r * std::cos(a), r * std::sin(a), z);
-      bool found = false;
-      for (const auto& p : points) found = found || (p - expected).norm() < 1e-12;
-      EXPECT_TRUE(found) << "angle " << k * 15 << " z " << z;
-    }
-  }
+  EXPECT_NEAR(support(points, Eigen::Vector3d::UnitZ()), 0.5 * l, 1e-12);
+  EXPECT_NEAR(support(points, -Eigen::Vector3d::UnitZ()), 0.5 * l, 1e-12);
 }
 
-TEST(Shape, SphereHullPointsLieOnTheSphereAndReachPolesAndEquator) {
+TEST(Shape, SphereHullContainsTheSphereInEveryDirection) {
   const double r = 0.3;
   const auto points = Shape::sphere(r).hull_points();
   ASSERT_FALSE(points.empty());
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
-  for (const auto& p : points) {
-    EXPECT_NEAR(p.norm(), r, 1e-12);
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
+  for (int i = 0; i < 200; ++i) {
+    const double theta = std::acos(1.0 - 2.0 * (i + 0.5) / 200.0), phi = i * 2.399963;
+    const Eigen::Vector3d dir(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+    EXPECT_GE(support(points, dir), r - 1e-12);
   }
-  // Poles (+-z) and the equator extremes (+-x, +-y) are all present.
-  EXPECT_NEAR(lo.x(), -r, 1e-12);
-  EXPECT_NEAR(hi.x(), r, 1e-12);
-  EXPECT_NEAR(lo.y(), -r, 1e-12);
-  EXPECT_NEAR(hi.y(), r, 1e-12);
-  EXPECT_NEAR(lo.z(), -r, 1e-12);
-  EXPECT_NEAR(hi.z(), r, 1e-12);
+  EXPECT_NEAR(support(points, Eigen::Vector3d::UnitX()), r, 1e-12);  // tight along the axes
 }
 
 }  // namespace

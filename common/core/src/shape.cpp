@@ -54,20 +54,18 @@ std::vector<Eigen::Vector3d> Shape::hull_points() const {
       break;
     }
     case Kind::kCylinder: {
+      // A circumscribed 24-gon, so the hull contains the rim.
+      const double r = radius / std::cos(std::numbers::pi / 24.0);
       for (int k = 0; k < 24; ++k) {
         const double a = k * std::numbers::pi / 12.0;
-        for (double z : {-0.5 * length, 0.5 * length})
-          points.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
+        for (double z : {-0.5 * length, 0.5 * length}) points.emplace_back(r * std::cos(a), r * std::sin(a), z);
       }
       break;
     }
     case Kind::kSphere: {
-      for (int k = 0; k < 24; ++k) {
-        const double a = k * std::numbers::pi / 12.0;
-        points.emplace_back(radius * std::cos(a), radius * std::sin(a), 0.0);
-        points.emplace_back(radius * std::cos(a), 0.0, radius * std::sin(a));
-        points.emplace_back(0.0, radius * std::cos(a), radius * std::sin(a));
-      }
+      // The corners of the bounding cube: conservative, and rotation-proof.
+      for (int i = 0; i < 8; ++i)
+        points.emplace_back((i & 1 ? 1 : -1) * radius, (i & 2 ? 1 : -1) * radius, (i & 4 ? 1 : -1) * radius);
       break;
     }
   }

@@ -176,7 +176,7 @@ std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, c
           break;
         }
         case urdf::Joint::PLANAR: {
-          if (axis.Norm() < 1e-9 || std::abs(axis.z()) < (1.0 - 1e-9) * axis.Norm())  // urdfdom does not normalise
+          if (axis.Norm() < 1e-9 || axis.z() < (1.0 - 1e-9) * axis.Norm())  // urdfdom does not normalise
             throw InputError(source, where, "planar joints must have axis 0 0 1 (motion in the joint frame's xy plane)");
           if (!model->joints_.empty())
             throw InputError(source, where, "a planar joint must be the first movable joint of the chain");

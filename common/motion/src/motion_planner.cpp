@@ -186,7 +186,9 @@ MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
     return si->satisfiesBounds(s) && configuration_valid(world, request, map.from_state(s));
   });
   // Longest checked segment: `resolution` measured in the space's own distance.
-  si->setStateValidityCheckingResolution(request.resolution / map.space->getMaximumExtent());
+  // SE(2) weighs yaw by 0.5 in its distance, so halve the step to keep yaw steps within it.
+  const double step = map.planar ? 0.5 * request.resolution : request.resolution;
+  si->setStateValidityCheckingResolution(step / map.space->getMaximumExtent());
   map.space->setStateSamplerAllocator(
       [seed = request.seed](const ob::StateSpace* space) { return seeded_sampler(space, seed); });
   si->setup();

@@ -20,8 +20,8 @@ struct Shape {
 
   /// The same shape grown by `margin` on every side (margin >= 0).
   Shape inflated(double margin) const;
-  /// Points on the shape's surface, in its own frame, whose convex hull bounds the shape
-  /// (box corners; cylinder rims sampled every 15 degrees; sphere poles and equator).
+  /// Points in the shape's own frame whose convex hull contains the shape (box corners; a
+  /// circumscribed 24-gon at each cylinder end; the sphere's bounding-cube corners).
   std::vector<Eigen::Vector3d> hull_points() const;
   /// Half extent along local z (for resting a shape on a surface).
   double half_height() const;
