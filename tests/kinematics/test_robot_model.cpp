@@ -1,3 +1,4 @@
+#include <thread>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -519,3 +520,29 @@ TEST(RobotModelErrors, UnsupportedJointType) {
 
 }  // namespace
 }  // namespace gtamp
+
+// Regression: KDL::Joint::pose() caches its last result in mutable members, so two robots
+// sharing one model raced in forward kinematics and gave wrong poses under threads.
+TEST(RegressionKdlJointCacheRace, ConcurrentForwardKinematicsMatchesSerial) {
+  const auto model = gtamp::RobotModel::load(std::string(GTAMP_SOURCE_DIR) + "/robots/abb_irb1600.urdf", "tool0");
+  gtamp::Rng rng(3);
+  Eigen::VectorXd lo, hi;
+  model->finite_bounds(lo, hi, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  std::vector<Eigen::VectorXd> qs;
+  for (int i = 0; i < 2000; ++i) {
+    Eigen::VectorXd q(model->dof());
+    for (int j = 0; j < q.size(); ++j) q[j] = rng.uniform(lo[j], hi[j]);
+    qs.push_back(q);
+  }
+  std::vector<gtamp::Pose3> serial;
+  for (const auto& q : qs) serial.push_back(model->tool_pose(q));
+  std::vector<gtamp::Pose3> a(qs.size()), b(qs.size());
+  std::thread ta([&] { for (std::size_t i = 0; i < qs.size(); ++i) a[i] = model->tool_pose(qs[i]); });
+  std::thread tb([&] { for (std::size_t i = qs.size(); i-- > 0;) b[i] = model->tool_pose(qs[i]); });
+  ta.join();
+  tb.join();
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    ASSERT_LT((a[i].matrix() - serial[i].matrix()).norm(), 1e-12) << i;
+    ASSERT_LT((b[i].matrix() - serial[i].matrix()).norm(), 1e-12) << i;
+  }
+}

@@ -22,9 +22,29 @@
 
 namespace gtamp {
 
+// One KDL segment, plus its motion in Eigen form: KDL::Joint::pose() caches its last
+// result in mutable members, so it must not be shared between threads; link_poses() uses
+// these copies instead and IK works on a private copy of the chain.
 struct RobotModel::Step {
   KDL::Segment segment;
   int coordinate = -1;
+  enum class Motion { kFixed, kRotate, kTranslate } motion = Motion::kFixed;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< a point on the axis (parent frame)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  Pose3 tip = Pose3::Identity();
+
+  /// Pose of the segment's tip in its parent frame at coordinate value q (KDL semantics:
+  /// rotation about the axis through `origin`, or translation along it, then the tip).
+  Pose3 pose(double q) const {
+    Pose3 joint = Pose3::Identity();
+    if (motion == Motion::kRotate) {
+      joint.linear() = Eigen::AngleAxisd(q, axis).toRotationMatrix();
+      joint.translation() = origin - joint.linear() * origin;
+    } else if (motion == Motion::kTranslate) {
+      joint.translation() = axis * q;
+    }
+    return joint * tip;
+  }
 };
 
 namespace {
@@ -225,6 +245,20 @@ std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, c
     }
   }
   model->tool_link_ = link_index.at(tool_link);
+  for (auto& steps : model->link_steps_)
+    for (auto& step : steps) {
+      const KDL::Joint& j = step.segment.getJoint();
+      switch (j.getType()) {
+        case KDL::Joint::None: step.motion = Step::Motion::kFixed; break;
+        case KDL::Joint::RotAxis: case KDL::Joint::RotX: case KDL::Joint::RotY: case KDL::Joint::RotZ:
+          step.motion = Step::Motion::kRotate; break;
+        default: step.motion = Step::Motion::kTranslate;
+      }
+      const KDL::Vector o = j.JointOrigin(), a = j.JointAxis();
+      step.origin = Eigen::Vector3d(o.x(), o.y(), o.z());
+      step.axis = Eigen::Vector3d(a.x(), a.y(), a.z());
+      step.tip = to_eigen(step.segment.getFrameToTip());
+    }
 
   // Adjacent: same rigid group, or rigid groups joined by one movable joint.
   for (std::size_t a = 0; a < order.size(); ++a)
@@ -292,9 +326,9 @@ void RobotModel::link_poses(const Eigen::VectorXd& q, std::vector<Pose3>& out) c
   out.resize(link_names_.size());
   out[0] = Pose3::Identity();
   for (std::size_t i = 1; i < link_names_.size(); ++i) {
-    KDL::Frame f = KDL::Frame::Identity();
-    for (const auto& step : link_steps_[i]) f = f * step.segment.pose(step.coordinate >= 0 ? q[step.coordinate] : 0.0);
-    out[i] = out[link_parent_[i]] * to_eigen(f);
+    Pose3 f = out[link_parent_[i]];
+    for (const auto& step : link_steps_[i]) f = f * step.pose(step.coordinate >= 0 ? q[step.coordinate] : 0.0);
+    out[i] = f;
   }
 }
 
@@ -345,9 +379,10 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
     q_min(i) = wraps ? lower[i] - 2.0 * std::numbers::pi : lower[i];
     q_max(i) = wraps ? upper[i] + 2.0 * std::numbers::pi : upper[i];
   }
-  KDL::ChainFkSolverPos_recursive fk_solver(*chain_);
-  KDL::ChainIkSolverVel_pinv velocity_solver(*chain_);
-  KDL::ChainIkSolverPos_NR_JL solver(*chain_, q_min, q_max, fk_solver, velocity_solver, 80, 1e-9);
+  const KDL::Chain chain = *chain_;  // private copy: KDL joints cache state (see Step)
+  KDL::ChainFkSolverPos_recursive fk_solver(chain);
+  KDL::ChainIkSolverVel_pinv velocity_solver(chain);
+  KDL::ChainIkSolverPos_NR_JL solver(chain, q_min, q_max, fk_solver, velocity_solver, 80, 1e-9);
   const KDL::Frame goal = to_kdl(tool_in_root);
   KDL::JntArray seed(dof()), result(dof());
   std::vector<Eigen::VectorXd> solutions;

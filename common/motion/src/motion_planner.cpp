@@ -1,6 +1,7 @@
 #include "gtamp/motion/motion_planner.hpp"
 
 #include <ompl/base/goals/GoalStates.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
@@ -206,6 +207,9 @@ MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
   pdef->setGoal(goals);
 
   auto planner = std::make_shared<og::RRTConnect>(si);
+  // OMPL's default GNAT picks pivots with an unseeded generator; a linear scan is exact,
+  // deterministic and fast enough for the trees of one query.
+  planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
   planner->setProblemDefinition(pdef);
   planner->setup();
   const Deadline deadline = request.deadline;
