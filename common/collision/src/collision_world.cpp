@@ -65,7 +65,8 @@ struct CollisionWorld::Body {
   std::vector<FclGeometry> object_geometry;
   std::vector<std::unique_ptr<FclObject>> objects;
   Manager manager;
-  std::vector<std::vector<std::unique_ptr<FclObject>>> robot_shapes;  // per robot, per link shape
+  std::vector<std::vector<std::unique_ptr<FclObject>>> robot_shapes;  // per robot, per link shape (padded)
+  std::vector<std::vector<std::unique_ptr<FclObject>>> self_shapes;   // the same unpadded, for self-collision
   std::vector<Pose3> link_buffer;
 };
 
@@ -98,12 +99,7 @@ void CollisionWorld::rebuild_fcl() {
     fcl_->objects.push_back(std::move(obj));
   }
   fcl_->manager.setup();
-  for (const Robot& r : robots_) {
-    std::vector<std::unique_ptr<FclObject>> shapes;
-    for (const LinkShape& ls : r.model->shapes())
-      shapes.push_back(std::make_unique<FclObject>(make_geometry(ls.shape.inflated(link_padding_))));
-    fcl_->robot_shapes.push_back(std::move(shapes));
-  }
+  for (const Robot& r : robots_) add_fcl_robot(*r.model);
 }
 
 int CollisionWorld::add_object(const std::string& name, const Shape& shape, const Pose3& pose, bool movable) {
@@ -183,11 +179,18 @@ int CollisionWorld::add_robot(const std::string& name, std::shared_ptr<const Rob
     if (touching[c] < kSamples) r.self_pairs.push_back(candidates[c]);
 
   robots_.push_back(std::move(r));
-  std::vector<std::unique_ptr<FclObject>> padded;
-  for (const LinkShape& ls : shapes)
-    padded.push_back(std::make_unique<FclObject>(make_geometry(ls.shape.inflated(link_padding_))));
-  fcl_->robot_shapes.push_back(std::move(padded));
+  add_fcl_robot(*robots_.back().model);
   return static_cast<int>(robots_.size()) - 1;
+}
+
+void CollisionWorld::add_fcl_robot(const RobotModel& model) {
+  std::vector<std::unique_ptr<FclObject>> padded, exact;
+  for (const LinkShape& ls : model.shapes()) {
+    padded.push_back(std::make_unique<FclObject>(make_geometry(ls.shape.inflated(link_padding_))));
+    exact.push_back(std::make_unique<FclObject>(make_geometry(ls.shape)));
+  }
+  fcl_->robot_shapes.push_back(std::move(padded));
+  fcl_->self_shapes.push_back(std::move(exact));
 }
 
 Pose3 CollisionWorld::tool_pose(int robot, const Eigen::VectorXd& q) const {
@@ -211,9 +214,13 @@ void CollisionWorld::pose_robot(int robot, const Eigen::VectorXd& q) {
   r.model->link_poses(q, fcl_->link_buffer);
   const auto& shapes = r.model->shapes();
   auto& objs = fcl_->robot_shapes[robot];
+  auto& exact = fcl_->self_shapes[robot];
   for (std::size_t k = 0; k < shapes.size(); ++k) {
-    objs[k]->setTransform(r.base * fcl_->link_buffer[shapes[k].link] * shapes[k].origin);
+    const Pose3 pose = r.base * fcl_->link_buffer[shapes[k].link] * shapes[k].origin;
+    objs[k]->setTransform(pose);
     objs[k]->computeAABB();
+    exact[k]->setTransform(pose);
+    exact[k]->computeAABB();
   }
 }
 
@@ -271,7 +278,7 @@ bool CollisionWorld::robot_touches(int robot, const Eigen::VectorXd& q, const Sh
 bool CollisionWorld::robot_self_collides(int robot, const Eigen::VectorXd& q, const std::optional<Carried>& carried) {
   pose_robot(robot, q);
   const Robot& r = robots_[robot];
-  auto& objs = fcl_->robot_shapes[robot];
+  auto& objs = fcl_->self_shapes[robot];  // self-collision on exact shapes
   for (const auto& [a, b] : r.self_pairs)
     if (objs[a]->getAABB().overlap(objs[b]->getAABB()) && narrow_collide(objs[a].get(), objs[b].get())) return true;
   if (carried) {

@@ -249,11 +249,15 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
       if (!std::isfinite(value)) throw InputError(source, f + ".home." + joint, "value must be finite");
       inst.home[j] = value;
     }
-    for (int j = 0; j < model->dof(); ++j)
-      if (inst.home[j] < inst.lower[j] - 1e-9 || inst.home[j] > inst.upper[j] + 1e-9)
-        throw InputError(source, f + ".home." + model->joints()[j].name,
+    for (int j = 0; j < model->dof(); ++j) {
+      const Joint& joint = model->joints()[j];
+      if (joint.is_angular() && !joint.is_bounded()) inst.home[j] = std::remainder(inst.home[j], 2.0 * std::numbers::pi);
+      if (inst.home[j] < inst.lower[j] - 1e-6 || inst.home[j] > inst.upper[j] + 1e-6)
+        throw InputError(source, f + ".home." + joint.name,
                          "value " + std::to_string(inst.home[j]) + " is outside [" + std::to_string(inst.lower[j]) +
                              ", " + std::to_string(inst.upper[j]) + "]");
+      inst.home[j] = std::clamp(inst.home[j], inst.lower[j], inst.upper[j]);
+    }
     for (int k = 0; k < r.grasp_sets_size(); ++k) {
       const auto& gs = r.grasp_sets(k);
       const std::string gf = indexed(f + ".grasp_sets", k);

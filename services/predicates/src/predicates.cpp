@@ -177,9 +177,12 @@ proto::PredicateTable merge_predicates(const Scene& scene, const std::vector<pro
       for (const auto& ca : a.configurations()) {
         for (const auto& cb : b.configurations()) {
           const Eigen::VectorXd qa = to_vector(ca), qb = to_vector(cb);
+          // At the transfer the object is in both grippers: it may touch only those.
+          const Carried held = Manipulator::carried(object, *ga);
+          const Pose3 held_pose = world.carried_pose(ra, qa, held);
           if (!world.robots_collide(ra, qa, std::nullopt, rb, qb, std::nullopt) &&
-              !world.robot_self_collides(ra, qa, Manipulator::carried(object, *ga)) &&
-              !world.robot_self_collides(rb, qb, Manipulator::carried(object, *gb))) {
+              !world.robot_self_collides(ra, qa, held) &&
+              !world.robot_touches(rb, qb, scene.objects()[object].shape, held_pose, true)) {
             feasible = true;
             break;
           }

@@ -41,8 +41,9 @@ class SweptVolume;
 /// (copies share the immutable geometry).
 class CollisionWorld {
  public:
-  /// `link_padding` (m) inflates every robot link shape: a planner's safety margin. The
-  /// validator uses 0.
+  /// `link_padding` (m) inflates every robot link shape against objects and other robots: a
+  /// planner's safety margin (self-collision is checked on the exact shapes). The validator
+  /// uses 0.
   explicit CollisionWorld(double link_padding = 0.0);
   CollisionWorld(const CollisionWorld& other);
   CollisionWorld& operator=(const CollisionWorld& other);
@@ -128,6 +129,7 @@ class CollisionWorld {
   bool collides_filtered(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
                          const std::optional<Carried>& carried, int exclude);
   void rebuild_fcl();
+  void add_fcl_robot(const RobotModel& model);
 
   double link_padding_ = 0.0;
   std::vector<Object> objects_;

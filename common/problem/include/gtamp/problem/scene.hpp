@@ -52,7 +52,7 @@ struct HandoverInfo {
 
 /// Planner settings with every default filled in.
 struct Settings {
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 0;
   double time_budget_s = 60.0;
   int max_time_steps = 6;
   int max_skeletons = 5;

@@ -1,0 +1,8 @@
+# Task skeletons (Sec. 4.2.1): the collaborative manipulation task graph (Alg. 1) and the
+# MIP (1)-(12) solved with CBC.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc osi-cbc)
+
+add_library(gtamp_solver STATIC src/cmtg.cpp src/skeleton_mip.cpp)
+target_include_directories(gtamp_solver PUBLIC include)
+target_link_libraries(gtamp_solver PUBLIC gtamp_problem PRIVATE PkgConfig::CBC gtamp_warnings)

@@ -1,0 +1,417 @@
+// Task skeletons by the MIP of Sec. 4.2.1 (constraints (1)-(12)), solved with CBC.
+//
+// Variables, for t = 1..T (1-based as in the paper):
+//   X^t_{M,a}  one per action edge (M, a) = one per CMTG action a (a moves a.object);
+//   X^t_{a,M'} one per block edge, pick blockers (E_B^pick) and place blockers (E_B^place)
+//              kept as separate edges even when the same object blocks both.
+// Read as times (notes, "The MIP variables, read as times"): X^t_{M,a} = [t <= tau_a], so
+// sum_t X^t_{M,a} = tau_a, the 1-based step that executes a (0 when a is not selected).
+//
+// Design decisions:
+// - (2) is encoded literally as equality rows X^t_{M,a} - X^t_{a,M'} = 0 (CBC's presolve
+//   would merge them; keeping the variables keeps the model the paper's).
+// - (11)/(12) by big-M with M = T + 1, moved to one row each:
+//     sum_t X^t_{a,M'} - sum_{a'} sum_t X^t_{M',a'} - (T+1) X^1_{a,M'} >= d - (T+1)
+//   with d = 1 for a pick blocker and d = 0 for a place blocker (X^1_{a,M'} appears in
+//   both sums; coefficients are merged).
+// - The object set M is graph.objects plus any object that has an action but no node (a
+//   malformed hand-built graph), so that (3) and (10) hold for every moved object.
+// - No-good cut after each solution, over the X^t_{M,a} only (they fix every execution
+//   time, the X^t_{a,M'} are copies): sum_{x=1} (1 - x) + sum_{x=0} x >= 1.
+// - Each solve builds a fresh CBC model from the rows (problems are tiny); CBC runs single
+//   threaded with its default (fixed) seed, so results are deterministic.
+#include "gtamp/solver/skeleton_mip.hpp"
+
+#include <CbcModel.hpp>
+#include <CoinMessageHandler.hpp>
+#include <CoinPackedMatrix.hpp>
+#include <OsiClpSolverInterface.hpp>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace gtamp {
+
+int Skeleton::moved_objects() const {
+  int n = 0;
+  for (const auto& step : steps) n += static_cast<int>(step.size());
+  return n;
+}
+
+namespace {
+
+struct Row {
+  std::vector<int> index;
+  std::vector<double> value;
+  double lower = -COIN_DBL_MAX, upper = COIN_DBL_MAX;
+};
+
+/// Accumulates a linear expression, merging repeated variables.
+class Expr {
+ public:
+  Expr& add(int var, double coef) {
+    terms_[var] += coef;
+    return *this;
+  }
+  Row row(double lower, double upper) const {
+    Row r;
+    for (const auto& [var, coef] : terms_) {
+      if (coef == 0.0) continue;
+      r.index.push_back(var);
+      r.value.push_back(coef);
+    }
+    r.lower = lower;
+    r.upper = upper;
+    return r;
+  }
+
+ private:
+  std::map<int, double> terms_;  // ordered: deterministic rows
+};
+
+struct BlockEdge {
+  int action;
+  int object;
+  bool pick;  ///< E_B^pick, else E_B^place
+};
+
+/// The graph's incidence, shared by every T.
+struct GraphIndex {
+  std::vector<int> objects;                 ///< M: graph.objects, then objects with actions but no node
+  std::set<int> targets;                    ///< M*
+  std::map<int, std::vector<int>> actions_of;  ///< object -> its action edges
+  std::vector<BlockEdge> edges;             ///< E_B
+  std::map<int, std::vector<int>> blocked_by;  ///< object M -> block edges (a, M) into it
+  std::map<int, std::vector<int>> robot_actions;  ///< robot -> actions it takes part in
+
+  explicit GraphIndex(const Cmtg& graph) {
+    std::set<int> seen;
+    for (int m : graph.objects)
+      if (seen.insert(m).second) objects.push_back(m);
+    for (const auto& a : graph.actions)
+      if (seen.insert(a.object).second) objects.push_back(a.object);
+    targets.insert(graph.targets.begin(), graph.targets.end());
+    for (int i = 0; i < static_cast<int>(graph.actions.size()); ++i) {
+      const auto& a = graph.actions[static_cast<std::size_t>(i)];
+      actions_of[a.object].push_back(i);
+      for (int m : a.pick_blockers) edges.push_back({i, m, true});
+      for (int m : a.place_blockers) edges.push_back({i, m, false});
+      robot_actions[a.pick_robot].push_back(i);
+      if (a.place_robot != a.pick_robot) robot_actions[a.place_robot].push_back(i);
+    }
+    for (int e = 0; e < static_cast<int>(edges.size()); ++e) blocked_by[edges[static_cast<std::size_t>(e)].object].push_back(e);
+  }
+  const std::vector<int>& actions(int object) const {
+    static const std::vector<int> kNone;
+    const auto it = actions_of.find(object);
+    return it == actions_of.end() ? kNone : it->second;
+  }
+};
+
+/// The MIP for one horizon T: rows (1)-(12) plus the no-good cuts added so far.
+class Mip {
+ public:
+  Mip(const GraphIndex& g, int action_count, int horizon) : g_(g), na_(action_count), T_(horizon) { build(); }
+
+  int x(int a, int t) const { return a * T_ + (t - 1); }
+  int y(int e, int t) const { return na_ * T_ + e * T_ + (t - 1); }
+  int columns() const { return na_ * T_ + static_cast<int>(g_.edges.size()) * T_; }
+  int horizon() const { return T_; }
+
+  void add_no_good(const std::vector<double>& solution) {
+    Expr cut;
+    double ones = 0;
+    for (int a = 0; a < na_; ++a)
+      for (int t = 1; t <= T_; ++t) {
+        if (solution[static_cast<std::size_t>(x(a, t))] > 0.5) {
+          cut.add(x(a, t), -1.0);
+          ones += 1;
+        } else {
+          cut.add(x(a, t), 1.0);
+        }
+      }
+    rows_.push_back(cut.row(1.0 - ones, COIN_DBL_MAX));
+  }
+
+  enum class Result { kSolved, kInfeasible, kStopped };
+
+  /// Solves with CBC; on kSolved (or kStopped with an incumbent) fills `solution`.
+  Result solve(const Deadline& deadline, std::vector<double>& solution) const {
+    const int n = columns();
+    CoinPackedMatrix matrix(false, 0, 0);
+    matrix.setDimensions(0, n);
+    std::vector<double> row_lower, row_upper;
+    for (const auto& r : rows_) {
+      matrix.appendRow(static_cast<int>(r.index.size()), r.index.data(), r.value.data());
+      row_lower.push_back(r.lower);
+      row_upper.push_back(r.upper);
+    }
+    std::vector<double> col_lower(static_cast<std::size_t>(n), 0.0), col_upper(static_cast<std::size_t>(n), 1.0);
+    std::vector<double> objective(static_cast<std::size_t>(n), 0.0);
+    for (int a = 0; a < na_; ++a) objective[static_cast<std::size_t>(x(a, 1))] = 1.0;  // sum X^1_{M,a}
+
+    OsiClpSolverInterface lp;
+    lp.messageHandler()->setLogLevel(0);
+    lp.setHintParam(OsiDoReducePrint, true, OsiHintTry);
+    lp.loadProblem(matrix, col_lower.data(), col_upper.data(), objective.data(), row_lower.data(),
+                   row_upper.data());
+    lp.setObjSense(1.0);
+    for (int i = 0; i < n; ++i) lp.setInteger(i);
+
+    CbcModel model(lp);
+    model.setLogLevel(0);
+    model.messageHandler()->setLogLevel(0);
+    model.solver()->messageHandler()->setLogLevel(0);
+    model.setNumberThreads(0);
+    model.setUseElapsedTime(true);
+    const double remaining = deadline.remaining();
+    if (remaining < 1e7) model.setMaximumSeconds(std::max(remaining, 1e-3));
+    model.branchAndBound();
+
+    if (model.isProvenInfeasible()) return Result::kInfeasible;
+    const double* best = model.bestSolution();
+    const bool optimal = model.isProvenOptimal();
+    if (best != nullptr) solution.assign(best, best + n);
+    if (optimal && best != nullptr) return Result::kSolved;
+    if (optimal) return Result::kInfeasible;  // finished without an incumbent
+    return Result::kStopped;
+  }
+
+  /// The skeleton of a solution: action a at step tau_a = sum_t X^t_{M,a}.
+  Skeleton decode(const std::vector<double>& solution) const {
+    Skeleton s;
+    s.steps.assign(static_cast<std::size_t>(T_), {});
+    for (int a = 0; a < na_; ++a) {
+      int tau = 0;
+      for (int t = 1; t <= T_; ++t) tau += solution[static_cast<std::size_t>(x(a, t))] > 0.5 ? 1 : 0;
+      if (tau > 0) s.steps[static_cast<std::size_t>(tau - 1)].push_back(a);
+    }
+    return s;
+  }
+
+ private:
+  void build() {
+    const int T = T_;
+    const auto ne = static_cast<int>(g_.edges.size());
+    auto lower = [&](const Expr& e, double lo) { rows_.push_back(e.row(lo, COIN_DBL_MAX)); };
+    auto upper = [&](const Expr& e, double hi) { rows_.push_back(e.row(-COIN_DBL_MAX, hi)); };
+    auto equal = [&](const Expr& e, double v) { rows_.push_back(e.row(v, v)); };
+
+    // (1) X^t_{M,a} >= X^{t+1}_{M,a}.
+    for (int a = 0; a < na_; ++a)
+      for (int t = 1; t < T; ++t) lower(Expr().add(x(a, t), 1).add(x(a, t + 1), -1), 0);
+    // (2) X^t_{M,a} = X^t_{a,M'} for every block edge (a, M').
+    for (int e = 0; e < ne; ++e)
+      for (int t = 1; t <= T; ++t)
+        equal(Expr().add(x(g_.edges[static_cast<std::size_t>(e)].action, t), 1).add(y(e, t), -1), 0);
+    // (3) X^t_{M,a'} <= sum_{(a,M) in E_B} X^t_{a,M} for M in M \ M*.
+    for (int m : g_.objects) {
+      if (g_.targets.count(m)) continue;
+      const auto it = g_.blocked_by.find(m);
+      for (int a : g_.actions(m))
+        for (int t = 1; t <= T; ++t) {
+          Expr e;
+          e.add(x(a, t), 1);
+          if (it != g_.blocked_by.end())
+            for (int b : it->second) e.add(y(b, t), -1);
+          upper(e, 0);
+        }
+    }
+    // (4) sum_{a : R in a} X^T_{M,a} <= 1 per robot.
+    for (const auto& [robot, acts] : g_.robot_actions) {
+      Expr e;
+      for (int a : acts) e.add(x(a, T), 1);
+      upper(e, 1);
+    }
+    // (5) sum_a X^T_{M,a} >= 1.
+    {
+      Expr e;
+      for (int a = 0; a < na_; ++a) e.add(x(a, T), 1);
+      lower(e, 1);
+    }
+    // (6) sum_{a : R in a} X^t - sum_{a : R in a} X^{t+1} <= 1 per robot, t < T.
+    for (const auto& [robot, acts] : g_.robot_actions)
+      for (int t = 1; t < T; ++t) {
+        Expr e;
+        for (int a : acts) e.add(x(a, t), 1).add(x(a, t + 1), -1);
+        upper(e, 1);
+      }
+    // (7) sum_a X^t - sum_a X^{t+1} >= 1, t < T.
+    for (int t = 1; t < T; ++t) {
+      Expr e;
+      for (int a = 0; a < na_; ++a) e.add(x(a, t), 1).add(x(a, t + 1), -1);
+      lower(e, 1);
+    }
+    // (8) sum_{(M,a)} X^1_{M,a} = 1 for M in M*.
+    for (int m : g_.targets) {
+      Expr e;
+      for (int a : g_.actions(m)) e.add(x(a, 1), 1);
+      equal(e, 1);
+    }
+    // (9) sum_{(M,a')} X^1_{M,a'} >= X^1_{a,M} for every block edge (a, M).
+    for (int b = 0; b < ne; ++b) {
+      Expr e;
+      for (int a : g_.actions(g_.edges[static_cast<std::size_t>(b)].object)) e.add(x(a, 1), 1);
+      e.add(y(b, 1), -1);
+      lower(e, 0);
+    }
+    // (10) sum_{(M,a)} X^1_{M,a} <= 1 for every object.
+    for (int m : g_.objects) {
+      Expr e;
+      for (int a : g_.actions(m)) e.add(x(a, 1), 1);
+      if (!g_.actions(m).empty()) upper(e, 1);
+    }
+    // (11), (12) by big-M, M = T + 1.
+    const double big = T + 1;
+    for (int b = 0; b < ne; ++b) {
+      const auto& edge = g_.edges[static_cast<std::size_t>(b)];
+      Expr e;
+      for (int t = 1; t <= T; ++t) e.add(y(b, t), 1);
+      for (int a : g_.actions(edge.object))
+        for (int t = 1; t <= T; ++t) e.add(x(a, t), -1);
+      e.add(y(b, 1), -big);
+      lower(e, (edge.pick ? 1.0 : 0.0) - big);
+    }
+  }
+
+  const GraphIndex& g_;
+  int na_;
+  int T_;
+  std::vector<Row> rows_;
+};
+
+}  // namespace
+
+std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& options) {
+  std::vector<Skeleton> out;
+  if (graph.actions.empty() || options.max_skeletons <= 0) return out;
+  const GraphIndex index(graph);
+  for (int m : index.targets)
+    if (index.actions(m).empty()) return out;  // (8) cannot hold
+
+  // Every step moves at least one object and every object moves at most once.
+  int movable = 0;
+  for (const auto& [object, acts] : index.actions_of) movable += acts.empty() ? 0 : 1;
+  const int max_t = std::min(options.max_time_steps, movable);
+
+  std::set<std::vector<std::vector<int>>> seen;
+  const auto n_actions = static_cast<int>(graph.actions.size());
+  for (int T = 1; T <= max_t; ++T) {
+    if (options.deadline.expired()) break;
+    Mip mip(index, n_actions, T);
+    bool stop = false;
+    while (static_cast<int>(out.size()) < options.max_skeletons) {
+      if (options.deadline.expired()) {
+        stop = true;
+        break;
+      }
+      std::vector<double> solution;
+      const auto result = mip.solve(options.deadline, solution);
+      if (result == Mip::Result::kInfeasible) break;
+      if (result == Mip::Result::kStopped) {
+        stop = true;
+        if (solution.empty()) break;
+      }
+      Skeleton s = mip.decode(solution);
+      // Defensive: a numerically odd incumbent must not reach the grounding.
+      if (check_skeleton(graph, s).empty() && seen.insert(s.steps).second) out.push_back(std::move(s));
+      if (stop) break;
+      mip.add_no_good(solution);
+    }
+    if (stop || static_cast<int>(out.size()) >= options.max_skeletons) break;
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Skeleton& a, const Skeleton& b) {
+    if (a.time_steps() != b.time_steps()) return a.time_steps() < b.time_steps();
+    return a.moved_objects() < b.moved_objects();
+  });
+  return out;
+}
+
+std::string check_skeleton(const Cmtg& graph, const Skeleton& skeleton) {
+  std::ostringstream why;
+  const auto n = static_cast<int>(graph.actions.size());
+  if (skeleton.steps.empty()) return "the skeleton has no time steps";
+  std::vector<int> tau(static_cast<std::size_t>(n), 0);  // 1-based step of each action, 0 = not selected
+  std::map<int, int> moved_at;                           // object -> 1-based step
+  for (std::size_t k = 0; k < skeleton.steps.size(); ++k) {
+    const int step = static_cast<int>(k) + 1;
+    if (skeleton.steps[k].empty()) {
+      why << "time step " << step << " is empty";
+      return why.str();
+    }
+    std::set<int> robots;
+    for (int a : skeleton.steps[k]) {
+      if (a < 0 || a >= n) {
+        why << "invalid action index " << a << " at step " << step;
+        return why.str();
+      }
+      if (tau[static_cast<std::size_t>(a)] != 0) {
+        why << "action " << a << " appears twice";
+        return why.str();
+      }
+      tau[static_cast<std::size_t>(a)] = step;
+      const auto& act = graph.actions[static_cast<std::size_t>(a)];
+      if (!moved_at.emplace(act.object, step).second) {
+        why << "object " << act.object << " is moved twice";
+        return why.str();
+      }
+      std::set<int> used{act.pick_robot, act.place_robot};
+      for (int r : used) {
+        if (r < 0) {
+          why << "action " << a << " has no robot";
+          return why.str();
+        }
+        if (!robots.insert(r).second) {
+          why << "robot " << r << " takes part in two actions at step " << step;
+          return why.str();
+        }
+      }
+    }
+  }
+  for (int m : graph.targets)
+    if (!moved_at.count(m)) {
+      why << "target " << m << " is not moved";
+      return why.str();
+    }
+  for (int a = 0; a < n; ++a) {
+    const int ta = tau[static_cast<std::size_t>(a)];
+    if (ta == 0) continue;
+    const auto& act = graph.actions[static_cast<std::size_t>(a)];
+    for (int b : act.pick_blockers) {
+      const auto it = moved_at.find(b);
+      if (it == moved_at.end() || it->second >= ta) {
+        why << "pick blocker " << b << " of action " << a << " (step " << ta << ") is not moved before it";
+        return why.str();
+      }
+    }
+    for (int b : act.place_blockers) {
+      const auto it = moved_at.find(b);
+      if (it == moved_at.end() || it->second > ta) {
+        why << "place blocker " << b << " of action " << a << " (step " << ta << ") is not moved by then";
+        return why.str();
+      }
+    }
+  }
+  const std::set<int> targets(graph.targets.begin(), graph.targets.end());
+  for (const auto& [m, step] : moved_at) {
+    if (targets.count(m)) continue;
+    bool justified = false;
+    for (int a = 0; a < n && !justified; ++a) {
+      const int ta = tau[static_cast<std::size_t>(a)];
+      if (ta == 0 || ta < step) continue;
+      const auto& act = graph.actions[static_cast<std::size_t>(a)];
+      justified = std::find(act.pick_blockers.begin(), act.pick_blockers.end(), m) != act.pick_blockers.end() ||
+                  std::find(act.place_blockers.begin(), act.place_blockers.end(), m) != act.place_blockers.end();
+    }
+    if (!justified) {
+      why << "non-target object " << m << " (step " << step
+          << ") blocks no selected action executed at the same step or later";
+      return why.str();
+    }
+  }
+  return "";
+}
+
+}  // namespace gtamp
