@@ -1,2 +1,4 @@
 add_subdirectory(predicates)
 add_subdirectory(solver)
+add_subdirectory(grounding)
+add_subdirectory(master)

@@ -26,9 +26,12 @@ std::vector<Eigen::VectorXd> Manipulator::grasp_configurations(
   std::vector<Eigen::VectorXd> out;
   for (auto& q : r.model->inverse_kinematics(tool_in_root, options, rng_)) {
     if (world_.robot_collides(robot, q, without_object, held)) continue;
+    // The held object may touch another robot's gripper only (a handover partner's).
     bool clear = true;
     for (const auto& [other, q_other] : other_robots)
-      if (world_.robots_collide(robot, q, held, other, q_other, std::nullopt)) clear = false;
+      if (world_.robots_collide(robot, q, std::nullopt, other, q_other, std::nullopt) ||
+          world_.robot_touches(other, q_other, scene_->objects()[object].shape, object_pose, true))
+        clear = false;
     if (clear) out.push_back(std::move(q));
   }
   return out;
@@ -50,9 +53,11 @@ MotionResult Manipulator::move(int robot, const Eigen::VectorXd& start, const st
   request.grasp_target = grasp_target;
   request.lower = r.lower;
   request.upper = r.upper;
-  request.resolution = kPlannerResolution;
+  request.resolution = resolution(robot);
   request.deadline = deadline.capped(scene_->settings().motion_timeout_s);
-  request.check_budget = scene_->settings().motion_check_budget;
+  // The budget is set for the coarsest resolution; finer steps need proportionally more checks.
+  request.check_budget =
+      static_cast<long>(scene_->settings().motion_check_budget * (kPlannerResolution / request.resolution));
   request.seed = rng_.fork();
   if (scene_->settings().motion_mode != proto::CONFIGURATIONS) return plan_motion(world_, request);
 
@@ -102,10 +107,17 @@ std::vector<Pose3> Manipulator::sample_placements(int object, int region, const 
   return out;
 }
 
+double Manipulator::resolution(int robot) const {
+  const RobotModel& model = *scene_->robots().at(robot).model;
+  constexpr double kCarriedLever = 0.6;
+  const double lever = (model.has_planar_base() ? 0.6 : model.reach_radius()) + kCarriedLever;
+  return std::clamp(1.5 * scene_->settings().collision_margin / lever, 0.0005, kPlannerResolution);
+}
+
 SweptVolume Manipulator::sweep(int robot, const JointPath& path, const std::optional<Carried>& carried) {
   if (path.empty()) return {};
   if (scene_->settings().motion_mode == proto::CONFIGURATIONS) return world_.sweep(robot, {path.back()}, carried);
-  return world_.sweep(robot, densify(path, kPlannerResolution), carried);
+  return world_.sweep(robot, densify(path, resolution(robot)), carried);
 }
 
 }  // namespace gtamp

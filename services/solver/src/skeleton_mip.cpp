@@ -22,6 +22,7 @@
 //   threaded with its default (fixed) seed, so results are deterministic.
 #include "gtamp/solver/skeleton_mip.hpp"
 
+#include <CbcEventHandler.hpp>
 #include <CbcModel.hpp>
 #include <CoinMessageHandler.hpp>
 #include <CoinPackedMatrix.hpp>
@@ -31,6 +32,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace gtamp {
 
@@ -69,6 +71,20 @@ class Expr {
 
  private:
   std::map<int, double> terms_;  // ordered: deterministic rows
+};
+
+/// Stops branch and bound at the next node once the deadline expires or its token is
+/// cancelled (CBC's own time limit covers only the clock).
+class DeadlineHandler : public CbcEventHandler {
+ public:
+  explicit DeadlineHandler(Deadline deadline) : deadline_(std::move(deadline)) {}
+  CbcAction event(CbcEvent which) override {
+    return which == node && deadline_.expired() ? stop : noAction;
+  }
+  CbcEventHandler* clone() const override { return new DeadlineHandler(*this); }
+
+ private:
+  Deadline deadline_;
 };
 
 struct BlockEdge {
@@ -168,6 +184,8 @@ class Mip {
     model.setUseElapsedTime(true);
     const double remaining = deadline.remaining();
     if (remaining < 1e7) model.setMaximumSeconds(std::max(remaining, 1e-3));
+    const DeadlineHandler handler(deadline);
+    model.passInEventHandler(&handler);
     model.branchAndBound();
 
     if (model.isProvenInfeasible()) return Result::kInfeasible;
@@ -176,6 +194,8 @@ class Mip {
     if (best != nullptr) solution.assign(best, best + n);
     if (optimal && best != nullptr) return Result::kSolved;
     if (optimal) return Result::kInfeasible;  // finished without an incumbent
+    if (!model.isSecondsLimitReached() && !deadline.expired() && model.status() == 0)
+      return Result::kInfeasible;  // search completed without an incumbent
     return Result::kStopped;
   }
 

@@ -72,6 +72,9 @@ class RobotModel {
   /// True when coordinates 0, 1, 2 are the x, y, yaw of a planar base joint.
   bool has_planar_base() const { return planar_base_; }
 
+  /// Radius (m) of a sphere around the first movable joint that the tool never leaves
+  /// (infinite for a planar base).
+  double reach_radius() const { return reach_radius_; }
   const std::vector<std::string>& link_names() const { return link_names_; }
   int tool_link() const { return tool_link_; }
   const std::vector<LinkShape>& shapes() const { return shapes_; }

@@ -13,7 +13,8 @@
 
 namespace gtamp {
 
-/// Largest coordinate step (rad or m) between configurations checked by the planner.
+/// Largest coordinate step (rad or m) between configurations checked by the planner, at
+/// most; Manipulator::resolution() makes it smaller for long robots.
 inline constexpr double kPlannerResolution = 0.01;
 /// Clearance (m) between a placed object's bottom and its region's floor.
 inline constexpr double kPlacementClearance = 0.002;
@@ -53,6 +54,11 @@ class Manipulator {
   /// Volume swept along `path` (densified at the planner resolution). In CONFIGURATIONS
   /// mode only the last configuration is swept, as only it is checked.
   SweptVolume sweep(int robot, const JointPath& path, const std::optional<Carried>& carried);
+
+  /// The coordinate step for `robot`: small enough that no point of the robot or of a
+  /// carried object (up to 0.6 m long) moves more than 1.5 collision margins between
+  /// checked states, so the padding covers what lies between them.
+  double resolution(int robot) const;
 
   Rng& rng() { return rng_; }
 

@@ -1,0 +1,63 @@
+#pragma once
+/// Task-skeleton grounding by reverse search (Alg. 2): placements and trajectories for the
+/// partially grounded actions of a skeleton, from its last time step to its first, using
+/// the already grounded future as constraints.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gtamp.pb.h"
+#include "gtamp/core/deadline.hpp"
+#include "gtamp/manipulation/manipulator.hpp"
+#include "gtamp/solver/skeleton_mip.hpp"
+
+namespace gtamp {
+
+/// <M, Re, R_pick, R_place, g_pick, g_place, P_place> with its event times in the step.
+struct GroundedAction {
+  int object = -1, region = -1, pick_robot = -1, place_robot = -1;
+  std::string pick_grasp, place_grasp;
+  int handover_point = -1;
+  Pose3 place_pose = Pose3::Identity();
+  double t_pick = 0, t_handover = 0, t_place = 0;
+};
+
+/// One robot's motion in a step: configurations at times (s from the step start).
+struct TimedPath {
+  std::vector<double> times;
+  JointPath configs;
+};
+
+/// A grounded joint action: every robot starts and ends at home.
+struct GroundedStep {
+  std::vector<GroundedAction> actions;
+  std::vector<TimedPath> motions;  ///< per robot; empty = waits at home
+  SweptVolume volume;              ///< robots, carried objects and the placed objects
+  std::vector<int> moved() const;
+  double duration() const;
+};
+
+/// S: grounded joint actions in time order.
+using GroundedSequence = std::vector<GroundedStep>;
+
+struct GroundingResult {
+  enum class Outcome { kFailure, kPartial, kComplete };
+  Outcome outcome = Outcome::kFailure;
+  GroundedSequence sequence;      ///< S* (complete) or S' (partial); both include the future
+  std::vector<int> to_relocate;   ///< M* for a partial result
+  std::string reason;             ///< why it failed or stopped, for reports
+  int steps_grounded = 0;
+};
+
+/// Grounds `skeleton` (actions of `graph`) in front of `future` (S_fut, grounded before).
+/// Deterministic for a seed and independent of machine load except through `deadline`.
+GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Skeleton& skeleton,
+                                const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline);
+
+/// Objects moved anywhere in a sequence.
+std::vector<int> objects_moved(const GroundedSequence& sequence);
+
+/// The plan file of a grounded sequence.
+proto::Plan to_plan(const Scene& scene, const GroundedSequence& sequence);
+
+}  // namespace gtamp

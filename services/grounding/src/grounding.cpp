@@ -1,0 +1,339 @@
+#include "gtamp/grounding/grounding.hpp"
+
+#include <algorithm>
+#include <optional>
+#include <set>
+
+#include <spdlog/spdlog.h>
+
+namespace gtamp {
+namespace {
+
+/// Placements per action that are tried with motion planning before the step gives up.
+constexpr int kPlacementCandidates = 4;
+/// Shortest duration (s) of a segment between two waypoints.
+constexpr double kMinSegmentTime = 0.02;
+
+using RobotStates = std::vector<std::pair<int, Eigen::VectorXd>>;
+
+/// The robots' timed paths of one step, built phase after phase: one robot moves while
+/// every other robot holds still, so robots never move at the same time.
+class Timeline {
+ public:
+  explicit Timeline(const Scene& scene) : scene_(&scene) {
+    for (const auto& r : scene.robots()) current_.push_back(r.home);
+    paths_.resize(scene.robots().size());
+  }
+
+  void append(int robot, const JointPath& path) {
+    if (path.empty()) return;
+    TimedPath& p = paths_[robot];
+    if (p.times.empty() || p.times.back() < now_) {
+      p.times.push_back(now_);
+      p.configs.push_back(current_[robot]);
+    }
+    const auto& joints = scene_->robots()[robot].model->joints();
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      double dt = kMinSegmentTime;
+      for (std::size_t j = 0; j < joints.size(); ++j)
+        dt = std::max(dt, std::abs(path[i][j] - path[i - 1][j]) / joints[j].max_velocity);
+      now_ += dt;
+      p.times.push_back(now_);
+      p.configs.push_back(path[i]);
+    }
+    current_[robot] = path.back();
+  }
+
+  double now() const { return now_; }
+  const Eigen::VectorXd& at(int robot) const { return current_[robot]; }
+  RobotStates others(int robot) const {
+    RobotStates out;
+    for (std::size_t r = 0; r < current_.size(); ++r)
+      if (static_cast<int>(r) != robot) out.emplace_back(static_cast<int>(r), current_[r]);
+    return out;
+  }
+  std::vector<TimedPath> take() { return std::move(paths_); }
+
+ private:
+  const Scene* scene_;
+  std::vector<Eigen::VectorXd> current_;
+  std::vector<TimedPath> paths_;
+  double now_ = 0.0;
+};
+
+class StepGrounder {
+ public:
+  StepGrounder(const Scene& scene, Manipulator& m, const Deadline& deadline)
+      : scene_(scene), m_(m), world_(m.world()), deadline_(deadline) {}
+
+  /// Grounds the actions of one step in sequence. `obstacles` holds every object that
+  /// stands in the way during the step (the step's own objects included); placements must
+  /// also stay out of `v_fut`. World poses are restored before returning.
+  std::optional<GroundedStep> ground(const Cmtg& graph, const std::vector<int>& actions, const ObstacleSet& obstacles,
+                                     const SweptVolume& v_fut) {
+    Timeline timeline(scene_);
+    GroundedStep step;
+    std::vector<int> placed;
+    bool ok = true;
+    for (int index : actions) {
+      const CmtgAction& a = graph.actions[index];
+      bool done = false;
+      const auto placements = m_.sample_placements(a.object, a.region, obstacles, kPlacementCandidates, &v_fut,
+                                                   4 * scene_.settings().placement_samples);
+      for (const Pose3& p : placements) {
+        if (deadline_.expired()) break;
+        Timeline attempt = timeline;
+        SweptVolume volume;
+        GroundedAction g;
+        if (!ground_action(a, p, obstacles, attempt, volume, g)) {
+          world_.set_object_pose(a.object, scene_.objects()[a.object].pose);
+          continue;
+        }
+        timeline = attempt;
+        volume.add(scene_.objects()[a.object].shape, p);
+        step.volume.append(volume);
+        step.actions.push_back(g);
+        placed.push_back(a.object);
+        done = true;
+        break;
+      }
+      if (!done) {
+        spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[a.object].name, placements.size());
+        ok = false;
+        break;
+      }
+    }
+    for (int o : placed) world_.set_object_pose(o, scene_.objects()[o].pose);
+    if (!ok) return std::nullopt;
+    step.motions = timeline.take();
+    return step;
+  }
+
+ private:
+  /// Plans one pick-and-place (or handover) given its placement; on success the object
+  /// stands at `place` in the world.
+  bool ground_action(const CmtgAction& a, const Pose3& place, const ObstacleSet& obstacles, Timeline& tl,
+                     SweptVolume& volume, GroundedAction& g) {
+    const int m = a.object;
+    const GraspInfo* g_pick = scene_.find_grasp(a.pick_robot, m, a.pick_grasp);
+    const GraspInfo* g_place = scene_.find_grasp(a.place_robot, m, a.place_grasp);
+    if (!g_pick || !g_place) return false;
+    const Carried held_pick = Manipulator::carried(m, *g_pick), held_place = Manipulator::carried(m, *g_place);
+    const Pose3 start_pose = scene_.objects()[m].pose;
+    g = {m, a.region, a.pick_robot, a.place_robot, a.pick_grasp, a.place_grasp, a.handover_point, place, 0, 0, 0};
+
+    int phase_index = 0;
+    auto phase = [&](int robot, const std::vector<Eigen::VectorXd>& goals, const std::optional<Carried>& carried,
+                     int target) -> bool {
+      ++phase_index;
+      if (goals.empty()) {
+        spdlog::debug("grounding {}: phase {} of {}: no collision-free grasp configuration", scene_.objects()[m].name,
+                      phase_index, scene_.robots()[robot].name);
+        return false;
+      }
+      const MotionResult r = m_.move(robot, tl.at(robot), goals, obstacles, carried, deadline_, tl.others(robot), target);
+      if (!r.solved()) {
+        spdlog::debug("grounding {}: phase {} of {}: motion failed (status {}, {} goals)", scene_.objects()[m].name,
+                      phase_index, scene_.robots()[robot].name, static_cast<int>(r.status), goals.size());
+        return false;
+      }
+      volume.append(m_.sweep(robot, r.path, carried));
+      tl.append(robot, r.path);
+      return true;
+    };
+    const Eigen::VectorXd& home_pick = scene_.robots()[a.pick_robot].home;
+    const Eigen::VectorXd& home_place = scene_.robots()[a.place_robot].home;
+
+    // Pick robot: home -> grasp.
+    if (!phase(a.pick_robot, m_.grasp_configurations(a.pick_robot, m, start_pose, *g_pick, obstacles, tl.others(a.pick_robot)),
+               std::nullopt, m))
+      return false;
+    g.t_pick = tl.now();
+    if (!a.handover()) {
+      if (!phase(a.pick_robot, m_.grasp_configurations(a.pick_robot, m, place, *g_pick, obstacles, tl.others(a.pick_robot)),
+                 held_pick, -1))
+        return false;
+      g.t_place = g.t_handover = tl.now();
+      world_.set_object_pose(m, place);
+      return phase(a.pick_robot, {home_pick}, std::nullopt, m);
+    }
+    // Handover: the pick robot brings the object to the handover point, the place robot
+    // takes it there, the pick robot leaves, the place robot places it and goes home.
+    const Pose3 at_point = scene_.handover_points().at(a.handover_point).object_pose;
+    if (!phase(a.pick_robot, m_.grasp_configurations(a.pick_robot, m, at_point, *g_pick, obstacles, tl.others(a.pick_robot)),
+               held_pick, -1))
+      return false;
+    world_.set_object_pose(m, at_point);
+    if (!phase(a.place_robot,
+               m_.grasp_configurations(a.place_robot, m, at_point, *g_place, obstacles, tl.others(a.place_robot)),
+               std::nullopt, m))
+      return false;
+    g.t_handover = tl.now();
+    if (!phase(a.pick_robot, {home_pick}, std::nullopt, m)) return false;
+    if (!phase(a.place_robot, m_.grasp_configurations(a.place_robot, m, place, *g_place, obstacles, tl.others(a.place_robot)),
+               held_place, -1))
+      return false;
+    g.t_place = tl.now();
+    world_.set_object_pose(m, place);
+    return phase(a.place_robot, {home_place}, std::nullopt, m);
+  }
+
+  const Scene& scene_;
+  Manipulator& m_;
+  CollisionWorld& world_;
+  Deadline deadline_;
+};
+
+}  // namespace
+
+std::vector<int> GroundedStep::moved() const {
+  std::vector<int> out;
+  for (const auto& a : actions) out.push_back(a.object);
+  return out;
+}
+
+double GroundedStep::duration() const {
+  double d = 0.0;
+  for (const auto& m : motions)
+    if (!m.times.empty()) d = std::max(d, m.times.back());
+  return d;
+}
+
+std::vector<int> objects_moved(const GroundedSequence& sequence) {
+  std::vector<int> out;
+  for (const auto& s : sequence)
+    for (int o : s.moved()) out.push_back(o);
+  return out;
+}
+
+GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Skeleton& skeleton,
+                                const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline) {
+  GroundingResult result;
+  Manipulator m(scene, seed);
+  CollisionWorld& world = m.world();
+  StepGrounder grounder(scene, m, deadline);
+
+  std::set<int> m_fut;
+  for (int o : objects_moved(future)) m_fut.insert(o);
+  SweptVolume v_fut;
+  for (const auto& s : future) v_fut.append(s.volume);
+  std::set<int> in_skeleton;
+  for (const auto& step : skeleton.steps)
+    for (int a : step) in_skeleton.insert(graph.actions.at(a).object);
+  std::set<int> m_out;
+  for (int o : scene.movable_objects())
+    if (!m_fut.count(o) && !in_skeleton.count(o)) m_out.insert(o);
+
+  GroundedSequence s_fut = future;
+  SweptVolume new_volume;  // what the steps grounded here occupy
+  auto unmoved_goals = [&](const GroundedSequence& seq) {
+    std::set<int> moved;
+    for (int o : objects_moved(seq)) moved.insert(o);
+    std::vector<int> out;
+    for (const auto& [o, r] : scene.goal())
+      if (!moved.count(o)) out.push_back(o);
+    return out;
+  };
+
+  for (int t = skeleton.time_steps() - 1; t >= 0; --t) {
+    if (deadline.expired()) {
+      result.reason = "deadline";
+      return result;
+    }
+    const auto& actions = skeleton.steps[t];
+    // Objects of earlier skeleton steps are gone by now; everything else stands where it is.
+    std::set<int> gone;
+    for (int u = 0; u < t; ++u)
+      for (int a : skeleton.steps[u]) gone.insert(graph.actions[a].object);
+    ObstacleSet strict = world.all_objects();
+    for (int o : gone) strict.remove(o);
+    ObstacleSet relaxed = strict;
+    for (int o : m_out) relaxed.remove(o);
+
+    std::optional<GroundedStep> step = grounder.ground(graph, actions, strict, v_fut);
+    bool relaxed_step = false;
+    if (!step) {
+      // Relaxation (Alg. 2 lines 10-29): placements and trajectories may hit M_out.
+      step = grounder.ground(graph, actions, relaxed, v_fut);
+      if (!step) {
+        result.reason = "step " + std::to_string(t + 1) + " could not be grounded";
+        return result;
+      }
+      relaxed_step = true;
+    }
+    for (int o : step->moved()) m_fut.insert(o);
+    v_fut.append(step->volume);
+    new_volume.append(step->volume);
+    s_fut.insert(s_fut.begin(), std::move(*step));
+    ++result.steps_grounded;
+    // MOVABLESOCCLUDE: with the earlier skeleton steps dropped, their objects stay where
+    // they are too, so every object not moved in S' that the new steps hit must be relocated.
+    std::vector<int> hit;
+    if (relaxed_step) {
+      ObstacleSet unmoved = world.no_objects();
+      for (int o : scene.movable_objects())
+        if (!m_fut.count(o)) unmoved.add(o);
+      hit = new_volume.objects_overlapping(world, unmoved);
+    }
+    if (!hit.empty()) {
+      result.outcome = GroundingResult::Outcome::kPartial;
+      result.sequence = s_fut;
+      result.to_relocate = unmoved_goals(s_fut);
+      for (int o : hit)
+        if (std::find(result.to_relocate.begin(), result.to_relocate.end(), o) == result.to_relocate.end())
+          result.to_relocate.push_back(o);
+      result.reason = "relocate objects hit by step " + std::to_string(t + 1);
+      return result;
+    }
+  }
+  const auto left = unmoved_goals(s_fut);
+  result.sequence = std::move(s_fut);
+  if (left.empty()) {
+    result.outcome = GroundingResult::Outcome::kComplete;
+  } else {  // the skeleton did not cover every goal object (a sub-problem's skeleton)
+    result.outcome = GroundingResult::Outcome::kPartial;
+    result.to_relocate = left;
+  }
+  return result;
+}
+
+proto::Plan to_plan(const Scene& scene, const GroundedSequence& sequence) {
+  proto::Plan plan;
+  plan.set_problem(scene.problem().name());
+  plan.set_motion_mode(scene.settings().motion_mode);
+  for (const auto& step : sequence) {
+    auto* ps = plan.add_steps();
+    for (const auto& a : step.actions) {
+      auto* pa = ps->add_actions();
+      pa->set_object(scene.objects()[a.object].name);
+      pa->set_region(scene.regions()[a.region].name);
+      pa->set_pick_robot(scene.robots()[a.pick_robot].name);
+      pa->set_place_robot(scene.robots()[a.place_robot].name);
+      pa->set_pick_grasp(a.pick_grasp);
+      pa->set_place_grasp(a.place_grasp);
+      *pa->mutable_place_pose() = pose_to_proto(a.place_pose);
+      pa->set_pick_time(a.t_pick);
+      pa->set_place_time(a.t_place);
+      if (a.pick_robot != a.place_robot) {
+        pa->set_handover_time(a.t_handover);
+        if (a.handover_point >= 0) pa->set_handover_point(scene.handover_points()[a.handover_point].name);
+      }
+    }
+    for (std::size_t r = 0; r < step.motions.size(); ++r) {
+      const TimedPath& path = step.motions[r];
+      if (path.times.empty()) continue;
+      auto* motion = ps->add_motions();
+      motion->set_robot(scene.robots()[r].name);
+      auto* traj = motion->mutable_trajectory();
+      for (const auto& j : scene.robots()[r].model->joints()) traj->add_joint_names(j.name);
+      for (std::size_t k = 0; k < path.times.size(); ++k) {
+        auto* wp = traj->add_waypoints();
+        wp->set_time(path.times[k]);
+        wp->mutable_positions()->Add(path.configs[k].data(), path.configs[k].data() + path.configs[k].size());
+      }
+    }
+  }
+  return plan;
+}
+
+}  // namespace gtamp

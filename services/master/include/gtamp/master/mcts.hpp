@@ -1,0 +1,42 @@
+#pragma once
+/// The MR-GTAMP search (Sec. 4.2): an MCTS whose edges hold task skeletons from the MIP and
+/// are evaluated by reverse-search grounding; anytime, with a deadline and cancellation.
+#include <functional>
+#include <string>
+
+#include "gtamp.pb.h"
+#include "gtamp/core/deadline.hpp"
+#include "gtamp/grounding/grounding.hpp"
+#include "gtamp/problem/scene.hpp"
+
+namespace gtamp {
+
+struct SearchStats {
+  int iterations = 0;
+  int skeletons_generated = 0;
+  int groundings = 0, grounding_failures = 0, grounding_partial = 0, grounding_complete = 0;
+  int plans_rejected_by_validator = 0;
+  double mip_seconds = 0, grounding_seconds = 0, validation_seconds = 0;
+};
+
+struct SearchResult {
+  bool found = false;
+  proto::Plan plan;      ///< the best validated plan (fewest time steps, then fewest moved)
+  int time_steps = 0, moved_objects = 0;
+  double seconds_to_first = 0, seconds_to_best = 0;
+  bool exhausted = false;  ///< every branch was tried
+  SearchStats stats;
+  std::string message;     ///< a summary of what was tried when nothing was found
+};
+
+struct SearchOptions {
+  Deadline deadline = Deadline::in(60);
+  bool stop_at_first = false;  ///< return the first validated plan
+  /// Called for every improvement of the best plan and about once per iteration.
+  std::function<void(const SearchResult& progress, bool improved)> progress;
+};
+
+/// Runs the search for a scene whose predicate table is given.
+SearchResult search_plan(const Scene& scene, const proto::PredicateTable& predicates, const SearchOptions& options);
+
+}  // namespace gtamp

@@ -1,0 +1,228 @@
+#include "gtamp/master/mcts.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <set>
+
+#include "gtamp/solver/cmtg.hpp"
+#include "gtamp/validator/validator.hpp"
+
+namespace gtamp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Edge {
+  std::shared_ptr<const Cmtg> graph;
+  Skeleton skeleton;
+  double prior = 1.0;
+  double value = 0.0;
+  int visits = 0;
+  int child = -1;       ///< head node once evaluated
+  bool closed = false;  ///< nothing more to gain below this edge
+};
+
+struct Node {
+  std::shared_ptr<const GroundedSequence> sequence;
+  std::vector<int> edges;
+  int visits = 0;
+  bool terminal = false;
+};
+
+int moved_count(const GroundedSequence& s) { return static_cast<int>(objects_moved(s).size()); }
+
+class Search {
+ public:
+  Search(const Scene& scene, const proto::PredicateTable& predicates, const SearchOptions& options)
+      : scene_(scene), predicates_(predicates), options_(options), start_(Clock::now()) {}
+
+  SearchResult run() {
+    nodes_.push_back({std::make_shared<GroundedSequence>(), {}, 0, false});
+    std::vector<int> goals;
+    for (const auto& [o, r] : scene_.goal()) goals.push_back(o);
+    expand(0, goals);
+    if (nodes_[0].edges.empty()) {
+      result_.exhausted = true;
+      result_.message = "no task skeleton moves the goal objects: the predicates show no way to pick and place them";
+      return finish();
+    }
+    while (!options_.deadline.expired()) {
+      if (!iterate()) {
+        result_.exhausted = true;
+        break;
+      }
+      ++result_.stats.iterations;
+      if (options_.progress) options_.progress(result_, false);
+      if (result_.found && (options_.stop_at_first || best_is_optimal())) break;
+    }
+    return finish();
+  }
+
+ private:
+  /// New edges under `node` for moving `objects` in front of the node's sequence.
+  /// Returns the minimal skeleton's (time steps, moved objects), or (0, 0) for none.
+  std::pair<int, int> expand(int node, const std::vector<int>& objects) {
+    const auto t0 = Clock::now();
+    const GroundedSequence& s = *nodes_[node].sequence;
+    auto graph = std::make_shared<const Cmtg>(build_cmtg(scene_, predicates_, objects, objects_moved(s)));
+    SkeletonOptions options;
+    options.max_time_steps = scene_.settings().max_time_steps;
+    options.max_skeletons = scene_.settings().max_skeletons;
+    options.deadline = options_.deadline;
+    const auto skeletons = solve_skeletons(*graph, options);
+    result_.stats.mip_seconds += since(t0);
+    result_.stats.skeletons_generated += static_cast<int>(skeletons.size());
+    std::pair<int, int> best{0, 0};
+    for (const auto& sk : skeletons) {
+      Edge e;
+      e.graph = graph;
+      e.skeleton = sk;
+      e.prior = 1.0 / std::max(1, sk.moved_objects());
+      edges_.push_back(e);
+      nodes_[node].edges.push_back(static_cast<int>(edges_.size()) - 1);
+      if (best.first == 0 || sk.time_steps() < best.first) best = {sk.time_steps(), sk.moved_objects()};
+    }
+    if (node == 0 && !skeletons.empty()) root_bound_ = best;
+    return best;
+  }
+
+  double ucb(const Node& d, const Edge& e) const {
+    return e.value / (e.visits + 1) + scene_.settings().mcts_c * e.prior * std::sqrt(d.visits) / (e.visits + 1);
+  }
+
+  /// One selection-expansion-evaluation-backpropagation round; false when the tree is spent.
+  bool iterate() {
+    std::vector<int> path_nodes{0}, path_edges;
+    int node = 0;
+    for (;;) {
+      Node& d = nodes_[node];
+      int best = -1;
+      double best_value = -1e18;
+      for (int e : d.edges)
+        if (!edges_[e].closed && ucb(d, edges_[e]) > best_value) best_value = ucb(d, edges_[e]), best = e;
+      if (best < 0) {  // everything below is spent: close the edge that led here
+        d.terminal = true;
+        if (path_edges.empty()) return false;
+        edges_[path_edges.back()].closed = true;
+        return true;
+      }
+      path_edges.push_back(best);
+      if (edges_[best].child < 0) break;
+      node = edges_[best].child;
+      path_nodes.push_back(node);
+    }
+    const double reward = evaluate(node, path_edges.back());
+    for (int e : path_edges) edges_[e].value += reward, ++edges_[e].visits;
+    for (int n : path_nodes) ++nodes_[n].visits;
+    return true;
+  }
+
+  double evaluate(int tail, int edge_index) {
+    const auto t0 = Clock::now();
+    const std::uint64_t seed = mix_seed(scene_.settings().seed, static_cast<std::uint64_t>(edge_index));
+    GroundingResult g = ground_skeleton(scene_, *edges_[edge_index].graph, edges_[edge_index].skeleton,
+                                        *nodes_[tail].sequence, seed, options_.deadline);
+    result_.stats.grounding_seconds += since(t0);
+    ++result_.stats.groundings;
+    const double alpha = scene_.settings().mcts_alpha;
+    nodes_.push_back({std::make_shared<GroundedSequence>(std::move(g.sequence)), {}, 0, false});
+    const int head = static_cast<int>(nodes_.size()) - 1;
+    edges_[edge_index].child = head;
+    const GroundedSequence& s = *nodes_[head].sequence;
+    switch (g.outcome) {
+      case GroundingResult::Outcome::kFailure:
+        ++result_.stats.grounding_failures;
+        nodes_[head].terminal = true;
+        edges_[edge_index].closed = true;
+        return 0.0;
+      case GroundingResult::Outcome::kComplete: {
+        ++result_.stats.grounding_complete;
+        nodes_[head].terminal = true;
+        edges_[edge_index].closed = true;
+        if (!accept(s)) return 0.0;
+        return 1.0 + alpha / std::max(1, moved_count(s));
+      }
+      case GroundingResult::Outcome::kPartial: {
+        ++result_.stats.grounding_partial;
+        const auto [steps, moved] = expand(head, g.to_relocate);
+        if (steps == 0) {
+          nodes_[head].terminal = true;
+          edges_[edge_index].closed = true;
+          return 0.0;
+        }
+        const double len = static_cast<double>(s.size());
+        return len / (len + steps) + alpha / (moved_count(s) + moved);
+      }
+    }
+    return 0.0;
+  }
+
+  /// Validates a complete plan independently and keeps it when it beats the best one.
+  bool accept(const GroundedSequence& s) {
+    const auto t0 = Clock::now();
+    proto::Plan plan = to_plan(scene_, s);
+    const ValidationReport report = validate_plan(scene_, plan);
+    result_.stats.validation_seconds += since(t0);
+    if (!report.valid) {
+      ++result_.stats.plans_rejected_by_validator;
+      last_rejection_ = report.violations.front().to_string();
+      // For diagnosis: the last rejected plan, when asked for.
+      if (const char* path = std::getenv("GTAMP_REJECTED_PLAN")) write_json_file(path, plan);
+      return false;
+    }
+    const int steps = static_cast<int>(s.size()), moved = moved_count(s);
+    const bool better = !result_.found || steps < result_.time_steps ||
+                        (steps == result_.time_steps && moved < result_.moved_objects);
+    if (better) {
+      if (!result_.found) result_.seconds_to_first = since(start_);
+      result_.found = true;
+      result_.plan = std::move(plan);
+      result_.time_steps = steps;
+      result_.moved_objects = moved;
+      result_.seconds_to_best = since(start_);
+      if (options_.progress) options_.progress(result_, true);
+    }
+    return true;
+  }
+
+  /// No plan can have fewer time steps than the root's shortest skeleton, nor fewer moved
+  /// objects at that length.
+  bool best_is_optimal() const {
+    return result_.found && result_.time_steps == root_bound_.first && result_.moved_objects <= root_bound_.second;
+  }
+
+  SearchResult finish() {
+    if (!result_.found) {
+      const auto& st = result_.stats;
+      result_.message = "no plan found: " + std::to_string(st.skeletons_generated) + " skeletons generated, " +
+                        std::to_string(st.groundings) + " grounded (" + std::to_string(st.grounding_failures) +
+                        " failed, " + std::to_string(st.grounding_partial) + " partial, " +
+                        std::to_string(st.grounding_complete) + " complete, " +
+                        std::to_string(st.plans_rejected_by_validator) + " rejected by the validator)" +
+                        (result_.exhausted ? "; every branch was tried" : "; the time budget ran out") +
+                        (last_rejection_.empty() ? "" : "; last rejection: " + last_rejection_);
+    }
+    return result_;
+  }
+
+  const Scene& scene_;
+  const proto::PredicateTable& predicates_;
+  SearchOptions options_;
+  Clock::time_point start_;
+  std::vector<Node> nodes_;
+  std::vector<Edge> edges_;
+  std::pair<int, int> root_bound_{0, 0};
+  std::string last_rejection_;
+  SearchResult result_;
+};
+
+}  // namespace
+
+SearchResult search_plan(const Scene& scene, const proto::PredicateTable& predicates, const SearchOptions& options) {
+  return Search(scene, predicates, options).run();
+}
+
+}  // namespace gtamp
