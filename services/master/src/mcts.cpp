@@ -197,7 +197,8 @@ class Search {
   SearchResult finish() {
     if (!result_.found) {
       const auto& st = result_.stats;
-      result_.message = "no plan found: " + std::to_string(st.skeletons_generated) + " skeletons generated, " +
+      const std::string cause = result_.message.empty() ? "" : result_.message + "; ";
+      result_.message = cause + "no plan found: " + std::to_string(st.skeletons_generated) + " skeletons generated, " +
                         std::to_string(st.groundings) + " grounded (" + std::to_string(st.grounding_failures) +
                         " failed, " + std::to_string(st.grounding_partial) + " partial, " +
                         std::to_string(st.grounding_complete) + " complete, " +

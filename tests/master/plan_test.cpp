@@ -1,0 +1,73 @@
+// End-to-end planning in process: the roof-bolting scenario 1 of Sec. 6.2 must come out as
+// the paper describes it (M3, M4 and M2 relocated, then the bolt handed over), and every
+// plan returned must pass the independent validator.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "gtamp/master/mcts.hpp"
+#include "gtamp/predicates/predicates.hpp"
+#include "gtamp/validator/validator.hpp"
+
+namespace {
+
+const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
+
+struct Planned {
+  gtamp::Scene scene;
+  gtamp::SearchResult result;
+  explicit Planned(const std::string& file, double budget = 120)
+      : scene(gtamp::Scene::load(kExamples + file)) {
+    const auto deadline = gtamp::Deadline::in(budget);
+    const auto table = gtamp::compute_predicates(scene, deadline);
+    gtamp::SearchOptions options;
+    options.deadline = deadline;
+    options.stop_at_first = true;
+    result = gtamp::search_plan(scene, table, options);
+  }
+  /// Time step (1-based) in which an object is moved, or 0.
+  int step_of(const std::string& object) const {
+    for (int i = 0; i < result.plan.steps_size(); ++i)
+      for (const auto& a : result.plan.steps(i).actions())
+        if (a.object() == object) return i + 1;
+    return 0;
+  }
+};
+
+TEST(PlanRoofBolting, Scenario1RelocatesM3M4M2ThenHandsTheBoltOver) {
+  const Planned p("roof_bolting_1.json");
+  ASSERT_TRUE(p.result.found) << p.result.message;
+  const auto report = gtamp::validate_plan(p.scene, p.result.plan);
+  EXPECT_TRUE(report.valid) << report.violations.front().to_string();
+  // M4 blocks the pick of M1, M3 blocks the pick of M4, M2 blocks the handover.
+  EXPECT_GT(p.step_of("M3"), 0);
+  EXPECT_GT(p.step_of("M4"), p.step_of("M3"));
+  EXPECT_GT(p.step_of("M2"), 0);
+  EXPECT_GT(p.step_of("M1"), std::max(p.step_of("M4"), p.step_of("M2")));
+  bool handover = false;
+  for (const auto& step : p.result.plan.steps())
+    for (const auto& a : step.actions())
+      if (a.object() == "M1") handover = a.pick_robot() == "R1" && a.place_robot() == "R2";
+  EXPECT_TRUE(handover);
+  EXPECT_EQ(p.result.moved_objects, 4);
+  EXPECT_GE(p.result.stats.grounding_partial, 1);  // M2 is only found by grounding
+}
+
+TEST(PlanErrors, UnreachableGoalSaysNoPlanWithWhatWasTried) {
+  // Move the goal region of the tiny example out of every robot's reach.
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(kExamples + "tiny.json", problem);
+  for (auto& r : *problem.mutable_regions())
+    if (r.name() == problem.goal(0).region()) r.mutable_pose()->set_xyz(2, 3.0);  // in the air
+  const auto scene = gtamp::Scene::from_proto(problem, "tiny-unreachable", kExamples);
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(30);
+  const auto result = gtamp::search_plan(scene, table, options);
+  EXPECT_FALSE(result.found);
+  EXPECT_TRUE(result.exhausted);
+  EXPECT_NE(result.message.find("no task skeleton"), std::string::npos) << result.message;
+  EXPECT_EQ(result.stats.groundings, 0);
+}
+
+}  // namespace

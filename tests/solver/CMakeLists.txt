@@ -1,0 +1,1 @@
+gtamp_add_test(solver_test SOURCES skeleton_mip_test.cpp cmtg_test.cpp LIBS gtamp_solver gtamp_predicates TIMEOUT 120)
