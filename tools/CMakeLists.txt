@@ -4,3 +4,6 @@ target_link_libraries(gtamp PRIVATE gtamp_predicates gtamp_master gtamp_validato
 add_executable(foundation_bench bench/foundation_bench.cpp)
 target_compile_definitions(foundation_bench PRIVATE GTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(foundation_bench PRIVATE gtamp_predicates gtamp_warnings)
+
+add_executable(planner_bench bench/planner_bench.cpp)
+target_link_libraries(planner_bench PRIVATE gtamp_master gtamp_predicates gtamp_warnings)

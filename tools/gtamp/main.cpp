@@ -9,6 +9,7 @@
 
 #include "gtamp/core/error.hpp"
 #include "gtamp/master/mcts.hpp"
+#include "gtamp/solver/cmtg.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/problem/scene.hpp"
 #include "gtamp/validator/validator.hpp"
@@ -58,6 +59,21 @@ int run_validate(const std::string& problem_path, const std::string& plan_path, 
   for (std::size_t i = 1; i < report.violations.size(); ++i)
     std::printf("         %s\n", report.violations[i].to_string().c_str());
   return kRejected;
+}
+
+int run_cmtg(const std::string& problem_path, const std::vector<std::string>& objects) {
+  const gtamp::Scene scene = gtamp::Scene::load(problem_path);
+  std::vector<int> targets;
+  for (const auto& name : objects) {
+    const int o = scene.find_object(name);
+    if (o < 0) throw gtamp::InputError(problem_path, "--objects", "no object named '" + name + "'");
+    targets.push_back(o);
+  }
+  if (targets.empty())
+    for (const auto& [o, r] : scene.goal()) targets.push_back(o);
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(scene.settings().time_budget_s));
+  std::fputs(gtamp::build_cmtg(scene, table, targets).to_dot(scene).c_str(), stdout);
+  return kOk;
 }
 
 int run_plan(const std::string& problem_path, const std::string& plan_out, double budget, bool first, bool quiet) {
@@ -137,6 +153,11 @@ int main(int argc, char** argv) {
   validate->add_option("plan", plan, "plan JSON")->required();
   validate->add_flag("--all", all, "report every violation, not only the first");
 
+  auto* cmtg = app.add_subcommand("cmtg", "Print the collaborative manipulation task graph (Alg. 1) as Graphviz DOT");
+  cmtg->add_option("problem", problem, "problem JSON")->required();
+  std::vector<std::string> cmtg_objects;
+  cmtg->add_option("--objects", cmtg_objects, "objects to move (default: the goal objects)")->delimiter(',');
+
   auto* plan_cmd = app.add_subcommand("plan", "Plan a problem (MR-GTAMP) and write a validated plan");
   plan_cmd->add_option("problem", problem, "problem JSON")->required();
   std::string plan_out;
@@ -152,6 +173,7 @@ int main(int argc, char** argv) {
     if (*check) return run_check(problem);
     if (*predicates) return run_predicates(problem, json_out, threads);
     if (*validate) return run_validate(problem, plan, all);
+    if (*cmtg) return run_cmtg(problem, cmtg_objects);
     if (*plan_cmd) return run_plan(problem, plan_out, budget, first, quiet);
   } catch (const gtamp::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
