@@ -305,6 +305,15 @@ TEST(MotionPlanner, PlanarBaseStartYawOutsidePlusMinusPi) {
   expect_planar_path(scene, request, plan_motion(scene.world, request));
 }
 
+// Regression: OMPL's SO(2) range is [-pi, pi); a goal yaw of exactly pi (a grasp facing -x)
+// was passed through unwrapped and tripped OMPL's bounds assertion, aborting the process.
+TEST(RegressionSo2YawExactlyPi, GoalAndStartAtPi) {
+  BaseScene scene;
+  const double pi = 3.14159265358979311600;
+  const MotionRequest request = scene.request(vec({-1.5, 0.0, pi}), vec({1.5, 0.0, pi}));
+  expect_planar_path(scene, request, plan_motion(scene.world, request));
+}
+
 // ---- densify ----------------------------------------------------------------------------
 
 TEST(Densify, StepPropertyAndWaypointsKept) {

@@ -410,10 +410,10 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
                                                                   : rng.uniform(lower[i], upper[i]);
     solver.CartToJnt(seed, goal, result);
     Eigen::VectorXd q = result.data;
-    if (!fit(q)) continue;
+    if (!q.allFinite() || !fit(q)) continue;  // the solver can diverge to NaN near singularities
     const Pose3 reached = tool_pose(q);
-    if (translation_error(reached, tool_in_root) > options.position_tolerance ||
-        rotation_error(reached, tool_in_root) > options.rotation_tolerance)
+    if (!(translation_error(reached, tool_in_root) <= options.position_tolerance &&
+          rotation_error(reached, tool_in_root) <= options.rotation_tolerance))
       continue;
     bool distinct = true;
     for (const auto& s : solutions)

@@ -97,7 +97,10 @@ struct SpaceMap {
     ob::SE2StateSpace::StateType* se2 = dof == 3 ? s->as<ob::SE2StateSpace::StateType>()
                                                  : s->as<ob::CompoundState>()->as<ob::SE2StateSpace::StateType>(0);
     se2->setXY(q[0], q[1]);
-    se2->setYaw(std::remainder(q[2], 2.0 * std::numbers::pi));
+    // OMPL's SO(2) range is [-pi, pi): pi itself is out of bounds.
+    double yaw = std::remainder(q[2], 2.0 * std::numbers::pi);
+    if (yaw >= std::numbers::pi) yaw -= 2.0 * std::numbers::pi;
+    se2->setYaw(yaw);
     if (dof > 3) {
       auto* rv = s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1);
       for (int i = 3; i < dof; ++i) rv->values[i - 3] = q[i];
@@ -132,6 +135,7 @@ void quiet_ompl() {
 }  // namespace
 
 bool configuration_valid(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& q) {
+  if (!q.allFinite()) return false;
   if (world.robot_collides(request.robot, q, request.obstacles, request.carried, request.grasp_target)) return false;
   for (const auto& [other, q_other] : request.static_robots)
     if (world.robots_collide(request.robot, q, request.carried, other, q_other, std::nullopt)) return false;
