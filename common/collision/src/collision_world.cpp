@@ -350,10 +350,13 @@ std::vector<std::pair<Shape, Pose3>> CollisionWorld::robot_shapes(int robot, con
 
 SweptVolume CollisionWorld::sweep(int robot, const std::vector<Eigen::VectorXd>& path,
                                   const std::optional<Carried>& carried) {
+  // Shapes are padded like the robot's links: the padding covers the motion between the
+  // sampled configurations, so what avoids the volume also avoids the continuous motion.
   SweptVolume volume;
   for (const auto& q : path) {
-    for (const auto& [shape, pose] : robot_shapes(robot, q)) volume.add(shape, pose);
-    if (carried) volume.add(objects_.at(carried->object).shape, carried_pose(robot, q, *carried));
+    for (const auto& [shape, pose] : robot_shapes(robot, q)) volume.add(shape.inflated(link_padding_), pose);
+    if (carried)
+      volume.add(objects_.at(carried->object).shape.inflated(link_padding_), carried_pose(robot, q, *carried));
   }
   return volume;
 }

@@ -381,8 +381,11 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
   }
   const KDL::Chain chain = *chain_;  // private copy: KDL joints cache state (see Step)
   KDL::ChainFkSolverPos_recursive fk_solver(chain);
+  // Householder SVD: KDL's Givens variant is faster but fails near wrist singularities and
+  // stalls on the rank-deficient Jacobians of chains shorter than six joints. 40 Newton
+  // steps: converging restarts need far fewer, failing ones would spend the rest.
   KDL::ChainIkSolverVel_pinv velocity_solver(chain);
-  KDL::ChainIkSolverPos_NR_JL solver(chain, q_min, q_max, fk_solver, velocity_solver, 80, 1e-9);
+  KDL::ChainIkSolverPos_NR_JL solver(chain, q_min, q_max, fk_solver, velocity_solver, 40, 1e-9);
   const KDL::Frame goal = to_kdl(tool_in_root);
   KDL::JntArray seed(dof()), result(dof());
   std::vector<Eigen::VectorXd> solutions;

@@ -100,7 +100,7 @@ class CollisionWorld {
   bool shape_collides(const Shape& shape, const Pose3& pose, const ObstacleSet& obstacles);
 
   /// The volume swept by the robot (and carried object) through `path`, posed at every
-  /// configuration given (the caller densifies the path).
+  /// configuration given (the caller densifies the path), shapes grown by the link padding.
   SweptVolume sweep(int robot, const std::vector<Eigen::VectorXd>& path, const std::optional<Carried>& carried);
   /// World pose of a carried object at q.
   Pose3 carried_pose(int robot, const Eigen::VectorXd& q, const Carried& carried) const;
