@@ -71,3 +71,27 @@ TEST(PlanErrors, UnreachableGoalSaysNoPlanWithWhatWasTried) {
 }
 
 }  // namespace
+
+namespace {
+
+// Regression: grounding returned a partial plan whose M* left out an object that an earlier
+// (ancestor's) step of S' ran through, because MOVABLESOCCLUDE looked only at the steps
+// grounded in that call; the complete plan then failed the validator. Seed 1009 of the
+// box-moving example hit it.
+TEST(RegressionDroppedOccluder, BoxMovingSeed1009PlansAndValidates) {
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(kExamples + "box_moving.json", problem);
+  problem.mutable_settings()->set_seed(1009);
+  const auto scene = gtamp::Scene::from_proto(problem, "box_moving seed 1009", kExamples);
+  const auto deadline = gtamp::Deadline::in(120);
+  const auto table = gtamp::compute_predicates(scene, deadline);
+  gtamp::SearchOptions options;
+  options.deadline = deadline;
+  options.stop_at_first = true;
+  const auto result = gtamp::search_plan(scene, table, options);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_EQ(result.stats.plans_rejected_by_validator, 0);
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+}
+
+}  // namespace

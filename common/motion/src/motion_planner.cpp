@@ -154,7 +154,29 @@ JointPath densify(const JointPath& path, double step) {
   return out;
 }
 
+namespace {
+MotionResult search_motion(CollisionWorld& world, const MotionRequest& request);
+}  // namespace
+
 MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
+  MotionResult result = search_motion(world, request);
+  // A carried object is not padded (it rests on surfaces at pick and place), so the path
+  // is checked again at a quarter of the resolution, where nothing can slip between checks.
+  if (result.solved() && request.carried) {
+    const JointPath fine = densify(result.path, 0.25 * request.resolution);
+    for (const auto& q : fine)
+      if (!configuration_valid(world, request, q)) {
+        result.status = MotionResult::Status::kNoPath;
+        result.path.clear();
+        break;
+      }
+  }
+  return result;
+}
+
+namespace {
+
+MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) {
   quiet_ompl();
   MotionResult result;
   if (!configuration_valid(world, request, request.start)) {
@@ -260,5 +282,7 @@ MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
   result.status = MotionResult::Status::kSolved;
   return result;
 }
+
+}  // namespace
 
 }  // namespace gtamp

@@ -225,7 +225,6 @@ GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Ske
     if (!m_fut.count(o) && !in_skeleton.count(o)) m_out.insert(o);
 
   GroundedSequence s_fut = future;
-  SweptVolume new_volume;  // what the steps grounded here occupy
   auto unmoved_goals = [&](const GroundedSequence& seq) {
     std::set<int> moved;
     for (int o : objects_moved(seq)) moved.insert(o);
@@ -261,19 +260,26 @@ GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Ske
       }
       relaxed_step = true;
     }
+    if (spdlog::should_log(spdlog::level::debug)) {
+      std::string objs, gone_names;
+      for (int o : step->moved()) objs += scene.objects()[o].name + " ";
+      for (int o : gone) gone_names += scene.objects()[o].name + " ";
+      spdlog::debug("grounded step {}/{} [{}] {} (gone: {})", t + 1, skeleton.time_steps(), objs,
+                    relaxed_step ? "relaxed" : "strict", gone_names);
+    }
     for (int o : step->moved()) m_fut.insert(o);
     v_fut.append(step->volume);
-    new_volume.append(step->volume);
     s_fut.insert(s_fut.begin(), std::move(*step));
     ++result.steps_grounded;
-    // MOVABLESOCCLUDE: with the earlier skeleton steps dropped, their objects stay where
-    // they are too, so every object not moved in S' that the new steps hit must be relocated.
+    // MOVABLESOCCLUDE(M, S'): with the earlier skeleton steps dropped, their objects stay
+    // where they are too, so every object not moved in S' that any step of S' hits (the
+    // future included: an ancestor's M* may have been dropped the same way) is relocated.
     std::vector<int> hit;
     if (relaxed_step) {
       ObstacleSet unmoved = world.no_objects();
       for (int o : scene.movable_objects())
         if (!m_fut.count(o)) unmoved.add(o);
-      hit = new_volume.objects_overlapping(world, unmoved);
+      hit = v_fut.objects_overlapping(world, unmoved);
     }
     if (!hit.empty()) {
       result.outcome = GroundingResult::Outcome::kPartial;
