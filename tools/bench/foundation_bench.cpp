@@ -55,7 +55,7 @@ void bench_robot(const RobotCase& rc) {
   const auto all = world.all_objects();
 
   std::vector<double> checks_per_s, ik_per_s, plans_per_s;
-  int ik_ok = 0, ik_total = 0, plan_ok = 0, plan_total = 0;
+  int ik_ok = 0, ik_total = 0, plan_ok = 0, plan_total = 0, query_count = 0;
   for (int rep = 0; rep < 3; ++rep) {
     std::vector<Eigen::VectorXd> qs;
     for (int i = 0; i < 2000; ++i) qs.push_back(random_q());
@@ -76,10 +76,12 @@ void bench_robot(const RobotCase& rc) {
     ik_per_s.push_back(50 / seconds_since(t0));
 
     std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> queries;
-    while (queries.size() < 10) {
+    // Random pairs of collision-free configurations (bounded: a long robot in clutter has few).
+    for (int attempt = 0; attempt < 20000 && queries.size() < 10; ++attempt) {
       const auto a = random_q(), b = random_q();
       if (!world.robot_collides(0, a, all) && !world.robot_collides(0, b, all)) queries.emplace_back(a, b);
     }
+    if (queries.empty()) continue;
     t0 = Clock::now();
     for (const auto& [a, b] : queries) {
       gtamp::MotionRequest request;
@@ -93,11 +95,13 @@ void bench_robot(const RobotCase& rc) {
       ++plan_total;
     }
     plans_per_s.push_back(queries.size() / seconds_since(t0));
+    query_count += static_cast<int>(queries.size());
     (void)collisions;
   }
   std::printf("| %-18s | %3d | %12.0f | %10.0f (%3.0f%% solved) | %10.1f (%3.0f%% solved) |\n", rc.name.c_str(),
               model->dof(), median(checks_per_s), median(ik_per_s), 100.0 * ik_ok / ik_total, median(plans_per_s),
-              100.0 * plan_ok / plan_total);
+              plan_total ? 100.0 * plan_ok / plan_total : 0.0);
+  if (query_count < 30) std::printf("|   (%s: only %d valid start/goal pairs found in clutter) | | | | |\n", rc.name.c_str(), query_count);
   std::fflush(stdout);
 }
 
