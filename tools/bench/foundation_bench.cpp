@@ -33,10 +33,19 @@ gtamp::CollisionWorld make_clutter(const std::shared_ptr<const gtamp::RobotModel
   world.add_robot("R", model, gtamp::Pose3::Identity());
   const double reach = model->has_planar_base() ? 3.0 : 1.2;
   world.add_object("floor", gtamp::Shape::box({8, 8, 0.1}), gtamp::make_pose({0, 0, -0.06}, {0, 0, 0}), false);
+  // Boxes that would overlap the robot standing at mid-range are drawn again, so that the
+  // robot's own frame (the bolter's machine body, say) is never buried in clutter.
+  Eigen::VectorXd lo, hi;
+  model->finite_bounds(lo, hi, {-0.5, -0.5}, {0.5, 0.5});
+  const Eigen::VectorXd mid = 0.5 * (lo + hi);
+  const auto cube = gtamp::Shape::box({0.08, 0.08, 0.08});
   for (int i = 0; i < 12; ++i) {
-    Eigen::Vector3d p(rng.uniform(-reach, reach), rng.uniform(-reach, reach), rng.uniform(0.05, reach));
-    if (p.head<2>().norm() < 0.35) p.x() += 0.6;  // keep the base clear
-    world.add_object("b" + std::to_string(i), gtamp::Shape::box({0.08, 0.08, 0.08}), gtamp::make_pose(p, {0, 0, 0}), true);
+    gtamp::Pose3 pose;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      pose = gtamp::make_pose({rng.uniform(-reach, reach), rng.uniform(-reach, reach), rng.uniform(0.05, reach)}, {0, 0, 0});
+      if (!world.robot_touches(0, mid, cube.inflated(0.05), pose, false)) break;
+    }
+    world.add_object("b" + std::to_string(i), cube, pose, true);
   }
   return world;
 }
