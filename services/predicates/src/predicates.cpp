@@ -16,7 +16,7 @@ namespace {
 /// Placements tried with motion planning per phase; IK failures do not count.
 constexpr int kPlacementsPlanned = 3;
 /// Handover configurations tried with motion planning per (object, grasp, point).
-constexpr int kHandoverConfigsPlanned = 3;
+constexpr int kHandoverConfigsPlanned = 6;
 
 struct Reach {
   bool reachable = false;
