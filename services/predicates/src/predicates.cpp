@@ -47,8 +47,13 @@ class RobotPredicateComputer {
     if (!r.solved()) return {};
     Reach reach{true, m_.sweep(robot_, r.path, std::nullopt).objects_overlapping(m_.world(), others)};
     if (reach.occluders.empty()) return reach;
-    if (auto configs = m_.grasp_configurations(robot_, object, pose, grasp, others); !configs.empty())
-      if (m_.move(robot_, home_, configs, others, std::nullopt, deadline_, {}, object).solved()) reach.occluders.clear();
+    // The same IK solutions, kept where they are also free of the movable objects.
+    std::vector<Eigen::VectorXd> configs;
+    const Carried held = Manipulator::carried(object, grasp);
+    for (const auto& q : fixed_configs)
+      if (!m_.world().robot_collides(robot_, q, others, held)) configs.push_back(q);
+    if (!configs.empty() && m_.move(robot_, home_, configs, others, std::nullopt, deadline_, {}, object).solved())
+      reach.occluders.clear();
     return reach;
   }
 
