@@ -62,6 +62,13 @@ bool query_callback(FclObject* a, FclObject* b, void* data) {
 }  // namespace
 
 struct CollisionWorld::Body {
+  /// A world object's geometry at another pose (a carried object, say), AABB computed.
+  FclObject posed(int object, const Pose3& pose) const {
+    FclObject obj(object_geometry.at(object), pose);
+    obj.computeAABB();
+    return obj;
+  }
+
   std::vector<FclGeometry> object_geometry;
   std::vector<std::unique_ptr<FclObject>> objects;
   Manager manager;
@@ -228,8 +235,7 @@ bool CollisionWorld::robot_collides(int robot, const Eigen::VectorXd& q, const O
                                     const std::optional<Carried>& carried, int grasp_target) {
   if (robot_self_collides(robot, q, carried)) return true;  // also poses the robot
   if (grasp_target >= 0 && grasp_target != (carried ? carried->object : -1)) {
-    FclObject target(fcl_->object_geometry.at(grasp_target), objects_[grasp_target].pose);
-    target.computeAABB();
+    const FclObject target = fcl_->posed(grasp_target, objects_[grasp_target].pose);
     const Robot& r = robots_[robot];
     auto& objs = fcl_->robot_shapes[robot];
     for (std::size_t k = 0; k < objs.size(); ++k)
@@ -253,8 +259,7 @@ bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& q, cons
     if (query.found) return true;
   }
   if (carried) {
-    FclObject held(fcl_->object_geometry.at(carried->object), carried_pose(robot, q, *carried));
-    held.computeAABB();
+    FclObject held = fcl_->posed(carried->object, carried_pose(robot, q, *carried));
     fcl_->manager.collide(&held, &query, query_callback);
     if (query.found) return true;
   }
@@ -282,8 +287,7 @@ bool CollisionWorld::robot_self_collides(int robot, const Eigen::VectorXd& q, co
   for (const auto& [a, b] : r.self_pairs)
     if (objs[a]->getAABB().overlap(objs[b]->getAABB()) && narrow_collide(objs[a].get(), objs[b].get())) return true;
   if (carried) {
-    FclObject held(fcl_->object_geometry.at(carried->object), carried_pose(robot, q, *carried));
-    held.computeAABB();
+    FclObject held = fcl_->posed(carried->object, carried_pose(robot, q, *carried));
     for (std::size_t k = 0; k < objs.size(); ++k)
       if (!r.holds_carried[k] && held.getAABB().overlap(objs[k]->getAABB()) && narrow_collide(&held, objs[k].get()))
         return true;
@@ -298,8 +302,7 @@ int CollisionWorld::mark_objects_hit(int robot, const Eigen::VectorXd& q, const 
   Query query{&candidates, carried ? carried->object : -1, &hit, 0};
   for (auto& obj : fcl_->robot_shapes[robot]) fcl_->manager.collide(obj.get(), &query, query_callback);
   if (carried) {
-    FclObject held(fcl_->object_geometry.at(carried->object), carried_pose(robot, q, *carried));
-    held.computeAABB();
+    FclObject held = fcl_->posed(carried->object, carried_pose(robot, q, *carried));
     fcl_->manager.collide(&held, &query, query_callback);
   }
   return query.found;
