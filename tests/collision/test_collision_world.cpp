@@ -12,14 +12,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
+using test::vec;
+using test::at;
 
-Pose3 at(double x, double y, double z, double yaw = 0.0) { return make_pose({x, y, z}, {0, 0, yaw}); }
 
 std::shared_ptr<const RobotModel> two_link() {
   return RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool");

@@ -17,12 +17,7 @@ using test::fixed;
 using test::revolute;
 constexpr double kPi = std::numbers::pi;
 
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
+using test::vec;
 
 int link_of(const RobotModel& m, const std::string& name) {
   const auto& names = m.link_names();

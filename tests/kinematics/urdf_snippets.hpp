@@ -1,8 +1,22 @@
 #pragma once
-/// Small inline URDFs shared by the kinematics tests.
+/// Small inline URDFs and helpers shared by the kinematics, collision and motion tests.
+#include <Eigen/Core>
+#include <initializer_list>
 #include <string>
 
+#include "gtamp/core/pose.hpp"
+
 namespace gtamp::test {
+
+inline Eigen::VectorXd vec(std::initializer_list<double> v) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double x : v) out[i++] = x;
+  return out;
+}
+
+/// A pose at (x, y, z) turned by `yaw` about z.
+inline Pose3 at(double x, double y, double z, double yaw = 0.0) { return make_pose({x, y, z}, {0, 0, yaw}); }
 
 inline std::string box_link(const std::string& name, const std::string& size = "0.1 0.1 0.1",
                             const std::string& xyz = "0 0 0") {

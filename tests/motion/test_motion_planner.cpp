@@ -13,14 +13,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 using Status = MotionResult::Status;
 
-Eigen::VectorXd vec(std::initializer_list<double> v) {
-  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
+using test::vec;
+using test::at;
 
-Pose3 at(double x, double y, double z, double yaw = 0.0) { return make_pose({x, y, z}, {0, 0, yaw}); }
 
 /// Planners check states `resolution` apart, so they plan with padded links (as the
 /// services do); paths are then checked densely without padding (as the validator does).
