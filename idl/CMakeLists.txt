@@ -1,5 +1,9 @@
-# Domain schema: Protobuf messages for problems, predicate tables and plans.
-protobuf_generate_cpp(GTAMP_PROTO_SRCS GTAMP_PROTO_HDRS gtamp.proto)
+# Domain schema: Protobuf messages for problems, predicate tables, plans and navigation problems.
+set(GTAMP_PROTO_FILES gtamp.proto)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/navigation.proto)
+  list(APPEND GTAMP_PROTO_FILES navigation.proto)
+endif()
+protobuf_generate_cpp(GTAMP_PROTO_SRCS GTAMP_PROTO_HDRS ${GTAMP_PROTO_FILES})
 add_library(gtamp_proto STATIC ${GTAMP_PROTO_SRCS} ${GTAMP_PROTO_HDRS})
 target_include_directories(gtamp_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(gtamp_proto PUBLIC protobuf::libprotobuf)

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "commands.hpp"
 #include "gtamp/core/error.hpp"
 #include "gtamp/master/mcts.hpp"
 #include "gtamp/solver/cmtg.hpp"
@@ -16,8 +17,9 @@
 
 namespace {
 
-/// Exit codes a script can rely on.
-enum Exit { kOk = 0, kRejected = 1, kBadInput = 2 };
+using gtamp::cli::kBadInput;
+using gtamp::cli::kOk;
+using gtamp::cli::kRejected;
 
 int run_check(const std::string& problem_path) {
   const gtamp::Scene scene = gtamp::Scene::load(problem_path);
@@ -168,8 +170,13 @@ int main(int argc, char** argv) {
   plan_cmd->add_flag("--first", first, "stop at the first validated plan");
   plan_cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
 
+  // Further command groups register here (one line each).
+  gtamp::cli::CommandTable commands;
+
   CLI11_PARSE(app, argc, argv);
   try {
+    for (const auto& [sub, run] : commands.entries())
+      if (*sub) return run();
     if (*check) return run_check(problem);
     if (*predicates) return run_predicates(problem, json_out, threads);
     if (*validate) return run_validate(problem, plan, all);
@@ -180,7 +187,7 @@ int main(int argc, char** argv) {
     return kBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "internal error: %s\n", e.what());
-    return 3;
+    return gtamp::cli::kInternal;
   }
   return kOk;
 }
