@@ -15,14 +15,21 @@ Deadline Deadline::in(double seconds, CancelToken token) {
 }
 
 double Deadline::remaining() const {
-  if (token_.cancelled()) return 0.0;
+  if (cancelled()) return 0.0;
   if (at_ == Clock::time_point::max()) return 1e9;
   return std::max(0.0, std::chrono::duration<double>(at_ - Clock::now()).count());
 }
 
 Deadline Deadline::capped(double seconds) const {
-  const Deadline other = in(seconds, token_);
+  Deadline other = in(seconds, token_);
+  other.extra_ = extra_;
   return other.at_ < at_ ? other : *this;
+}
+
+Deadline Deadline::also_cancelled_by(CancelToken extra) const {
+  Deadline d = *this;
+  d.extra_ = std::move(extra);
+  return d;
 }
 
 }  // namespace gtamp

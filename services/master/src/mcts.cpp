@@ -3,9 +3,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <optional>
 #include <memory>
 #include <set>
 
+#include "gtamp/master/backend.hpp"
 #include "gtamp/solver/cmtg.hpp"
 #include "gtamp/validator/validator.hpp"
 
@@ -17,12 +20,19 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 struct Edge {
   std::shared_ptr<const Cmtg> graph;
+  std::vector<int> excluded;  ///< objects moved by the tail's sequence (the graph omits them)
   Skeleton skeleton;
   double prior = 1.0;
   double value = 0.0;
   int visits = 0;
   int child = -1;       ///< head node once evaluated
   bool closed = false;  ///< nothing more to gain below this edge
+  bool pending = false; ///< being grounded now
+};
+
+/// An edge being grounded, with the path that led to it (for backpropagation).
+struct InFlight {
+  std::vector<int> path_nodes, path_edges;
 };
 
 struct Node {
@@ -36,8 +46,9 @@ int moved_count(const GroundedSequence& s) { return static_cast<int>(objects_mov
 
 class Search {
  public:
-  Search(const Scene& scene, const proto::PredicateTable& predicates, const SearchOptions& options)
-      : scene_(scene), predicates_(predicates), options_(options), start_(Clock::now()) {}
+  Search(const Scene& scene, SearchBackend& backend, const SearchOptions& options)
+      : scene_(scene), backend_(backend), options_(options), start_(Clock::now()),
+        job_deadline_(options.deadline.also_cancelled_by(stop_jobs_)) {}
 
   SearchResult run() {
     nodes_.push_back({std::make_shared<GroundedSequence>(), {}, 0, false});
@@ -50,14 +61,29 @@ class Search {
       return finish();
     }
     while (!options_.deadline.expired()) {
-      if (!iterate()) {
+      // Fill the backend with edges, then take one result.
+      bool spent = false;
+      while (static_cast<int>(in_flight_.size()) < backend_.capacity()) {
+        const Pick pick = dispatch();
+        if (pick == Pick::kBusy) break;
+        if (pick == Pick::kSpent) {
+          spent = true;
+          break;
+        }
+      }
+      if (spent && in_flight_.empty()) {
         result_.exhausted = true;
         break;
       }
+      if (in_flight_.empty()) continue;
+      std::optional<GroundingDone> done = backend_.wait(options_.deadline);
+      if (!done) continue;
+      complete(std::move(*done));
       ++result_.stats.iterations;
       if (options_.progress) options_.progress(result_, false);
       if (result_.found && (options_.stop_at_first || best_is_optimal())) break;
     }
+    stop_jobs_.cancel();
     return finish();
   }
 
@@ -67,18 +93,16 @@ class Search {
   std::pair<int, int> expand(int node, const std::vector<int>& objects) {
     const auto t0 = Clock::now();
     const GroundedSequence& s = *nodes_[node].sequence;
-    auto graph = std::make_shared<const Cmtg>(build_cmtg(scene_, predicates_, objects, objects_moved(s)));
-    SkeletonOptions options;
-    options.max_time_steps = scene_.settings().max_time_steps;
-    options.max_skeletons = scene_.settings().max_skeletons;
-    options.deadline = options_.deadline;
-    const auto skeletons = solve_skeletons(*graph, options);
+    const SkeletonBatch batch = backend_.skeletons(objects, objects_moved(s), options_.deadline);
+    const auto& graph = batch.graph;
+    const auto& skeletons = batch.skeletons;
     result_.stats.mip_seconds += since(t0);
     result_.stats.skeletons_generated += static_cast<int>(skeletons.size());
     std::pair<int, int> best{0, 0};
     for (const auto& sk : skeletons) {
       Edge e;
       e.graph = graph;
+      e.excluded = batch.excluded;
       e.skeleton = sk;
       e.prior = 1.0 / std::max(1, sk.moved_objects());
       edges_.push_back(e);
@@ -93,40 +117,92 @@ class Search {
     return e.value / (e.visits + 1) + scene_.settings().mcts_c * e.prior * std::sqrt(d.visits) / (e.visits + 1);
   }
 
-  /// One selection-expansion-evaluation-backpropagation round; false when the tree is spent.
-  bool iterate() {
-    std::vector<int> path_nodes{0}, path_edges;
-    int node = 0;
-    for (;;) {
-      Node& d = nodes_[node];
-      int best = -1;
-      double best_value = -1e18;
-      for (int e : d.edges)
-        if (!edges_[e].closed && ucb(d, edges_[e]) > best_value) best_value = ucb(d, edges_[e]), best = e;
-      if (best < 0) {  // everything below is spent: close the edge that led here
-        d.terminal = true;
-        if (path_edges.empty()) return false;
-        edges_[path_edges.back()].closed = true;
-        return true;
-      }
-      path_edges.push_back(best);
-      if (edges_[best].child < 0) break;
-      node = edges_[best].child;
-      path_nodes.push_back(node);
+  enum class Pick { kDispatched, kBusy, kSpent };
+
+  /// An edge can be selected when it is open, not being grounded, and either unevaluated or
+  /// leading to a node with something selectable (or to a spent node, to close it).
+  bool selectable(int edge) const {
+    const Edge& e = edges_[edge];
+    if (e.closed || e.pending) return false;
+    if (e.child < 0) return true;
+    bool any_open = false;
+    for (int c : nodes_[e.child].edges) {
+      if (edges_[c].closed) continue;
+      any_open = true;
+      if (selectable(c)) return true;
     }
-    const double reward = evaluate(node, path_edges.back());
-    for (int e : path_edges) edges_[e].value += reward, ++edges_[e].visits;
-    for (int n : path_nodes) ++nodes_[n].visits;
-    return true;
+    return !any_open;
   }
 
-  double evaluate(int tail, int edge_index) {
-    const auto t0 = Clock::now();
-    const std::uint64_t seed = mix_seed(scene_.settings().seed, static_cast<std::uint64_t>(edge_index));
-    GroundingResult g = ground_skeleton(scene_, *edges_[edge_index].graph, edges_[edge_index].skeleton,
-                                        *nodes_[tail].sequence, seed, options_.deadline);
-    result_.stats.grounding_seconds += since(t0);
+  /// Selection down to an unevaluated edge, which is sent to the backend with a virtual
+  /// loss on its path. Spent nodes met on the way close the edge that led to them.
+  Pick dispatch() {
+    for (;;) {
+      std::vector<int> path_nodes{0}, path_edges;
+      int node = 0;
+      bool restart = false;
+      for (;;) {
+        Node& d = nodes_[node];
+        bool any_open = false;
+        int best = -1;
+        double best_value = -1e18;
+        for (int e : d.edges) {
+          if (edges_[e].closed) continue;
+          any_open = true;
+          if (selectable(e) && ucb(d, edges_[e]) > best_value) best_value = ucb(d, edges_[e]), best = e;
+        }
+        if (!any_open) {  // everything below is spent: close the edge that led here
+          d.terminal = true;
+          if (path_edges.empty()) return Pick::kSpent;
+          edges_[path_edges.back()].closed = true;
+          restart = true;
+          break;
+        }
+        if (best < 0) return Pick::kBusy;  // only edges being grounded are left here
+        path_edges.push_back(best);
+        if (edges_[best].child < 0) break;
+        node = edges_[best].child;
+        path_nodes.push_back(node);
+      }
+      if (restart) continue;
+      const int edge = path_edges.back();
+      for (int e : path_edges) ++edges_[e].visits;
+      for (int n : path_nodes) ++nodes_[n].visits;
+      edges_[edge].pending = true;
+      GroundingJob job;
+      job.graph = edges_[edge].graph;
+      job.targets = edges_[edge].graph->targets;
+      job.excluded = edges_[edge].excluded;
+      job.skeleton = edges_[edge].skeleton;
+      job.future = nodes_[path_nodes.back()].sequence;
+      job.seed = mix_seed(scene_.settings().seed, static_cast<std::uint64_t>(edge));
+      in_flight_[edge] = {path_nodes, path_edges};
+      dispatched_at_[edge] = Clock::now();
+      backend_.start(edge, std::move(job), job_deadline_);
+      return Pick::kDispatched;
+    }
+  }
+
+  /// Evaluation result of one edge: the new node, its reward, and backpropagation (the
+  /// visits were counted at dispatch).
+  void complete(GroundingDone done) {
+    const int edge_index = done.ticket;
+    auto it = in_flight_.find(edge_index);
+    if (it == in_flight_.end()) return;  // a duplicate
+    const InFlight path = std::move(it->second);
+    in_flight_.erase(it);
+    edges_[edge_index].pending = false;
+    result_.stats.grounding_seconds += since(dispatched_at_[edge_index]);
     ++result_.stats.groundings;
+    if (!done.error.empty()) {
+      last_error_ = done.error;
+      done.result = GroundingResult{};
+    }
+    const double reward = evaluate(edge_index, std::move(done.result));
+    for (int e : path.path_edges) edges_[e].value += reward;
+  }
+
+  double evaluate(int edge_index, GroundingResult g) {
     const double alpha = scene_.settings().mcts_alpha;
     nodes_.push_back({std::make_shared<GroundedSequence>(std::move(g.sequence)), {}, 0, false});
     const int head = static_cast<int>(nodes_.size()) - 1;
@@ -204,15 +280,21 @@ class Search {
                         std::to_string(st.grounding_complete) + " complete, " +
                         std::to_string(st.plans_rejected_by_validator) + " rejected by the validator)" +
                         (result_.exhausted ? "; every branch was tried" : "; the time budget ran out") +
-                        (last_rejection_.empty() ? "" : "; last rejection: " + last_rejection_);
+                        (last_rejection_.empty() ? "" : "; last rejection: " + last_rejection_) +
+                        (last_error_.empty() ? "" : "; last worker error: " + last_error_);
     }
     return result_;
   }
 
   const Scene& scene_;
-  const proto::PredicateTable& predicates_;
+  SearchBackend& backend_;
   SearchOptions options_;
   Clock::time_point start_;
+  CancelToken stop_jobs_;  ///< cancels the groundings still in flight when the search ends
+  Deadline job_deadline_;
+  std::map<int, InFlight> in_flight_;
+  std::map<int, Clock::time_point> dispatched_at_;
+  std::string last_error_;
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
   std::pair<int, int> root_bound_{0, 0};
@@ -223,7 +305,12 @@ class Search {
 }  // namespace
 
 SearchResult search_plan(const Scene& scene, const proto::PredicateTable& predicates, const SearchOptions& options) {
-  return Search(scene, predicates, options).run();
+  LocalBackend backend(scene, predicates, options.grounding_threads);
+  return search_plan(scene, backend, options);
+}
+
+SearchResult search_plan(const Scene& scene, SearchBackend& backend, const SearchOptions& options) {
+  return Search(scene, backend, options).run();
 }
 
 }  // namespace gtamp

@@ -2,6 +2,7 @@
 /// Deadlines and cancellation for long computations.
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <memory>
 
 namespace gtamp {
@@ -29,16 +30,22 @@ class Deadline {
 
   Deadline(Clock::time_point at, CancelToken token) : at_(at), token_(std::move(token)) {}
 
-  bool expired() const { return token_.cancelled() || Clock::now() >= at_; }
+  bool expired() const { return cancelled() || Clock::now() >= at_; }
+  /// The token (or the extra token) was cancelled.
+  bool cancelled() const { return token_.cancelled() || (extra_ && extra_->cancelled()); }
   /// Seconds left (0 when expired, a large number for never).
   double remaining() const;
   /// The earlier of this deadline and `seconds` from now, with the same token.
   Deadline capped(double seconds) const;
+  /// The same deadline, also expired when `extra` is cancelled (e.g. the jobs of one search);
+  /// replaces an earlier extra token.
+  Deadline also_cancelled_by(CancelToken extra) const;
   const CancelToken& token() const { return token_; }
 
  private:
   Clock::time_point at_;
   CancelToken token_;
+  std::optional<CancelToken> extra_;
 };
 
 }  // namespace gtamp

@@ -32,11 +32,20 @@ struct SearchResult {
 struct SearchOptions {
   Deadline deadline = Deadline::in(60);
   bool stop_at_first = false;  ///< return the first validated plan
+  /// Groundings run at once by the in-process search (threads); 1 is fully deterministic.
+  int grounding_threads = 1;
   /// Called for every improvement of the best plan and about once per iteration.
   std::function<void(const SearchResult& progress, bool improved)> progress;
 };
 
-/// Runs the search for a scene whose predicate table is given.
+class SearchBackend;
+
+/// Runs the search for a scene whose predicate table is given, in this process.
 SearchResult search_plan(const Scene& scene, const proto::PredicateTable& predicates, const SearchOptions& options);
+
+/// Runs the search with skeletons and groundings from `backend`, keeping up to
+/// `backend.capacity()` edges in flight (virtual loss: an edge being grounded counts as
+/// visited with no reward until its result arrives). Throws what the backend throws.
+SearchResult search_plan(const Scene& scene, SearchBackend& backend, const SearchOptions& options);
 
 }  // namespace gtamp
