@@ -22,4 +22,7 @@ class CommandTable {
   std::vector<std::pair<CLI::App*, std::function<int()>>> entries_;
 };
 
+/// The planning service's commands: plan (embedded cluster), submit, status, cancel, workers.
+void add_service_commands(CLI::App& app, CommandTable& commands);
+
 }  // namespace gtamp::cli

@@ -9,7 +9,6 @@
 
 #include "commands.hpp"
 #include "gtamp/core/error.hpp"
-#include "gtamp/master/mcts.hpp"
 #include "gtamp/solver/cmtg.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/problem/scene.hpp"
@@ -78,58 +77,6 @@ int run_cmtg(const std::string& problem_path, const std::vector<std::string>& ob
   return kOk;
 }
 
-int run_plan(const std::string& problem_path, const std::string& plan_out, double budget, bool first, bool quiet) {
-  const gtamp::Scene scene = gtamp::Scene::load(problem_path);
-  const double total = budget > 0 ? budget : scene.settings().time_budget_s;
-  const gtamp::Deadline deadline = gtamp::Deadline::in(total);
-  const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  const auto table = gtamp::compute_predicates(scene, deadline);
-  const double predicate_s = elapsed();
-  if (!quiet) std::fprintf(stderr, "[%7.2fs] predicates computed (%d true instances)\n", predicate_s,
-                           table.reachable_pick_size() + table.reachable_place_size() + table.occludes_pick_size() +
-                               table.occludes_goal_place_size() + table.enable_goal_handover_size());
-  gtamp::SearchOptions options;
-  options.deadline = deadline;
-  options.stop_at_first = first;
-  int last_report = -1;
-  options.progress = [&](const gtamp::SearchResult& r, bool improved) {
-    if (quiet) return;
-    if (improved)
-      std::fprintf(stderr, "[%7.2fs] plan: %d time steps, %d objects moved (validated)\n", elapsed(), r.time_steps,
-                   r.moved_objects);
-    else if (r.stats.iterations / 10 != last_report) {
-      last_report = r.stats.iterations / 10;
-      std::fprintf(stderr, "[%7.2fs] %d iterations, %d skeletons, %d groundings (%d failed, %d partial, %d complete)\n",
-                   elapsed(), r.stats.iterations, r.stats.skeletons_generated, r.stats.groundings,
-                   r.stats.grounding_failures, r.stats.grounding_partial, r.stats.grounding_complete);
-    }
-  };
-  const auto result = gtamp::search_plan(scene, table, options);
-  const double seconds = elapsed();
-  if (!result.found) {
-    std::printf("no plan found for '%s' in %.2f s: %s\n", scene.problem().name().c_str(), seconds, result.message.c_str());
-    return kRejected;
-  }
-  if (!plan_out.empty()) gtamp::write_json_file(plan_out, result.plan);
-  const auto& st = result.stats;
-  std::printf("plan for '%s': %d time steps, %d objects moved; first plan after %.2f s, best after %.2f s, total %.2f s\n",
-              scene.problem().name().c_str(), result.time_steps, result.moved_objects, result.seconds_to_first,
-              result.seconds_to_best, seconds);
-  std::printf("time: predicates %.2f s, MIP %.2f s, grounding %.2f s, validation %.2f s; %d iterations, %d skeletons, "
-              "%d groundings\n",
-              predicate_s, st.mip_seconds, st.grounding_seconds, st.validation_seconds, st.iterations,
-              st.skeletons_generated, st.groundings);
-  for (int i = 0; i < result.plan.steps_size(); ++i) {
-    std::printf("  step %d:", i + 1);
-    for (const auto& a : result.plan.steps(i).actions())
-      std::printf(" %s %s->%s (%s)", a.object().c_str(), a.pick_robot().c_str(), a.place_robot().c_str(),
-                  a.region().c_str());
-    std::printf("\n");
-  }
-  return kOk;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -160,18 +107,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> cmtg_objects;
   cmtg->add_option("--objects", cmtg_objects, "objects to move (default: the goal objects)")->delimiter(',');
 
-  auto* plan_cmd = app.add_subcommand("plan", "Plan a problem (MR-GTAMP) and write a validated plan");
-  plan_cmd->add_option("problem", problem, "problem JSON")->required();
-  std::string plan_out;
-  double budget = 0;
-  bool first = false, quiet = false;
-  plan_cmd->add_option("-o,--output", plan_out, "write the plan JSON here");
-  plan_cmd->add_option("--budget", budget, "time budget in s (default: settings.time_budget_s)");
-  plan_cmd->add_flag("--first", first, "stop at the first validated plan");
-  plan_cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
-
   // Further command groups register here (one line each).
   gtamp::cli::CommandTable commands;
+  gtamp::cli::add_service_commands(app, commands);
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -181,7 +119,6 @@ int main(int argc, char** argv) {
     if (*predicates) return run_predicates(problem, json_out, threads);
     if (*validate) return run_validate(problem, plan, all);
     if (*cmtg) return run_cmtg(problem, cmtg_objects);
-    if (*plan_cmd) return run_plan(problem, plan_out, budget, first, quiet);
   } catch (const gtamp::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kBadInput;

@@ -224,16 +224,28 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
     const std::string f = indexed("robots", i);
     check_unique(robot_names, r.name(), source, f, "a robot");
     robot_names.insert(r.name());
-    if (r.urdf().empty()) throw InputError(source, f + ".urdf", "missing URDF path");
-    fs::path urdf = r.urdf();
-    if (urdf.is_relative()) urdf = fs::path(base_dir) / urdf;
-    if (!fs::exists(urdf)) throw InputError(source, f + ".urdf", "URDF file '" + urdf.string() + "' does not exist");
     const std::string tool = r.tool_link().empty() ? "tool0" : r.tool_link();
-    auto& model = models[{fs::weakly_canonical(urdf).string(), tool}];
-    try {
-      if (!model) model = RobotModel::load(urdf.string(), tool);
-    } catch (const InputError& e) {
-      throw InputError(source, f + ".urdf", e.what());
+    std::shared_ptr<const RobotModel> model;
+    if (!r.urdf_xml().empty()) {  // inlined by a client: `urdf` only names it
+      auto& cached = models[{"xml:" + r.urdf_xml(), tool}];
+      try {
+        if (!cached) cached = RobotModel::from_xml(r.urdf_xml(), r.urdf().empty() ? r.name() + ".urdf" : r.urdf(), tool);
+      } catch (const InputError& e) {
+        throw InputError(source, f + ".urdf_xml", e.what());
+      }
+      model = cached;
+    } else {
+      if (r.urdf().empty()) throw InputError(source, f + ".urdf", "missing URDF path");
+      fs::path urdf = r.urdf();
+      if (urdf.is_relative()) urdf = fs::path(base_dir) / urdf;
+      if (!fs::exists(urdf)) throw InputError(source, f + ".urdf", "URDF file '" + urdf.string() + "' does not exist");
+      auto& cached = models[{fs::weakly_canonical(urdf).string(), tool}];
+      try {
+        if (!cached) cached = RobotModel::load(urdf.string(), tool);
+      } catch (const InputError& e) {
+        throw InputError(source, f + ".urdf", e.what());
+      }
+      model = cached;
     }
     RobotInstance inst;
     inst.name = r.name();

@@ -1,0 +1,4 @@
+// gtamp-master: a thin main over the service library.
+#include "gtamp/service/daemon.hpp"
+
+int main(int argc, char** argv) { return gtamp::service::run_daemon("master", argc, argv); }

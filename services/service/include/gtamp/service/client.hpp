@@ -1,0 +1,55 @@
+#pragma once
+/// A client of the planning service: submits problems to the master, follows their
+/// progress, asks for status, cancels, and lists the workers.
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gtamp.pb.h"
+#include "gtamp/service/dds.hpp"
+
+namespace gtamp::service {
+
+class Client {
+ public:
+  explicit Client(Participant& participant);
+  ~Client();
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+  const std::string& id() const { return id_; }
+
+  /// Waits up to `seconds` until a master is matched both ways; false when none is.
+  bool wait_for_master(double seconds);
+  /// Sends a problem; returns its id. Call wait_for_master first.
+  std::string submit(const proto::SubmitRequest& request);
+  /// The next reply about `problem` (any kind), or nothing after `seconds`.
+  std::optional<Envelope> next_reply(const std::string& problem, double seconds);
+  /// Follows `problem` to its final reply (plan, no_plan, error or cancelled), handing
+  /// progress replies to `on_progress`; nothing when `seconds` pass first.
+  std::optional<Envelope> wait(const std::string& problem, double seconds,
+                               const std::function<void(const Envelope&)>& on_progress = {});
+  /// The master's view of one problem (or all, for ""), or nothing after `seconds`.
+  std::optional<proto::StatusReply> status(const std::string& problem, double seconds);
+  /// Asks the master to cancel; the final "cancelled" reply follows through `wait`.
+  void cancel(const std::string& problem);
+  /// Workers heard from within `seconds` (the latest status of each).
+  std::vector<WorkerStatus> workers(double seconds);
+
+ private:
+  Participant& participant_;
+  std::string id_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Envelope> replies_;
+  Writer<Envelope> submit_, control_;
+  std::unique_ptr<Reader<Envelope>> reader_;
+};
+
+/// True for the replies that end a problem.
+bool is_final(const Envelope& reply);
+
+}  // namespace gtamp::service

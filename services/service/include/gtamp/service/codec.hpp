@@ -1,0 +1,24 @@
+#pragma once
+/// Conversions between the planning core's types and the Protobuf payloads of the service.
+#include "gtamp.pb.h"
+#include "gtamp/grounding/grounding.hpp"
+#include "gtamp/manipulation/manipulator.hpp"
+#include "gtamp/solver/skeleton_mip.hpp"
+
+namespace gtamp::service {
+
+proto::SkeletonMsg skeleton_to_proto(const Skeleton& s);
+/// Throws InputError when an action index is outside `graph`.
+Skeleton skeleton_from_proto(const proto::SkeletonMsg& m, const Cmtg& graph);
+
+/// The grounded sequence of a plan written by `to_plan`. With `m`, each step's swept volume
+/// is rebuilt (robots, carried objects between pick and place, placed objects): what a
+/// grounding worker needs of S_fut. Throws InputError naming an unknown robot, object,
+/// region or grasp.
+GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan, Manipulator* m);
+
+/// Robot URDFs of a problem read from disk into `urdf_xml` (paths relative to
+/// `base_dir`); a file that cannot be read is left as a path for the master to report.
+void inline_urdfs(proto::Problem& problem, const std::string& base_dir);
+
+}  // namespace gtamp::service

@@ -1,0 +1,51 @@
+#pragma once
+/// A worker of the planning service: takes jobs of its kind from its own topic, one at a
+/// time, computes them with the planning core and writes the result; announces itself and
+/// what it is doing every 0.5 s.
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "gtamp/core/deadline.hpp"
+#include "gtamp/service/dds.hpp"
+
+namespace gtamp::service {
+
+class ProblemCache;
+
+class Worker {
+ public:
+  /// `kind` is kPredicates, kSolver or kGrounder; `id` must be unique in the cluster.
+  Worker(Participant& participant, std::string kind, std::string id);
+  ~Worker();  ///< stops: the running job is cancelled, its result is not sent
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+  const std::string& id() const { return id_; }
+
+ private:
+  void loop();
+  void publish_status();
+  Envelope run_job(const Envelope& job, const Deadline& deadline);
+
+  Participant& participant_;
+  std::string kind_, id_;
+  std::unique_ptr<ProblemCache> problems_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Envelope> queue_;
+  std::string current_job_, current_problem_;
+  CancelToken current_cancel_;
+  long jobs_done_ = 0;
+  bool stopping_ = false;
+  Writer<Envelope> results_;
+  Writer<WorkerStatus> status_;
+  std::unique_ptr<Reader<Envelope>> jobs_, cancel_;
+  std::thread thread_;
+};
+
+}  // namespace gtamp::service

@@ -1,0 +1,123 @@
+#include "gtamp/service/client.hpp"
+
+#include <chrono>
+#include <map>
+#include <thread>
+
+#include "gtamp/service/protocol.hpp"
+
+namespace gtamp::service {
+
+using Clock = std::chrono::steady_clock;
+
+bool is_final(const Envelope& r) {
+  return r.kind() == "plan" || r.kind() == "no_plan" || r.kind() == "error" || r.kind() == "cancelled";
+}
+
+Client::Client(Participant& participant)
+    : participant_(participant),
+      id_("client-" + random_id()),
+      submit_(participant, topic::kSubmit, kStream),
+      control_(participant, topic::kControl, kStream) {
+  reader_ = std::make_unique<Reader<Envelope>>(participant, topic::kReplies, kStream, [this](Envelope&& e) {
+    if (e.target() != id_) return;
+    std::lock_guard lock(mutex_);
+    replies_.push_back(std::move(e));
+    changed_.notify_all();
+  });
+}
+
+Client::~Client() { reader_.reset(); }
+
+bool Client::wait_for_master(double seconds) {
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  while (Clock::now() < until) {
+    if (submit_.matched() > 0 && control_.matched() > 0 && reader_->matched() > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+std::string Client::submit(const proto::SubmitRequest& request) {
+  Envelope e;
+  e.problem_id(request.problem().name().substr(0, 24) + "-" + random_id());
+  for (char& c : e.problem_id())
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  e.kind("submit");
+  e.sender(id_);
+  set_payload(e, request.SerializeAsString());
+  submit_.write(e);
+  return e.problem_id();
+}
+
+std::optional<Envelope> Client::next_reply(const std::string& problem, double seconds) {
+  std::unique_lock lock(mutex_);
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  for (;;) {
+    for (auto it = replies_.begin(); it != replies_.end(); ++it)
+      if (it->problem_id() == problem) {
+        Envelope e = std::move(*it);
+        replies_.erase(it);
+        return e;
+      }
+    if (changed_.wait_until(lock, until) == std::cv_status::timeout) return std::nullopt;
+  }
+}
+
+std::optional<Envelope> Client::wait(const std::string& problem, double seconds,
+                                     const std::function<void(const Envelope&)>& on_progress) {
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  for (;;) {
+    const double left = std::chrono::duration<double>(until - Clock::now()).count();
+    if (left <= 0) return std::nullopt;
+    auto r = next_reply(problem, left);
+    if (!r) return std::nullopt;
+    if (is_final(*r)) return r;
+    if (on_progress) on_progress(*r);
+  }
+}
+
+std::optional<proto::StatusReply> Client::status(const std::string& problem, double seconds) {
+  Envelope e;
+  e.problem_id(problem);
+  e.kind("status");
+  e.sender(id_);
+  control_.write(e);
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    for (auto it = replies_.begin(); it != replies_.end(); ++it)
+      if (it->kind() == "status" && it->problem_id() == problem) {
+        proto::StatusReply s;
+        s.ParseFromString(payload(*it));
+        replies_.erase(it);
+        return s;
+      }
+    if (changed_.wait_until(lock, until) == std::cv_status::timeout) return std::nullopt;
+  }
+}
+
+void Client::cancel(const std::string& problem) {
+  Envelope e;
+  e.problem_id(problem);
+  e.kind("cancel");
+  e.sender(id_);
+  control_.write(e);
+}
+
+std::vector<WorkerStatus> Client::workers(double seconds) {
+  std::mutex m;
+  std::map<std::string, WorkerStatus> seen;
+  {
+    Reader<WorkerStatus> reader(participant_, topic::kWorkers, kState, [&](WorkerStatus&& s) {
+      std::lock_guard lock(m);
+      seen[s.worker_id()] = std::move(s);
+    });
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  }
+  std::vector<WorkerStatus> out;
+  for (auto& [id, s] : seen) out.push_back(std::move(s));
+  return out;
+}
+
+}  // namespace gtamp::service

@@ -1,0 +1,23 @@
+#include "gtamp/service/cluster.hpp"
+
+#include <algorithm>
+
+#include "gtamp/service/protocol.hpp"
+
+namespace gtamp::service {
+
+EmbeddedCluster::EmbeddedCluster(const DdsConfig& config, int workers)
+    : participant_(std::make_unique<Participant>(config, "embedded")) {
+  master_ = std::make_unique<Master>(*participant_);
+  const std::string tag = random_id(4);
+  for (const char* kind : {kPredicates, kSolver, kGrounder})
+    for (int i = 0; i < std::max(1, workers); ++i)
+      workers_.push_back(std::make_unique<Worker>(*participant_, kind, std::string(kind) + "-" + tag + "-" + std::to_string(i)));
+}
+
+EmbeddedCluster::~EmbeddedCluster() {
+  workers_.clear();
+  master_.reset();
+}
+
+}  // namespace gtamp::service

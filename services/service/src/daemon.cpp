@@ -1,0 +1,81 @@
+#include "gtamp/service/daemon.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <memory>
+#include <vector>
+
+#include "gtamp/core/error.hpp"
+#include "gtamp/service/master.hpp"
+#include "gtamp/service/protocol.hpp"
+#include "gtamp/service/worker.hpp"
+
+namespace gtamp::service {
+
+int run_daemon(const std::string& role, int argc, char** argv) {
+  // Block the stop signals before any thread starts, so that only sigwait sees them.
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+
+  CLI::App app{"gtamp-" + role + ": a daemon of the gtamp planning service"};
+  DdsConfig config;
+  try {
+    config = config_from_environment();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  int instances = 1;
+  std::string id, level = "info";
+  app.add_option("--domain", config.domain, "DDS domain id (default: $GTAMP_DOMAIN or 0)")->check(CLI::Range(0, 232));
+  app.add_option("--profile", config.profile, "DDS participant profile: loopback or lan (default: $GTAMP_DDS_PROFILE or loopback)")
+      ->check(CLI::IsMember({"loopback", "lan"}));
+  app.add_option("--cluster", config.cluster, "cluster name, a topic prefix (default: $GTAMP_CLUSTER or default)");
+  if (role != "master") {
+    app.add_option("--instances", instances, "workers in this process (each takes one job at a time)")->check(CLI::PositiveNumber);
+    app.add_option("--id", id, "worker id prefix (default: <kind>-<host>-<pid>)");
+  }
+  app.add_option("--log", level, "log level: trace, debug, info, warn, error");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(level));
+  spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [gtamp-" + role + "] [%l] %v");
+
+  try {
+    Participant participant(config, role);
+    std::unique_ptr<Master> master;
+    std::vector<std::unique_ptr<Worker>> workers;
+    if (role == "master") {
+      master = std::make_unique<Master>(participant);
+    } else {
+      if (id.empty()) {
+        char host[128] = {};
+        gethostname(host, sizeof(host) - 1);
+        id = role + "-" + host + "-" + std::to_string(getpid());
+      }
+      for (int i = 0; i < instances; ++i)
+        workers.push_back(std::make_unique<Worker>(participant, role, instances == 1 ? id : id + "-" + std::to_string(i)));
+    }
+    spdlog::info("gtamp-{} serving (domain {}, profile {}, cluster {}); SIGINT or SIGTERM stops", role, config.domain,
+                 config.profile, config.cluster);
+    int sig = 0;
+    sigwait(&stop, &sig);
+    spdlog::info("gtamp-{}: signal {}, stopping", role, sig);
+    workers.clear();
+    master.reset();
+  } catch (const InputError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace gtamp::service

@@ -1,0 +1,179 @@
+#include "gtamp/service/dds.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "gtamp/core/error.hpp"
+
+namespace gtamp::service {
+
+extern const char* const kEmbeddedProfiles;  // deploy/profiles/gtamp.xml, generated at build time
+
+namespace {
+
+/// Fast DDS's own log goes to the "dds" spdlog logger.
+class SpdlogConsumer final : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
+    using K = eprosima::fastdds::dds::Log::Kind;
+    // Fast DDS warns about routine things (e.g. unmatching at shutdown): debug level here.
+    const auto level = entry.kind == K::Error ? spdlog::level::warn : spdlog::level::debug;
+    spdlog::log(level, "[dds {}] {}", entry.context.category ? entry.context.category : "", entry.message);
+  }
+};
+
+void load_profiles_once() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using eprosima::fastdds::dds::Log;
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<SpdlogConsumer>());
+    Log::SetVerbosity(Log::Kind::Warning);
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    std::string xml = kEmbeddedProfiles;
+    if (const char* path = std::getenv("GTAMP_DDS_PROFILES")) {
+      std::ifstream in(path);
+      if (!in) throw InputError(path, "GTAMP_DDS_PROFILES", "cannot read the profiles file");
+      std::stringstream ss;
+      ss << in.rdbuf();
+      xml = ss.str();
+    }
+    if (factory->load_XML_profiles_string(xml.c_str(), xml.size()) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("Fast DDS refused the XML profiles");
+  });
+}
+
+int parse_int(const char* text, const char* name) {
+  char* end = nullptr;
+  const long v = std::strtol(text, &end, 10);
+  if (!end || *end || v < 0 || v > 232) throw InputError(name, "value", std::string("'") + text + "' is not a domain id 0..232");
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+DdsConfig config_from_environment() {
+  DdsConfig c;
+  if (const char* d = std::getenv("GTAMP_DOMAIN")) c.domain = parse_int(d, "GTAMP_DOMAIN");
+  if (const char* p = std::getenv("GTAMP_DDS_PROFILE")) c.profile = p;
+  if (const char* k = std::getenv("GTAMP_CLUSTER")) c.cluster = k;
+  return c;
+}
+
+Participant::Participant(const DdsConfig& config, const std::string& role) : config_(config) {
+  load_profiles_once();
+  if (config.domain < 0 || config.domain > 232)
+    throw InputError("dds", "domain", std::to_string(config.domain) + " is not a domain id 0..232");
+  if (config.profile != "loopback" && config.profile != "lan")
+    throw InputError("dds", "profile", "'" + config.profile + "' is not a profile (loopback, lan)");
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant_with_profile(config.domain, "gtamp_" + config.profile);
+  if (!participant_)
+    throw std::runtime_error("Fast DDS refused a participant for " + role + " on domain " + std::to_string(config.domain));
+  fdds::TypeSupport(new gtamp::dds::EnvelopePubSubType()).register_type(participant_);
+  fdds::TypeSupport(new gtamp::dds::WorkerStatusPubSubType()).register_type(participant_);
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw std::runtime_error("Fast DDS refused a publisher or subscriber");
+}
+
+Participant::~Participant() {
+  if (!participant_) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::topic(const std::string& name, bool status) {
+  std::lock_guard lock(mutex_);
+  const std::string full = "gtamp/" + config_.cluster + "/" + name;
+  auto& t = topics_[full];
+  if (!t) {
+    t = participant_->create_topic(full, status ? "gtamp::dds::WorkerStatus" : "gtamp::dds::Envelope",
+                                   fdds::TOPIC_QOS_DEFAULT);
+    if (!t) throw std::runtime_error("Fast DDS refused the topic " + full);
+  }
+  return t;
+}
+
+template <class T>
+Writer<T>::Writer(Participant& p, const std::string& topic, const char* profile) : participant_(p) {
+  writer_ = p.publisher()->create_datawriter_with_profile(p.topic(topic, std::is_same_v<T, WorkerStatus>), profile);
+  if (!writer_) throw std::runtime_error("Fast DDS refused a writer on " + topic);
+}
+
+template <class T>
+Writer<T>::~Writer() {
+  participant_.publisher()->delete_datawriter(writer_);
+}
+
+template <class T>
+bool Writer<T>::write(const T& sample) {
+  std::lock_guard lock(mutex_);
+  return writer_->write(const_cast<T*>(&sample));
+}
+
+template <class T>
+int Writer<T>::matched() const {
+  fdds::PublicationMatchedStatus s;
+  writer_->get_publication_matched_status(s);
+  return s.current_count;
+}
+
+template <class T>
+void Writer<T>::unregister(const T& key_sample) {
+  std::lock_guard lock(mutex_);
+  writer_->unregister_instance(const_cast<T*>(&key_sample), fdds::HANDLE_NIL);
+}
+
+template <class T>
+Reader<T>::Reader(Participant& p, const std::string& topic, const char* profile, std::function<void(T&&)> on_sample)
+    : participant_(p), on_sample_(std::move(on_sample)) {
+  reader_ = p.subscriber()->create_datareader_with_profile(p.topic(topic, std::is_same_v<T, WorkerStatus>), profile,
+                                                           this);
+  if (!reader_) throw std::runtime_error("Fast DDS refused a reader on " + topic);
+}
+
+template <class T>
+Reader<T>::~Reader() {
+  reader_->set_listener(nullptr);
+  participant_.subscriber()->delete_datareader(reader_);
+}
+
+template <class T>
+int Reader<T>::matched() const {
+  fdds::SubscriptionMatchedStatus s;
+  reader_->get_subscription_matched_status(s);
+  return s.current_count;
+}
+
+template <class T>
+void Reader<T>::on_data_available(fdds::DataReader* reader) {
+  T sample;
+  fdds::SampleInfo info;
+  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    try {
+      on_sample_(std::move(sample));
+    } catch (const std::exception& e) {  // a handler must never take the DDS thread down
+      spdlog::error("dds: dropped a sample on {}: {}", reader->get_topicdescription()->get_name(), e.what());
+    }
+    sample = T();
+  }
+}
+
+template class Writer<Envelope>;
+template class Writer<WorkerStatus>;
+template class Reader<Envelope>;
+template class Reader<WorkerStatus>;
+
+void set_payload(Envelope& e, const std::string& bytes) { e.payload().assign(bytes.begin(), bytes.end()); }
+
+std::string payload(const Envelope& e) { return std::string(e.payload().begin(), e.payload().end()); }
+
+}  // namespace gtamp::service

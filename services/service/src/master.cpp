@@ -1,0 +1,648 @@
+#include "gtamp/service/master.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "gtamp/core/error.hpp"
+#include "gtamp/master/backend.hpp"
+#include "gtamp/master/mcts.hpp"
+#include "gtamp/predicates/predicates.hpp"
+#include "gtamp/service/codec.hpp"
+#include "gtamp/service/protocol.hpp"
+
+namespace gtamp::service {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// What a job came to: `ok` with the result payload, or the error of its last attempt.
+struct JobOutcome {
+  bool ok = false;
+  std::string payload, error;
+};
+using JobCallback = std::function<void(JobOutcome)>;
+
+/// Sends jobs to idle workers of the right kind, re-sends the jobs of a worker that went
+/// silent, retries failed jobs up to kMaxAttempts, and counts each result once.
+class Dispatcher {
+ public:
+  explicit Dispatcher(Participant& p)
+      : participant_(p),
+        cancel_(p, topic::kCancel, kStream),
+        results_(p, topic::kResults, kStream, [this](Envelope&& e) { on_result(std::move(e)); }),
+        status_(p, topic::kWorkers, kState, [this](WorkerStatus&& s) { on_status(std::move(s)); }),
+        thread_([this] { loop(); }) {}
+
+  ~Dispatcher() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+
+  /// Queues a job; `done` is called once, on another thread.
+  std::string add(const std::string& kind, const std::string& problem, std::string payload, JobCallback done) {
+    const std::string id = kind + "-" + random_id(12);
+    std::lock_guard lock(mutex_);
+    Job& j = jobs_[id];
+    j.kind = kind;
+    j.problem = problem;
+    j.payload = std::move(payload);
+    j.done = std::move(done);
+    queue_.push_back(id);
+    changed_.notify_all();
+    return id;
+  }
+
+  /// Drops the jobs of a problem (or one job); their callbacks get "cancelled".
+  void cancel(const std::string& problem, const std::string& job = "") {
+    std::vector<JobCallback> calls;
+    {
+      std::lock_guard lock(mutex_);
+      for (auto it = jobs_.begin(); it != jobs_.end();) {
+        if ((job.empty() && it->second.problem == problem) || it->first == job) {
+          if (!it->second.worker.empty()) workers_[it->second.worker].jobs.erase(it->first);
+          calls.push_back(std::move(it->second.done));
+          std::erase(queue_, it->first);
+          it = jobs_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+    }
+    Envelope e;
+    e.problem_id(job.empty() ? problem : "");
+    e.job_id(job);
+    e.kind("cancel");
+    cancel_.write(e);
+    for (auto& c : calls) c({false, "", "cancelled"});
+  }
+
+  int live_workers(const std::string& kind) {
+    std::lock_guard lock(mutex_);
+    int n = 0;
+    for (const auto& [id, w] : workers_)
+      if (w.kind == kind && w.writer) ++n;
+    return n;
+  }
+
+ private:
+  struct Job {
+    std::string kind, problem, payload, worker;
+    int attempts = 0;
+    std::string last_error;
+    JobCallback done;
+  };
+  struct WorkerInfo {
+    std::string kind;
+    Clock::time_point last_seen;
+    int capacity = 1;
+    std::set<std::string> jobs;
+    std::shared_ptr<Writer<Envelope>> writer;  ///< made on the dispatcher's thread
+  };
+
+  void on_status(WorkerStatus&& s) {
+    std::lock_guard lock(mutex_);
+    WorkerInfo& w = workers_[s.worker_id()];
+    if (w.kind.empty()) spdlog::info("master: worker {} ({}) on {} pid {} joined", s.worker_id(), s.kind(), s.host(), s.pid());
+    w.kind = s.kind();
+    w.capacity = std::max(1, static_cast<int>(s.capacity()));
+    w.last_seen = Clock::now();
+    changed_.notify_all();
+  }
+
+  void on_result(Envelope&& e) {
+    JobCallback call;
+    JobOutcome outcome;
+    {
+      std::lock_guard lock(mutex_);
+      auto it = jobs_.find(e.job_id());
+      if (it == jobs_.end()) return;                   // a duplicate, or a cancelled job
+      if (it->second.worker != e.sender()) return;     // an earlier attempt's late result
+      Job& j = it->second;
+      workers_[j.worker].jobs.erase(e.job_id());
+      if (e.status() != "ok") {
+        j.last_error = e.message();
+        j.worker.clear();
+        if (j.attempts < kMaxAttempts) {
+          spdlog::warn("master: job {} failed on {} (attempt {}): {}; retrying", e.job_id(), e.sender(), j.attempts,
+                       e.message());
+          queue_.push_front(e.job_id());
+          changed_.notify_all();
+          return;
+        }
+        outcome = {false, "", "failed " + std::to_string(j.attempts) + " times, last on " + e.sender() + ": " + e.message()};
+      } else {
+        outcome = {true, payload(e), ""};
+      }
+      call = std::move(j.done);
+      jobs_.erase(it);
+      changed_.notify_all();
+    }
+    call(std::move(outcome));
+  }
+
+  /// DDS calls are made without mutex_ held: intra-process delivery runs listeners (which
+  /// take mutex_) on the writing thread.
+  void loop() {
+    for (;;) {
+      std::vector<std::string> need_writer;
+      std::map<std::string, std::shared_ptr<Writer<Envelope>>> writers;
+      {
+        std::unique_lock lock(mutex_);
+        changed_.wait_for(lock, std::chrono::milliseconds(50));
+        if (stopping_) return;
+        // Workers that went silent: their jobs go back to the front of the queue.
+        for (auto it = workers_.begin(); it != workers_.end();) {
+          if (since(it->second.last_seen) <= kWorkerTimeoutS) {
+            if (!it->second.writer) need_writer.push_back(it->first);
+            else writers[it->first] = it->second.writer;
+            ++it;
+            continue;
+          }
+          spdlog::warn("master: worker {} gone (no status for {:.1f} s); re-sending its {} jobs", it->first,
+                       since(it->second.last_seen), it->second.jobs.size());
+          for (const auto& id : it->second.jobs) {
+            auto j = jobs_.find(id);
+            if (j == jobs_.end()) continue;
+            j->second.worker.clear();
+            j->second.last_error = "worker " + it->first + " went away";
+            queue_.push_front(id);
+          }
+          it = workers_.erase(it);
+        }
+      }
+      for (const auto& id : need_writer) {
+        auto w = std::make_shared<Writer<Envelope>>(participant_, topic::jobs(id), kStream);
+        std::lock_guard lock(mutex_);
+        if (auto it = workers_.find(id); it != workers_.end()) it->second.writer = w;
+      }
+      std::set<std::string> matched;
+      for (const auto& [id, w] : writers)
+        if (w->matched() > 0) matched.insert(id);
+
+      std::vector<std::pair<JobCallback, JobOutcome>> calls;
+      std::vector<std::pair<std::shared_ptr<Writer<Envelope>>, Envelope>> sends;
+      {
+        std::lock_guard lock(mutex_);
+        // Idle, matched workers take queued jobs.
+        for (auto q = queue_.begin(); q != queue_.end();) {
+          auto j = jobs_.find(*q);
+          if (j == jobs_.end()) {
+            q = queue_.erase(q);
+            continue;
+          }
+          Job& job = j->second;
+          if (job.attempts >= kMaxAttempts) {
+            calls.push_back({std::move(job.done), {false, "", "gave up after " + std::to_string(job.attempts) +
+                                                                 " attempts: " + job.last_error}});
+            jobs_.erase(j);
+            q = queue_.erase(q);
+            continue;
+          }
+          WorkerInfo* best = nullptr;
+          std::string best_id;
+          for (auto& [id, w] : workers_)
+            if (job_kind_of(w.kind) == job.kind && w.writer && matched.count(id) &&
+                static_cast<int>(w.jobs.size()) < w.capacity && (!best || w.jobs.size() < best->jobs.size()))
+              best = &w, best_id = id;
+          if (!best) {
+            ++q;
+            continue;
+          }
+          ++job.attempts;
+          job.worker = best_id;
+          best->jobs.insert(*q);
+          Envelope e;
+          e.problem_id(job.problem);
+          e.job_id(*q);
+          e.kind(job.kind);
+          e.target(best_id);
+          e.attempt(job.attempts);
+          set_payload(e, job.payload);
+          sends.emplace_back(best->writer, std::move(e));
+          q = queue_.erase(q);
+        }
+      }
+      for (auto& [w, e] : sends)
+        if (!w->write(e)) spdlog::warn("master: sending job {} to {} failed", e.job_id(), e.target());
+      for (auto& [call, outcome] : calls) call(std::move(outcome));
+    }
+  }
+
+  Participant& participant_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<std::string, Job> jobs_;
+  std::deque<std::string> queue_;
+  std::map<std::string, WorkerInfo> workers_;
+  bool stopping_ = false;
+  Writer<Envelope> cancel_;
+  Reader<Envelope> results_;
+  Reader<WorkerStatus> status_;
+  std::thread thread_;
+};
+
+/// Waits for one job's outcome.
+class JobWait : public std::enable_shared_from_this<JobWait> {
+ public:
+  /// The callback keeps this alive until it runs.
+  JobCallback callback() {
+    return [self = shared_from_this()](JobOutcome o) {
+      std::lock_guard lock(self->mutex_);
+      self->outcome_ = std::move(o);
+      self->changed_.notify_all();
+    };
+  }
+  std::optional<JobOutcome> get(const Deadline& deadline) {
+    std::unique_lock lock(mutex_);
+    while (!outcome_ && !deadline.expired()) changed_.wait_for(lock, std::chrono::milliseconds(20));
+    return outcome_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<JobOutcome> outcome_;
+};
+
+/// The search's port onto the workers: skeletons from solver workers, groundings on
+/// grounding workers (one in flight per live grounder).
+class DdsBackend final : public SearchBackend {
+ public:
+  DdsBackend(Dispatcher& d, std::string problem, const Scene& scene, const proto::PredicateTable& table)
+      : dispatcher_(d), problem_(std::move(problem)), scene_(scene), table_(table) {}
+  ~DdsBackend() override {
+    std::vector<std::string> open;
+    {
+      std::lock_guard lock(shared_->mutex);
+      for (const auto& [ticket, job] : shared_->tickets) open.push_back(job);
+    }
+    for (const auto& job : open) dispatcher_.cancel(problem_, job);
+  }
+
+  SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
+                          const Deadline& deadline) override {
+    proto::SkeletonJob job;
+    job.mutable_targets()->Add(targets.begin(), targets.end());
+    job.mutable_excluded()->Add(excluded.begin(), excluded.end());
+    job.set_budget_s(deadline.remaining());
+    auto wait = std::make_shared<JobWait>();
+    const std::string id = dispatcher_.add("skeletons", problem_, job.SerializeAsString(), wait->callback());
+    SkeletonBatch batch;
+    batch.graph = std::make_shared<const Cmtg>(build_cmtg(scene_, table_, targets, excluded));
+    batch.excluded = excluded;
+    const auto outcome = wait->get(deadline);
+    if (!outcome) {
+      dispatcher_.cancel(problem_, id);
+      return batch;
+    }
+    if (!outcome->ok) {
+      if (deadline.expired()) return batch;
+      throw std::runtime_error("skeleton job " + id + " " + outcome->error);
+    }
+    proto::SkeletonReply reply;
+    if (!reply.ParseFromString(outcome->payload)) throw std::runtime_error("skeleton job " + id + ": reply does not parse");
+    for (const auto& s : reply.skeletons()) {
+      Skeleton sk = skeleton_from_proto(s, *batch.graph);
+      if (const std::string why = check_skeleton(*batch.graph, sk); !why.empty())
+        throw std::runtime_error("skeleton job " + id + " returned an invalid skeleton: " + why);
+      batch.skeletons.push_back(std::move(sk));
+    }
+    return batch;
+  }
+
+  int capacity() const override { return std::max(1, dispatcher_.live_workers(kGrounder)); }
+
+  void start(int ticket, GroundingJob job, const Deadline& deadline) override {
+    proto::GroundJob g;
+    g.mutable_targets()->Add(job.targets.begin(), job.targets.end());
+    g.mutable_excluded()->Add(job.excluded.begin(), job.excluded.end());
+    *g.mutable_skeleton() = skeleton_to_proto(job.skeleton);
+    *g.mutable_future() = to_plan(scene_, *job.future);
+    g.set_seed(job.seed);
+    g.set_budget_s(deadline.remaining());
+    std::lock_guard lock(shared_->mutex);
+    shared_->tickets[ticket] =
+        dispatcher_.add("ground", problem_, g.SerializeAsString(), [shared = shared_, ticket](JobOutcome o) {
+          std::lock_guard inner(shared->mutex);
+          shared->tickets.erase(ticket);
+          shared->done.emplace_back(ticket, std::move(o));
+          shared->changed.notify_all();
+        });
+  }
+
+  std::optional<GroundingDone> wait(const Deadline& deadline) override {
+    std::unique_lock lock(shared_->mutex);
+    while (shared_->done.empty()) {
+      if (deadline.expired()) return std::nullopt;
+      shared_->changed.wait_for(lock, std::chrono::milliseconds(20));
+    }
+    auto [ticket, outcome] = std::move(shared_->done.front());
+    shared_->done.pop_front();
+    lock.unlock();
+    GroundingDone d;
+    d.ticket = ticket;
+    if (!outcome.ok) {
+      if (deadline.expired() || outcome.error == "cancelled") {
+        d.error = outcome.error;
+        return d;
+      }
+      throw std::runtime_error("grounding job " + outcome.error);
+    }
+    proto::GroundReply reply;
+    if (!reply.ParseFromString(outcome.payload)) throw std::runtime_error("a grounding reply does not parse");
+    d.result.outcome = reply.outcome() == proto::GroundReply::COMPLETE  ? GroundingResult::Outcome::kComplete
+                       : reply.outcome() == proto::GroundReply::PARTIAL ? GroundingResult::Outcome::kPartial
+                                                                        : GroundingResult::Outcome::kFailure;
+    d.result.sequence = sequence_from_plan(scene_, reply.sequence(), nullptr);
+    d.result.to_relocate.assign(reply.to_relocate().begin(), reply.to_relocate().end());
+    d.result.reason = reply.reason();
+    d.result.steps_grounded = reply.steps_grounded();
+    return d;
+  }
+
+ private:
+  Dispatcher& dispatcher_;
+  std::string problem_;
+  const Scene& scene_;
+  const proto::PredicateTable& table_;
+  /// Shared with the job callbacks, which may run after the backend is gone.
+  struct Shared {
+    std::mutex mutex;
+    std::condition_variable changed;
+    std::map<int, std::string> tickets;
+    std::deque<std::pair<int, JobOutcome>> done;
+  };
+  std::shared_ptr<Shared> shared_ = std::make_shared<Shared>();
+};
+
+void fill_report(proto::SearchReport& r, const SearchResult& s, double elapsed, double predicate_s) {
+  r.set_elapsed_s(elapsed);
+  r.set_iterations(s.stats.iterations);
+  r.set_skeletons(s.stats.skeletons_generated);
+  r.set_groundings(s.stats.groundings);
+  r.set_grounding_failures(s.stats.grounding_failures);
+  r.set_grounding_partial(s.stats.grounding_partial);
+  r.set_grounding_complete(s.stats.grounding_complete);
+  r.set_found(s.found);
+  r.set_time_steps(s.time_steps);
+  r.set_moved_objects(s.moved_objects);
+  r.set_seconds_to_first(s.seconds_to_first);
+  r.set_seconds_to_best(s.seconds_to_best);
+  r.set_predicate_seconds(predicate_s);
+  r.set_mip_seconds(s.stats.mip_seconds);
+  r.set_grounding_seconds(s.stats.grounding_seconds);
+}
+
+}  // namespace
+
+class Master::Impl {
+ public:
+  explicit Impl(Participant& p)
+      : participant_(p),
+        dispatcher_(p),
+        replies_(p, topic::kReplies, kStream),
+        problems_(p, topic::kProblems, kState),
+        submit_(p, topic::kSubmit, kStream, [this](Envelope&& e) { on_submit(std::move(e)); }),
+        control_(p, topic::kControl, kStream, [this](Envelope&& e) { on_control(std::move(e)); }) {}
+
+  ~Impl() {
+    std::map<std::string, std::shared_ptr<Run>> runs;
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+      runs = runs_;
+    }
+    for (auto& [id, run] : runs) run->cancel.cancel();
+    for (auto& [id, run] : runs)
+      if (run->thread.joinable()) run->thread.join();
+  }
+
+ private:
+  struct Run {
+    std::string id, client, name;
+    CancelToken cancel;
+    Clock::time_point start = Clock::now();
+    std::string state = "queued", message;
+    int best_steps = 0;
+    double finished_after = -1;
+    std::thread thread;
+  };
+
+  void reply(const std::string& problem, const std::string& client, const std::string& kind,
+             const std::string& status, const std::string& message, const std::string& bytes = "") {
+    Envelope e;
+    e.problem_id(problem);
+    e.kind(kind);
+    e.status(status);
+    e.sender("master");
+    e.target(client);
+    e.message(message);
+    set_payload(e, bytes);
+    replies_.write(e);
+  }
+
+  void on_submit(Envelope&& e) {
+    std::lock_guard lock(mutex_);
+    if (stopping_ || runs_.count(e.problem_id())) return;  // a re-sent submission counts once
+    auto run = std::make_shared<Run>();
+    run->id = e.problem_id();
+    run->client = e.sender();
+    runs_[run->id] = run;
+    // Keep the last finished runs for `status`.
+    std::vector<std::string> finished;
+    for (const auto& [id, r] : runs_)
+      if (r->finished_after >= 0) finished.push_back(id);
+    if (finished.size() > 100) {
+      std::sort(finished.begin(), finished.end(), [&](const auto& a, const auto& b) { return runs_[a]->start < runs_[b]->start; });
+      for (std::size_t i = 0; i + 100 < finished.size(); ++i) {
+        if (runs_[finished[i]]->thread.joinable()) runs_[finished[i]]->thread.join();
+        runs_.erase(finished[i]);
+      }
+    }
+    run->thread = std::thread([this, run, bytes = payload(e)] { serve(*run, bytes); });
+  }
+
+  void on_control(Envelope&& e) {
+    if (e.kind() == "cancel") {
+      std::shared_ptr<Run> run;
+      {
+        std::lock_guard lock(mutex_);
+        auto it = runs_.find(e.problem_id());
+        if (it != runs_.end()) run = it->second;
+      }
+      if (!run) {
+        reply(e.problem_id(), e.sender(), "error", "unknown_problem", "no problem with id '" + e.problem_id() + "'");
+        return;
+      }
+      run->cancel.cancel();
+      dispatcher_.cancel(run->id);
+      return;
+    }
+    if (e.kind() == "status") {
+      proto::StatusReply status;
+      {
+        std::lock_guard lock(mutex_);
+        for (const auto& [id, r] : runs_) {
+          if (!e.problem_id().empty() && id != e.problem_id()) continue;
+          auto* s = status.add_problems();
+          s->set_problem_id(id);
+          s->set_name(r->name);
+          s->set_client(r->client);
+          s->set_state(r->state);
+          s->set_elapsed_s(r->finished_after >= 0 ? r->finished_after : since(r->start));
+          s->set_best_time_steps(r->best_steps);
+          s->set_message(r->message);
+        }
+      }
+      reply(e.problem_id(), e.sender(), "status", "ok", "", status.SerializeAsString());
+    }
+  }
+
+  void set_state(Run& run, const std::string& state, const std::string& message = "") {
+    std::lock_guard lock(mutex_);
+    run.state = state;
+    run.message = message;
+    if (state == "done" || state == "failed" || state == "cancelled") run.finished_after = since(run.start);
+  }
+
+  void publish_bundle(const std::string& id, const proto::Problem& problem, const proto::PredicateTable* table) {
+    proto::ProblemBundle bundle;
+    *bundle.mutable_problem() = problem;
+    if (table) {
+      *bundle.mutable_predicates() = *table;
+      bundle.set_predicates_known(true);
+    }
+    Envelope e;
+    e.problem_id(id);
+    e.kind("problem");
+    set_payload(e, bundle.SerializeAsString());
+    problems_.write(e);
+  }
+
+  void serve(Run& run, const std::string& bytes) {
+    reply(run.id, run.client, "accepted", "ok", "");
+    proto::SubmitRequest request;
+    if (!request.ParseFromString(bytes)) {
+      set_state(run, "failed", "the submission does not parse");
+      reply(run.id, run.client, "error", "bad_input", "the submission does not parse as a SubmitRequest");
+      return;
+    }
+    run.name = request.problem().name();
+    std::unique_ptr<Scene> scene;
+    try {
+      scene = std::make_unique<Scene>(Scene::from_proto(request.problem(), "problem '" + run.name + "'", "."));
+    } catch (const std::exception& ex) {
+      set_state(run, "failed", ex.what());
+      reply(run.id, run.client, "error", "bad_input", ex.what());
+      return;
+    }
+    const double budget = request.budget_s() > 0 ? request.budget_s() : scene->settings().time_budget_s;
+    const Deadline deadline = Deadline::in(budget, run.cancel);
+    try {
+      publish_bundle(run.id, request.problem(), nullptr);
+      set_state(run, "predicates");
+      // One predicate job per robot, spread over the predicate workers.
+      const std::size_t n = scene->robots().size();
+      std::vector<std::shared_ptr<JobWait>> waits;
+      for (std::size_t r = 0; r < n; ++r) {
+        proto::PredicateJob job;
+        job.set_robot(scene->robots()[r].name);
+        job.set_budget_s(deadline.remaining());
+        waits.push_back(std::make_shared<JobWait>());
+        dispatcher_.add("predicates", run.id, job.SerializeAsString(), waits.back()->callback());
+      }
+      std::vector<proto::PredicateTable> tables(n);
+      for (std::size_t r = 0; r < n; ++r) {
+        const auto outcome = waits[r]->get(deadline);
+        if (run.cancel.cancelled()) return finish_cancelled(run);
+        if (!outcome) throw std::runtime_error("the time budget ran out while computing predicates");
+        if (!outcome->ok) throw std::runtime_error("predicates of robot " + scene->robots()[r].name + ": " + outcome->error);
+        if (!tables[r].ParseFromString(outcome->payload)) throw std::runtime_error("a predicate table does not parse");
+      }
+      const proto::PredicateTable table = merge_predicates(*scene, tables);
+      const double predicate_s = since(run.start);
+      publish_bundle(run.id, request.problem(), &table);
+      set_state(run, "search");
+      reply(run.id, run.client, "progress", "predicates", "predicates computed");
+
+      SearchResult result;
+      {
+        DdsBackend backend(dispatcher_, run.id, *scene, table);
+        SearchOptions options;
+        options.deadline = deadline;
+        options.stop_at_first = request.first();
+        auto last = Clock::now() - std::chrono::seconds(1);
+        options.progress = [&](const SearchResult& r, bool improved) {
+          if (!improved && since(last) < 0.5) return;
+          last = Clock::now();
+          if (improved) {
+            std::lock_guard lock(mutex_);
+            run.best_steps = r.time_steps;
+          }
+          proto::SearchReport report;
+          fill_report(report, r, since(run.start), predicate_s);
+          report.set_phase("search");
+          reply(run.id, run.client, "progress", improved ? "improved" : "searching", "", report.SerializeAsString());
+        };
+        result = search_plan(*scene, backend, options);
+      }
+      if (run.cancel.cancelled()) return finish_cancelled(run);
+      proto::SearchReport report;
+      fill_report(report, result, since(run.start), predicate_s);
+      report.set_phase("done");
+      if (result.found) {
+        *report.mutable_plan() = result.plan;
+        set_state(run, "done");
+        reply(run.id, run.client, "plan", "ok", "", report.SerializeAsString());
+      } else {
+        set_state(run, "done", result.message);
+        reply(run.id, run.client, "no_plan", "no_plan", result.message, report.SerializeAsString());
+      }
+    } catch (const std::exception& ex) {
+      if (run.cancel.cancelled()) return finish_cancelled(run);
+      spdlog::error("master: problem {} failed: {}", run.id, ex.what());
+      set_state(run, "failed", ex.what());
+      dispatcher_.cancel(run.id);
+      reply(run.id, run.client, "error", "failed", ex.what());
+    }
+    Envelope key;
+    key.problem_id(run.id);
+    problems_.unregister(key);
+  }
+
+  void finish_cancelled(Run& run) {
+    dispatcher_.cancel(run.id);
+    set_state(run, "cancelled");
+    reply(run.id, run.client, "cancelled", "cancelled", "cancelled by a client");
+  }
+
+  Participant& participant_;
+  Dispatcher dispatcher_;
+  Writer<Envelope> replies_, problems_;
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<Run>> runs_;
+  bool stopping_ = false;
+  Reader<Envelope> submit_, control_;
+};
+
+Master::Master(Participant& participant) : impl_(std::make_unique<Impl>(participant)) {
+  spdlog::info("master up on domain {} cluster {}", participant.config().domain, participant.config().cluster);
+}
+
+Master::~Master() = default;
+
+}  // namespace gtamp::service

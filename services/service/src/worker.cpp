@@ -1,0 +1,266 @@
+#include "gtamp/service/worker.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <random>
+
+#include "gtamp/core/error.hpp"
+#include "gtamp/master/backend.hpp"
+#include "gtamp/predicates/predicates.hpp"
+#include "gtamp/service/codec.hpp"
+#include "gtamp/service/protocol.hpp"
+
+namespace gtamp::service {
+
+std::string random_id(int chars) {
+  static thread_local std::mt19937_64 rng{std::random_device{}() ^
+                                          static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count())};
+  static const char* hex = "0123456789abcdef";
+  std::string s;
+  for (int i = 0; i < chars; ++i) s += hex[rng() % 16];
+  return s;
+}
+
+/// The problems published by masters, as scenes, by problem id (the last few).
+class ProblemCache {
+ public:
+  struct Entry {
+    std::shared_ptr<const Scene> scene;
+    proto::PredicateTable predicates;
+    bool has_predicates = false;
+    std::string error;  ///< the problem does not load
+  };
+
+  explicit ProblemCache(Participant& p)
+      : reader_(p, topic::kProblems, kState, [this](Envelope&& e) { add(std::move(e)); }) {}
+
+  /// Waits up to `seconds` for the problem (and, when asked, its predicate table).
+  std::optional<Entry> get(const std::string& id, bool need_predicates, double seconds) {
+    std::unique_lock lock(mutex_);
+    changed_.wait_for(lock, std::chrono::duration<double>(seconds), [&] {
+      auto it = entries_.find(id);
+      return it != entries_.end() && (!need_predicates || it->second.has_predicates || !it->second.error.empty());
+    });
+    auto it = entries_.find(id);
+    if (it == entries_.end()) return std::nullopt;
+    return it->second;
+  }
+
+ private:
+  void add(Envelope&& e) {
+    proto::ProblemBundle bundle;
+    Entry entry;
+    if (!bundle.ParseFromString(payload(e))) {
+      entry.error = "the problem bundle does not parse";
+    } else {
+      try {
+        entry.scene = std::make_shared<const Scene>(Scene::from_proto(bundle.problem(), "problem " + e.problem_id(), "."));
+        entry.predicates = bundle.predicates();
+        entry.has_predicates = bundle.predicates_known();
+      } catch (const std::exception& ex) {
+        entry.error = ex.what();
+      }
+    }
+    std::lock_guard lock(mutex_);
+    entries_[e.problem_id()] = std::move(entry);
+    order_.push_back(e.problem_id());
+    while (order_.size() > 64) {  // keep the last problems; an id may appear more than once
+      const std::string old = order_.front();
+      order_.pop_front();
+      if (std::find(order_.begin(), order_.end(), old) == order_.end()) entries_.erase(old);
+    }
+    changed_.notify_all();
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<std::string, Entry> entries_;
+  std::deque<std::string> order_;
+  Reader<Envelope> reader_;
+};
+
+Worker::Worker(Participant& participant, std::string kind, std::string id)
+    : participant_(participant),
+      kind_(std::move(kind)),
+      id_(std::move(id)),
+      problems_(std::make_unique<ProblemCache>(participant)),
+      results_(participant, topic::kResults, kStream),
+      status_(participant, topic::kWorkers, kState) {
+  jobs_ = std::make_unique<Reader<Envelope>>(participant, topic::jobs(id_), kStream, [this](Envelope&& e) {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(std::move(e));
+    changed_.notify_all();
+  });
+  cancel_ = std::make_unique<Reader<Envelope>>(participant, topic::kCancel, kStream, [this](Envelope&& e) {
+    std::lock_guard lock(mutex_);
+    std::erase_if(queue_, [&](const Envelope& j) {
+      return (!e.problem_id().empty() && j.problem_id() == e.problem_id()) || (!e.job_id().empty() && j.job_id() == e.job_id());
+    });
+    if ((!e.problem_id().empty() && e.problem_id() == current_problem_) || (!e.job_id().empty() && e.job_id() == current_job_))
+      current_cancel_.cancel();
+  });
+  thread_ = std::thread([this] { loop(); });
+  spdlog::info("worker {} ({}) up", id_, kind_);
+}
+
+Worker::~Worker() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+    current_cancel_.cancel();
+  }
+  changed_.notify_all();
+  thread_.join();
+  jobs_.reset();
+  cancel_.reset();
+  WorkerStatus gone;
+  gone.worker_id(id_);
+  status_.unregister(gone);
+}
+
+void Worker::publish_status() {
+  WorkerStatus s;
+  s.worker_id(id_);
+  s.kind(kind_);
+  char host[256] = {};
+  gethostname(host, sizeof(host) - 1);
+  s.host(host);
+  s.pid(static_cast<int>(getpid()));
+  s.capacity(1);
+  {
+    std::lock_guard lock(mutex_);
+    s.current_job(current_job_);
+    s.current_problem(current_problem_);
+    s.jobs_done(static_cast<int>(jobs_done_));
+  }
+  status_.write(s);  // never under mutex_: intra-process delivery runs other listeners on this thread
+}
+
+void Worker::loop() {
+  auto next_status = std::chrono::steady_clock::now();
+  for (;;) {
+    Envelope job;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait_until(lock, next_status, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      if (queue_.empty()) {
+        lock.unlock();
+        publish_status();
+        next_status = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+        continue;
+      }
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      current_job_ = job.job_id();
+      current_problem_ = job.problem_id();
+      current_cancel_ = CancelToken();
+    }
+    publish_status();
+    // Status keeps flowing while the job runs.
+    std::mutex beat_mutex;
+    std::condition_variable beat_stop;
+    bool running = true;
+    std::thread beat([&] {
+      std::unique_lock beat_lock(beat_mutex);
+      while (!beat_stop.wait_for(beat_lock, std::chrono::milliseconds(500), [&] { return !running; })) {
+        beat_lock.unlock();
+        publish_status();
+        beat_lock.lock();
+      }
+    });
+    CancelToken cancel;
+    {
+      std::lock_guard lock(mutex_);
+      cancel = current_cancel_;
+    }
+    Envelope result = run_job(job, Deadline::never(cancel));
+    {
+      std::lock_guard beat_lock(beat_mutex);
+      running = false;
+    }
+    beat_stop.notify_all();
+    beat.join();
+    bool cancelled = cancel.cancelled();
+    {
+      std::lock_guard lock(mutex_);
+      current_job_.clear();
+      current_problem_.clear();
+      ++jobs_done_;
+      if (stopping_) return;  // the master re-sends it elsewhere
+    }
+    if (!cancelled) results_.write(result);
+    publish_status();
+  }
+}
+
+Envelope Worker::run_job(const Envelope& job, const Deadline& cancel_only) {
+  Envelope r;
+  r.problem_id(job.problem_id());
+  r.job_id(job.job_id());
+  r.kind(job.kind());
+  r.sender(id_);
+  r.attempt(job.attempt());
+  r.status("failed");
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const bool need_predicates = job.kind() != "predicates";
+    auto entry = problems_->get(job.problem_id(), need_predicates, 10.0);
+    if (!entry) throw std::runtime_error("problem " + job.problem_id() + " was never published to this worker");
+    if (!entry->error.empty()) throw std::runtime_error(entry->error);
+    if (need_predicates && !entry->has_predicates)
+      throw std::runtime_error("problem " + job.problem_id() + " has no predicate table yet");
+    const Scene& scene = *entry->scene;
+    std::string out;
+    if (job.kind() == "predicates") {
+      proto::PredicateJob pj;
+      if (!pj.ParseFromString(payload(job))) throw InputError("job", "payload", "a predicates job that does not parse");
+      const int robot = scene.find_robot(pj.robot());
+      if (robot < 0) throw InputError("job", "robot", "no robot '" + pj.robot() + "'");
+      const Deadline d = pj.budget_s() > 0 ? Deadline::in(pj.budget_s(), cancel_only.token()) : cancel_only;
+      out = robot_predicates(scene, robot, d).SerializeAsString();
+    } else if (job.kind() == "skeletons") {
+      proto::SkeletonJob sj;
+      if (!sj.ParseFromString(payload(job))) throw InputError("job", "payload", "a skeletons job that does not parse");
+      const Deadline d = sj.budget_s() > 0 ? Deadline::in(sj.budget_s(), cancel_only.token()) : cancel_only;
+      const SkeletonBatch batch = solve_skeleton_batch(scene, entry->predicates, {sj.targets().begin(), sj.targets().end()},
+                                                       {sj.excluded().begin(), sj.excluded().end()}, d);
+      proto::SkeletonReply reply;
+      for (const auto& s : batch.skeletons) *reply.add_skeletons() = skeleton_to_proto(s);
+      out = reply.SerializeAsString();
+    } else if (job.kind() == "ground") {
+      proto::GroundJob gj;
+      if (!gj.ParseFromString(payload(job))) throw InputError("job", "payload", "a ground job that does not parse");
+      const Deadline d = gj.budget_s() > 0 ? Deadline::in(gj.budget_s(), cancel_only.token()) : cancel_only;
+      const Cmtg graph = build_cmtg(scene, entry->predicates, {gj.targets().begin(), gj.targets().end()},
+                                    {gj.excluded().begin(), gj.excluded().end()});
+      const Skeleton skeleton = skeleton_from_proto(gj.skeleton(), graph);
+      Manipulator m(scene, gj.seed());
+      const GroundedSequence future = sequence_from_plan(scene, gj.future(), &m);
+      const GroundingResult g = ground_skeleton(scene, graph, skeleton, future, gj.seed(), d);
+      proto::GroundReply reply;
+      reply.set_outcome(g.outcome == GroundingResult::Outcome::kComplete  ? proto::GroundReply::COMPLETE
+                        : g.outcome == GroundingResult::Outcome::kPartial ? proto::GroundReply::PARTIAL
+                                                                          : proto::GroundReply::FAILURE);
+      *reply.mutable_sequence() = to_plan(scene, g.sequence);
+      reply.mutable_to_relocate()->Add(g.to_relocate.begin(), g.to_relocate.end());
+      reply.set_reason(g.reason);
+      reply.set_steps_grounded(g.steps_grounded);
+      out = reply.SerializeAsString();
+    } else {
+      throw InputError("job", "kind", "'" + job.kind() + "' is not a job kind");
+    }
+    set_payload(r, out);
+    r.status("ok");
+  } catch (const std::exception& e) {
+    r.message(e.what());
+    spdlog::warn("worker {}: job {} of problem {} failed: {}", id_, job.job_id(), job.problem_id(), e.what());
+  }
+  spdlog::debug("worker {}: {} job {} in {:.3f} s", id_, job.kind(), job.job_id(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return r;
+}
+
+}  // namespace gtamp::service

@@ -1,0 +1,254 @@
+// gtamp plan (embedded cluster), submit, status, cancel, workers: the planning service's client side.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "commands.hpp"
+#include "gtamp/core/error.hpp"
+#include "gtamp/problem/scene.hpp"
+#include "gtamp/service/client.hpp"
+#include "gtamp/service/cluster.hpp"
+#include "gtamp/service/codec.hpp"
+#include "gtamp/service/protocol.hpp"
+
+namespace gtamp::cli {
+namespace {
+
+namespace svc = gtamp::service;
+constexpr int kNoService = 4;  ///< no master answered, or the wait timed out
+
+struct Connection {
+  svc::DdsConfig dds = svc::config_from_environment();
+  double connect_s = 10;
+};
+
+void add_connection_options(CLI::App* sub, Connection& c) {
+  sub->add_option("--domain", c.dds.domain, "DDS domain id (default: $GTAMP_DOMAIN or 0)")->check(CLI::Range(0, 232));
+  sub->add_option("--profile", c.dds.profile, "DDS profile: loopback or lan (default: $GTAMP_DDS_PROFILE or loopback)")
+      ->check(CLI::IsMember({"loopback", "lan"}));
+  sub->add_option("--cluster", c.dds.cluster, "cluster name (default: $GTAMP_CLUSTER or default)");
+  sub->add_option("--connect-timeout", c.connect_s, "seconds to wait for a master");
+}
+
+/// The problem file as a submission, with its URDFs inlined; checked locally first so that
+/// a malformed file fails before anything is sent.
+proto::SubmitRequest read_submission(const std::string& path, double budget, bool first) {
+  const Scene scene = Scene::load(path);  // throws InputError naming file, field and value
+  proto::SubmitRequest request;
+  *request.mutable_problem() = scene.problem();
+  svc::inline_urdfs(*request.mutable_problem(), std::filesystem::path(path).parent_path().string());
+  request.set_budget_s(budget);
+  request.set_first(first);
+  return request;
+}
+
+/// Follows a problem to its end; prints progress (a bar on a terminal, lines otherwise) and
+/// the outcome, writes the plan. Returns the exit code.
+int follow(svc::Client& client, const std::string& id, double wait_s, const std::string& plan_out, bool quiet) {
+  const bool tty = isatty(STDERR_FILENO);
+  auto last_line = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+  auto final = client.wait(id, wait_s, [&](const svc::Envelope& e) {
+    if (quiet) return;
+    proto::SearchReport r;
+    r.ParseFromString(svc::payload(e));
+    char line[256];
+    if (e.status() == "predicates")
+      std::snprintf(line, sizeof line, "predicates computed");
+    else
+      std::snprintf(line, sizeof line, "%6.1fs  %d groundings (%d failed, %d partial, %d complete)  best: %s",
+                    r.elapsed_s(), r.groundings(), r.grounding_failures(), r.grounding_partial(), r.grounding_complete(),
+                    r.found() ? (std::to_string(r.time_steps()) + " steps, " + std::to_string(r.moved_objects()) + " moved").c_str()
+                              : "none yet");
+    if (tty) {
+      std::fprintf(stderr, "\r\033[K[%s] %s", id.c_str(), line);
+    } else if (e.status() != "searching" ||
+               std::chrono::steady_clock::now() - last_line > std::chrono::seconds(5)) {
+      std::fprintf(stderr, "[%s] %s\n", id.c_str(), line);
+      last_line = std::chrono::steady_clock::now();
+    }
+  });
+  if (tty && !quiet) std::fprintf(stderr, "\n");
+  if (!final) {
+    std::printf("problem %s: no answer within %.0f s\n", id.c_str(), wait_s);
+    return kNoService;
+  }
+  proto::SearchReport r;
+  r.ParseFromString(svc::payload(*final));
+  if (final->kind() == "error") {
+    std::fprintf(stderr, "error: problem %s: %s\n", id.c_str(), final->message().c_str());
+    return final->status() == "bad_input" ? kBadInput : kInternal;
+  }
+  if (final->kind() == "cancelled") {
+    std::printf("problem %s: cancelled\n", id.c_str());
+    return kRejected;
+  }
+  if (final->kind() == "no_plan") {
+    std::printf("no plan found for %s in %.2f s: %s\n", id.c_str(), r.elapsed_s(), final->message().c_str());
+    return kRejected;
+  }
+  if (!plan_out.empty()) write_json_file(plan_out, r.plan());
+  std::printf("plan for %s: %d time steps, %d objects moved; first plan after %.2f s, best after %.2f s, total %.2f s\n",
+              id.c_str(), r.time_steps(), r.moved_objects(), r.seconds_to_first(), r.seconds_to_best(), r.elapsed_s());
+  std::printf("time: predicates %.2f s, MIP %.2f s, grounding %.2f s (summed over workers); %d iterations, %d skeletons, "
+              "%d groundings\n",
+              r.predicate_seconds(), r.mip_seconds(), r.grounding_seconds(), r.iterations(), r.skeletons(), r.groundings());
+  for (int i = 0; i < r.plan().steps_size(); ++i) {
+    std::printf("  step %d:", i + 1);
+    for (const auto& a : r.plan().steps(i).actions())
+      std::printf(" %s %s->%s (%s)", a.object().c_str(), a.pick_robot().c_str(), a.place_robot().c_str(), a.region().c_str());
+    std::printf("\n");
+  }
+  return kOk;
+}
+
+struct PlanArgs {
+  std::string problem, plan_out;
+  double budget = 0;
+  bool first = false, quiet = false, wait = false;
+  int workers = 0;
+  Connection conn;
+  std::string id;
+};
+
+int run_plan_embedded(const PlanArgs& a) {
+  proto::SubmitRequest request = read_submission(a.problem, a.budget, a.first);
+  svc::DdsConfig dds = a.conn.dds;
+  dds.cluster = "embedded-" + svc::random_id();
+  const int workers = a.workers > 0 ? a.workers : std::max(1u, std::thread::hardware_concurrency());
+  svc::EmbeddedCluster cluster(dds, workers);
+  svc::Client client(cluster.participant());
+  if (!client.wait_for_master(10)) throw std::runtime_error("the embedded master did not come up");
+  const double budget = request.budget_s() > 0 ? request.budget_s() : Scene::load(a.problem).settings().time_budget_s;
+  const std::string id = client.submit(request);
+  return follow(client, id, budget + 30, a.plan_out, a.quiet);
+}
+
+std::unique_ptr<svc::Participant> connect(const Connection& c, std::unique_ptr<svc::Client>& client) {
+  auto p = std::make_unique<svc::Participant>(c.dds, "client");
+  client = std::make_unique<svc::Client>(*p);
+  if (!client->wait_for_master(c.connect_s)) {
+    client.reset();
+    return nullptr;
+  }
+  return p;
+}
+
+int no_master(const Connection& c) {
+  std::fprintf(stderr, "error: no gtamp master answered on domain %d, cluster '%s' within %.0f s\n", c.dds.domain,
+               c.dds.cluster.c_str(), c.connect_s);
+  return kNoService;
+}
+
+}  // namespace
+
+void add_service_commands(CLI::App& app, CommandTable& commands) {
+  static PlanArgs plan, submit;
+  auto* plan_cmd = app.add_subcommand("plan", "Plan a problem (MR-GTAMP) on an embedded master and workers; write a validated plan");
+  plan_cmd->add_option("problem", plan.problem, "problem JSON")->required();
+  plan_cmd->add_option("-o,--output", plan.plan_out, "write the plan JSON here");
+  plan_cmd->add_option("--budget", plan.budget, "time budget in s (default: settings.time_budget_s)");
+  plan_cmd->add_flag("--first", plan.first, "stop at the first validated plan");
+  plan_cmd->add_flag("-q,--quiet", plan.quiet, "no progress lines on stderr");
+  plan_cmd->add_option("--workers", plan.workers, "workers of each kind (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  plan_cmd->add_option("--domain", plan.conn.dds.domain, "DDS domain id of the embedded cluster")->check(CLI::Range(0, 232));
+  commands.add(plan_cmd, [] { return run_plan_embedded(plan); });
+
+  auto* submit_cmd = app.add_subcommand("submit", "Send a problem to a running master (gtamp-master)");
+  submit_cmd->add_option("problem", submit.problem, "problem JSON")->required();
+  submit_cmd->add_flag("--wait", submit.wait, "follow it to the end (progress on stderr)");
+  submit_cmd->add_option("-o,--output", submit.plan_out, "with --wait: write the plan JSON here");
+  submit_cmd->add_option("--budget", submit.budget, "time budget in s (default: settings.time_budget_s)");
+  submit_cmd->add_flag("--first", submit.first, "stop at the first validated plan");
+  submit_cmd->add_flag("-q,--quiet", submit.quiet, "no progress on stderr");
+  add_connection_options(submit_cmd, submit.conn);
+  commands.add(submit_cmd, []() -> int {
+    proto::SubmitRequest request = read_submission(submit.problem, submit.budget, submit.first);
+    std::unique_ptr<svc::Client> client;
+    auto p = connect(submit.conn, client);
+    if (!p) return no_master(submit.conn);
+    const std::string id = client->submit(request);
+    auto accepted = client->next_reply(id, submit.conn.connect_s);
+    if (!accepted) return no_master(submit.conn);
+    if (svc::is_final(*accepted)) {
+      std::fprintf(stderr, "error: problem %s: %s\n", id.c_str(), accepted->message().c_str());
+      return accepted->status() == "bad_input" ? kBadInput : kInternal;
+    }
+    if (!submit.wait) {
+      std::printf("%s\n", id.c_str());
+      return kOk;
+    }
+    std::fprintf(stderr, "submitted %s\n", id.c_str());
+    const double budget = request.budget_s() > 0 ? request.budget_s() : request.problem().settings().time_budget_s();
+    return follow(*client, id, (budget > 0 ? budget : 60) + 60, submit.plan_out, submit.quiet);
+  });
+
+  static Connection status_conn, cancel_conn, workers_conn;
+  static std::string status_id, cancel_id;
+  auto* status_cmd = app.add_subcommand("status", "Problems the master knows (or one), with state and best plan so far");
+  status_cmd->add_option("id", status_id, "problem id (default: all)");
+  add_connection_options(status_cmd, status_conn);
+  commands.add(status_cmd, []() -> int {
+    std::unique_ptr<svc::Client> client;
+    auto p = connect(status_conn, client);
+    if (!p) return no_master(status_conn);
+    auto s = client->status(status_id, status_conn.connect_s);
+    if (!s) return no_master(status_conn);
+    if (s->problems().empty()) {
+      if (!status_id.empty()) {
+        std::printf("no problem with id '%s'\n", status_id.c_str());
+        return kRejected;
+      }
+      std::printf("no problems\n");
+    }
+    for (const auto& pr : s->problems())
+      std::printf("%-36s %-10s %7.1fs  best %s  %s%s\n", pr.problem_id().c_str(), pr.state().c_str(), pr.elapsed_s(),
+                  pr.best_time_steps() ? (std::to_string(pr.best_time_steps()) + " steps").c_str() : "-",
+                  pr.name().c_str(), pr.message().empty() ? "" : ("  (" + pr.message() + ")").c_str());
+    return kOk;
+  });
+
+  auto* cancel_cmd = app.add_subcommand("cancel", "Cancel a problem; its workers stop within a second");
+  cancel_cmd->add_option("id", cancel_id, "problem id")->required();
+  add_connection_options(cancel_cmd, cancel_conn);
+  commands.add(cancel_cmd, []() -> int {
+    std::unique_ptr<svc::Client> client;
+    auto p = connect(cancel_conn, client);
+    if (!p) return no_master(cancel_conn);
+    auto s = client->status(cancel_id, cancel_conn.connect_s);
+    if (!s) return no_master(cancel_conn);
+    if (s->problems().empty()) {
+      std::fprintf(stderr, "error: no problem with id '%s'\n", cancel_id.c_str());
+      return kRejected;
+    }
+    client->cancel(cancel_id);
+    std::printf("cancel sent for %s (was %s)\n", cancel_id.c_str(), s->problems(0).state().c_str());
+    return kOk;
+  });
+
+  auto* workers_cmd = app.add_subcommand("workers", "Workers that are up and what each is doing");
+  add_connection_options(workers_cmd, workers_conn);
+  static double listen_s = 1.5;
+  workers_cmd->add_option("--listen", listen_s, "seconds to listen for worker status");
+  commands.add(workers_cmd, []() -> int {
+    svc::Participant p(workers_conn.dds, "client");
+    svc::Client client(p);
+    const auto list = client.workers(listen_s);
+    if (list.empty()) {
+      std::printf("no workers heard on domain %d, cluster '%s'\n", workers_conn.dds.domain, workers_conn.dds.cluster.c_str());
+      return kNoService;
+    }
+    std::printf("%-40s %-11s %-16s %8s %6s  %s\n", "worker", "kind", "host", "pid", "done", "doing");
+    for (const auto& w : list)
+      std::printf("%-40s %-11s %-16s %8d %6d  %s\n", w.worker_id().c_str(), w.kind().c_str(), w.host().c_str(), w.pid(),
+                  w.jobs_done(), w.current_job().empty() ? "idle" : (w.current_job() + " of " + w.current_problem()).c_str());
+    return kOk;
+  });
+}
+
+}  // namespace gtamp::cli
