@@ -1,5 +1,5 @@
 add_executable(gtamp gtamp/main.cpp)
-target_link_libraries(gtamp PRIVATE gtamp_predicates gtamp_master gtamp_validator CLI11::CLI11 spdlog::spdlog gtamp_warnings)
+target_link_libraries(gtamp PRIVATE gtamp_predicates gtamp_master gtamp_baselines gtamp_validator CLI11::CLI11 spdlog::spdlog gtamp_warnings)
 
 add_executable(foundation_bench bench/foundation_bench.cpp)
 target_compile_definitions(foundation_bench PRIVATE GTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

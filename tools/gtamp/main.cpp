@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "gtamp/baselines/baselines.hpp"
 #include "gtamp/core/error.hpp"
 #include "gtamp/master/mcts.hpp"
 #include "gtamp/solver/cmtg.hpp"
@@ -78,7 +79,8 @@ int run_cmtg(const std::string& problem_path, const std::vector<std::string>& ob
   return kOk;
 }
 
-int run_plan(const std::string& problem_path, const std::string& plan_out, double budget, bool first, bool quiet) {
+int run_plan(const std::string& problem_path, const std::string& plan_out, double budget, bool first, bool quiet,
+             const std::string& planner) {
   const gtamp::Scene scene = gtamp::Scene::load(problem_path);
   const double total = budget > 0 ? budget : scene.settings().time_budget_s;
   const gtamp::Deadline deadline = gtamp::Deadline::in(total);
@@ -105,7 +107,9 @@ int run_plan(const std::string& problem_path, const std::string& plan_out, doubl
                    r.stats.grounding_failures, r.stats.grounding_partial, r.stats.grounding_complete);
     }
   };
-  const auto result = gtamp::search_plan(scene, table, options);
+  const auto result = planner == "ap1"   ? gtamp::plan_ap1(scene, table, options)
+                      : planner == "ap2" ? gtamp::plan_ap2(scene, table, options)
+                                         : gtamp::search_plan(scene, table, options);
   const double seconds = elapsed();
   if (!result.found) {
     std::printf("no plan found for '%s' in %.2f s: %s\n", scene.problem().name().c_str(), seconds, result.message.c_str());
@@ -169,6 +173,9 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--budget", budget, "time budget in s (default: settings.time_budget_s)");
   plan_cmd->add_flag("--first", first, "stop at the first validated plan");
   plan_cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
+  std::string planner = "ours";
+  plan_cmd->add_option("--planner", planner, "ours (MR-GTAMP), ap1 or ap2 (the Sec. 5.1 baselines)")
+      ->check(CLI::IsMember({"ours", "ap1", "ap2"}));
 
   // Further command groups register here (one line each).
   gtamp::cli::CommandTable commands;
@@ -181,7 +188,7 @@ int main(int argc, char** argv) {
     if (*predicates) return run_predicates(problem, json_out, threads);
     if (*validate) return run_validate(problem, plan, all);
     if (*cmtg) return run_cmtg(problem, cmtg_objects);
-    if (*plan_cmd) return run_plan(problem, plan_out, budget, first, quiet);
+    if (*plan_cmd) return run_plan(problem, plan_out, budget, first, quiet, planner);
   } catch (const gtamp::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kBadInput;
