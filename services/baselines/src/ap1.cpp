@@ -18,6 +18,8 @@
 //   node's order, until one works). An object that no action moves alone cannot be moved in any
 //   descendant either (constraints only tighten going back in time), so the node is a dead end.
 //   These groundings are cached and reused as children.
+// - A joint action is grounded up to kGroundingAttempts times with fresh samples before it
+//   counts as failed.
 // - After the first plan (unless stop_at_first), the depth-first search goes on and skips
 //   nodes that cannot end shorter than the best plan (branch and bound).
 #include <algorithm>
@@ -34,6 +36,9 @@ namespace {
 /// Joint actions enumerated per node at most (the composite action space grows as the product
 /// of the per-robot choices).
 constexpr std::size_t kMaxJointActions = 20000;
+/// Groundings of one joint action, each with fresh samples, before it counts as failed (RSC
+/// draws new placements and paths for an action before it backtracks).
+constexpr int kGroundingAttempts = 3;
 
 class Ap1 {
  public:
@@ -90,8 +95,14 @@ class Ap1 {
     return {out.begin(), out.end()};
   }
 
-  /// Grounds one joint action in front of `future`; nullopt when it fails.
+  /// Grounds one joint action in front of `future`; nullopt when every attempt fails.
   std::optional<GroundedSequence> ground(const std::vector<int>& joint, const GroundedSequence& future) {
+    for (int attempt = 0; attempt < kGroundingAttempts && !options_.deadline.expired(); ++attempt)
+      if (auto g = ground_once(joint, future)) return g;
+    return std::nullopt;
+  }
+
+  std::optional<GroundedSequence> ground_once(const std::vector<int>& joint, const GroundedSequence& future) {
     Skeleton sk;
     sk.steps.push_back(joint);
     const auto t0 = std::chrono::steady_clock::now();

@@ -16,6 +16,8 @@ namespace {
 constexpr int kPlacementCandidates = 4;
 /// Shortest duration (s) of a segment between two waypoints (as in the reverse grounding).
 constexpr double kMinSegmentTime = 0.02;
+/// Relaxed groundings (fresh samples each) that learn_blockers tries before it gives up.
+constexpr int kLearnAttempts = 3;
 
 using RobotStates = std::vector<std::pair<int, Eigen::VectorXd>>;
 
@@ -119,9 +121,17 @@ class ForwardGrounder {
 
     auto phase = [&](int robot, const std::vector<Eigen::VectorXd>& goals, const std::optional<Carried>& carried,
                      int target) -> bool {
-      if (goals.empty()) return false;
+      if (goals.empty()) {
+        spdlog::debug("forward grounding {}: {} has no collision-free grasp configuration", scene_.objects()[m].name,
+                      scene_.robots()[robot].name);
+        return false;
+      }
       const MotionResult r = m_.move(robot, tl.at(robot), goals, obstacles, carried, deadline_, tl.others(robot), target);
-      if (!r.solved()) return false;
+      if (!r.solved()) {
+        spdlog::debug("forward grounding {}: motion of {} failed (status {})", scene_.objects()[m].name,
+                      scene_.robots()[robot].name, static_cast<int>(r.status));
+        return false;
+      }
       if (sweep_) volume.append(m_.sweep(robot, r.path, carried));
       tl.append(robot, r.path);
       return true;
@@ -193,7 +203,9 @@ std::vector<int> learn_blockers(const Scene& scene, Manipulator& m, const Action
   }
   const Pose3 before = world.object_pose(a.object);
   ForwardGrounder grounder(scene, m, deadline, true);
-  auto step = grounder.ground({&a}, relaxed, nullptr);
+  std::optional<GroundedStep> step;
+  for (int attempt = 0; attempt < kLearnAttempts && !step && !deadline.expired(); ++attempt)
+    step = grounder.ground({&a}, relaxed, nullptr);
   if (!step) return {};
   world.set_object_pose(a.object, before);
   auto hit = step->volume.objects_overlapping(world, unmoved);
