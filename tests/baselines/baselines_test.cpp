@@ -153,9 +153,11 @@ TEST(Ap2, LearnsTheBlockerFromAMotionFailure) {
 
 /// Two 6 cm cubes to a goal region that holds only one: impossible, but every object can be
 /// placed there alone, so the predicates allow every action and the search has to find out.
+/// (The blocker M2 is left out.)
 gtamp::Scene impossible_scene() {
   gtamp::proto::Problem problem;
   gtamp::read_json_file(kSource + "/tests/baselines/data/blocker.json", problem);
+  problem.mutable_movable_objects()->RemoveLast();  // M2
   auto* m3 = problem.add_movable_objects();
   *m3 = problem.movable_objects(0);  // a copy of M1
   m3->set_name("M3");

@@ -26,7 +26,7 @@ namespace {
 /// Refinements of one task plan when nothing new was learned.
 constexpr int kRefineAttempts = 2;
 /// Robot/grasp assignments of one step the scheduler grounds at most (the plan's own first).
-constexpr std::size_t kSchedulerAlternatives = 6;
+constexpr std::size_t kSchedulerAlternatives = 8;
 
 class Ap2 {
  public:

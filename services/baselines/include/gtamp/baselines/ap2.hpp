@@ -2,6 +2,7 @@
 /// The parts of Ap2 (Pan et al.'s multi-manipulator TAMP as used in Sec. 5.1): a task planner
 /// over time-stepped joint actions that takes constraints learned from motion-planning failures,
 /// and the forward grounding that learns them. plan_ap2 (baselines.hpp) runs them together.
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -54,7 +55,8 @@ class Ap2TaskPlanner {
   /// max_time_steps satisfies the constraints (then exhausted()) or the deadline expired.
   std::optional<Skeleton> next(const Deadline& deadline);
   bool exhausted() const { return exhausted_; }
-  int horizon() const { return horizon_; }
+  /// The number of time steps of the task plans being returned (at most max_time_steps).
+  int horizon() const { return std::min(horizon_, max_t_); }
 
  private:
   const ActionCatalogue& catalogue_;
