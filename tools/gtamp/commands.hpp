@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -21,6 +22,11 @@ class CommandTable {
  private:
   std::vector<std::pair<CLI::App*, std::function<int()>>> entries_;
 };
+
+/// `gtamp plan` without DDS: the planning library (planner "ours", "ap1" or "ap2") in this
+/// process, groundings on `grounding_threads` threads (ours only). Returns the exit code.
+int run_plan_in_process(const std::string& problem_path, const std::string& plan_out, double budget, bool first,
+                        bool quiet, const std::string& planner, int grounding_threads);
 
 /// The planning service's commands: plan (embedded cluster), submit, status, cancel, workers.
 void add_service_commands(CLI::App& app, CommandTable& commands);

@@ -111,6 +111,8 @@ struct PlanArgs {
   double budget = 0;
   bool first = false, quiet = false, wait = false;
   int workers = 0;
+  std::string planner = "ours";
+  bool in_process = false;
   Connection conn;
   std::string id;
 };
@@ -157,7 +159,15 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
   plan_cmd->add_option("--workers", plan.workers, "workers of each kind (default: the number of cores)")
       ->check(CLI::PositiveNumber);
   plan_cmd->add_option("--domain", plan.conn.dds.domain, "DDS domain id of the embedded cluster")->check(CLI::Range(0, 232));
-  commands.add(plan_cmd, [] { return run_plan_embedded(plan); });
+  plan_cmd->add_option("--planner", plan.planner, "ours (MR-GTAMP), ap1 or ap2 (the Sec. 5.1 baselines, in-process)")
+      ->check(CLI::IsMember({"ours", "ap1", "ap2"}));
+  plan_cmd->add_flag("--in-process", plan.in_process, "call the planning library directly, without DDS");
+  commands.add(plan_cmd, []() -> int {
+    if (plan.in_process || plan.planner != "ours")
+      return run_plan_in_process(plan.problem, plan.plan_out, plan.budget, plan.first, plan.quiet, plan.planner,
+                                 plan.workers > 0 ? plan.workers : 1);
+    return run_plan_embedded(plan);
+  });
 
   auto* submit_cmd = app.add_subcommand("submit", "Send a problem to a running master (gtamp-master)");
   submit_cmd->add_option("problem", submit.problem, "problem JSON")->required();
