@@ -1,0 +1,11 @@
+gtamp_add_test(service_test SOURCES service_test.cpp LIBS gtamp_service gtamp_validator TIMEOUT 300)
+
+# Multi-process: real daemons started by the test, each test on its own DDS domain.
+gtamp_add_test(cluster_test SOURCES cluster_test.cpp LIBS gtamp_service gtamp_validator TIMEOUT 600)
+target_compile_definitions(cluster_test PRIVATE
+  GTAMP_BIN="$<TARGET_FILE:gtamp>"
+  GTAMP_MASTER_BIN="$<TARGET_FILE:gtamp-master>"
+  GTAMP_PREDICATES_BIN="$<TARGET_FILE:gtamp-predicates>"
+  GTAMP_SOLVER_BIN="$<TARGET_FILE:gtamp-solver>"
+  GTAMP_GROUNDER_BIN="$<TARGET_FILE:gtamp-grounder>")
+add_dependencies(cluster_test gtamp gtamp-master gtamp-predicates gtamp-solver gtamp-grounder)

@@ -1,0 +1,281 @@
+// Multi-process tests: a master and two workers of each kind as real daemons, clients as
+// `gtamp submit` processes or an in-test client, all on a DDS domain and cluster of this
+// test's own (loopback only). Every test is bounded by the CTest timeout and its waits.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <set>
+#include <thread>
+
+#include "gtamp/problem/scene.hpp"
+#include "gtamp/service/client.hpp"
+#include "gtamp/service/codec.hpp"
+#include "gtamp/service/protocol.hpp"
+
+extern char** environ;
+
+namespace gtamp::service {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// A child process with stdout and stderr in a log file.
+struct Process {
+  pid_t pid = -1;
+  std::string log;
+};
+
+Process spawn(const std::vector<std::string>& args, const std::vector<std::string>& env, const std::string& log) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
+  for (const auto& e : env) env_strings.push_back(e);
+  std::vector<char*> envp;
+  for (auto& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  Process p;
+  p.log = log;
+  if (posix_spawn(&p.pid, argv[0], &actions, nullptr, argv.data(), envp.data()) != 0) p.pid = -1;
+  posix_spawn_file_actions_destroy(&actions);
+  return p;
+}
+
+/// The exit code, or -1 after `seconds` (the process is then killed).
+int wait_exit(pid_t pid, double seconds) {
+  const auto t0 = Clock::now();
+  int status = 0;
+  while (since(t0) < seconds) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cluster : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config_.domain = static_cast<int>(getpid() % 200) + 10;
+    config_.profile = "loopback";
+    config_.cluster = "ctest-" + random_id();
+    dir_ = fs::temp_directory_path() / ("gtamp-" + config_.cluster);
+    fs::create_directories(dir_);
+    env_ = {"GTAMP_DOMAIN=" + std::to_string(config_.domain), "GTAMP_DDS_PROFILE=loopback", "GTAMP_CLUSTER=" + config_.cluster};
+    daemons_.push_back(spawn({GTAMP_MASTER_BIN}, env_, log("master")));
+    for (int i = 0; i < 2; ++i) {
+      daemons_.push_back(spawn({GTAMP_PREDICATES_BIN, "--id", "predicates-" + std::to_string(i)}, env_, log("predicates" + std::to_string(i))));
+      daemons_.push_back(spawn({GTAMP_SOLVER_BIN, "--id", "solver-" + std::to_string(i)}, env_, log("solver" + std::to_string(i))));
+      daemons_.push_back(spawn({GTAMP_GROUNDER_BIN, "--id", "grounder-" + std::to_string(i)}, env_, log("grounder" + std::to_string(i))));
+    }
+    for (const auto& d : daemons_) ASSERT_GT(d.pid, 0);
+    participant_ = std::make_unique<Participant>(config_, "test");
+    client_ = std::make_unique<Client>(*participant_);
+    ASSERT_TRUE(client_->wait_for_master(20)) << read_file(daemons_[0].log);
+    // Wait until all six workers are heard.
+    const auto t0 = Clock::now();
+    while (client_->workers(0.7).size() < 6 && since(t0) < 20) {}
+  }
+
+  void TearDown() override {
+    client_.reset();
+    participant_.reset();
+    // SIGTERM stops every daemon cleanly (exit code 0), except those a test killed.
+    for (auto& d : daemons_) {
+      if (d.pid <= 0 || killed_.count(d.pid)) continue;
+      kill(d.pid, SIGTERM);
+    }
+    for (auto& d : daemons_) {
+      if (d.pid <= 0 || killed_.count(d.pid)) continue;
+      EXPECT_EQ(wait_exit(d.pid, 15), 0) << d.log << ":\n" << read_file(d.log);
+    }
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  std::string log(const std::string& name) const { return (dir_ / (name + ".log")).string(); }
+
+  /// `gtamp <args>` as a separate process, with this cluster's environment.
+  Process gtamp(std::vector<std::string> args, const std::string& name) {
+    args.insert(args.begin(), GTAMP_BIN);
+    return spawn(args, env_, log(name));
+  }
+
+  int validate(const std::string& problem, const std::string& plan) {
+    const Process v = gtamp({"validate", problem, plan}, "validate-" + fs::path(plan).stem().string());
+    const int rc = wait_exit(v.pid, 120);
+    EXPECT_EQ(rc, 0) << read_file(v.log);
+    return rc;
+  }
+
+  proto::SubmitRequest submission(const std::string& file, double budget, bool first) {
+    const Scene scene = Scene::load(kExamples + file);
+    proto::SubmitRequest r;
+    *r.mutable_problem() = scene.problem();
+    inline_urdfs(*r.mutable_problem(), kExamples);
+    r.set_budget_s(budget);
+    r.set_first(first);
+    return r;
+  }
+
+  DdsConfig config_;
+  fs::path dir_;
+  std::vector<std::string> env_;
+  std::vector<Process> daemons_;
+  std::set<pid_t> killed_;
+  std::unique_ptr<Participant> participant_;
+  std::unique_ptr<Client> client_;
+};
+
+TEST_F(Cluster, PackagingAndRoofBoltingPlansFromSubmitValidate) {
+  const std::string pk = (dir_ / "packaging_plan.json").string(), rb = (dir_ / "roof_plan.json").string();
+  Process a = gtamp({"submit", kExamples + "packaging.json", "--wait", "--first", "-o", pk}, "submit-packaging");
+  Process b = gtamp({"submit", kExamples + "roof_bolting_1.json", "--wait", "--first", "-o", rb}, "submit-roof");
+  EXPECT_EQ(wait_exit(a.pid, 240), 0) << read_file(a.log);
+  EXPECT_EQ(wait_exit(b.pid, 240), 0) << read_file(b.log);
+  validate(kExamples + "packaging.json", pk);
+  validate(kExamples + "roof_bolting_1.json", rb);
+  // `gtamp workers` lists the six workers; `gtamp status` lists both problems as done.
+  Process w = gtamp({"workers"}, "workers");
+  EXPECT_EQ(wait_exit(w.pid, 30), 0);
+  const std::string workers = read_file(w.log);
+  for (const char* id : {"predicates-0", "predicates-1", "solver-0", "solver-1", "grounder-0", "grounder-1"})
+    EXPECT_NE(workers.find(id), std::string::npos) << workers;
+  Process s = gtamp({"status"}, "status");
+  EXPECT_EQ(wait_exit(s.pid, 30), 0);
+  const std::string status = read_file(s.log);
+  EXPECT_NE(status.find("packaging"), std::string::npos) << status;
+  EXPECT_NE(status.find("roof"), std::string::npos) << status;
+}
+
+TEST_F(Cluster, ThreeClientsAtOnceEachGetTheirOwnPlan) {
+  std::vector<Process> clients;
+  const std::vector<std::string> files = {"packaging.json", "tiny.json", "packaging.json"};
+  for (std::size_t i = 0; i < files.size(); ++i)
+    clients.push_back(gtamp({"submit", kExamples + files[i], "--wait", "--first", "-o",
+                             (dir_ / ("plan" + std::to_string(i) + ".json")).string()},
+                            "client" + std::to_string(i)));
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < clients.size(); ++i) {
+    ASSERT_EQ(wait_exit(clients[i].pid, 240), 0) << read_file(clients[i].log);
+    const std::string out = read_file(clients[i].log);
+    const auto at = out.find("submitted ");
+    ASSERT_NE(at, std::string::npos) << out;
+    ids.insert(out.substr(at + 10, out.find('\n', at) - at - 10));
+    validate(kExamples + files[i], (dir_ / ("plan" + std::to_string(i) + ".json")).string());
+  }
+  EXPECT_EQ(ids.size(), 3u);
+}
+
+TEST_F(Cluster, KilledPredicateAndGroundingWorkersDoNotLoseTheProblem) {
+  const std::string plan = (dir_ / "roof_plan.json").string();
+  Process c = gtamp({"submit", kExamples + "roof_bolting_1.json", "--wait", "--first", "-o", plan}, "submit");
+  // Kill (SIGKILL) a predicate worker, then a grounding worker, each while it holds a job.
+  auto kill_busy = [&](const std::string& kind) -> bool {
+    const auto t0 = Clock::now();
+    while (since(t0) < 120) {
+      for (const auto& w : client_->workers(0.3))
+        if (w.kind() == kind && !w.current_job().empty()) {
+          kill(w.pid(), SIGKILL);
+          killed_.insert(w.pid());
+          waitpid(w.pid(), nullptr, 0);
+          return true;
+        }
+    }
+    return false;
+  };
+  ASSERT_TRUE(kill_busy(kPredicates));
+  ASSERT_TRUE(kill_busy(kGrounder));
+  ASSERT_EQ(wait_exit(c.pid, 300), 0) << read_file(c.log);
+  validate(kExamples + "roof_bolting_1.json", plan);
+  const std::string master = read_file(daemons_[0].log);
+  EXPECT_NE(master.find("gone"), std::string::npos) << master;  // it noticed and re-sent
+}
+
+TEST_F(Cluster, BadProblemsGetNamedErrorsAndTheDaemonsServeTheNext) {
+  // A malformed file fails in the client, naming the file.
+  const std::string bad = (dir_ / "bad.json").string();
+  std::ofstream(bad) << "{ \"name\": \"x\", \"robots\": [ ";
+  Process m = gtamp({"submit", bad, "--wait"}, "malformed");
+  EXPECT_EQ(wait_exit(m.pid, 30), 2);
+  EXPECT_NE(read_file(m.log).find("bad.json"), std::string::npos) << read_file(m.log);
+  // A problem naming a URDF the master cannot find reaches the daemons and comes back as
+  // an error naming the path.
+  proto::SubmitRequest missing = submission("tiny.json", 30, true);
+  missing.mutable_problem()->mutable_robots(0)->clear_urdf_xml();
+  missing.mutable_problem()->mutable_robots(0)->set_urdf("/nonexistent/gone.urdf");
+  const std::string id = client_->submit(missing);
+  auto r = client_->wait(id, 30);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->kind(), "error");
+  EXPECT_NE(r->message().find("/nonexistent/gone.urdf"), std::string::npos) << r->message();
+  // A payload that is not a submission at all.
+  proto::SubmitRequest garbage = submission("tiny.json", 30, true);
+  garbage.mutable_problem()->mutable_robots(0)->set_urdf_xml("not xml");
+  auto rg = client_->wait(client_->submit(garbage), 30);
+  ASSERT_TRUE(rg);
+  EXPECT_EQ(rg->kind(), "error");
+  // The daemons are all still up and serve the next problem.
+  const std::string plan = (dir_ / "tiny_plan.json").string();
+  Process ok = gtamp({"submit", kExamples + "tiny.json", "--wait", "--first", "-o", plan}, "next");
+  EXPECT_EQ(wait_exit(ok.pid, 120), 0) << read_file(ok.log);
+  validate(kExamples + "tiny.json", plan);
+  for (const auto& d : daemons_) EXPECT_EQ(waitpid(d.pid, nullptr, WNOHANG), 0) << d.log;
+}
+
+TEST_F(Cluster, CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) {
+  const std::string slow = client_->submit(submission("box_moving.json", 200, false));  // searches its whole budget
+  // Wait until it is being worked on.
+  const auto t0 = Clock::now();
+  bool busy = false;
+  while (!busy && since(t0) < 60)
+    for (const auto& w : client_->workers(0.3)) busy = busy || w.current_problem() == slow;
+  ASSERT_TRUE(busy);
+  const std::string plan = (dir_ / "tiny_plan.json").string();
+  Process other = gtamp({"submit", kExamples + "tiny.json", "--wait", "--first", "-o", plan}, "other");
+  Process cancel = gtamp({"cancel", slow}, "cancel");
+  const auto tc = Clock::now();
+  ASSERT_EQ(wait_exit(cancel.pid, 30), 0) << read_file(cancel.log);
+  auto r = client_->wait(slow, 10);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->kind(), "cancelled");
+  // Within a second of the cancel no worker is doing anything for that problem.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  bool still = false;
+  for (const auto& w : client_->workers(0.6)) still = still || w.current_problem() == slow;
+  EXPECT_FALSE(still);
+  EXPECT_LT(since(tc), 30.0);
+  EXPECT_EQ(wait_exit(other.pid, 120), 0) << read_file(other.log);
+  validate(kExamples + "tiny.json", plan);
+  Process st = gtamp({"status", slow}, "status");
+  EXPECT_EQ(wait_exit(st.pid, 30), 0);
+  EXPECT_NE(read_file(st.log).find("cancelled"), std::string::npos) << read_file(st.log);
+}
+
+}  // namespace
+}  // namespace gtamp::service

@@ -1,0 +1,171 @@
+// The planning service in one process: the codec, then an embedded cluster on its own DDS
+// domain serving good and bad problems, and cancel.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "gtamp/core/error.hpp"
+#include "gtamp/master/mcts.hpp"
+#include "gtamp/predicates/predicates.hpp"
+#include "gtamp/problem/scene.hpp"
+#include "gtamp/service/client.hpp"
+#include "gtamp/service/cluster.hpp"
+#include "gtamp/service/codec.hpp"
+#include "gtamp/service/protocol.hpp"
+#include "gtamp/validator/validator.hpp"
+
+namespace gtamp::service {
+namespace {
+
+const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
+
+DdsConfig test_config() {
+  DdsConfig c;
+  c.domain = static_cast<int>(getpid() % 200) + 10;  // each test process on its own domain
+  c.profile = "loopback";
+  c.cluster = "test-" + random_id();
+  return c;
+}
+
+proto::SubmitRequest submission(const std::string& file, double budget, bool first) {
+  const Scene scene = Scene::load(kExamples + file);
+  proto::SubmitRequest r;
+  *r.mutable_problem() = scene.problem();
+  inline_urdfs(*r.mutable_problem(), kExamples);
+  r.set_budget_s(budget);
+  r.set_first(first);
+  return r;
+}
+
+TEST(Codec, SkeletonRoundTripAndBadIndex) {
+  Cmtg graph;
+  graph.actions.resize(3);
+  Skeleton s;
+  s.steps = {{0, 2}, {1}};
+  const Skeleton back = skeleton_from_proto(skeleton_to_proto(s), graph);
+  EXPECT_EQ(back.steps, s.steps);
+  proto::SkeletonMsg bad;
+  bad.add_steps()->add_actions(7);
+  EXPECT_THROW(skeleton_from_proto(bad, graph), InputError);
+}
+
+TEST(Codec, GroundedSequenceSurvivesThePlanFormat) {
+  const Scene scene = Scene::load(kExamples + "tiny.json");
+  const auto table = compute_predicates(scene, Deadline::in(30));
+  SearchOptions options;
+  options.deadline = Deadline::in(30);
+  options.stop_at_first = true;
+  const SearchResult result = search_plan(scene, table, options);
+  ASSERT_TRUE(result.found) << result.message;
+  Manipulator m(scene, 1);
+  const GroundedSequence seq = sequence_from_plan(scene, result.plan, &m);
+  ASSERT_EQ(seq.size(), static_cast<std::size_t>(result.plan.steps_size()));
+  // Written again, the sequence gives the same plan.
+  EXPECT_EQ(to_plan(scene, seq).SerializeAsString(), result.plan.SerializeAsString());
+  EXPECT_EQ(objects_moved(seq).size(), 1u);
+  // The rebuilt volume holds the moved box at its place pose.
+  const auto& a = seq[0].actions[0];
+  EXPECT_TRUE(seq[0].volume.overlaps(scene.objects()[a.object].shape, a.place_pose));
+  EXPECT_GT(seq[0].volume.size(), 1u);  // and the robot's sweep
+  // Without a manipulator, no volume is built.
+  EXPECT_TRUE(sequence_from_plan(scene, result.plan, nullptr)[0].volume.empty());
+}
+
+TEST(Codec, UnknownNamesInAPlanAreInputErrors) {
+  const Scene scene = Scene::load(kExamples + "tiny.json");
+  proto::Plan plan;
+  plan.add_steps()->add_motions()->set_robot("R9");
+  EXPECT_THROW(sequence_from_plan(scene, plan, nullptr), InputError);
+}
+
+class EmbeddedService : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    cluster_ = std::make_unique<EmbeddedCluster>(test_config(), 1);
+    client_ = std::make_unique<Client>(cluster_->participant());
+    ASSERT_TRUE(client_->wait_for_master(10));
+  }
+  std::unique_ptr<EmbeddedCluster> cluster_;
+  std::unique_ptr<Client> client_;
+};
+
+TEST_F(EmbeddedService, PlansTinyAndThePlanValidates) {
+  const std::string id = client_->submit(submission("tiny.json", 60, true));
+  const auto reply = client_->wait(id, 90);
+  ASSERT_TRUE(reply);
+  ASSERT_EQ(reply->kind(), "plan") << reply->message();
+  proto::SearchReport report;
+  ASSERT_TRUE(report.ParseFromString(payload(*reply)));
+  const Scene scene = Scene::load(kExamples + "tiny.json");
+  const ValidationReport v = validate_plan(scene, report.plan());
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations.front().to_string());
+}
+
+TEST_F(EmbeddedService, BadProblemsGetErrorsThatNameTheCauseAndServiceGoesOn) {
+  // A URDF path that does not exist on the master's host.
+  proto::SubmitRequest missing = submission("tiny.json", 30, true);
+  missing.mutable_problem()->mutable_robots(0)->clear_urdf_xml();
+  missing.mutable_problem()->mutable_robots(0)->set_urdf("/nonexistent/robot.urdf");
+  const std::string a = client_->submit(missing);
+  auto ra = client_->wait(a, 30);
+  ASSERT_TRUE(ra);
+  EXPECT_EQ(ra->kind(), "error");
+  EXPECT_EQ(ra->status(), "bad_input");
+  EXPECT_NE(ra->message().find("/nonexistent/robot.urdf"), std::string::npos) << ra->message();
+
+  // URDF text that does not parse.
+  proto::SubmitRequest broken = submission("tiny.json", 30, true);
+  broken.mutable_problem()->mutable_robots(0)->set_urdf_xml("<robot name='x'><link name=");
+  const std::string b = client_->submit(broken);
+  auto rb = client_->wait(b, 30);
+  ASSERT_TRUE(rb);
+  EXPECT_EQ(rb->kind(), "error");
+  EXPECT_NE(rb->message().find("urdf_xml"), std::string::npos) << rb->message();
+
+  // A goal naming an object that does not exist.
+  proto::SubmitRequest unknown = submission("tiny.json", 30, true);
+  unknown.mutable_problem()->mutable_goal(0)->set_object("NoSuchBox");
+  const std::string c = client_->submit(unknown);
+  auto rc = client_->wait(c, 30);
+  ASSERT_TRUE(rc);
+  EXPECT_EQ(rc->kind(), "error");
+  EXPECT_NE(rc->message().find("NoSuchBox"), std::string::npos) << rc->message();
+
+  // And the next good problem is served.
+  const std::string d = client_->submit(submission("tiny.json", 60, true));
+  auto rd = client_->wait(d, 90);
+  ASSERT_TRUE(rd);
+  EXPECT_EQ(rd->kind(), "plan") << rd->message();
+}
+
+TEST_F(EmbeddedService, CancelStopsOneProblemWithinASecondAndLeavesOthersRunning) {
+  // box_moving without --first searches for its whole budget.
+  const std::string slow = client_->submit(submission("box_moving.json", 120, false));
+  const std::string other = client_->submit(submission("tiny.json", 120, true));
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const auto t0 = std::chrono::steady_clock::now();
+  client_->cancel(slow);
+  auto r = client_->wait(slow, 10);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->kind(), "cancelled");
+  EXPECT_LT(took, 1.0);
+  auto s = client_->status(slow, 5);
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->problems_size(), 1);
+  EXPECT_EQ(s->problems(0).state(), "cancelled");
+  auto ro = client_->wait(other, 120);
+  ASSERT_TRUE(ro);
+  EXPECT_EQ(ro->kind(), "plan") << ro->message();
+}
+
+TEST_F(EmbeddedService, StatusOfAnUnknownProblemIsEmpty) {
+  auto s = client_->status("no-such-problem", 5);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->problems_size(), 0);
+}
+
+}  // namespace
+}  // namespace gtamp::service
