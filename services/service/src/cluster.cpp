@@ -7,11 +7,17 @@
 namespace gtamp::service {
 
 EmbeddedCluster::EmbeddedCluster(const DdsConfig& config, int workers)
+    : EmbeddedCluster(config, workers, workers, workers) {}
+
+EmbeddedCluster::EmbeddedCluster(const DdsConfig& config, int predicate_workers, int solver_workers,
+                                 int grounding_workers)
     : participant_(std::make_unique<Participant>(config, "embedded")) {
   master_ = std::make_unique<Master>(*participant_);
   const std::string tag = random_id(4);
-  for (const char* kind : {kPredicates, kSolver, kGrounder})
-    for (int i = 0; i < std::max(1, workers); ++i)
+  const std::pair<const char*, int> kinds[] = {
+      {kPredicates, predicate_workers}, {kSolver, solver_workers}, {kGrounder, grounding_workers}};
+  for (const auto& [kind, count] : kinds)
+    for (int i = 0; i < std::max(1, count); ++i)
       workers_.push_back(std::make_unique<Worker>(*participant_, kind, std::string(kind) + "-" + tag + "-" + std::to_string(i)));
 }
 

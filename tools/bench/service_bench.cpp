@@ -1,0 +1,148 @@
+// Service benchmark: time to the first validated plan through the DDS service (embedded
+// cluster: master + 2 predicate workers + 1 solver + N grounding workers, intra-process)
+// against the planning library called directly (2 predicate threads, 1 grounding thread),
+// per problem and seed, all measured side by side in one run (each seed runs every
+// configuration back to back, so machine noise hits them alike).
+//   service_bench [--seeds 10] [--timeout 120] [--grounders 1,2,4] problem.json...
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gtamp/master/mcts.hpp"
+#include "gtamp/predicates/predicates.hpp"
+#include "gtamp/service/client.hpp"
+#include "gtamp/service/cluster.hpp"
+#include "gtamp/service/codec.hpp"
+#include "gtamp/service/protocol.hpp"
+#include "gtamp/validator/validator.hpp"
+
+namespace {
+using Clock = std::chrono::steady_clock;
+namespace svc = gtamp::service;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// Seconds to a validated first plan, or a negative number on failure.
+double run_library(const gtamp::Scene& scene, double timeout) {
+  const auto t0 = Clock::now();
+  const auto deadline = gtamp::Deadline::in(timeout);
+  const auto table = gtamp::compute_predicates(scene, deadline, 2);
+  gtamp::SearchOptions options;
+  options.deadline = deadline;
+  options.stop_at_first = true;
+  const auto result = gtamp::search_plan(scene, table, options);
+  const double t = since(t0);
+  return result.found && gtamp::validate_plan(scene, result.plan).valid ? t : -1;
+}
+
+double run_service(svc::Client& client, const gtamp::Scene& scene, const gtamp::proto::Problem& problem,
+                   const std::string& dir, double timeout) {
+  gtamp::proto::SubmitRequest request;
+  *request.mutable_problem() = problem;
+  svc::inline_urdfs(*request.mutable_problem(), dir);
+  request.set_budget_s(timeout);
+  request.set_first(true);
+  const auto t0 = Clock::now();
+  const std::string id = client.submit(request);
+  const auto reply = client.wait(id, timeout + 30);
+  const double t = since(t0);
+  if (!reply || reply->kind() != "plan") return -1;
+  gtamp::proto::SearchReport report;
+  report.ParseFromString(svc::payload(*reply));
+  return gtamp::validate_plan(scene, report.plan()).valid ? t : -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 10;
+  double timeout = 120.0;
+  std::vector<int> grounders = {1, 2, 4};
+  std::vector<std::string> files;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--seeds" && a + 1 < argc) {
+      seeds = std::atoi(argv[++a]);
+    } else if (arg == "--timeout" && a + 1 < argc) {
+      timeout = std::atof(argv[++a]);
+    } else if (arg == "--grounders" && a + 1 < argc) {
+      grounders.clear();
+      std::stringstream ss(argv[++a]);
+      for (std::string n; std::getline(ss, n, ',');) grounders.push_back(std::atoi(n.c_str()));
+    } else {
+      files.push_back(arg);
+    }
+  }
+  svc::DdsConfig config = svc::config_from_environment();
+  std::map<int, std::unique_ptr<svc::EmbeddedCluster>> clusters;
+  std::map<int, std::unique_ptr<svc::Client>> clients;
+  for (int n : grounders) {
+    config.cluster = "bench-" + svc::random_id();
+    clusters[n] = std::make_unique<svc::EmbeddedCluster>(config, 2, 1, n);
+    clients[n] = std::make_unique<svc::Client>(clusters[n]->participant());
+    if (!clients[n]->wait_for_master(10)) {
+      std::fprintf(stderr, "the embedded master with %d grounders did not come up\n", n);
+      return 3;
+    }
+  }
+  std::printf("| problem | seeds | library median s | ");
+  for (int n : grounders) std::printf("DDS %d grounder%s median s | ", n, n > 1 ? "s" : "");
+  std::printf("DDS(1) / library | ");
+  for (int n : grounders)
+    if (n != 1) std::printf("speed-up %d vs 1 | ", n);
+  std::printf("failures |\n|---|---|---|");
+  for (std::size_t i = 0; i < 2 * grounders.size(); ++i) std::printf("---|");
+  std::printf("---|\n");
+  for (const auto& file : files) {
+    gtamp::proto::Problem problem;
+    gtamp::read_json_file(file, problem);
+    const std::string dir = file.find('/') == std::string::npos ? "." : file.substr(0, file.find_last_of('/'));
+    std::vector<double> lib;
+    std::map<int, std::vector<double>> dds;
+    int failures = 0;
+    std::vector<double> overhead_ratio;
+    std::map<int, std::vector<double>> speedup;
+    for (int s = 0; s < seeds; ++s) {
+      problem.mutable_settings()->set_seed(1000 + s);
+      const auto scene = gtamp::Scene::from_proto(problem, file, dir);
+      const double tl = run_library(scene, timeout);
+      std::map<int, double> td;
+      for (int n : grounders) td[n] = run_service(*clients[n], scene, problem, dir, timeout);
+      bool ok = tl > 0;
+      for (int n : grounders) ok = ok && td[n] > 0;
+      if (!ok) {
+        ++failures;
+        continue;
+      }
+      lib.push_back(tl);
+      for (int n : grounders) dds[n].push_back(td[n]);
+      if (td.count(1)) {
+        overhead_ratio.push_back(td[1] / tl);
+        for (int n : grounders) speedup[n].push_back(td[1] / td[n]);
+      }
+      std::fprintf(stderr, "%s seed %d: library %.2f s", file.c_str(), 1000 + s, tl);
+      for (int n : grounders) std::fprintf(stderr, ", %d grounders %.2f s", n, td[n]);
+      std::fprintf(stderr, "\n");
+    }
+    std::printf("| %s | %d | %.2f | ", problem.name().c_str(), seeds, median(lib));
+    for (int n : grounders) std::printf("%.2f | ", median(dds[n]));
+    std::printf("%.3f | ", median(overhead_ratio));
+    for (int n : grounders)
+      if (n != 1) std::printf("%.2fx | ", median(speedup[n]));
+    std::printf("%d |\n", failures);
+  }
+  std::printf("\nratios are medians of per-seed ratios; a seed counts only when every configuration found a validated plan\n");
+  return 0;
+}
