@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -165,6 +166,72 @@ TEST_F(EmbeddedService, StatusOfAnUnknownProblemIsEmpty) {
   auto s = client_->status("no-such-problem", 5);
   ASSERT_TRUE(s);
   EXPECT_EQ(s->problems_size(), 0);
+}
+
+}  // namespace
+}  // namespace gtamp::service
+
+namespace gtamp::service {
+namespace {
+
+/// A predicate worker that answers every job `answers` times with `status`.
+class FakePredicateWorker {
+ public:
+  FakePredicateWorker(Participant& p, std::string status, int answers)
+      : status_(std::move(status)), answers_(answers), results_(p, topic::kResults, kStream), presence_(p, topic::kWorkers, kState) {
+    jobs_ = std::make_unique<Reader<Envelope>>(p, topic::jobs("fake"), kStream, [this](Envelope&& job) {
+      ++jobs_seen_;
+      Envelope r;
+      r.problem_id(job.problem_id());
+      r.job_id(job.job_id());
+      r.kind(job.kind());
+      r.sender("fake");
+      r.attempt(job.attempt());
+      r.status(status_);
+      r.message("synthetic failure");
+      for (int i = 0; i < answers_; ++i) results_.write(r);
+    });
+    beat_ = std::thread([this] {
+      while (!stop_) {
+        WorkerStatus s;
+        s.worker_id("fake");
+        s.kind(kPredicates);
+        s.capacity(1);
+        presence_.write(s);
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+    });
+  }
+  ~FakePredicateWorker() {
+    stop_ = true;
+    beat_.join();
+  }
+  int jobs_seen() const { return jobs_seen_; }
+
+ private:
+  std::string status_;
+  int answers_;
+  std::atomic<int> jobs_seen_{0};
+  std::atomic<bool> stop_{false};
+  Writer<Envelope> results_;
+  Writer<WorkerStatus> presence_;
+  std::unique_ptr<Reader<Envelope>> jobs_;
+  std::thread beat_;
+};
+
+TEST(ServiceFailures, AJobThatKeepsFailingIsRetriedThreeTimesThenFailsTheProblemWithTheMessage) {
+  EmbeddedCluster cluster(test_config(), 0, 1, 1);  // no real predicate worker
+  FakePredicateWorker fake(cluster.participant(), "failed", 2);  // each failure arrives twice
+  Client client(cluster.participant());
+  ASSERT_TRUE(client.wait_for_master(10));
+  const std::string id = client.submit(submission("tiny.json", 60, true));
+  const auto r = client.wait(id, 60);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->kind(), "error");
+  EXPECT_NE(r->message().find("synthetic failure"), std::string::npos) << r->message();
+  EXPECT_NE(r->message().find("3 times"), std::string::npos) << r->message();
+  // Three attempts, duplicates counted once: the job was sent exactly three times.
+  EXPECT_EQ(fake.jobs_seen(), kMaxAttempts);
 }
 
 }  // namespace

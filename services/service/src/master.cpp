@@ -130,7 +130,8 @@ class Dispatcher {
       std::lock_guard lock(mutex_);
       auto it = jobs_.find(e.job_id());
       if (it == jobs_.end()) return;                   // a duplicate, or a cancelled job
-      if (it->second.worker != e.sender()) return;     // an earlier attempt's late result
+      // An earlier attempt's late result, or a second copy of one already counted.
+      if (it->second.worker != e.sender() || e.attempt() != it->second.attempts) return;
       Job& j = it->second;
       workers_[j.worker].jobs.erase(e.job_id());
       if (e.status() != "ok") {
