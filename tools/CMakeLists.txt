@@ -1,5 +1,6 @@
-add_executable(gtamp gtamp/main.cpp)
+add_executable(gtamp gtamp/main.cpp gtamp/navigation_commands.cpp)
 target_link_libraries(gtamp PRIVATE gtamp_predicates gtamp_master gtamp_validator CLI11::CLI11 spdlog::spdlog gtamp_warnings)
+target_link_libraries(gtamp PRIVATE gtamp_navigation)
 
 add_executable(foundation_bench bench/foundation_bench.cpp)
 target_compile_definitions(foundation_bench PRIVATE GTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -7,3 +8,7 @@ target_link_libraries(foundation_bench PRIVATE gtamp_predicates gtamp_warnings)
 
 add_executable(planner_bench bench/planner_bench.cpp)
 target_link_libraries(planner_bench PRIVATE gtamp_master gtamp_predicates gtamp_warnings)
+
+add_executable(navigation_bench bench/navigation_bench.cpp)
+target_compile_definitions(navigation_bench PRIVATE GTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(navigation_bench PRIVATE gtamp_navigation gtamp_warnings)

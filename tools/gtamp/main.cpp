@@ -172,6 +172,7 @@ int main(int argc, char** argv) {
 
   // Further command groups register here (one line each).
   gtamp::cli::CommandTable commands;
+  void add_navigation_commands(CLI::App&, gtamp::cli::CommandTable&); add_navigation_commands(app, commands);
 
   CLI11_PARSE(app, argc, argv);
   try {

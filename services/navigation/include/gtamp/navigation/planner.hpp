@@ -1,0 +1,52 @@
+#pragma once
+/// CBTAMP (seed 001): conflict-based multi-robot multi-goal navigation planning.
+/// Alg. 1 roadmap, a built-in optimising temporal task planner with semaphores on collision
+/// regions (early- and late-release variants), Dijkstra motion on the roadmap, Alg. 2
+/// collision detection and the Alg. 3 loop. No DDS: a daemon calls plan_navigation().
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "gtamp/core/deadline.hpp"
+#include "navigation.pb.h"
+
+namespace gtamp::nav {
+
+struct NavigationOptions {
+  std::uint64_t seed = 1;        ///< roadmap sampling and region picks; same seed, same plan
+  int max_iterations = 15;       ///< Alg. 3 iteration limit per domain variant (paper: 15)
+  /// Stops the run (anytime: the best conflict-free plan so far is returned); its token
+  /// cancels from another thread.
+  Deadline deadline = Deadline::never();
+  bool early_release = true;     ///< run the early-release domain variant
+  bool late_release = true;      ///< run the late-release domain variant
+  /// Branch-and-bound nodes per task-planning call (the search is exact below this).
+  long task_node_limit = 60000;
+  int neighbours = 10;           ///< k of the PRM
+  double sampling_distance_factor = 0.5;  ///< sd = factor * robot radius
+  double casting_distance_factor = 6.0;   ///< cd = factor * robot radius
+  double bridge_fraction = 0.5;  ///< share of bridge-test samples in the roadmap
+  double safety_margin = 0.02;   ///< m added to the sum of radii in conflict detection
+  /// Called after every task-planning iteration (variant, iteration, makespan, conflicts).
+  std::function<void(const std::string&, int, double, int)> progress;
+};
+
+/// Wall time of each stage, s (summed over iterations and variants).
+struct NavigationTimings {
+  double roadmap = 0, task_planning = 0, motion = 0, collision = 0, total = 0;
+};
+
+struct NavigationResult {
+  bool found = false;            ///< a conflict-free plan exists in `plan`
+  std::string message;           ///< why not, when !found
+  proto::NavigationPlan plan;    ///< best (smallest makespan) conflict-free plan
+  NavigationTimings timings;
+  int iterations = 0;            ///< task-planning calls made
+  int roadmap_nodes = 0;
+};
+
+/// Plans `problem` (checked with check_problem; throws InputError when bad). Expected failures
+/// (disconnected map, iteration limit, deadline) come back as found == false with a message.
+NavigationResult plan_navigation(const proto::NavigationProblem& problem, const NavigationOptions& options);
+
+}  // namespace gtamp::nav

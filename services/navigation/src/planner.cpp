@@ -1,0 +1,1020 @@
+// The CBTAMP loop (Alg. 3): roadmap, waypoint abstraction, temporal task planning with
+// region semaphores, Dijkstra motion, collision detection (Alg. 2), repeat.
+#include "gtamp/navigation/planner.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <queue>
+#include <set>
+
+#include "detail.hpp"
+#include "gtamp/core/error.hpp"
+#include "gtamp/core/rng.hpp"
+#include "gtamp/navigation/problem.hpp"
+#include "planner_detail.hpp"
+
+namespace gtamp::nav {
+
+namespace detail {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::shared_ptr<spdlog::logger> logger() {
+  static auto log = [] {
+    auto l = spdlog::get("navigation");
+    return l ? l : spdlog::default_logger()->clone("navigation");
+  }();
+  return log;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- setup -----------------
+
+Setup make_setup(const proto::NavigationProblem& problem, const NavigationOptions& options) {
+  Setup s{problem, World(problem), 0, {}, {}, {}, {}, {}, {}};
+  s.radius = 0;
+  for (const auto& r : problem.robots()) s.radius = std::max(s.radius, r.radius());
+  // Task list: one task per (goal, service).
+  for (int g = 0; g < problem.goals_size(); ++g) {
+    const auto& goal = problem.goals(g);
+    const int first = static_cast<int>(s.tasks.size());
+    for (int i = 0; i < goal.services_size(); ++i) {
+      Task t;
+      t.goal = g;
+      t.service = goal.services(i);
+      t.dbl = i < goal.service_types_size() && goal.service_types(i) == proto::DOUBLE_TASK;
+      for (int r = 0; r < problem.robots_size(); ++r) {
+        const double c = service_cost(problem.robots(r), t.service);
+        t.cost.push_back(c);
+      }
+      s.tasks.push_back(t);
+    }
+    for (int k = 0; k < goal.before_size(); ++k)
+      for (int i = first; i < static_cast<int>(s.tasks.size()); ++i)
+        if (s.tasks[i].service == goal.after(k))
+          for (int j = first; j < static_cast<int>(s.tasks.size()); ++j)
+            if (s.tasks[j].service == goal.before(k)) s.tasks[i].preds.push_back(j);
+  }
+  // Goal waypoints: the region's centroid if the robot fits there, otherwise the point of the
+  // region with the largest clearance; a second point for double tasks.
+  std::vector<Vec2> anchors;
+  for (const auto& r : problem.robots()) anchors.push_back(from_proto(r.start()));
+  for (int g = 0; g < problem.goals_size(); ++g) {
+    const auto& goal = problem.goals(g);
+    const Polygon poly = polygon_from_proto(goal.region());
+    bool dbl = false;
+    for (const auto& t : s.tasks) dbl = dbl || (t.goal == g && t.dbl);
+    double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
+    for (const auto& p : poly) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    std::vector<Vec2> cands;
+    const int n = 24;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) {
+        const Vec2 p{x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * j / n};
+        if (inside(poly, p) && s.world.point_ok(p, s.radius)) cands.push_back(p);
+      }
+    const Vec2 c = centroid(poly);
+    std::vector<Vec2> wps;
+    if (inside(poly, c) && s.world.point_ok(c, s.radius) && !dbl) {
+      wps.push_back(c);
+    } else if (!dbl) {
+      if (cands.empty()) throw InputError(problem.name(), "goals." + goal.name(), "no room for a robot inside the goal region");
+      wps.push_back(*std::max_element(cands.begin(), cands.end(), [&](Vec2 a, Vec2 b) {
+        return s.world.clearance(a) - 0.1 * dist(a, c) < s.world.clearance(b) - 0.1 * dist(b, c);
+      }));
+    } else {
+      double best = -1;
+      Vec2 a, b;
+      for (std::size_t i = 0; i < cands.size(); ++i)
+        for (std::size_t j = i + 1; j < cands.size(); ++j) {
+          const double d = dist(cands[i], cands[j]);
+          if (d >= 2 * s.radius + 0.05 && (best < 0 || d < best)) best = d, a = cands[i], b = cands[j];
+        }
+      if (best < 0)
+        throw InputError(problem.name(), "goals." + goal.name(), "a double task needs room for two robots in the region");
+      wps = {a, b};
+    }
+    s.goal_points.push_back(wps);
+    for (const auto& w : wps) anchors.push_back(w);
+  }
+  s.anchors = anchors;
+  (void)options;
+  return s;
+}
+
+bool build_roadmap(Setup& s, const NavigationOptions& options) {
+  RoadmapParams p;
+  p.samples = s.problem.environment().num_samples() > 0 ? s.problem.environment().num_samples() : 500;
+  p.k = options.neighbours;
+  p.radius = s.radius;
+  p.sampling_distance = options.sampling_distance_factor * s.radius;
+  p.casting_distance = options.casting_distance_factor * s.radius;
+  p.bridge_fraction = options.bridge_fraction;
+  Rng rng(mix_seed(options.seed, 0x70726d));
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    p.seed = rng.fork();
+    s.roadmap = build_prm(s.world, p, s.anchors, s.anchor_nodes);
+    std::vector<char> all(s.roadmap.nodes.size(), 1);
+    const auto d = dijkstra_all(s.roadmap, s.anchor_nodes[0], all, nullptr);
+    bool connected = true;
+    for (int a : s.anchor_nodes) connected = connected && d[a] < kInf;
+    if (connected) {
+      s.clearance.resize(s.roadmap.nodes.size());
+      for (std::size_t i = 0; i < s.roadmap.nodes.size(); ++i) s.clearance[i] = s.world.clearance(s.roadmap.nodes[i]);
+      return true;
+    }
+    logger()->debug("roadmap of {} samples leaves a start or goal unconnected; resampling", p.samples);
+    p.samples = p.samples * 3 / 2;  // Alg. 1 with a larger n
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------- abstraction -----------
+
+Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions) {
+  Abstraction a;
+  const int n = static_cast<int>(s.roadmap.nodes.size());
+  a.node_region.assign(n, -1);
+  for (int r = 0; r < static_cast<int>(regions.size()); ++r)
+    for (int v : regions[r].nodes) a.node_region[v] = r;
+  a.num_regions = static_cast<int>(regions.size());
+  std::map<int, int> wp_of_node;
+  auto add_wp = [&](int node, const std::string& prefix, WaypointKind kind) {
+    auto it = wp_of_node.find(node);
+    if (it != wp_of_node.end()) return it->second;
+    Waypoint w;
+    w.node = node;
+    w.region = a.node_region[node];
+    w.kind = w.region >= 0 ? kCol : kind;
+    w.name = prefix + std::to_string(a.wps.size());
+    a.wps.push_back(w);
+    const int id = static_cast<int>(a.wps.size()) - 1;
+    wp_of_node[node] = id;
+    return id;
+  };
+  for (int r = 0; r < s.problem.robots_size(); ++r) a.robot_wp.push_back(add_wp(s.anchor_nodes[r], "wp", kNormal));
+  int k = s.problem.robots_size();
+  for (std::size_t g = 0; g < s.goal_points.size(); ++g) {
+    std::vector<int> w;
+    for (std::size_t i = 0; i < s.goal_points[g].size(); ++i) w.push_back(add_wp(s.anchor_nodes[k++], "wp", kNormal));
+    a.goal_wps.push_back(w);
+  }
+  // Free components (the roadmap minus every collision sample).
+  std::vector<int> comp(n, -1);
+  int ncomp = 0;
+  for (int v = 0; v < n; ++v) {
+    if (a.node_region[v] >= 0 || comp[v] >= 0) continue;
+    std::vector<int> stack{v};
+    comp[v] = ncomp;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      for (const auto& [w, len] : s.roadmap.adj[u])
+        if (a.node_region[w] < 0 && comp[w] < 0) comp[w] = ncomp, stack.push_back(w);
+    }
+    ++ncomp;
+  }
+  // Gates: per region and adjacent free component, the boundary edge whose outside node has
+  // the largest clearance (a place to wait); plus, for non-narrow regions, the two samples
+  // farthest apart (COL_WAY_SIMPLE_EXTRACT).
+  for (int r = 0; r < a.num_regions; ++r) {
+    std::map<int, std::pair<int, int>> best;  // component -> (col node, entry node)
+    for (int c : regions[r].nodes)
+      for (const auto& [o, len] : s.roadmap.adj[c]) {
+        if (a.node_region[o] >= 0) continue;
+        auto it = best.find(comp[o]);
+        if (it == best.end() || s.clearance[o] > s.clearance[it->second.second]) best[comp[o]] = {c, o};
+      }
+    std::vector<std::pair<int, int>> gates;
+    for (const auto& [cc, g] : best) gates.push_back(g);
+    if (!regions[r].narrow && regions[r].nodes.size() >= 2) {
+      double far = -1;
+      int fa = -1, fb = -1;
+      for (int x : regions[r].nodes)
+        for (int y : regions[r].nodes) {
+          const double d = dist(s.roadmap.nodes[x], s.roadmap.nodes[y]);
+          if (d > far) far = d, fa = x, fb = y;
+        }
+      for (int c : {fa, fb}) {
+        int e = -1;
+        for (const auto& [o, len] : s.roadmap.adj[c])
+          if (a.node_region[o] < 0 && (e < 0 || s.clearance[o] > s.clearance[e])) e = o;
+        if (e >= 0) gates.emplace_back(c, e);
+      }
+    }
+    for (const auto& [c, e] : gates) {
+      const int cw = add_wp(c, "wp", kCol);
+      const int ew = add_wp(e, "wp", kEntry);
+      a.gates.push_back({ew, cw, r});
+    }
+  }
+  const int W = static_cast<int>(a.wps.size());
+  a.legs.assign(W, {});
+  auto add_leg = [&](int from, int to, std::vector<int> path, double len) {
+    for (const auto& l : a.legs[from])
+      if (l.to == to) return;
+    a.legs[from].push_back({to, len, path});
+    std::reverse(path.begin(), path.end());
+    a.legs[to].push_back({from, len, path});
+  };
+  // Free-class waypoints: Dijkstra on the collision-free roadmap.
+  std::vector<char> free_mask(n);
+  for (int v = 0; v < n; ++v) free_mask[v] = a.node_region[v] < 0;
+  for (int i = 0; i < W; ++i) {
+    if (a.wps[i].kind == kCol) continue;
+    std::vector<int> prev;
+    const auto d = dijkstra_all(s.roadmap, a.wps[i].node, free_mask, &prev);
+    for (int j = i + 1; j < W; ++j) {
+      if (a.wps[j].kind == kCol || d[a.wps[j].node] == kInf) continue;
+      std::vector<int> path;
+      for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
+      std::reverse(path.begin(), path.end());
+      add_leg(i, j, path, d[a.wps[j].node]);
+    }
+  }
+  // Gates: entry <-> col is one roadmap edge.
+  for (const auto& g : a.gates) {
+    const int e = a.wps[g.entry].node, c = a.wps[g.col].node;
+    for (const auto& [v, len] : s.roadmap.adj[e])
+      if (v == c) add_leg(g.entry, g.col, {e, c}, len);
+  }
+  // Col waypoints of one region: Dijkstra inside the region's samples.
+  for (int i = 0; i < W; ++i) {
+    if (a.wps[i].kind != kCol) continue;
+    std::vector<char> mask(n, 0);
+    for (int v : regions[a.wps[i].region].nodes) mask[v] = 1;
+    std::vector<int> prev;
+    const auto d = dijkstra_all(s.roadmap, a.wps[i].node, mask, &prev);
+    for (int j = i + 1; j < W; ++j) {
+      if (a.wps[j].kind != kCol || a.wps[j].region != a.wps[i].region || d[a.wps[j].node] == kInf) continue;
+      std::vector<int> path;
+      for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
+      std::reverse(path.begin(), path.end());
+      add_leg(i, j, path, d[a.wps[j].node]);
+    }
+  }
+  return a;
+}
+
+namespace {
+
+// Dijkstra on the waypoint graph, skipping col waypoints of `banned` regions and waypoints in
+// `banned_wps`; `via` forces a stop at that waypoint when >= 0.
+std::vector<int> wp_route(const Abstraction& a, int from, int to, const std::vector<char>& banned_region) {
+  const int W = static_cast<int>(a.wps.size());
+  std::vector<double> d(W, kInf);
+  std::vector<int> prev(W, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  d[from] = 0;
+  q.emplace(0.0, from);
+  while (!q.empty()) {
+    const auto [du, u] = q.top();
+    q.pop();
+    if (du > d[u]) continue;
+    if (u == to) break;
+    for (const auto& l : a.legs[u]) {
+      const auto& w = a.wps[l.to];
+      if (w.kind == kCol && w.region >= 0 && banned_region[w.region] && l.to != to) continue;
+      if (du + l.length < d[l.to]) d[l.to] = du + l.length, prev[l.to] = u, q.emplace(d[l.to], l.to);
+    }
+  }
+  if (d[to] == kInf) return {};
+  std::vector<int> r;
+  for (int v = to; v != -1; v = prev[v]) r.push_back(v);
+  std::reverse(r.begin(), r.end());
+  return r;
+}
+
+}  // namespace
+
+const std::vector<Route>& Abstraction::routes(int from, int to) const {
+  const auto key = std::make_pair(from, to);
+  auto it = route_cache.find(key);
+  if (it != route_cache.end()) return it->second;
+  std::vector<Route> out;
+  auto push = [&](const std::vector<int>& seq) {
+    if (seq.empty()) return;
+    for (const auto& r : out)
+      if (r.wps == seq) return;
+    Route r;
+    r.wps = seq;
+    for (std::size_t i = 0; i + 1 < seq.size(); ++i)
+      for (const auto& l : legs[seq[i]])
+        if (l.to == seq[i + 1]) {
+          r.legs.push_back(&l);
+          r.length += l.length;
+          break;
+        }
+    out.push_back(std::move(r));
+  };
+  std::vector<char> none(num_regions, 0);
+  const auto best = wp_route(*this, from, to, none);
+  push(best);
+  // Alternatives: avoid each region the shortest route crosses, and all of them.
+  std::vector<char> crossed(num_regions, 0);
+  for (int w : best)
+    if (wps[w].region >= 0) crossed[wps[w].region] = 1;
+  for (int r = 0; r < num_regions; ++r) {
+    if (!crossed[r] || wps[from].region == r || wps[to].region == r) continue;
+    std::vector<char> ban(num_regions, 0);
+    ban[r] = 1;
+    push(wp_route(*this, from, to, ban));
+  }
+  {
+    std::vector<char> ban = crossed;
+    if (wps[from].region >= 0) ban[wps[from].region] = 0;
+    if (wps[to].region >= 0) ban[wps[to].region] = 0;
+    push(wp_route(*this, from, to, ban));
+  }
+  // Detours through a gate's entry waypoint (a place to wait off the way, then continue).
+  if (!best.empty()) {
+    std::vector<std::pair<double, int>> entries;
+    for (const auto& g : gates)
+      if (crossed[g.region] && g.entry != from && g.entry != to)
+        entries.emplace_back(dist(wp_pos_cache[from], wp_pos_cache[g.entry]), g.entry);
+    std::sort(entries.begin(), entries.end());
+    for (std::size_t i = 0; i < entries.size() && i < 3; ++i) {
+      auto first = wp_route(*this, from, entries[i].second, none);
+      auto second = wp_route(*this, entries[i].second, to, none);
+      if (first.empty() || second.empty()) continue;
+      first.insert(first.end(), second.begin() + 1, second.end());
+      push(first);
+    }
+  }
+  return route_cache.emplace(key, std::move(out)).first->second;
+}
+
+// ---------------------------------------------------------------- timed simulation ------
+
+namespace {
+
+// Earliest t' >= t with [t', t'+occ] (occ < 0: [t', inf)) free of `busy` (sorted by start).
+double earliest_fit(std::vector<std::pair<double, double>> busy, double t, double occ) {
+  std::sort(busy.begin(), busy.end());
+  double c = t;
+  for (const auto& [s0, e0] : busy) {
+    const bool overlap = occ < 0 ? (e0 > c) : (c < e0 && c + occ > s0);
+    if (overlap) c = e0;
+    if (c == kInf) return kInf;
+  }
+  return c;
+}
+
+}  // namespace
+
+double Simulator::move(State& st, int r, const Route& route, double depart, std::vector<Event>* log) const {
+  auto& rs = st.robots[r];
+  const double speed = robot_speed(setup.problem.robots(r));
+  // A late release waits until the leaving robot is a robot diameter past the entry waypoint.
+  const double clear_time = (2 * setup.radius + 0.05) / speed;
+  double t = depart;
+  if (log && depart > rs.ready) log->push_back({Event::kWait, rs.ready, depart, route.wps.front(), route.wps.front(), nullptr});
+  const int L = static_cast<int>(route.legs.size());
+  auto dur = [&](int k) { return route.legs[k]->length / speed; };
+  auto wp = [&](int k) -> const Waypoint& { return abs.wps[route.wps[k]]; };
+  auto enters = [&](int k) {
+    const auto& wa = wp(k);
+    const auto& wb = wp(k + 1);
+    return wb.kind == kCol && !(wa.kind == kCol && wa.region == wb.region);
+  };
+  auto release_after_exit = [&](int j) {  // time from the start of exit leg j to the release
+    if (!late) return 0.0;
+    return dur(j) + (j + 1 < L ? std::min(dur(j + 1), clear_time) : 0.0);
+  };
+  // Token interval needed when entering at leg k: from its start to the release (or for good).
+  auto occupancy = [&](int k, int* stop) {
+    const int R = wp(k + 1).region;
+    double occ = dur(k);
+    int j = k + 1;
+    for (; j < L; ++j) {
+      if (wp(j + 1).kind == kCol && wp(j + 1).region == R)
+        occ += dur(j);
+      else
+        break;
+    }
+    if (j >= L) {
+      *stop = L;
+      return -1.0;  // ends inside: held until a later move leaves
+    }
+    *stop = j + 1;
+    return occ + release_after_exit(j);
+  };
+  auto busy_of = [&](int R) {
+    std::vector<std::pair<double, double>> busy = st.regions[R].busy;
+    for (const auto& [h, s0] : st.regions[R].open)
+      if (h != r) busy.emplace_back(s0, kInf);
+    return busy;
+  };
+  auto traverse = [&](int from_leg, int to_leg) {
+    for (int m = from_leg; m < to_leg; ++m) {
+      if (log) log->push_back({Event::kLeg, t, t + dur(m), route.wps[m], route.wps[m + 1], route.legs[m]});
+      t += dur(m);
+    }
+  };
+  auto reserve = [&](int R, double t_in, double occ) {
+    if (occ < 0)
+      st.regions[R].open.emplace_back(r, t_in);
+    else
+      st.regions[R].busy.emplace_back(t_in, t_in + occ);
+  };
+  int i = 0;
+  while (i < L) {
+    const int a = route.wps[i];
+    if (enters(i)) {
+      // Wait at the entry waypoint for the token.
+      int stop = 0;
+      const double occ = occupancy(i, &stop);
+      const int R = wp(i + 1).region;
+      const double t_in = earliest_fit(busy_of(R), t, occ);
+      if (t_in == kInf) return kInf;
+      if (log && t_in > t) log->push_back({Event::kWait, t, t_in, a, a, nullptr});
+      t = t_in;
+      reserve(R, t_in, occ);
+      traverse(i, stop);
+      i = stop;
+      continue;
+    }
+    if (i + 1 < L && enters(i + 1) && wp(i).kind != kCol) {
+      // Wait one waypoint back, off the entry, so the entry is passed without stopping.
+      int stop = 0;
+      const double occ = occupancy(i + 1, &stop);
+      const int R = wp(i + 2).region;
+      const double t_in = earliest_fit(busy_of(R), t + dur(i), occ);
+      if (t_in == kInf) return kInf;
+      if (log && t_in - dur(i) > t) log->push_back({Event::kWait, t, t_in - dur(i), a, a, nullptr});
+      t = t_in - dur(i);
+      traverse(i, i + 1);
+      reserve(R, t_in, occ);
+      traverse(i + 1, stop);
+      i = stop;
+      continue;
+    }
+    const auto& wa = wp(i);
+    if (wa.kind == kCol && wa.region >= 0 && !(wp(i + 1).kind == kCol && wp(i + 1).region == wa.region)) {
+      // Leaving a region held since an earlier move (parked inside).
+      auto& open = st.regions[wa.region].open;
+      for (std::size_t h = 0; h < open.size(); ++h)
+        if (open[h].first == r) {
+          st.regions[wa.region].busy.emplace_back(open[h].second, t + release_after_exit(i));
+          open.erase(open.begin() + static_cast<long>(h));
+          break;
+        }
+    }
+    traverse(i, i + 1);
+    ++i;
+  }
+  rs.wp = route.wps.back();
+  rs.ready = t;
+  return t;
+}
+
+State Simulator::initial() const {
+  State st;
+  st.regions.assign(abs.num_regions, {});
+  for (int r = 0; r < setup.problem.robots_size(); ++r) {
+    RobotState rs;
+    rs.wp = abs.robot_wp[r];
+    st.robots.push_back(rs);
+    if (abs.wps[rs.wp].kind == kCol) st.regions[abs.wps[rs.wp].region].open.emplace_back(r, 0.0);
+  }
+  st.station_free.assign(setup.problem.goals_size(), 0.0);
+  st.task_end.assign(setup.tasks.size(), -1.0);
+  st.robot_end.assign(setup.problem.robots_size(), 0.0);
+  return st;
+}
+
+// Moves robot r to waypoint `target` so that it arrives no earlier than `not_before` (the
+// workstation is taken until then and its waypoint is occupied); the route with the earliest
+// arrival wins. Returns the arrival or inf.
+double Simulator::go(State& st, int r, int target, double not_before, std::vector<Event>* log) const {
+  const int from = st.robots[r].wp;
+  if (from == target) return st.robots[r].ready;
+  const auto& routes = abs.routes(from, target);
+  double best = kInf;
+  int best_k = -1;
+  double best_depart = 0;
+  for (int k = 0; k < static_cast<int>(routes.size()); ++k) {
+    double depart = st.robots[r].ready;
+    double arrival = kInf;
+    for (int attempt = 0; attempt < 30; ++attempt) {
+      State trial = st;
+      arrival = move(trial, r, routes[k], depart, nullptr);
+      if (arrival == kInf || arrival >= not_before - 1e-9) break;
+      depart += not_before - arrival;
+    }
+    if (arrival < best - 1e-9) best = arrival, best_k = k, best_depart = depart;
+  }
+  if (best_k < 0) return kInf;
+  return move(st, r, routes[best_k], best_depart, log);
+}
+
+bool Simulator::apply(State& st, const Decision& d, std::vector<Event>* log, double* start_out) const {
+  const Task& task = setup.tasks[d.task];
+  const auto& gw = abs.goal_wps[task.goal];
+  double pred_end = 0;
+  for (int p : task.preds) pred_end = std::max(pred_end, st.task_end[p]);
+  const double free_at = st.station_free[task.goal];
+  std::vector<Event>* l1 = log ? &log[d.r1] : nullptr;
+  const double a1 = go(st, d.r1, gw[0], free_at, l1);
+  if (a1 == kInf) return false;
+  double start = std::max({a1, free_at, pred_end});
+  double duration = task.cost[d.r1];
+  if (task.dbl) {
+    std::vector<Event>* l2 = log ? &log[d.r2] : nullptr;
+    const double a2 = go(st, d.r2, gw[1], free_at, l2);
+    if (a2 == kInf) return false;
+    start = std::max(start, a2);
+    duration = 0.5 * (task.cost[d.r1] + task.cost[d.r2]);
+  }
+  const double end = start + duration;
+  for (int r : {d.r1, d.r2}) {
+    if (r < 0) continue;
+    auto& rs = st.robots[r];
+    if (log) {
+      if (start > rs.ready) log[r].push_back({Event::kWait, rs.ready, start, rs.wp, rs.wp, nullptr});
+      log[r].push_back({Event::kTask, start, end, rs.wp, rs.wp, nullptr, d.task});
+    }
+    rs.ready = end;
+    st.robot_end[r] = end;
+  }
+  st.station_free[task.goal] = end;
+  st.task_end[d.task] = end;
+  st.makespan = std::max(st.makespan, end);
+  st.last_start = start;
+  ++st.done;
+  if (start_out) *start_out = start;
+  return true;
+}
+
+double Simulator::lower_bound(const State& st) const {
+  double lb = st.makespan;
+  std::vector<double> station(setup.problem.goals_size());
+  for (int g = 0; g < setup.problem.goals_size(); ++g) station[g] = st.station_free[g];
+  for (int t = 0; t < static_cast<int>(setup.tasks.size()); ++t) {
+    if (st.task_end[t] >= 0) continue;
+    const Task& task = setup.tasks[t];
+    const Vec2 goal = setup.goal_points[task.goal][0];
+    double best = kInf, cmin = kInf;
+    for (int r = 0; r < setup.problem.robots_size(); ++r) {
+      if (task.cost[r] < 0) continue;
+      const double travel = dist(setup.roadmap.nodes[abs.wps[st.robots[r].wp].node], goal) /
+                            robot_speed(setup.problem.robots(r));
+      best = std::min(best, st.robots[r].ready + travel + task.cost[r]);
+      cmin = std::min(cmin, task.cost[r]);
+    }
+    if (task.dbl) {
+      // the mean of two costs is at least the smallest cost
+    }
+    lb = std::max(lb, best);
+    station[task.goal] += cmin;
+  }
+  for (double s : station) lb = std::max(lb, s);
+  return lb;
+}
+
+namespace {
+
+struct Search {
+  const Simulator& sim;
+  long node_limit;
+  const Deadline& deadline;
+  long nodes = 0;
+  double best = kInf, best_soc = kInf;
+  std::vector<Decision> best_plan, current;
+  bool exhausted = true;
+
+  double soc(const State& st) const { return std::accumulate(st.robot_end.begin(), st.robot_end.end(), 0.0); }
+
+  void dfs(const State& st) {
+    const int T = static_cast<int>(sim.setup.tasks.size());
+    if (st.done == T) {
+      const double s = soc(st);
+      if (st.makespan < best - 1e-9 || (st.makespan < best + 1e-9 && s < best_soc - 1e-9))
+        best = st.makespan, best_soc = s, best_plan = current;
+      return;
+    }
+    if (nodes >= node_limit || ((nodes & 255) == 0 && deadline.expired())) {
+      exhausted = false;
+      return;
+    }
+    struct Child {
+      double end, start;
+      Decision d;
+      State st;
+    };
+    std::vector<Child> children;
+    const int R = sim.setup.problem.robots_size();
+    for (int t = 0; t < T; ++t) {
+      if (st.task_end[t] >= 0) continue;
+      const Task& task = sim.setup.tasks[t];
+      bool ready = true;
+      for (int p : task.preds) ready = ready && st.task_end[p] >= 0;
+      if (!ready) continue;
+      for (int r1 = 0; r1 < R; ++r1) {
+        if (task.cost[r1] < 0) continue;
+        for (int r2 = task.dbl ? 0 : -1; r2 < (task.dbl ? R : 0); ++r2) {
+          if (task.dbl && (r2 == r1 || task.cost[r2] < 0)) continue;
+          Decision d{t, r1, r2};
+          State next = st;
+          double start = 0;
+          ++nodes;
+          if (!sim.apply(next, d, nullptr, &start)) continue;
+          // Forward-chaining order: tasks are added in nondecreasing start time.
+          if (start < st.last_start - 1e-9) continue;
+          children.push_back({next.makespan, start, d, std::move(next)});
+        }
+      }
+    }
+    std::sort(children.begin(), children.end(), [](const Child& a, const Child& b) {
+      return a.end != b.end ? a.end < b.end : a.start < b.start;
+    });
+    for (auto& c : children) {
+      if (sim.lower_bound(c.st) >= best - 1e-9) continue;
+      current.push_back(c.d);
+      dfs(c.st);
+      current.pop_back();
+    }
+  }
+};
+
+}  // namespace
+
+TaskPlan solve_tasks(const Simulator& sim, long node_limit, const Deadline& deadline) {
+  Search search{sim, node_limit, deadline, 0, kInf, kInf, {}, {}, true};
+  search.dfs(sim.initial());
+  TaskPlan plan;
+  plan.found = search.best < kInf;
+  plan.optimal = search.exhausted;
+  plan.makespan = search.best;
+  plan.decisions = search.best_plan;
+  plan.nodes = search.nodes;
+  return plan;
+}
+
+// ---------------------------------------------------------------- motion ----------------
+
+std::string action_name(WaypointKind a, WaypointKind b) {
+  if (a == kCol && b == kCol) return "col_navigate";
+  if (a == kEntry && b == kCol) return "entry_to_col_navigate";
+  if (a == kCol && b == kEntry) return "col_to_entry_navigate";
+  return "normal_navigate";  // between free waypoints (normal and entry)
+}
+
+Motion build_motion(const Simulator& sim, const TaskPlan& plan) {
+  const auto& s = sim.setup;
+  const int R = s.problem.robots_size();
+  std::vector<std::vector<Event>> logs(R);
+  State st = sim.initial();
+  for (const auto& d : plan.decisions)
+    if (!sim.apply(st, d, logs.data(), nullptr)) throw std::logic_error("task plan does not replay");
+  Motion m;
+  m.plan.set_problem(s.problem.name());
+  for (int r = 0; r < R; ++r) {
+    const auto& robot = s.problem.robots(r);
+    auto* traj = m.plan.add_trajectories();
+    traj->set_robot(robot.name());
+    auto add_point = [&](double t, Vec2 p) {
+      if (traj->points_size() > 0) {
+        const auto& last = traj->points(traj->points_size() - 1);
+        if (std::abs(last.t() - t) < 1e-12 && std::abs(last.x() - p.x) < 1e-12 && std::abs(last.y() - p.y) < 1e-12)
+          return;
+      }
+      auto* q = traj->add_points();
+      q->set_t(t);
+      q->set_x(p.x);
+      q->set_y(p.y);
+    };
+    add_point(0, from_proto(robot.start()));
+    const double speed = robot_speed(robot);
+    for (const auto& e : logs[r]) {
+      if (e.kind == Event::kLeg) {
+        double t = e.t0;
+        const auto& path = e.leg->path;
+        add_point(t, s.roadmap.nodes[path.front()]);
+        for (std::size_t k = 1; k < path.size(); ++k) {
+          t += dist(s.roadmap.nodes[path[k - 1]], s.roadmap.nodes[path[k]]) / speed;
+          add_point(t, s.roadmap.nodes[path[k]]);
+        }
+        auto* a = m.plan.add_actions();
+        a->set_start(e.t0);
+        a->set_duration(e.t1 - e.t0);
+        a->set_name(action_name(sim.abs.wps[e.from].kind, sim.abs.wps[e.to].kind));
+        a->add_args(robot.name());
+        a->add_args(sim.abs.wps[e.from].name);
+        a->add_args(sim.abs.wps[e.to].name);
+        for (const auto& g : sim.abs.gates) {  // the entry instance used, as in Listing 2
+          if ((g.entry == e.from && g.col == e.to) || (g.col == e.from && g.entry == e.to)) {
+            a->add_args("e" + std::to_string(&g - sim.abs.gates.data()));
+            a->add_args("c" + std::to_string(g.region));
+            break;
+          }
+        }
+      } else {
+        const Vec2 p = s.roadmap.nodes[sim.abs.wps[e.from].node];
+        add_point(e.t0, p);
+        add_point(e.t1, p);
+        if (e.kind == Event::kTask) {
+          const Task& task = s.tasks[e.task];
+          // A double task appears once, under its first robot.
+          bool first = true;
+          for (const auto& t : m.plan.tasks())
+            if (t.goal() == s.problem.goals(task.goal).name() && t.service() == task.service) first = false;
+          if (first) {
+            auto* a = m.plan.add_actions();
+            a->set_start(e.t0);
+            a->set_duration(e.t1 - e.t0);
+            a->set_name(task.dbl ? "do_task_double" : "do_task_single");
+            auto* nt = m.plan.add_tasks();
+            nt->set_goal(s.problem.goals(task.goal).name());
+            nt->set_service(task.service);
+            nt->set_start(e.t0);
+            nt->set_duration(e.t1 - e.t0);
+            for (const auto& d : plan.decisions)
+              if (d.task == e.task)
+                for (int rr : {d.r1, d.r2})
+                  if (rr >= 0) {
+                    nt->add_robots(s.problem.robots(rr).name());
+                    a->add_args(s.problem.robots(rr).name());
+                    a->add_args(sim.abs.wps[sim.abs.goal_wps[task.goal][rr == d.r1 ? 0 : 1]].name);
+                  }
+            a->add_args(s.problem.goals(task.goal).name());
+            a->add_args(task.service);
+          }
+        }
+      }
+    }
+    m.plan.set_sum_of_costs(m.plan.sum_of_costs() + st.robot_end[r]);
+  }
+  std::stable_sort(m.plan.mutable_actions()->begin(), m.plan.mutable_actions()->end(),
+                   [](const proto::NavAction& a, const proto::NavAction& b) { return a.start() < b.start(); });
+  double makespan = 0;
+  for (const auto& a : m.plan.actions()) makespan = std::max(makespan, a.start() + a.duration());
+  m.plan.set_makespan(makespan);
+  return m;
+}
+
+std::string listing(const proto::NavigationPlan& plan) {
+  std::string out;
+  char buf[64];
+  for (const auto& a : plan.actions()) {
+    std::snprintf(buf, sizeof buf, "%.3f: (", a.start());
+    out += buf;
+    out += a.name();
+    for (const auto& arg : a.args()) out += " " + arg;
+    std::snprintf(buf, sizeof buf, ") [%.3f]\n", a.duration());
+    out += buf;
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- collision detection ---
+
+std::vector<Conflict> detect_conflicts(const proto::NavigationProblem& problem, const proto::NavigationPlan& plan,
+                                       double margin) {
+  std::vector<Conflict> out;
+  const int R = plan.trajectories_size();
+  for (int i = 0; i < R; ++i)
+    for (int j = i + 1; j < R; ++j) {
+      const auto& A = plan.trajectories(i);
+      const auto& B = plan.trajectories(j);
+      const double limit = problem.robots(i).radius() + problem.robots(j).radius() + margin;
+      std::vector<double> times;
+      for (const auto& p : A.points()) times.push_back(p.t());
+      for (const auto& p : B.points()) times.push_back(p.t());
+      std::sort(times.begin(), times.end());
+      times.erase(std::unique(times.begin(), times.end()), times.end());
+      times.push_back(times.back() + 1.0);
+      Conflict current;
+      bool open = false;
+      for (std::size_t k = 0; k + 1 < times.size(); ++k) {
+        const double t0 = times[k], t1 = times[k + 1];
+        double f = 0;
+        const double d = min_distance_linear(position_at(A, t0), position_at(A, t1), position_at(B, t0),
+                                             position_at(B, t1), &f);
+        if (d < limit) {
+          if (!open) current = Conflict{i, j, t0, t1, t0 + f * (t1 - t0), d}, open = true;
+          current.t1 = t1;
+          if (d < current.distance) current.distance = d, current.t_min = t0 + f * (t1 - t0);
+        } else if (open) {
+          out.push_back(current);
+          open = false;
+        }
+      }
+      if (open) out.push_back(current);
+    }
+  return out;
+}
+
+RegionNodes conflict_region(const Setup& s, const proto::NavigationPlan& plan, const Conflict& c) {
+  const double rad = s.problem.robots(c.a).radius() + s.problem.robots(c.b).radius();
+  std::vector<Vec2> positions;
+  const double t1 = std::min(c.t1, c.t0 + 60.0);
+  for (double t = c.t0; t <= t1 + 1e-9; t += 0.1) {
+    positions.push_back(position_at(plan.trajectories(c.a), t));
+    positions.push_back(position_at(plan.trajectories(c.b), t));
+  }
+  positions.push_back(position_at(plan.trajectories(c.a), c.t_min));
+  positions.push_back(position_at(plan.trajectories(c.b), c.t_min));
+  RegionNodes region;
+  for (int v = 0; v < static_cast<int>(s.roadmap.nodes.size()); ++v)
+    for (const auto& p : positions)
+      if (dist(s.roadmap.nodes[v], p) <= rad) {
+        region.nodes.push_back(v);
+        break;
+      }
+  if (region.nodes.empty()) {
+    for (const auto& p : positions) {
+      int best = 0;
+      for (int v = 1; v < static_cast<int>(s.roadmap.nodes.size()); ++v)
+        if (dist(s.roadmap.nodes[v], p) < dist(s.roadmap.nodes[best], p)) best = v;
+      region.nodes.push_back(best);
+    }
+    std::sort(region.nodes.begin(), region.nodes.end());
+    region.nodes.erase(std::unique(region.nodes.begin(), region.nodes.end()), region.nodes.end());
+  }
+  double min_clear = kInf;
+  for (int v : region.nodes) min_clear = std::min(min_clear, s.clearance[v]);
+  region.narrow = min_clear < 3.0 * s.radius;  // COL_CLASS: obstacles close around the conflict
+  return region;
+}
+
+void unify(std::vector<RegionNodes>& regions, RegionNodes candidate) {
+  std::set<int> nodes(candidate.nodes.begin(), candidate.nodes.end());
+  bool narrow = candidate.narrow;
+  std::vector<RegionNodes> kept;
+  for (auto& r : regions) {
+    bool overlap = false;
+    for (int v : r.nodes) overlap = overlap || nodes.count(v);
+    if (overlap) {
+      nodes.insert(r.nodes.begin(), r.nodes.end());
+      narrow = narrow || r.narrow;
+    } else {
+      kept.push_back(std::move(r));
+    }
+  }
+  kept.push_back({std::vector<int>(nodes.begin(), nodes.end()), narrow});
+  regions = std::move(kept);
+}
+
+void fill_plan_extras(const Setup& s, const Abstraction& a, const std::vector<RegionNodes>& regions,
+                      proto::NavigationPlan& plan) {
+  for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
+    auto* reg = plan.add_regions();
+    reg->set_narrow(regions[r].narrow);
+    for (int v : regions[r].nodes) *reg->add_samples() = to_proto(s.roadmap.nodes[v]);
+    for (const auto& g : a.gates)
+      if (g.region == r) {
+        *reg->add_col_waypoints() = to_proto(s.roadmap.nodes[a.wps[g.col].node]);
+        *reg->add_entry_waypoints() = to_proto(s.roadmap.nodes[a.wps[g.entry].node]);
+      }
+  }
+  auto* rm = plan.mutable_roadmap();
+  for (const auto& p : s.roadmap.nodes) *rm->add_nodes() = to_proto(p);
+  for (int u = 0; u < static_cast<int>(s.roadmap.adj.size()); ++u)
+    for (const auto& [v, w] : s.roadmap.adj[u])
+      if (u < v) rm->add_edges(u), rm->add_edges(v);
+  auto* ab = plan.mutable_abstraction();
+  static const char* kinds[] = {"normal_way", "col_way", "entry_way"};
+  for (const auto& w : a.wps) {
+    auto* pw = ab->add_waypoints();
+    pw->set_name(w.name);
+    pw->set_kind(kinds[w.kind]);
+    *pw->mutable_position() = to_proto(s.roadmap.nodes[w.node]);
+    pw->set_node(w.node);
+    pw->set_region(w.kind == kCol ? w.region : -1);
+  }
+  for (int i = 0; i < static_cast<int>(a.legs.size()); ++i)
+    for (const auto& l : a.legs[i]) {
+      auto* c = ab->add_connections();
+      c->set_from(a.wps[i].name);
+      c->set_to(a.wps[l.to].name);
+      c->set_distance(l.length);
+      for (int v : l.path) c->add_path(v);
+    }
+  for (std::size_t g = 0; g < a.gates.size(); ++g) {
+    auto* pg = ab->add_gates();
+    pg->set_entry(a.wps[a.gates[g].entry].name);
+    pg->set_col(a.wps[a.gates[g].col].name);
+    pg->set_region(a.gates[g].region);
+  }
+  for (int r = 0; r < s.problem.robots_size(); ++r)
+    (*ab->mutable_robot_at())[s.problem.robots(r).name()] = a.wps[a.robot_wp[r]].name;
+  for (int g = 0; g < s.problem.goals_size(); ++g) {
+    std::string names;
+    for (int w : a.goal_wps[g]) names += (names.empty() ? "" : ",") + a.wps[w].name;
+    (*ab->mutable_goal_at())[s.problem.goals(g).name()] = names;
+  }
+  ab->set_num_regions(a.num_regions);
+}
+
+Abstraction finish_abstraction(const Setup& s, Abstraction a) {
+  for (const auto& w : a.wps) a.wp_pos_cache.push_back(s.roadmap.nodes[w.node]);
+  return a;
+}
+
+}  // namespace detail
+
+// ---------------------------------------------------------------- Alg. 3 ----------------
+
+NavigationResult plan_navigation(const proto::NavigationProblem& problem, const NavigationOptions& options) {
+  using namespace detail;
+  const auto t_start = Clock::now();
+  check_problem(problem, problem.name());
+  NavigationResult result;
+  Setup setup = make_setup(problem, options);
+  {
+    const auto t0 = Clock::now();
+    const bool ok = build_roadmap(setup, options);
+    result.timings.roadmap = since(t0);
+    result.roadmap_nodes = static_cast<int>(setup.roadmap.nodes.size());
+    if (!ok) {
+      result.message = "the roadmap does not connect every start and goal (resampled up to 6 times)";
+      result.timings.total = since(t_start);
+      return result;
+    }
+  }
+  Rng rng(mix_seed(options.seed, 0x636f6c));
+  double best_makespan = kInf, best_soc = kInf;
+  std::vector<std::string> notes;
+  for (const bool late : {false, true}) {
+    if ((late && !options.late_release) || (!late && !options.early_release)) continue;
+    const std::string variant = late ? "late" : "early";
+    std::vector<RegionNodes> regions;
+    bool done = false;
+    for (int it = 0; it < options.max_iterations && !done; ++it) {
+      if (options.deadline.expired()) {
+        notes.push_back(variant + ": deadline");
+        break;
+      }
+      auto t0 = Clock::now();
+      const Abstraction abs = finish_abstraction(setup, build_abstraction(setup, regions));
+      const Simulator sim{setup, abs, late};
+      const TaskPlan tp = solve_tasks(sim, options.task_node_limit, options.deadline);
+      result.timings.task_planning += since(t0);
+      ++result.iterations;
+      if (!tp.found) {
+        notes.push_back(variant + ": no task plan in iteration " + std::to_string(it + 1));
+        break;
+      }
+      t0 = Clock::now();
+      Motion motion = build_motion(sim, tp);
+      result.timings.motion += since(t0);
+      t0 = Clock::now();
+      const auto conflicts = detect_conflicts(problem, motion.plan, options.safety_margin);
+      if (options.progress) options.progress(variant, it + 1, motion.plan.makespan(), static_cast<int>(conflicts.size()));
+      logger()->debug("{} iteration {}: makespan {:.3f}, {} conflicts, {} regions, {} B&B nodes{}", variant, it + 1,
+                      motion.plan.makespan(), conflicts.size(), regions.size(), tp.nodes, tp.optimal ? " (exact)" : "");
+      for (const auto& c : conflicts) {
+        const Vec2 pa = position_at(motion.plan.trajectories(c.a), c.t_min), pb = position_at(motion.plan.trajectories(c.b), c.t_min);
+        logger()->debug("  conflict {}-{} over [{:.2f}, {:.2f}], closest {:.3f} m at t={:.2f} ({:.2f},{:.2f}) / ({:.2f},{:.2f})",
+                        c.a, c.b, c.t0, c.t1, c.distance, c.t_min, pa.x, pa.y, pb.x, pb.y);
+      }
+      if (logger()->should_log(spdlog::level::trace)) logger()->trace("plan:\n{}", listing(motion.plan));
+      if (conflicts.empty()) {
+        done = true;
+        const double soc = motion.plan.sum_of_costs();
+        if (motion.plan.makespan() < best_makespan - 1e-9 ||
+            (motion.plan.makespan() < best_makespan + 1e-9 && soc < best_soc - 1e-9)) {
+          best_makespan = motion.plan.makespan();
+          best_soc = soc;
+          fill_plan_extras(setup, abs, regions, motion.plan);
+          motion.plan.set_domain_variant(variant);
+          motion.plan.set_iterations(it + 1);
+          motion.plan.set_listing(listing(motion.plan));
+          result.plan = std::move(motion.plan);
+          result.found = true;
+        }
+      } else {
+        // Alg. 2: classify, pick one (narrow first, at random), unify with earlier regions.
+        std::vector<RegionNodes> cands;
+        for (const auto& c : conflicts) cands.push_back(conflict_region(setup, motion.plan, c));
+        std::vector<int> narrow, wide;
+        for (int k = 0; k < static_cast<int>(cands.size()); ++k) (cands[k].narrow ? narrow : wide).push_back(k);
+        const auto& pool = narrow.empty() ? wide : narrow;
+        unify(regions, cands[pool[rng.index(pool.size())]]);
+      }
+      result.timings.collision += since(t0);
+    }
+    if (!done && notes.empty()) notes.push_back(variant + ": iteration limit reached with conflicts left");
+    else if (!done) notes.push_back(variant + ": not conflict-free");
+  }
+  if (!result.found) {
+    result.message = "no conflict-free plan";
+    for (const auto& n : notes) result.message += "; " + n;
+  }
+  result.timings.total = since(t_start);
+  return result;
+}
+
+}  // namespace gtamp::nav

@@ -1,0 +1,160 @@
+#pragma once
+// Internal planner structures (waypoint abstraction, timed simulation, search), shared by
+// planner.cpp and pddl.cpp.
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "detail.hpp"
+#include "gtamp/core/deadline.hpp"
+#include "gtamp/navigation/planner.hpp"
+
+namespace gtamp::nav::detail {
+
+struct Task {
+  int goal = 0;
+  std::string service;
+  bool dbl = false;
+  std::vector<double> cost;  // per robot, < 0 when it does not offer the service
+  std::vector<int> preds;    // tasks that must finish first (same goal)
+};
+
+struct Setup {
+  const proto::NavigationProblem& problem;
+  World world;
+  double radius = 0;
+  std::vector<Task> tasks;
+  std::vector<std::vector<Vec2>> goal_points;  // waypoint positions per goal (2 for double tasks)
+  std::vector<Vec2> anchors;                   // robot starts, then goal points
+  Roadmap roadmap;
+  std::vector<int> anchor_nodes;
+  std::vector<double> clearance;               // per roadmap node
+};
+
+Setup make_setup(const proto::NavigationProblem& problem, const NavigationOptions& options);
+/// Alg. 1 with resampling until every anchor is connected; false when it never is.
+bool build_roadmap(Setup& s, const NavigationOptions& options);
+
+struct RegionNodes {
+  std::vector<int> nodes;  // sorted roadmap nodes (collision samples)
+  bool narrow = false;
+};
+
+enum WaypointKind { kNormal = 0, kCol = 1, kEntry = 2 };
+
+struct Waypoint {
+  std::string name;
+  int node = -1;
+  WaypointKind kind = kNormal;
+  int region = -1;
+};
+
+struct Leg {
+  int to = -1;
+  double length = 0;
+  std::vector<int> path;  // roadmap nodes
+};
+
+struct Gate {
+  int entry = -1, col = -1, region = -1;
+};
+
+struct Route {
+  std::vector<int> wps;
+  std::vector<const Leg*> legs;
+  double length = 0;
+};
+
+struct Abstraction {
+  std::vector<Waypoint> wps;
+  std::vector<std::vector<Leg>> legs;
+  std::vector<Gate> gates;
+  std::vector<int> node_region;
+  std::vector<int> robot_wp;
+  std::vector<std::vector<int>> goal_wps;
+  std::vector<Vec2> wp_pos_cache;
+  int num_regions = 0;
+  /// Candidate routes between two waypoints: shortest, region-avoiding, detours via entries.
+  const std::vector<Route>& routes(int from, int to) const;
+  mutable std::map<std::pair<int, int>, std::vector<Route>> route_cache;
+};
+
+Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions);
+Abstraction finish_abstraction(const Setup& s, Abstraction a);
+
+struct RobotState {
+  int wp = -1;
+  double ready = 0;
+};
+
+struct RegionState {
+  std::vector<std::pair<double, double>> busy;  // token held over [t0, t1]
+  std::vector<std::pair<int, double>> open;     // robot parked inside since t
+};
+
+struct State {
+  std::vector<RobotState> robots;
+  std::vector<RegionState> regions;
+  std::vector<double> station_free;
+  std::vector<double> task_end;
+  std::vector<double> robot_end;
+  double makespan = 0, last_start = 0;
+  int done = 0;
+};
+
+struct Decision {
+  int task = -1, r1 = -1, r2 = -1;
+};
+
+struct Event {
+  enum Kind { kWait, kLeg, kTask } kind;
+  double t0, t1;
+  int from, to;
+  const Leg* leg;
+  int task = -1;
+};
+
+/// Exact timed simulation of the temporal problem: durative moves along waypoint routes,
+/// region tokens (early or late release), workstation exclusivity, ordering.
+struct Simulator {
+  const Setup& setup;
+  const Abstraction& abs;
+  bool late = false;
+  State initial() const;
+  double move(State& st, int r, const Route& route, double depart, std::vector<Event>* log) const;
+  double go(State& st, int r, int target, double not_before, std::vector<Event>* log) const;
+  /// Appends a task; `log` is an array of one event list per robot (or null).
+  bool apply(State& st, const Decision& d, std::vector<Event>* log, double* start) const;
+  double lower_bound(const State& st) const;
+};
+
+struct TaskPlan {
+  bool found = false, optimal = false;
+  double makespan = 0;
+  std::vector<Decision> decisions;
+  long nodes = 0;
+};
+
+/// Depth-first branch and bound over (task, robot) decisions in start-time order.
+TaskPlan solve_tasks(const Simulator& sim, long node_limit, const Deadline& deadline);
+
+struct Motion {
+  proto::NavigationPlan plan;
+};
+Motion build_motion(const Simulator& sim, const TaskPlan& plan);
+std::string listing(const proto::NavigationPlan& plan);
+std::string action_name(WaypointKind a, WaypointKind b);
+
+struct Conflict {
+  int a = -1, b = -1;
+  double t0 = 0, t1 = 0, t_min = 0, distance = 0;
+};
+std::vector<Conflict> detect_conflicts(const proto::NavigationProblem& problem, const proto::NavigationPlan& plan,
+                                       double margin);
+RegionNodes conflict_region(const Setup& s, const proto::NavigationPlan& plan, const Conflict& c);
+void unify(std::vector<RegionNodes>& regions, RegionNodes candidate);
+void fill_plan_extras(const Setup& s, const Abstraction& a, const std::vector<RegionNodes>& regions,
+                      proto::NavigationPlan& plan);
+
+}  // namespace gtamp::nav::detail

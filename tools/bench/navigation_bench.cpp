@@ -1,0 +1,85 @@
+// CBTAMP benchmark: per map, success over N seeds (validated plans only), median runtime and
+// its split, makespan and sum of costs. Not a timed test: run it by hand.
+//   navigation_bench [--seeds N] [--budget S] MAP.yaml|problem.json ...
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "gtamp/core/error.hpp"
+#include "gtamp/navigation/planner.hpp"
+#include "gtamp/navigation/problem.hpp"
+#include "gtamp/navigation/validator.hpp"
+
+namespace {
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 10;
+  double budget = 0;
+  std::vector<std::string> maps;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc)
+      seeds = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--budget") && i + 1 < argc)
+      budget = std::atof(argv[++i]);
+    else
+      maps.emplace_back(argv[i]);
+  }
+  if (maps.empty()) {
+    std::fprintf(stderr, "usage: navigation_bench [--seeds N] [--budget S] MAP.yaml|problem.json ...\n");
+    return 2;
+  }
+  std::printf("%-22s %7s %8s %8s %8s %8s %8s %9s %9s %6s %5s\n", "map", "success", "median_s", "roadmap", "task", "motion",
+              "collis.", "makespan", "soc", "iters", "regs");
+  for (const auto& path : maps) {
+    std::vector<double> total, roadmap, task, motion, collision, makespan, soc, iters, regions;
+    int ok = 0;
+    std::string last_error;
+    for (int s = 1; s <= seeds; ++s) {
+      try {
+        const auto problem = gtamp::nav::load_navigation_problem(path, static_cast<std::uint64_t>(s));
+        gtamp::nav::NavigationOptions o;
+        o.seed = static_cast<std::uint64_t>(s);
+        if (budget > 0) o.deadline = gtamp::Deadline::in(budget);
+        const auto r = gtamp::nav::plan_navigation(problem, o);
+        total.push_back(r.timings.total);
+        roadmap.push_back(r.timings.roadmap);
+        task.push_back(r.timings.task_planning);
+        motion.push_back(r.timings.motion);
+        collision.push_back(r.timings.collision);
+        if (!r.found) {
+          last_error = r.message;
+          continue;
+        }
+        const auto v = gtamp::nav::validate_navigation_plan(problem, r.plan);
+        if (!v.valid) {
+          last_error = "invalid: " + v.violations[0];
+          continue;
+        }
+        ++ok;
+        makespan.push_back(r.plan.makespan());
+        soc.push_back(r.plan.sum_of_costs());
+        iters.push_back(r.iterations);
+        regions.push_back(r.plan.regions_size());
+      } catch (const std::exception& e) {
+        last_error = e.what();
+      }
+    }
+    std::string name = path.substr(path.find_last_of('/') + 1);
+    std::printf("%-22s %3d/%-3d %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %9.3f %6.1f %5.1f\n", name.c_str(), ok, seeds,
+                median(total), median(roadmap), median(task), median(motion), median(collision), median(makespan),
+                median(soc), median(iters), median(regions));
+    if (ok < seeds) std::printf("  last failure: %s\n", last_error.c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}
