@@ -47,6 +47,9 @@ class World {
   double clearance(Vec2 p) const;
   bool point_ok(Vec2 p, double r) const;
   bool segment_ok(Vec2 a, Vec2 b, double r) const;
+  /// Width of free space through p: clearance plus the free distance in the direction away
+  /// from the nearest obstacle point (a narrow passage is narrower than two robots).
+  double free_width(Vec2 p) const;
   double xmin, ymin, xmax, ymax;
   std::vector<Polygon> obstacles;
 };

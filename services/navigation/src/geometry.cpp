@@ -79,6 +79,41 @@ double World::clearance(Vec2 p) const {
   return c;
 }
 
+double World::free_width(Vec2 p) const {
+  // Nearest obstacle / bound point.
+  double best = kInf;
+  Vec2 nearest = p;
+  auto consider = [&](Vec2 a, Vec2 b) {
+    const Vec2 ab = b - a;
+    const double l2 = dot(ab, ab);
+    const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+    const Vec2 q = a + t * ab;
+    const double d = dist(p, q);
+    if (d < best) best = d, nearest = q;
+  };
+  const Vec2 box[] = {{xmin, ymin}, {xmax, ymin}, {xmax, ymax}, {xmin, ymax}};
+  for (int i = 0; i < 4; ++i) consider(box[i], box[(i + 1) % 4]);
+  for (const auto& poly : obstacles)
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) consider(poly[j], poly[i]);
+  if (best <= 1e-9) return 0;
+  const Vec2 u = (1.0 / best) * (p - nearest);
+  // Ray from p along u: first hit with any edge.
+  double hit = kInf;
+  auto ray = [&](Vec2 a, Vec2 b) {
+    const Vec2 e = b - a;
+    const double den = u.x * e.y - u.y * e.x;
+    if (std::abs(den) < 1e-12) return;
+    const Vec2 w = a - p;
+    const double s = (w.x * e.y - w.y * e.x) / den;   // along the ray
+    const double t = (w.x * u.y - w.y * u.x) / den;   // along the edge
+    if (s > 1e-9 && t >= 0 && t <= 1) hit = std::min(hit, s);
+  };
+  for (int i = 0; i < 4; ++i) ray(box[i], box[(i + 1) % 4]);
+  for (const auto& poly : obstacles)
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) ray(poly[j], poly[i]);
+  return best + hit;
+}
+
 bool World::point_ok(Vec2 p, double r) const { return clearance(p) >= r; }
 
 bool World::segment_ok(Vec2 a, Vec2 b, double r) const {

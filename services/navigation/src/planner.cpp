@@ -130,7 +130,11 @@ bool build_roadmap(Setup& s, const NavigationOptions& options) {
     for (int a : s.anchor_nodes) connected = connected && d[a] < kInf;
     if (connected) {
       s.clearance.resize(s.roadmap.nodes.size());
-      for (std::size_t i = 0; i < s.roadmap.nodes.size(); ++i) s.clearance[i] = s.world.clearance(s.roadmap.nodes[i]);
+      s.width.resize(s.roadmap.nodes.size());
+      for (std::size_t i = 0; i < s.roadmap.nodes.size(); ++i) {
+        s.clearance[i] = s.world.clearance(s.roadmap.nodes[i]);
+        s.width[i] = s.world.free_width(s.roadmap.nodes[i]);
+      }
       return true;
     }
     logger()->debug("roadmap of {} samples leaves a start or goal unconnected; resampling", p.samples);
@@ -215,7 +219,27 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
     for (const auto& [c, e] : gates) {
       const int cw = add_wp(c, "wp", kCol);
       const int ew = add_wp(e, "wp", kEntry);
-      a.gates.push_back({ew, cw, r});
+      // The holding waypoint: a free sample of the entry's component near the entry and as far
+      // to the side of the gate's axis as possible, so that a robot leaving the region through
+      // the entry does not run into the one waiting to go in.
+      const Vec2 pc = s.roadmap.nodes[c], pe = s.roadmap.nodes[e];
+      Vec2 axis = pe - pc;
+      const double al = norm(axis);
+      if (al > 0) axis = (1.0 / al) * axis;
+      int hold = -1;
+      double best_score = -kInf;
+      for (int v = 0; v < n; ++v) {
+        if (a.node_region[v] >= 0 || comp[v] != comp[e] || v == e) continue;
+        const Vec2 d = s.roadmap.nodes[v] - pe;
+        const double de = norm(d);
+        if (de < 2.5 * s.radius || de > 8.0 * s.radius) continue;
+        const double side = std::abs(d.x * axis.y - d.y * axis.x);
+        const double score = side + 0.5 * std::min(s.clearance[v], 3.0 * s.radius) - 0.2 * de;
+        if (score > best_score) best_score = score, hold = v;
+      }
+      Gate gate{ew, cw, r, -1};
+      if (hold >= 0) gate.hold = add_wp(hold, "wp", kEntry);
+      a.gates.push_back(gate);
     }
   }
   const int W = static_cast<int>(a.wps.size());
@@ -446,16 +470,37 @@ double Simulator::move(State& st, int r, const Route& route, double depart, std:
       continue;
     }
     if (i + 1 < L && enters(i + 1) && wp(i).kind != kCol) {
-      // Wait one waypoint back, off the entry, so the entry is passed without stopping.
       int stop = 0;
       const double occ = occupancy(i + 1, &stop);
       const int R = wp(i + 2).region;
-      const double t_in = earliest_fit(busy_of(R), t + dur(i), occ);
-      if (t_in == kInf) return kInf;
-      if (log && t_in - dur(i) > t) log->push_back({Event::kWait, t, t_in - dur(i), a, a, nullptr});
-      t = t_in - dur(i);
-      traverse(i, i + 1);
-      reserve(R, t_in, occ);
+      const auto busy = busy_of(R);
+      const double t_direct = earliest_fit(busy, t + dur(i), occ);
+      if (t_direct == kInf) return kInf;
+      const Gate* gate = nullptr;
+      for (const auto& g : abs.gates)
+        if (g.entry == route.wps[i + 1] && g.col == route.wps[i + 2]) gate = &g;
+      const Leg* to_hold = gate && gate->hold >= 0 && gate->hold != a ? abs.leg(a, gate->hold) : nullptr;
+      const Leg* from_hold = to_hold ? abs.leg(gate->hold, gate->entry) : nullptr;
+      if (t_direct > t + dur(i) + 1e-9 && to_hold && from_hold) {
+        // The token is taken: go to the holding waypoint beside the gate and wait there; the
+        // token is held from leaving it.
+        const double d1 = to_hold->length / speed, d2 = from_hold->length / speed;
+        const double t_leave = earliest_fit(busy, t + d1, occ + d2);
+        if (t_leave == kInf) return kInf;
+        if (log) log->push_back({Event::kLeg, t, t + d1, a, gate->hold, to_hold});
+        t += d1;
+        if (log && t_leave > t) log->push_back({Event::kWait, t, t_leave, gate->hold, gate->hold, nullptr});
+        t = t_leave;
+        reserve(R, t_leave, occ < 0 ? occ : occ + d2);
+        if (log) log->push_back({Event::kLeg, t, t + d2, gate->hold, gate->entry, from_hold});
+        t += d2;
+      } else {
+        // Wait one waypoint back, off the entry, so that the entry is passed without stopping.
+        if (log && t_direct - dur(i) > t) log->push_back({Event::kWait, t, t_direct - dur(i), a, a, nullptr});
+        t = t_direct - dur(i);
+        traverse(i, i + 1);
+        reserve(R, t_direct, occ);
+      }
       traverse(i + 1, stop);
       i = stop;
       continue;
@@ -843,9 +888,26 @@ RegionNodes conflict_region(const Setup& s, const proto::NavigationPlan& plan, c
     std::sort(region.nodes.begin(), region.nodes.end());
     region.nodes.erase(std::unique(region.nodes.begin(), region.nodes.end()), region.nodes.end());
   }
-  double min_clear = kInf;
-  for (int v : region.nodes) min_clear = std::min(min_clear, s.clearance[v]);
-  region.narrow = min_clear < 3.0 * s.radius;  // COL_CLASS: obstacles close around the conflict
+  // COL_CLASS: narrow when the conflict is in free space too narrow for two robots side by
+  // side; a narrow region then covers the whole passage (the samples of that narrow space
+  // connected to it), so that its collision waypoints sit at the passage's ends.
+  const double narrow_width = 4.0 * s.radius + 0.1;
+  std::vector<int> seeds;
+  for (int v : region.nodes)
+    if (s.width[v] < narrow_width) seeds.push_back(v);
+  region.narrow = !seeds.empty();
+  if (region.narrow) {
+    std::vector<char> in(s.roadmap.nodes.size(), 0);
+    for (int v : region.nodes) in[v] = 1;
+    std::vector<int> stack = seeds;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      for (const auto& [w, len] : s.roadmap.adj[u])
+        if (!in[w] && s.width[w] < narrow_width) in[w] = 1, stack.push_back(w), region.nodes.push_back(w);
+    }
+    std::sort(region.nodes.begin(), region.nodes.end());
+  }
   return region;
 }
 

@@ -30,6 +30,7 @@ struct Setup {
   Roadmap roadmap;
   std::vector<int> anchor_nodes;
   std::vector<double> clearance;               // per roadmap node
+  std::vector<double> width;                   // per roadmap node, World::free_width
 };
 
 Setup make_setup(const proto::NavigationProblem& problem, const NavigationOptions& options);
@@ -58,6 +59,7 @@ struct Leg {
 
 struct Gate {
   int entry = -1, col = -1, region = -1;
+  int hold = -1;  // second entry waypoint beside the way in: where a robot waits for the token
 };
 
 struct Route {
@@ -77,6 +79,11 @@ struct Abstraction {
   int num_regions = 0;
   /// Candidate routes between two waypoints: shortest, region-avoiding, detours via entries.
   const std::vector<Route>& routes(int from, int to) const;
+  const Leg* leg(int from, int to) const {
+    for (const auto& l : legs[from])
+      if (l.to == to) return &l;
+    return nullptr;
+  }
   mutable std::map<std::pair<int, int>, std::vector<Route>> route_cache;
 };
 
