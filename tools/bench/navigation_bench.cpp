@@ -1,6 +1,6 @@
 // CBTAMP benchmark: per map, success over N seeds (validated plans only), median runtime and
 // its split, makespan and sum of costs. Not a timed test: run it by hand.
-//   navigation_bench [--seeds N] [--budget S] MAP.yaml|problem.json ...
+//   navigation_bench [--seeds N] [--budget S] [--nodes N] MAP.yaml|problem.json ...
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -25,17 +25,20 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   int seeds = 10;
   double budget = 0;
+  long nodes = 0;
   std::vector<std::string> maps;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc)
       seeds = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--nodes") && i + 1 < argc)
+      nodes = std::atol(argv[++i]);
     else if (!std::strcmp(argv[i], "--budget") && i + 1 < argc)
       budget = std::atof(argv[++i]);
     else
       maps.emplace_back(argv[i]);
   }
   if (maps.empty()) {
-    std::fprintf(stderr, "usage: navigation_bench [--seeds N] [--budget S] MAP.yaml|problem.json ...\n");
+    std::fprintf(stderr, "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] MAP.yaml|problem.json ...\n");
     return 2;
   }
   std::printf("%-22s %7s %8s %8s %8s %8s %8s %9s %9s %6s %5s\n", "map", "success", "median_s", "roadmap", "task", "motion",
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
         const auto problem = gtamp::nav::load_navigation_problem(path, static_cast<std::uint64_t>(s));
         gtamp::nav::NavigationOptions o;
         o.seed = static_cast<std::uint64_t>(s);
+        if (nodes > 0) o.task_node_limit = nodes;
         if (budget > 0) o.deadline = gtamp::Deadline::in(budget);
         const auto r = gtamp::nav::plan_navigation(problem, o);
         total.push_back(r.timings.total);

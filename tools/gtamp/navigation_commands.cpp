@@ -146,7 +146,7 @@ void add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable& commands) 
   commands.add(import, [args] {
     const auto problem = gtamp::nav::load_navigation_problem(args->problem, args->seed);
     const auto plan = gtamp::nav::import_optic_plan(problem, read_plan(args->reference), read_text(args->optic), args->optic);
-    const auto v = gtamp::nav::validate_navigation_plan(problem, plan);
+    const auto v = gtamp::nav::validate_navigation_plan(problem, plan, 5e-3);  // plan times have 3 decimals
     if (!args->output.empty()) write_text(args->output, to_json(plan));
     if (v.valid) {
       std::printf("imported %d actions; VALID: makespan %.3f s\n", plan.actions_size(), v.makespan);

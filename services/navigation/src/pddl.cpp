@@ -291,13 +291,19 @@ proto::NavigationPlan import_optic_plan(const proto::NavigationProblem& problem,
       const auto& p0 = nodes[path[0]];
       if (std::hypot(last.x() - p0.x(), last.y() - p0.y()) > 1e-6)
         throw InputError(source, where, "robot '" + it.args[0] + "' is not at " + it.args[1]);
-      add_point(t, std::max(it.start, last.t()), p0.x(), p0.y());
+      // Printed times have three decimals: start no earlier than the previous action ended,
+      // and spread the path over the stated duration (or distance / speed when none).
       double time = std::max(it.start, last.t());
+      add_point(t, time, p0.x(), p0.y());
       const double speed = robot_speed(problem.robots(r));
+      double length = 0;
+      for (int k = 1; k < path.size(); ++k)
+        length += std::hypot(nodes[path[k]].x() - nodes[path[k - 1]].x(), nodes[path[k]].y() - nodes[path[k - 1]].y());
+      const double scale = it.duration > 0 && length > 0 ? it.duration / length : 1.0 / speed;
       for (int k = 1; k < path.size(); ++k) {
         const auto& q0 = nodes[path[k - 1]];
         const auto& q1 = nodes[path[k]];
-        time += std::hypot(q1.x() - q0.x(), q1.y() - q0.y()) / speed;
+        time += std::hypot(q1.x() - q0.x(), q1.y() - q0.y()) * scale;
         add_point(t, time, q1.x(), q1.y());
       }
       robot_end[r] = std::max(robot_end[r], time);
@@ -311,7 +317,12 @@ proto::NavigationPlan import_optic_plan(const proto::NavigationProblem& problem,
       auto* task = plan.add_tasks();
       task->set_goal(goal);
       task->set_service(service);
-      task->set_start(it.start);
+      double start = it.start;
+      for (int k = 0; k < (dbl ? 2 : 1); ++k) {
+        const auto& t = traj[robot_of(it.args[2 * k])];
+        start = std::max(start, t.points(t.points_size() - 1).t());
+      }
+      task->set_start(start);
       task->set_duration(it.duration);
       for (int k = 0; k < (dbl ? 2 : 1); ++k) {
         const int r = robot_of(it.args[2 * k]);
@@ -319,9 +330,9 @@ proto::NavigationPlan import_optic_plan(const proto::NavigationProblem& problem,
         auto& t = traj[r];
         const auto& last = t.points(t.points_size() - 1);
         const double x = last.x(), y = last.y();
-        add_point(t, std::max(it.start, last.t()), x, y);
-        add_point(t, it.start + it.duration, x, y);
-        robot_end[r] = std::max(robot_end[r], it.start + it.duration);
+        add_point(t, start, x, y);
+        add_point(t, start + it.duration, x, y);
+        robot_end[r] = std::max(robot_end[r], start + it.duration);
       }
     }
   }

@@ -242,6 +242,20 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
       a.gates.push_back(gate);
     }
   }
+  // Parking waypoints: a robot done at a goal moves aside when another robot needs the goal.
+  for (std::size_t g = 0; g < a.goal_wps.size(); ++g) {
+    const int gn = a.wps[a.goal_wps[g][0]].node;
+    int best = -1;
+    double best_score = -kInf;
+    for (int v = 0; v < n; ++v) {
+      if (a.node_region[v] >= 0 || wp_of_node.count(v)) continue;
+      const double d = dist(s.roadmap.nodes[v], s.roadmap.nodes[gn]);
+      if (d < 3.0 * s.radius || d > 8.0 * s.radius) continue;
+      const double score = std::min(s.clearance[v], 3.0 * s.radius) - 0.3 * d;
+      if (score > best_score) best_score = score, best = v;
+    }
+    a.park_wps.push_back(best >= 0 ? add_wp(best, "wp", kNormal) : -1);
+  }
   const int W = static_cast<int>(a.wps.size());
   a.legs.assign(W, {});
   auto add_leg = [&](int from, int to, std::vector<int> path, double len) {
@@ -569,7 +583,22 @@ bool Simulator::apply(State& st, const Decision& d, std::vector<Event>* log, dou
   const auto& gw = abs.goal_wps[task.goal];
   double pred_end = 0;
   for (int p : task.preds) pred_end = std::max(pred_end, st.task_end[p]);
-  const double free_at = st.station_free[task.goal];
+  double free_at = st.station_free[task.goal];
+  // A robot still standing on a goal waypoint this task needs moves aside to the parking
+  // waypoint first (the waypoint is exclusive); the newcomer arrives after it has left.
+  for (int k = 0; k < (task.dbl ? 2 : 1); ++k) {
+    const int target = gw[k];
+    const int mover = k == 0 ? d.r1 : d.r2;
+    for (int q = 0; q < static_cast<int>(st.robots.size()); ++q) {
+      if (q == mover || q == d.r1 || q == d.r2 || st.robots[q].wp != target) continue;
+      const int park = abs.park_wps[task.goal];
+      if (park < 0) return false;
+      const double away = go(st, q, park, 0.0, log ? &log[q] : nullptr);
+      if (away == kInf) return false;
+      st.robot_end[q] = std::max(st.robot_end[q], away);
+      free_at = std::max(free_at, away);
+    }
+  }
   std::vector<Event>* l1 = log ? &log[d.r1] : nullptr;
   const double a1 = go(st, d.r1, gw[0], free_at, l1);
   if (a1 == kInf) return false;

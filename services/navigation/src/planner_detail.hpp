@@ -75,6 +75,7 @@ struct Abstraction {
   std::vector<int> node_region;
   std::vector<int> robot_wp;
   std::vector<std::vector<int>> goal_wps;
+  std::vector<int> park_wps;  // per goal: a free waypoint near it where a finished robot moves aside
   std::vector<Vec2> wp_pos_cache;
   int num_regions = 0;
   /// Candidate routes between two waypoints: shortest, region-avoiding, detours via entries.

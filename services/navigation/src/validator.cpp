@@ -203,7 +203,7 @@ NavValidation validate_navigation_plan(const proto::NavigationProblem& problem, 
         if (len(p1 - p0) > tol) bad("robot '" + name + "' moves while working at '" + t.goal() + "'");
       }
     }
-    if (ok && std::abs(expected - t.duration()) > 1e-3)
+    if (ok && std::abs(expected - t.duration()) > std::max(1e-3, tol))
       bad("task '" + t.service() + "' of '" + t.goal() + "' lasts " + fmt("%.3f s, costed %.3f s", t.duration(), expected));
   }
   for (const auto& g : problem.goals()) {
@@ -224,7 +224,7 @@ NavValidation validate_navigation_plan(const proto::NavigationProblem& problem, 
     }
   for (const auto* tr : traj)
     if (tr && !tr->points().empty()) v.makespan = std::max(v.makespan, tr->points(tr->points_size() - 1).t());
-  if (std::abs(plan.makespan() - v.makespan) > 1e-3) bad(fmt("stated makespan %.3f s, recomputed %.3f s", plan.makespan(), v.makespan));
+  if (std::abs(plan.makespan() - v.makespan) > std::max(1e-3, tol)) bad(fmt("stated makespan %.3f s, recomputed %.3f s", plan.makespan(), v.makespan));
   v.valid = v.violations.empty();
   return v;
 }

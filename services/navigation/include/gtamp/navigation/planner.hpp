@@ -21,7 +21,7 @@ struct NavigationOptions {
   bool early_release = true;     ///< run the early-release domain variant
   bool late_release = true;      ///< run the late-release domain variant
   /// Branch-and-bound nodes per task-planning call (the search is exact below this).
-  long task_node_limit = 60000;
+  long task_node_limit = 20000;
   int neighbours = 10;           ///< k of the PRM
   double sampling_distance_factor = 0.5;  ///< sd = factor * robot radius
   double casting_distance_factor = 6.0;   ///< cd = factor * robot radius

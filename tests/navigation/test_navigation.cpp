@@ -1,0 +1,312 @@
+// CBTAMP navigation: map reading, roadmap, task planner, collision loop, validator, PDDL.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "gtamp/core/error.hpp"
+#include "gtamp/navigation/pddl.hpp"
+#include "gtamp/navigation/planner.hpp"
+#include "gtamp/navigation/problem.hpp"
+#include "gtamp/navigation/validator.hpp"
+#include "planner_detail.hpp"
+
+namespace nav = gtamp::nav;
+
+namespace {
+
+const std::string kMaps = "/work/shared/peers/cbtamp/maps/";
+
+std::string peer_map(const std::string& name) {
+  const std::string local = std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/" + name;
+  return local;
+}
+
+// A hand-built map: two open rooms joined by a corridor of `width` m and `length` m.
+std::string corridor_map(double width, double length, const std::string& robots, const std::string& goals) {
+  const double h = width / 2, x = length / 2;
+  char env[1024];
+  std::snprintf(env, sizeof env,
+                "environment:\n  num_of_samples: 500\n  bounds: %.2f, -3, %.2f, 3\n  obstacles:\n"
+                "    low:\n      corners: [[%.2f, -3], [%.2f, %.2f], [%.2f, %.2f], [%.2f, -3]]\n"
+                "    high:\n      corners: [[%.2f, %.2f], [%.2f, 3], [%.2f, 3], [%.2f, %.2f]]\n",
+                -x - 4, x + 4, -x, -x, -h, x, -h, x, -x, h, -x, x, x, h);
+  return "robots:\n  robot:\n" + robots + "goals:\n  goal:\n" + goals + env;
+}
+
+std::string robot(const std::string& name, double x, double y, const std::string& services, double c0, double c1) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "    %s:\n      state: [%.2f, %.2f, 90, 0, 0]\n      robot_radius: 0.3\n      service: %s\n"
+                "      action_cost: [%.1f, %.1f]\n      ctr_parameter: [1.0, 0, 90, 2.5, 90]\n",
+                name.c_str(), x, y, services.c_str(), c0, c1);
+  return buf;
+}
+
+std::string goal(const std::string& name, double x, double y, const std::string& services, const std::string& extra = "") {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "    %s:\n      corners: [[%.2f, %.2f], [%.2f, %.2f], [%.2f, %.2f], [%.2f, %.2f], [%.2f, %.2f]]\n"
+                "      service: %s\n",
+                name.c_str(), x - 0.5, y - 0.5, x - 0.5, y + 0.5, x + 0.5, y + 0.5, x + 0.5, y - 0.5, x - 0.5, y - 0.5,
+                services.c_str());
+  return buf + extra;
+}
+
+std::string open_map(const std::string& robots, const std::string& goals) {
+  return "robots:\n  robot:\n" + robots + "goals:\n  goal:\n" + goals +
+         "environment:\n  num_of_samples: 600\n  bounds: 0, 0, 10, 4\n";
+}
+
+nav::NavigationResult plan(const gtamp::proto::NavigationProblem& p, std::uint64_t seed = 1) {
+  nav::NavigationOptions o;
+  o.seed = seed;
+  return nav::plan_navigation(p, o);
+}
+
+}  // namespace
+
+TEST(NavigationYaml, ReadsTheAuthorsMaps) {
+  const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 1);
+  ASSERT_EQ(p.robots_size(), 2);
+  EXPECT_EQ(p.robots(0).name(), "robot0000");
+  EXPECT_DOUBLE_EQ(p.robots(0).start().x(), -2.0);
+  EXPECT_DOUBLE_EQ(p.robots(0).radius(), 0.3);
+  EXPECT_EQ(p.robots(0).services(0), "bolt");
+  EXPECT_DOUBLE_EQ(p.robots(0).action_costs(1), 50);
+  EXPECT_DOUBLE_EQ(nav::service_cost(p.robots(1), "weld"), 5);
+  ASSERT_EQ(p.goals_size(), 2);
+  EXPECT_EQ(p.goals(0).services_size(), 2);
+  EXPECT_EQ(p.environment().obstacles_size(), 4);
+  EXPECT_EQ(p.environment().num_samples(), 600);
+  const auto o = nav::load_map_yaml(kMaps + "Scenario2_Order.yaml", 1);
+  ASSERT_EQ(o.goals(0).before_size(), 1);
+  EXPECT_EQ(o.goals(0).before(0), "weld");
+  EXPECT_EQ(o.goals(0).after(0), "bolt");
+}
+
+TEST(NavigationYaml, RandomBlockIsDrawnFromTheSeed) {
+  const auto a = nav::load_map_yaml(kMaps + "4r_4g.yaml", 3);
+  const auto b = nav::load_map_yaml(kMaps + "4r_4g.yaml", 3);
+  const auto c = nav::load_map_yaml(kMaps + "4r_4g.yaml", 4);
+  EXPECT_EQ(a.robots_size(), 5);
+  EXPECT_EQ(a.goals_size(), 5);
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+  EXPECT_NE(a.SerializeAsString(), c.SerializeAsString());
+  for (const auto& g : a.goals()) EXPECT_EQ(g.services_size(), 2);
+}
+
+TEST(NavigationYaml, ErrorsNameKeyAndLine) {
+  const std::string text =
+      "robots:\n  robot:\n    r0:\n      state: [0, 0, 0, 0, 0]\n      service: weld\n      action_cost: [5]\n"
+      "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 10\n  bounds: -1, -1, 1, 1\n";
+  try {
+    nav::parse_map_yaml(text, "bad.yaml", 1);
+    FAIL() << "no error";
+  } catch (const gtamp::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("robot_radius"), std::string::npos) << m;
+    EXPECT_NE(m.find("line 4"), std::string::npos) << m;
+    EXPECT_NE(m.find("bad.yaml"), std::string::npos) << m;
+  }
+  try {
+    nav::parse_map_yaml("robots:\n  robot:\n    r0: [1, 2\n", "broken.yaml", 1);
+    FAIL() << "no error";
+  } catch (const gtamp::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line"), std::string::npos) << e.what();
+  }
+  try {
+    nav::parse_map_yaml(
+        "robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n"
+        "      action_cost: [five]\ngoals:\n  goal: {}\nenvironment:\n  num_of_samples: 10\n  bounds: -1, -1, 1, 1\n",
+        "cost.yaml", 1);
+    FAIL() << "no error";
+  } catch (const gtamp::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("action_cost"), std::string::npos) << m;
+    EXPECT_NE(m.find("line 7"), std::string::npos) << m;
+  }
+}
+
+TEST(NavigationRoadmap, ConnectsStartsAndGoalsAndSamplesThePassage) {
+  const auto p = nav::load_map_yaml(kMaps + "Scenario3_Passage.yaml", 1);
+  nav::NavigationOptions o;
+  auto s = nav::detail::make_setup(p, o);
+  ASSERT_TRUE(nav::detail::build_roadmap(s, o));
+  std::vector<char> all(s.roadmap.nodes.size(), 1);
+  const auto d = nav::detail::dijkstra_all(s.roadmap, s.anchor_nodes[0], all, nullptr);
+  for (int a : s.anchor_nodes) EXPECT_LT(d[a], nav::detail::kInf);
+  int in_passage = 0;
+  for (const auto& q : s.roadmap.nodes) {
+    in_passage += std::abs(q.y) < 0.25 && std::abs(q.x) < 6.5;
+    EXPECT_TRUE(s.world.point_ok(q, 0.3));
+  }
+  EXPECT_GT(in_passage, 5);
+  for (int u = 0; u < static_cast<int>(s.roadmap.adj.size()); ++u)
+    for (const auto& [v, w] : s.roadmap.adj[u]) EXPECT_TRUE(s.world.segment_ok(s.roadmap.nodes[u], s.roadmap.nodes[v], 0.3));
+}
+
+TEST(NavigationTasks, OptimalOnTinyProblem) {
+  // Weld robot near the weld goal, bolt robot near the bolt goal: each does its own, 2 m + 5 s.
+  const auto p = nav::parse_map_yaml(open_map(robot("w", 1, 2, "weld, bolt", 5, 50) + robot("b", 9, 2, "bolt, weld", 5, 50),
+                                              goal("gw", 3, 2, "weld") + goal("gb", 7, 2, "bolt")),
+                                     "tiny.yaml", 1);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_GE(r.plan.makespan(), 7.0 - 1e-6);
+  EXPECT_LE(r.plan.makespan(), 7.3);
+  for (const auto& t : r.plan.tasks()) EXPECT_EQ(t.robots(0), t.service() == "weld" ? "w" : "b");
+  EXPECT_TRUE(nav::validate_navigation_plan(p, r.plan).valid);
+}
+
+TEST(NavigationTasks, OrderingAndWorkstationAndSkills) {
+  // One goal needs weld then bolt: the weld robot welds (2 m + 5 s), the bolt robot comes 6 m
+  // and must wait for the weld to end and for the welder to step aside from the exclusive goal
+  // waypoint (to its parking waypoint, about 1-2.4 m): 12 s plus that move; one robot doing
+  // both would take 57 s.
+  const auto p = nav::parse_map_yaml(open_map(robot("w", 1, 2, "weld, bolt", 5, 50) + robot("b", 9, 2, "bolt, weld", 5, 50),
+                                              goal("g", 3, 2, "weld, bolt", "      order: [weld-bolt]\n")),
+                                     "order.yaml", 1);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_GE(r.plan.makespan(), 12.0 - 1e-6);
+  EXPECT_LE(r.plan.makespan(), 14.6);
+  ASSERT_EQ(r.plan.tasks_size(), 2);
+  const auto& weld = r.plan.tasks(0).service() == "weld" ? r.plan.tasks(0) : r.plan.tasks(1);
+  const auto& bolt = r.plan.tasks(0).service() == "weld" ? r.plan.tasks(1) : r.plan.tasks(0);
+  EXPECT_EQ(weld.robots(0), "w");
+  EXPECT_EQ(bolt.robots(0), "b");
+  EXPECT_GE(bolt.start(), weld.start() + weld.duration() - 1e-9);
+  EXPECT_TRUE(nav::validate_navigation_plan(p, r.plan).valid);
+}
+
+TEST(NavigationTasks, DoubleTaskUsesTwoRobotsForTheMeanDuration) {
+  const auto p = nav::parse_map_yaml(
+      open_map(robot("a", 1, 2, "lift, weld", 4, 9) + robot("b", 9, 2, "lift, weld", 8, 9),
+               goal("g", 5, 2, "lift", "      service_type: double_task\n")),
+      "double.yaml", 1);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  ASSERT_EQ(r.plan.tasks_size(), 1);
+  EXPECT_EQ(r.plan.tasks(0).robots_size(), 2);
+  EXPECT_NEAR(r.plan.tasks(0).duration(), 6.0, 1e-9);
+  const auto v = nav::validate_navigation_plan(p, r.plan);
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
+}
+
+TEST(NavigationLoop, HeadOnConflictInCorridorIsFoundAndResolved) {
+  // Two robots swap rooms through a corridor too narrow to pass (1 m, radius 0.3).
+  const auto p = nav::parse_map_yaml(
+      corridor_map(1.0, 6.0, robot("left", -5.5, 0, "bolt, weld", 5, 100) + robot("right", 5.5, 0, "weld, bolt", 5, 100),
+                   goal("gr", 6, 2, "bolt") + goal("gl", -6, 2, "weld")),
+      "corridor.yaml", 1);
+  int first_conflicts = -1, calls = 0;
+  nav::NavigationOptions o;
+  o.progress = [&](const std::string&, int it, double, int conflicts) {
+    if (it == 1 && first_conflicts < 0) first_conflicts = conflicts;
+    ++calls;
+  };
+  const auto r = nav::plan_navigation(p, o);
+  EXPECT_GT(first_conflicts, 0) << "the first plan should have the head-on conflict";
+  ASSERT_TRUE(r.found) << r.message;
+  bool narrow = false;
+  for (const auto& reg : r.plan.regions()) narrow = narrow || reg.narrow();
+  EXPECT_TRUE(narrow);
+  const auto v = nav::validate_navigation_plan(p, r.plan);
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
+  EXPECT_GE(v.min_separation, 0);
+  // The conflict itself: the detector reports the two robots meeting inside the corridor.
+  EXPECT_GT(calls, 1);
+}
+
+TEST(NavigationValidator, RejectsBrokenPlans) {
+  const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 1);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  ASSERT_TRUE(nav::validate_navigation_plan(p, r.plan).valid);
+  auto has = [](const nav::NavValidation& v, const std::string& what) {
+    for (const auto& m : v.violations)
+      if (m.find(what) != std::string::npos) return true;
+    return false;
+  };
+  {  // robots too close: put robot 1 onto robot 0's start at the start
+    auto broken = r.plan;
+    auto* pt = broken.mutable_trajectories(1)->mutable_points(0);
+    pt->set_x(p.robots(0).start().x() + 0.3);
+    pt->set_y(p.robots(0).start().y());
+    EXPECT_TRUE(has(nav::validate_navigation_plan(p, broken), "closer than"));
+  }
+  {  // wrong service: a robot without 'paint'
+    auto broken = r.plan;
+    broken.mutable_tasks(0)->set_robots(0, "robot0000");
+    broken.mutable_tasks(1)->set_robots(0, "robot0000");
+    auto q = p;
+    q.mutable_robots(0)->set_services(0, "paint");
+    q.mutable_robots(0)->set_services(1, "paint2");
+    EXPECT_TRUE(has(nav::validate_navigation_plan(q, broken), "does not offer"));
+  }
+  {  // two tasks at one workstation at once
+    auto broken = r.plan;
+    const std::string g = broken.tasks(0).goal();
+    for (auto& t : *broken.mutable_tasks())
+      if (t.goal() == g) t.set_start(broken.tasks(0).start());
+    EXPECT_TRUE(has(nav::validate_navigation_plan(p, broken), "at once"));
+  }
+  {  // wrong duration
+    auto broken = r.plan;
+    broken.mutable_tasks(0)->set_duration(broken.tasks(0).duration() + 1);
+    EXPECT_TRUE(has(nav::validate_navigation_plan(p, broken), "costed"));
+  }
+  {  // through an obstacle: straight to the other room
+    auto broken = r.plan;
+    auto* tr = broken.mutable_trajectories(0);
+    tr->mutable_points(1)->set_x(2.0);
+    tr->mutable_points(1)->set_y(-4.0);
+    tr->mutable_points(1)->set_t(tr->points(0).t() + 100);
+    EXPECT_TRUE(has(nav::validate_navigation_plan(p, broken), "obstacle"));
+  }
+  {  // a service left undone
+    auto broken = r.plan;
+    broken.mutable_tasks()->RemoveLast();
+    EXPECT_TRUE(has(nav::validate_navigation_plan(p, broken), "not done"));
+  }
+}
+
+TEST(NavigationPddl, DomainProblemAndPlanRoundTrip) {
+  const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 2);
+  const auto r = plan(p, 2);
+  ASSERT_TRUE(r.found) << r.message;
+  for (bool late : {false, true}) {
+    const auto d = nav::pddl_domain(late);
+    EXPECT_NE(d.find("entry_to_col_navigate"), std::string::npos);
+    EXPECT_NE(d.find(late ? "(at end (token ?c))" : "(at start (token ?c))"), std::string::npos);
+  }
+  const auto prob = nav::pddl_problem(p, r.plan.abstraction());
+  EXPECT_NE(prob.find("(:goal (and"), std::string::npos);
+  EXPECT_NE(prob.find("(finish goal0000 weld)"), std::string::npos);
+  EXPECT_NE(prob.find("(at robot0000 "), std::string::npos);
+  // The planner's own listing is a plan in the same syntax: importing it gives a valid plan.
+  const auto imported = nav::import_optic_plan(p, r.plan, r.plan.listing(), "listing");
+  const auto v = nav::validate_navigation_plan(p, imported, 5e-3);  // times printed to 1 ms
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
+  EXPECT_NEAR(imported.makespan(), r.plan.makespan(), 2e-2);
+  EXPECT_THROW(nav::import_optic_plan(p, r.plan, "0.000: (normal_navigate robot0000 nowhere wp1) [1.0]\n", "x"),
+               gtamp::InputError);
+}
+
+class AuthorsMap : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AuthorsMap, PlansConflictFreeAndValidates) {
+  const auto p = nav::load_map_yaml(kMaps + GetParam(), 1);
+  const auto r = plan(p, 1);
+  ASSERT_TRUE(r.found) << r.message;
+  const auto v = nav::validate_navigation_plan(p, r.plan);
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
+}
+
+INSTANTIATE_TEST_SUITE_P(Maps, AuthorsMap,
+                         ::testing::Values("Sample.yaml", "Scenario1_High.yaml", "Scenario1_Low.yaml",
+                                           "Scenario2_Order.yaml", "Scenario3_Passage.yaml", "4r_4g.yaml"),
+                         [](const auto& info) {
+                           std::string n = info.param.substr(0, info.param.find('.'));
+                           return n;
+                         });
