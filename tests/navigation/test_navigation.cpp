@@ -310,3 +310,48 @@ INSTANTIATE_TEST_SUITE_P(Maps, AuthorsMap,
                            std::string n = info.param.substr(0, info.param.find('.'));
                            return n;
                          });
+
+namespace {
+// Tasks by a robot slower at them than the fastest one offering the service, and robot passes
+// across x = 0 (the wall between the rooms of the scenario maps) with the y of each pass.
+void behaviour(const gtamp::proto::NavigationProblem& p, const gtamp::proto::NavigationPlan& plan, int* unskilled,
+               std::vector<std::pair<double, double>>* passes) {
+  *unskilled = 0;
+  for (const auto& t : plan.tasks()) {
+    double best = 1e300, mine = 0;
+    for (const auto& r : p.robots()) {
+      const double c = nav::service_cost(r, t.service());
+      if (c >= 0) best = std::min(best, c);
+      if (r.name() == t.robots(0)) mine = c;
+    }
+    *unskilled += mine > best + 1e-9;
+  }
+  for (const auto& tr : plan.trajectories())
+    for (int i = 1; i < tr.points_size(); ++i)
+      if ((tr.points(i - 1).x() < 0) != (tr.points(i).x() < 0)) passes->emplace_back(tr.points(i).t(), tr.points(i).y());
+}
+}  // namespace
+
+TEST(NavigationScenarios, BehaviourThePaperPredicts) {
+  auto run = [](const std::string& name, int* unskilled, std::vector<std::pair<double, double>>* passes) {
+    const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/" + name, 1);
+    const auto r = plan(p, 1);
+    EXPECT_TRUE(r.found) << name << ": " << r.message;
+    EXPECT_TRUE(nav::validate_navigation_plan(p, r.plan).valid) << name;
+    behaviour(p, r.plan, unskilled, passes);
+  };
+  int u = 0;
+  std::vector<std::pair<double, double>> passes;
+  run("scenario1_short_cheap.yaml", &u, &passes);  // I: both tasks in the own room
+  EXPECT_EQ(u, 2);
+  EXPECT_TRUE(passes.empty());
+  passes.clear();
+  run("scenario2_short_costly.yaml", &u, &passes);  // II: specialists cross
+  EXPECT_EQ(u, 0);
+  EXPECT_EQ(passes.size(), 2u);
+  passes.clear();
+  run("scenario5_two_passages.yaml", &u, &passes);  // V: simultaneous crossings use both passages
+  EXPECT_EQ(u, 0);
+  ASSERT_EQ(passes.size(), 2u);
+  EXPECT_LT(passes[0].second * passes[1].second, 0) << "both robots used the same passage";
+}

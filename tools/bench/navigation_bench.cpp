@@ -14,6 +14,32 @@
 #include "gtamp/navigation/validator.hpp"
 
 namespace {
+// Behaviour the paper predicts per scenario: tasks done by a robot slower at them than the
+// fastest robot offering the service (unskilled), and passes of robots across x = 0 (the
+// wall between the rooms in the scenario maps).
+void behaviour(const gtamp::proto::NavigationProblem& p, const gtamp::proto::NavigationPlan& plan, int* unskilled,
+               int* crossings) {
+  *unskilled = 0;
+  *crossings = 0;
+  for (const auto& t : plan.tasks()) {
+    double best = 1e300, mine = 0;
+    for (const auto& r : p.robots()) {
+      const double c = gtamp::nav::service_cost(r, t.service());
+      if (c >= 0) best = std::min(best, c);
+      if (r.name() == t.robots(0)) mine = c;
+    }
+    *unskilled += mine > best + 1e-9;
+  }
+  for (const auto& tr : plan.trajectories()) {
+    int side = 0;
+    for (const auto& q : tr.points()) {
+      const int s = q.x() > 0.01 ? 1 : (q.x() < -0.01 ? -1 : 0);
+      if (s != 0 && side != 0 && s != side) ++*crossings;
+      if (s != 0) side = s;
+    }
+  }
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -41,10 +67,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] MAP.yaml|problem.json ...\n");
     return 2;
   }
-  std::printf("%-22s %7s %8s %8s %8s %8s %8s %9s %9s %6s %5s\n", "map", "success", "median_s", "roadmap", "task", "motion",
-              "collis.", "makespan", "soc", "iters", "regs");
+  std::printf("%-28s %7s %8s %8s %8s %8s %8s %9s %9s %6s %5s %8s %7s\n", "map", "success", "median_s", "roadmap", "task",
+              "motion", "collis.", "makespan", "soc", "iters", "regs", "unskill", "cross");
   for (const auto& path : maps) {
-    std::vector<double> total, roadmap, task, motion, collision, makespan, soc, iters, regions;
+    std::vector<double> total, roadmap, task, motion, collision, makespan, soc, iters, regions, unskilled, crossings;
     int ok = 0;
     std::string last_error;
     for (int s = 1; s <= seeds; ++s) {
@@ -74,14 +100,18 @@ int main(int argc, char** argv) {
         soc.push_back(r.plan.sum_of_costs());
         iters.push_back(r.iterations);
         regions.push_back(r.plan.regions_size());
+        int u = 0, c = 0;
+        behaviour(problem, r.plan, &u, &c);
+        unskilled.push_back(u);
+        crossings.push_back(c);
       } catch (const std::exception& e) {
         last_error = e.what();
       }
     }
     std::string name = path.substr(path.find_last_of('/') + 1);
-    std::printf("%-22s %3d/%-3d %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %9.3f %6.1f %5.1f\n", name.c_str(), ok, seeds,
-                median(total), median(roadmap), median(task), median(motion), median(collision), median(makespan),
-                median(soc), median(iters), median(regions));
+    std::printf("%-28s %3d/%-3d %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %9.3f %6.1f %5.1f %8.1f %7.1f\n", name.c_str(), ok,
+                seeds, median(total), median(roadmap), median(task), median(motion), median(collision), median(makespan),
+                median(soc), median(iters), median(regions), median(unskilled), median(crossings));
     if (ok < seeds) std::printf("  last failure: %s\n", last_error.c_str());
     std::fflush(stdout);
   }
