@@ -1023,11 +1023,19 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
   const auto t_start = Clock::now();
   check_problem(problem, problem.name());
   NavigationResult result;
-  Setup setup = make_setup(problem, options);
+  std::vector<std::string> notes;
+  double best_makespan = kInf, best_soc = kInf;
+  // When both variants stall (the same conflict comes back with no new region), the loop is
+  // restarted on a fresh roadmap (another draw of Alg. 1), at most `restarts` times.
+  for (int attempt = 0; attempt <= options.restarts && !result.found; ++attempt) {
+  if (options.deadline.expired()) break;
+  NavigationOptions attempt_options = options;
+  attempt_options.seed = attempt == 0 ? options.seed : mix_seed(options.seed, 0x7265 + static_cast<std::uint64_t>(attempt));
+  Setup setup = make_setup(problem, attempt_options);
   {
     const auto t0 = Clock::now();
-    const bool ok = build_roadmap(setup, options);
-    result.timings.roadmap = since(t0);
+    const bool ok = build_roadmap(setup, attempt_options);
+    result.timings.roadmap += since(t0);
     result.roadmap_nodes = static_cast<int>(setup.roadmap.nodes.size());
     if (!ok) {
       result.message = "the roadmap does not connect every start and goal (resampled up to 6 times)";
@@ -1035,9 +1043,7 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
       return result;
     }
   }
-  Rng rng(mix_seed(options.seed, 0x636f6c));
-  double best_makespan = kInf, best_soc = kInf;
-  std::vector<std::string> notes;
+  Rng rng(mix_seed(attempt_options.seed, 0x636f6c));
   for (const bool late : {false, true}) {
     if ((late && !options.late_release) || (!late && !options.early_release)) continue;
     const std::string variant = late ? "late" : "early";
@@ -1092,13 +1098,31 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
         for (const auto& c : conflicts) cands.push_back(conflict_region(setup, motion.plan, c));
         std::vector<int> narrow, wide;
         for (int k = 0; k < static_cast<int>(cands.size()); ++k) (cands[k].narrow ? narrow : wide).push_back(k);
-        const auto& pool = narrow.empty() ? wide : narrow;
-        unify(regions, cands[pool[rng.index(pool.size())]]);
+        // Narrow ones first, in random order, then the others; the paper takes one per
+        // iteration, with many robots several (options.regions_per_iteration) save iterations.
+        std::shuffle(narrow.begin(), narrow.end(), rng.engine());
+        std::shuffle(wide.begin(), wide.end(), rng.engine());
+        std::vector<int> order = narrow;
+        order.insert(order.end(), wide.begin(), wide.end());
+        const int per_iteration = options.regions_per_iteration > 0 ? options.regions_per_iteration
+                                                                    : std::max(1, problem.robots_size() / 2);
+        const auto before = regions.size();
+        const std::size_t nodes_before = std::accumulate(regions.begin(), regions.end(), std::size_t{0},
+            [](std::size_t acc, const RegionNodes& r) { return acc + r.nodes.size(); });
+        for (int k = 0; k < per_iteration && k < static_cast<int>(order.size()); ++k) unify(regions, cands[order[k]]);
+        const std::size_t nodes_after = std::accumulate(regions.begin(), regions.end(), std::size_t{0},
+            [](std::size_t acc, const RegionNodes& r) { return acc + r.nodes.size(); });
+        if (regions.size() == before && nodes_after == nodes_before) {
+          notes.push_back(variant + ": stalled (no new collision region) in iteration " + std::to_string(it + 1));
+          result.timings.collision += since(t0);
+          break;
+        }
       }
       result.timings.collision += since(t0);
     }
     if (!done && notes.empty()) notes.push_back(variant + ": iteration limit reached with conflicts left");
     else if (!done) notes.push_back(variant + ": not conflict-free");
+  }
   }
   if (!result.found) {
     result.message = "no conflict-free plan";

@@ -26,6 +26,11 @@ struct NavigationOptions {
   double sampling_distance_factor = 0.5;  ///< sd = factor * robot radius
   double casting_distance_factor = 6.0;   ///< cd = factor * robot radius
   double bridge_fraction = 0.5;  ///< share of bridge-test samples in the roadmap
+  /// Fresh roadmaps tried when the loop stalls on every variant (a conflict it cannot turn
+  /// into a new collision region).
+  int restarts = 2;
+  /// Conflicts turned into regions per iteration; 0: max(1, robots / 2). The paper takes one.
+  int regions_per_iteration = 0;
   double safety_margin = 0.02;   ///< m added to the sum of radii in conflict detection
   /// Called after every task-planning iteration (variant, iteration, makespan, conflicts).
   std::function<void(const std::string&, int, double, int)> progress;
