@@ -16,11 +16,6 @@ namespace {
 
 const std::string kMaps = "/work/shared/peers/cbtamp/maps/";
 
-std::string peer_map(const std::string& name) {
-  const std::string local = std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/" + name;
-  return local;
-}
-
 // A hand-built map: two open rooms joined by a corridor of `width` m and `length` m.
 std::string corridor_map(double width, double length, const std::string& robots, const std::string& goals) {
   const double h = width / 2, x = length / 2;
@@ -306,10 +301,7 @@ TEST_P(AuthorsMap, PlansConflictFreeAndValidates) {
 INSTANTIATE_TEST_SUITE_P(Maps, AuthorsMap,
                          ::testing::Values("Sample.yaml", "Scenario1_High.yaml", "Scenario1_Low.yaml",
                                            "Scenario2_Order.yaml", "Scenario3_Passage.yaml", "4r_4g.yaml"),
-                         [](const auto& info) {
-                           std::string n = info.param.substr(0, info.param.find('.'));
-                           return n;
-                         });
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param.substr(0, p.param.find('.')); });
 
 namespace {
 // Tasks by a robot slower at them than the fastest one offering the service, and robot passes
