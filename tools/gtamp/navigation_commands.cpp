@@ -106,6 +106,15 @@ void add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable& commands) 
     return static_cast<int>(gtamp::cli::kOk);
   });
 
+  auto* convert = nav->add_subcommand("convert", "Write a map (YAML, random: block drawn with --seed) as NavigationProblem JSON");
+  convert->add_option("problem", args->problem, "map YAML or problem JSON")->required();
+  convert->add_option("-o,--output", args->output, "problem JSON (default stdout)");
+  convert->add_option("--seed", args->seed, "seed of a random: map");
+  commands.add(convert, [args] {
+    write_text(args->output, to_json(gtamp::nav::load_navigation_problem(args->problem, args->seed)));
+    return static_cast<int>(gtamp::cli::kOk);
+  });
+
   auto* validate = nav->add_subcommand("validate", "Check a navigation plan against its map; exit 1 when invalid");
   validate->add_option("problem", args->problem, "map YAML or problem JSON")->required();
   validate->add_option("plan", args->plan, "plan JSON")->required();

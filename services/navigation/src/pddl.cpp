@@ -39,7 +39,7 @@ std::string pddl_domain(bool late) {
   std::string d =
       std::string("; CBTAMP weld/bolt navigation domain, ") + (late ? "late" : "early") +
       "-release variant (written by gtamp).\n"
-      "(define (domain cbtamp_" + (late ? "late" : "early") + ")\n"
+      "(define (domain cbtamp)\n"
       "(:requirements :strips :typing :fluents :durative-actions :adl :universal-preconditions)\n"
       "(:types waypoint robot job jobtype region gate - object\n"
       "        free_way col_way - waypoint\n"
