@@ -347,3 +347,22 @@ TEST(NavigationScenarios, BehaviourThePaperPredicts) {
   ASSERT_EQ(passes.size(), 2u);
   EXPECT_LT(passes[0].second * passes[1].second, 0) << "both robots used the same passage";
 }
+
+TEST(NavigationPlanner, CancelTokenStopsTheRun) {
+  const auto p = nav::load_map_yaml(kMaps + "4r_4g.yaml", 1);
+  gtamp::CancelToken token;
+  token.cancel();
+  nav::NavigationOptions o;
+  o.deadline = gtamp::Deadline::never(token);
+  const auto r = nav::plan_navigation(p, o);
+  EXPECT_FALSE(r.found);
+  EXPECT_NE(r.message.find("deadline"), std::string::npos) << r.message;
+  EXPECT_LT(r.timings.total, 1.0);
+}
+
+TEST(NavigationPlanner, SameSeedSamePlan) {
+  const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 5);
+  const auto a = plan(p, 5), b = plan(p, 5);
+  ASSERT_TRUE(a.found && b.found);
+  EXPECT_EQ(a.plan.listing(), b.plan.listing());
+}

@@ -1028,7 +1028,10 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
   // When both variants stall (the same conflict comes back with no new region), the loop is
   // restarted on a fresh roadmap (another draw of Alg. 1), at most `restarts` times.
   for (int attempt = 0; attempt <= options.restarts && !result.found; ++attempt) {
-  if (options.deadline.expired()) break;
+  if (options.deadline.expired()) {
+    notes.push_back("deadline or cancelled");
+    break;
+  }
   NavigationOptions attempt_options = options;
   attempt_options.seed = attempt == 0 ? options.seed : mix_seed(options.seed, 0x7265 + static_cast<std::uint64_t>(attempt));
   Setup setup = make_setup(problem, attempt_options);
