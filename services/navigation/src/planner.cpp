@@ -724,8 +724,17 @@ struct Search {
 
 }  // namespace
 
-TaskPlan solve_tasks(const Simulator& sim, long node_limit, const Deadline& deadline) {
+TaskPlan solve_tasks(const Simulator& sim, long node_limit, const Deadline& deadline,
+                     const std::vector<Decision>* warm_start) {
   Search search{sim, node_limit, deadline, 0, kInf, kInf, {}, {}, true};
+  if (warm_start && !warm_start->empty()) {
+    // The previous iteration's decisions, replayed on the new regions, as the first incumbent.
+    State st = sim.initial();
+    bool ok = true;
+    for (const auto& d : *warm_start) ok = ok && sim.apply(st, d, nullptr, nullptr);
+    if (ok && st.done == static_cast<int>(sim.setup.tasks.size()))
+      search.best = st.makespan, search.best_soc = search.soc(st), search.best_plan = *warm_start;
+  }
   search.dfs(sim.initial());
   TaskPlan plan;
   plan.found = search.best < kInf;
@@ -1051,6 +1060,7 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
     if ((late && !options.late_release) || (!late && !options.early_release)) continue;
     const std::string variant = late ? "late" : "early";
     std::vector<RegionNodes> regions;
+    std::vector<Decision> previous;
     bool done = false;
     for (int it = 0; it < options.max_iterations && !done; ++it) {
       if (options.deadline.expired()) {
@@ -1060,7 +1070,8 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
       auto t0 = Clock::now();
       const Abstraction abs = finish_abstraction(setup, build_abstraction(setup, regions));
       const Simulator sim{setup, abs, late};
-      const TaskPlan tp = solve_tasks(sim, options.task_node_limit, options.deadline);
+      const TaskPlan tp = solve_tasks(sim, options.task_node_limit, options.deadline, &previous);
+      previous = tp.decisions;
       result.timings.task_planning += since(t0);
       ++result.iterations;
       if (!tp.found) {

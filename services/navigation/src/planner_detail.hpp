@@ -145,7 +145,9 @@ struct TaskPlan {
 };
 
 /// Depth-first branch and bound over (task, robot) decisions in start-time order.
-TaskPlan solve_tasks(const Simulator& sim, long node_limit, const Deadline& deadline);
+/// `warm_start` (may be null): decisions tried first as the incumbent.
+TaskPlan solve_tasks(const Simulator& sim, long node_limit, const Deadline& deadline,
+                     const std::vector<Decision>* warm_start = nullptr);
 
 struct Motion {
   proto::NavigationPlan plan;
