@@ -1038,7 +1038,7 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
   // restarted on a fresh roadmap (another draw of Alg. 1), at most `restarts` times.
   for (int attempt = 0; attempt <= options.restarts && !result.found; ++attempt) {
   if (options.deadline.expired()) {
-    notes.push_back("deadline or cancelled");
+    notes.push_back(attempt == 0 ? std::string("deadline or cancelled") : "deadline before restart " + std::to_string(attempt));
     break;
   }
   NavigationOptions attempt_options = options;
@@ -1134,8 +1134,9 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
       }
       result.timings.collision += since(t0);
     }
-    if (!done && notes.empty()) notes.push_back(variant + ": iteration limit reached with conflicts left");
-    else if (!done) notes.push_back(variant + ": not conflict-free");
+    if (!done && (notes.empty() || notes.back().rfind(variant + ":", 0) != 0))
+      notes.push_back(variant + ": iteration limit (" + std::to_string(options.max_iterations) +
+                      ") reached with conflicts left");
   }
   }
   if (!result.found) {
