@@ -1058,7 +1058,7 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
   Rng rng(mix_seed(attempt_options.seed, 0x636f6c));
   for (const bool late : {false, true}) {
     if ((late && !options.late_release) || (!late && !options.early_release)) continue;
-    const std::string variant = late ? "late" : "early";
+    const std::string variant = std::string(late ? "late" : "early") + (attempt > 0 ? " (roadmap " + std::to_string(attempt + 1) + ")" : "");
     std::vector<RegionNodes> regions;
     std::vector<Decision> previous;
     bool done = false;
@@ -1100,7 +1100,7 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
           best_makespan = motion.plan.makespan();
           best_soc = soc;
           fill_plan_extras(setup, abs, regions, motion.plan);
-          motion.plan.set_domain_variant(variant);
+          motion.plan.set_domain_variant(late ? "late" : "early");
           motion.plan.set_iterations(it + 1);
           motion.plan.set_listing(listing(motion.plan));
           result.plan = std::move(motion.plan);

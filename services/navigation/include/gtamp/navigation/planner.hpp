@@ -26,8 +26,8 @@ struct NavigationOptions {
   double sampling_distance_factor = 0.5;  ///< sd = factor * robot radius
   double casting_distance_factor = 6.0;   ///< cd = factor * robot radius
   double bridge_fraction = 0.5;  ///< share of bridge-test samples in the roadmap
-  /// Fresh roadmaps tried when the loop stalls on every variant (a conflict it cannot turn
-  /// into a new collision region).
+  /// Fresh roadmaps tried when no variant ends conflict-free (stalled: a conflict that adds no
+  /// new collision region, or the iteration limit).
   int restarts = 2;
   /// Conflicts turned into regions per iteration; 0: max(1, robots / 2). The paper takes one.
   int regions_per_iteration = 0;
