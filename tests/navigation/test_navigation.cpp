@@ -1,6 +1,8 @@
 // CBTAMP navigation: map reading, roadmap, task planner, collision loop, validator, PDDL.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "gtamp/core/error.hpp"
@@ -14,7 +16,13 @@ namespace nav = gtamp::nav;
 
 namespace {
 
-const std::string kMaps = "/work/shared/peers/cbtamp/maps/";
+// The authors' maps live outside the repository; GTAMP_CBTAMP_MAPS overrides the folder.
+const std::string kMaps = [] {
+  const char* env = std::getenv("GTAMP_CBTAMP_MAPS");
+  return std::string(env ? env : "/work/shared/peers/cbtamp/maps") + "/";
+}();
+#define NEED_AUTHORS_MAPS()                                                              \
+  if (!std::filesystem::exists(kMaps + "Sample.yaml")) GTEST_SKIP() << "no authors' maps in " << kMaps
 
 // A hand-built map: two open rooms joined by a corridor of `width` m and `length` m.
 std::string corridor_map(double width, double length, const std::string& robots, const std::string& goals) {
@@ -61,6 +69,7 @@ nav::NavigationResult plan(const gtamp::proto::NavigationProblem& p, std::uint64
 }  // namespace
 
 TEST(NavigationYaml, ReadsTheAuthorsMaps) {
+  NEED_AUTHORS_MAPS();
   const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 1);
   ASSERT_EQ(p.robots_size(), 2);
   EXPECT_EQ(p.robots(0).name(), "robot0000");
@@ -80,6 +89,7 @@ TEST(NavigationYaml, ReadsTheAuthorsMaps) {
 }
 
 TEST(NavigationYaml, RandomBlockIsDrawnFromTheSeed) {
+  NEED_AUTHORS_MAPS();
   const auto a = nav::load_map_yaml(kMaps + "4r_4g.yaml", 3);
   const auto b = nav::load_map_yaml(kMaps + "4r_4g.yaml", 3);
   const auto c = nav::load_map_yaml(kMaps + "4r_4g.yaml", 4);
@@ -123,6 +133,7 @@ TEST(NavigationYaml, ErrorsNameKeyAndLine) {
 }
 
 TEST(NavigationRoadmap, ConnectsStartsAndGoalsAndSamplesThePassage) {
+  NEED_AUTHORS_MAPS();
   const auto p = nav::load_map_yaml(kMaps + "Scenario3_Passage.yaml", 1);
   nav::NavigationOptions o;
   auto s = nav::detail::make_setup(p, o);
@@ -214,6 +225,7 @@ TEST(NavigationLoop, HeadOnConflictInCorridorIsFoundAndResolved) {
 }
 
 TEST(NavigationValidator, RejectsBrokenPlans) {
+  NEED_AUTHORS_MAPS();
   const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 1);
   const auto r = plan(p);
   ASSERT_TRUE(r.found) << r.message;
@@ -267,6 +279,7 @@ TEST(NavigationValidator, RejectsBrokenPlans) {
 }
 
 TEST(NavigationPddl, DomainProblemAndPlanRoundTrip) {
+  NEED_AUTHORS_MAPS();
   const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 2);
   const auto r = plan(p, 2);
   ASSERT_TRUE(r.found) << r.message;
@@ -291,6 +304,7 @@ TEST(NavigationPddl, DomainProblemAndPlanRoundTrip) {
 class AuthorsMap : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(AuthorsMap, PlansConflictFreeAndValidates) {
+  NEED_AUTHORS_MAPS();
   const auto p = nav::load_map_yaml(kMaps + GetParam(), 1);
   const auto r = plan(p, 1);
   ASSERT_TRUE(r.found) << r.message;
@@ -349,6 +363,7 @@ TEST(NavigationScenarios, BehaviourThePaperPredicts) {
 }
 
 TEST(NavigationPlanner, CancelTokenStopsTheRun) {
+  NEED_AUTHORS_MAPS();
   const auto p = nav::load_map_yaml(kMaps + "4r_4g.yaml", 1);
   gtamp::CancelToken token;
   token.cancel();
@@ -361,6 +376,7 @@ TEST(NavigationPlanner, CancelTokenStopsTheRun) {
 }
 
 TEST(NavigationPlanner, SameSeedSamePlan) {
+  NEED_AUTHORS_MAPS();
   const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 5);
   const auto a = plan(p, 5), b = plan(p, 5);
   ASSERT_TRUE(a.found && b.found);
