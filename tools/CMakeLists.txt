@@ -1,5 +1,6 @@
-add_executable(gtamp gtamp/main.cpp gtamp/service_commands.cpp gtamp/plan_in_process.cpp)
-target_link_libraries(gtamp PRIVATE gtamp_predicates gtamp_master gtamp_baselines gtamp_validator gtamp_service CLI11::CLI11 spdlog::spdlog gtamp_warnings)
+add_executable(gtamp gtamp/main.cpp gtamp/service_commands.cpp gtamp/plan_in_process.cpp gtamp/navigation_commands.cpp)
+target_link_libraries(gtamp PRIVATE gtamp_predicates gtamp_master gtamp_baselines gtamp_validator gtamp_service gtamp_navigation
+                      CLI11::CLI11 spdlog::spdlog gtamp_warnings)
 
 add_executable(foundation_bench bench/foundation_bench.cpp)
 target_compile_definitions(foundation_bench PRIVATE GTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -10,3 +11,7 @@ target_link_libraries(planner_bench PRIVATE gtamp_master gtamp_predicates gtamp_
 
 add_executable(service_bench bench/service_bench.cpp)
 target_link_libraries(service_bench PRIVATE gtamp_service gtamp_validator gtamp_warnings)
+
+add_executable(navigation_bench bench/navigation_bench.cpp)
+target_compile_definitions(navigation_bench PRIVATE GTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(navigation_bench PRIVATE gtamp_navigation gtamp_warnings)

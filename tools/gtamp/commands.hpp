@@ -28,6 +28,9 @@ class CommandTable {
 int run_plan_in_process(const std::string& problem_path, const std::string& plan_out, double budget, bool first,
                         bool quiet, const std::string& planner, int grounding_threads);
 
+/// CBTAMP: nav plan|validate|convert|pddl|import-plan, render.
+void add_navigation_commands(CLI::App& app, CommandTable& commands);
+
 /// The planning service's commands: plan (embedded cluster), submit, status, cancel, workers.
 void add_service_commands(CLI::App& app, CommandTable& commands);
 

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
   // Further command groups register here (one line each).
   gtamp::cli::CommandTable commands;
   gtamp::cli::add_service_commands(app, commands);
+  gtamp::cli::add_navigation_commands(app, commands);
 
   CLI11_PARSE(app, argc, argv);
   try {
