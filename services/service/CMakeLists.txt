@@ -12,7 +12,7 @@ add_library(gtamp_service STATIC
   src/dds.cpp src/codec.cpp src/worker.cpp src/master.cpp src/client.cpp src/cluster.cpp src/daemon.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/profiles_embedded.cpp)
 target_include_directories(gtamp_service PUBLIC include)
-target_link_libraries(gtamp_service PUBLIC gtamp_dds_types gtamp_master gtamp_predicates spdlog::spdlog CLI11::CLI11 Threads::Threads
+target_link_libraries(gtamp_service PUBLIC gtamp_dds_types gtamp_master gtamp_predicates gtamp_navigation spdlog::spdlog CLI11::CLI11 Threads::Threads
                       PRIVATE gtamp_warnings)
 
 foreach(role master predicates solver grounder)

@@ -9,6 +9,8 @@
 
 #include "gtamp/core/error.hpp"
 #include "gtamp/master/mcts.hpp"
+#include "gtamp/navigation/problem.hpp"
+#include "gtamp/navigation/validator.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/problem/scene.hpp"
 #include "gtamp/service/client.hpp"
@@ -160,6 +162,30 @@ TEST_F(EmbeddedService, CancelStopsOneProblemWithinASecondAndLeavesOthersRunning
   auto ro = client_->wait(other, 120);
   ASSERT_TRUE(ro);
   EXPECT_EQ(ro->kind(), "plan") << ro->message();
+}
+
+TEST_F(EmbeddedService, PlansANavigationMapAndRejectsABadOne) {
+  proto::NavigationJob job;
+  *job.mutable_problem() = nav::load_navigation_problem(kExamples + "navigation/authors/Sample.yaml", 1);
+  job.set_seed(1);
+  job.set_budget_s(60);
+  const std::string id = client_->submit_navigation(job);
+  const auto r = client_->wait(id, 90);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->kind(), "plan") << r->message();
+  proto::NavigationJobReply reply;
+  ASSERT_TRUE(reply.ParseFromString(payload(*r)));
+  ASSERT_TRUE(reply.found());
+  const auto v = nav::validate_navigation_plan(job.problem(), reply.plan());
+  EXPECT_TRUE(v.valid);
+
+  proto::NavigationJob bad = job;
+  bad.mutable_problem()->mutable_robots(0)->set_radius(-1);
+  const auto rb = client_->wait(client_->submit_navigation(bad), 30);
+  ASSERT_TRUE(rb);
+  EXPECT_EQ(rb->kind(), "error");
+  EXPECT_EQ(rb->status(), "bad_input");
+  EXPECT_NE(rb->message().find("radius"), std::string::npos) << rb->message();
 }
 
 TEST_F(EmbeddedService, StatusOfAnUnknownProblemIsEmpty) {

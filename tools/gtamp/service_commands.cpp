@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "gtamp/core/error.hpp"
+#include "gtamp/navigation/problem.hpp"
 #include "gtamp/problem/scene.hpp"
 #include "gtamp/service/client.hpp"
 #include "gtamp/service/cluster.hpp"
@@ -47,6 +48,27 @@ proto::SubmitRequest read_submission(const std::string& path, double budget, boo
   return request;
 }
 
+/// The end of a navigation (CBTAMP) problem: the plan listing, makespan, the plan file.
+int report_navigation(const std::string& id, const svc::Envelope& final, const std::string& plan_out) {
+  proto::NavigationJobReply r;
+  r.ParseFromString(svc::payload(final));
+  if (!r.found()) {
+    std::printf("no plan found for %s: %s\n", id.c_str(), final.message().c_str());
+    return kRejected;
+  }
+  if (!plan_out.empty()) write_json_file(plan_out, r.plan());
+  std::fputs(r.plan().listing().c_str(), stdout);
+  std::printf("plan for %s: makespan %.3f s, sum of costs %.3f s, %s release, %d iterations; %.3f s on the worker\n",
+              id.c_str(), r.plan().makespan(), r.plan().sum_of_costs(), r.plan().domain_variant().c_str(),
+              r.plan().iterations(), r.seconds());
+  return kOk;
+}
+
+bool is_navigation(const std::string& path, bool flag) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return flag || ext == ".yaml" || ext == ".yml";
+}
+
 /// Follows a problem to its end; prints progress (a bar on a terminal, lines otherwise) and
 /// the outcome, writes the plan. Returns the exit code.
 int follow(svc::Client& client, const std::string& id, double wait_s, const std::string& plan_out, bool quiet) {
@@ -77,6 +99,7 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
     std::printf("problem %s: no answer within %.0f s\n", id.c_str(), wait_s);
     return kNoService;
   }
+  if (final->status() == "navigation") return report_navigation(id, *final, plan_out);
   proto::SearchReport r;
   r.ParseFromString(svc::payload(*final));
   if (final->kind() == "error") {
@@ -109,7 +132,8 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
 struct PlanArgs {
   std::string problem, plan_out;
   double budget = 0;
-  bool first = false, quiet = false, wait = false;
+  bool first = false, quiet = false, wait = false, navigation = false;
+  std::uint64_t seed = 1;
   int workers = 0;
   std::string planner = "ours";
   bool in_process = false;
@@ -176,13 +200,25 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
   submit_cmd->add_option("--budget", submit.budget, "time budget in s (default: settings.time_budget_s)");
   submit_cmd->add_flag("--first", submit.first, "stop at the first validated plan");
   submit_cmd->add_flag("-q,--quiet", submit.quiet, "no progress on stderr");
+  submit_cmd->add_flag("--navigation", submit.navigation,
+                        "the file is a CBTAMP navigation problem (implied for .yaml maps)");
+  submit_cmd->add_option("--seed", submit.seed, "navigation problems: roadmap seed");
   add_connection_options(submit_cmd, submit.conn);
   commands.add(submit_cmd, []() -> int {
-    proto::SubmitRequest request = read_submission(submit.problem, submit.budget, submit.first);
+    const bool navigation = is_navigation(submit.problem, submit.navigation);
+    proto::SubmitRequest request;
+    proto::NavigationJob nav_job;
+    if (navigation) {
+      *nav_job.mutable_problem() = nav::load_navigation_problem(submit.problem, submit.seed);
+      nav_job.set_seed(submit.seed);
+      nav_job.set_budget_s(submit.budget);
+    } else {
+      request = read_submission(submit.problem, submit.budget, submit.first);
+    }
     std::unique_ptr<svc::Client> client;
     auto p = connect(submit.conn, client);
     if (!p) return no_master(submit.conn);
-    const std::string id = client->submit(request);
+    const std::string id = navigation ? client->submit_navigation(nav_job) : client->submit(request);
     auto accepted = client->next_reply(id, submit.conn.connect_s);
     if (!accepted) return no_master(submit.conn);
     if (svc::is_final(*accepted)) {
@@ -194,7 +230,8 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
       return kOk;
     }
     std::fprintf(stderr, "submitted %s\n", id.c_str());
-    const double budget = request.budget_s() > 0 ? request.budget_s() : request.problem().settings().time_budget_s();
+    const double budget = navigation ? (submit.budget > 0 ? submit.budget : 60.0)
+                          : request.budget_s() > 0 ? request.budget_s() : request.problem().settings().time_budget_s();
     return follow(*client, id, (budget > 0 ? budget : 60) + 60, submit.plan_out, submit.quiet);
   });
 

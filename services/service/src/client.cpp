@@ -38,16 +38,24 @@ bool Client::wait_for_master(double seconds) {
   return false;
 }
 
-std::string Client::submit(const proto::SubmitRequest& request) {
+std::string Client::send(const std::string& name, const std::string& kind, const std::string& bytes) {
   Envelope e;
-  e.problem_id(request.problem().name().substr(0, 24) + "-" + random_id());
+  e.problem_id(name.substr(0, 24) + "-" + random_id());
   for (char& c : e.problem_id())
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  e.kind("submit");
+  e.kind(kind);
   e.sender(id_);
-  set_payload(e, request.SerializeAsString());
+  set_payload(e, bytes);
   submit_.write(e);
   return e.problem_id();
+}
+
+std::string Client::submit(const proto::SubmitRequest& request) {
+  return send(request.problem().name(), "submit", request.SerializeAsString());
+}
+
+std::string Client::submit_navigation(const proto::NavigationJob& job) {
+  return send(job.problem().name(), "submit_nav", job.SerializeAsString());
 }
 
 std::optional<Envelope> Client::next_reply(const std::string& problem, double seconds) {

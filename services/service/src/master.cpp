@@ -15,6 +15,7 @@
 #include "gtamp/core/error.hpp"
 #include "gtamp/master/backend.hpp"
 #include "gtamp/master/mcts.hpp"
+#include "gtamp/navigation/problem.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/service/codec.hpp"
 #include "gtamp/service/protocol.hpp"
@@ -216,7 +217,7 @@ class Dispatcher {
           WorkerInfo* best = nullptr;
           std::string best_id;
           for (auto& [id, w] : workers_)
-            if (job_kind_of(w.kind) == job.kind && w.writer && matched.count(id) &&
+            if (serves(w.kind, job.kind) && w.writer && matched.count(id) &&
                 static_cast<int>(w.jobs.size()) < w.capacity && (!best || w.jobs.size() < best->jobs.size()))
               best = &w, best_id = id;
           if (!best) {
@@ -474,7 +475,10 @@ class Master::Impl {
         runs_.erase(finished[i]);
       }
     }
-    run->thread = std::thread([this, run, bytes = payload(e)] { serve(*run, bytes); });
+    if (e.kind() == "submit_nav")
+      run->thread = std::thread([this, run, bytes = payload(e)] { serve_navigation(*run, bytes); });
+    else
+      run->thread = std::thread([this, run, bytes = payload(e)] { serve(*run, bytes); });
   }
 
   void on_control(Envelope&& e) {
@@ -623,6 +627,53 @@ class Master::Impl {
     Envelope key;
     key.problem_id(run.id);
     problems_.unregister(key);
+  }
+
+  /// A CBTAMP problem: checked here, planned by one solver worker.
+  void serve_navigation(Run& run, const std::string& bytes) {
+    reply(run.id, run.client, "accepted", "ok", "");
+    proto::NavigationJob job;
+    if (!job.ParseFromString(bytes)) {
+      set_state(run, "failed", "the submission does not parse");
+      reply(run.id, run.client, "error", "bad_input", "the submission does not parse as a NavigationJob");
+      return;
+    }
+    run.name = job.problem().name();
+    try {
+      nav::check_problem(job.problem(), "problem '" + run.name + "'");
+    } catch (const std::exception& ex) {
+      set_state(run, "failed", ex.what());
+      reply(run.id, run.client, "error", "bad_input", ex.what());
+      return;
+    }
+    const double budget = job.budget_s() > 0 ? job.budget_s() : 60.0;
+    job.set_budget_s(budget);
+    const Deadline deadline = Deadline::in(budget + 10, run.cancel);
+    set_state(run, "search");
+    auto wait = std::make_shared<JobWait>();
+    dispatcher_.add("navigate", run.id, job.SerializeAsString(), wait->callback());
+    const auto outcome = wait->get(deadline);
+    if (run.cancel.cancelled()) return finish_cancelled(run);
+    if (!outcome || !outcome->ok) {
+      const std::string why = outcome ? outcome->error : "the time budget ran out";
+      set_state(run, "failed", why);
+      dispatcher_.cancel(run.id);
+      reply(run.id, run.client, "error", "failed", why);
+      return;
+    }
+    proto::NavigationJobReply r;
+    r.ParseFromString(outcome->payload);
+    if (r.found()) {
+      set_state(run, "done");
+      {
+        std::lock_guard lock(mutex_);
+        run.best_steps = r.plan().actions_size();
+      }
+      reply(run.id, run.client, "plan", "navigation", "", outcome->payload);
+    } else {
+      set_state(run, "done", r.message());
+      reply(run.id, run.client, "no_plan", "navigation", r.message(), outcome->payload);
+    }
   }
 
   void finish_cancelled(Run& run) {

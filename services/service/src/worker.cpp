@@ -8,6 +8,7 @@
 
 #include "gtamp/core/error.hpp"
 #include "gtamp/master/backend.hpp"
+#include "gtamp/navigation/planner.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/service/codec.hpp"
 #include "gtamp/service/protocol.hpp"
@@ -206,6 +207,23 @@ Envelope Worker::run_job(const Envelope& job, const Deadline& cancel_only) {
   r.status("failed");
   const auto t0 = std::chrono::steady_clock::now();
   try {
+    if (job.kind() == "navigate") {  // a CBTAMP problem travels whole in the job
+      proto::NavigationJob nj;
+      if (!nj.ParseFromString(payload(job))) throw InputError("job", "payload", "a navigate job that does not parse");
+      nav::NavigationOptions options;
+      options.seed = nj.seed();
+      if (nj.max_iterations() > 0) options.max_iterations = nj.max_iterations();
+      options.deadline = Deadline::in(nj.budget_s() > 0 ? nj.budget_s() : 60.0, cancel_only.token());
+      const nav::NavigationResult result = nav::plan_navigation(nj.problem(), options);
+      proto::NavigationJobReply reply;
+      reply.set_found(result.found);
+      reply.set_message(result.message);
+      *reply.mutable_plan() = result.plan;
+      reply.set_seconds(result.timings.total);
+      set_payload(r, reply.SerializeAsString());
+      r.status("ok");
+      return r;
+    }
     const bool need_predicates = job.kind() != "predicates";
     auto entry = problems_->get(job.problem_id(), need_predicates, 10.0);
     if (!entry) throw std::runtime_error("problem " + job.problem_id() + " was never published to this worker");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gtamp.pb.h"
+#include "navigation.pb.h"
 #include "gtamp/service/dds.hpp"
 
 namespace gtamp::service {
@@ -26,6 +27,8 @@ class Client {
   bool wait_for_master(double seconds);
   /// Sends a problem; returns its id. Call wait_for_master first.
   std::string submit(const proto::SubmitRequest& request);
+  /// Sends a navigation (CBTAMP) problem; returns its id.
+  std::string submit_navigation(const proto::NavigationJob& job);
   /// The next reply about `problem` (any kind), or nothing after `seconds`.
   std::optional<Envelope> next_reply(const std::string& problem, double seconds);
   /// Follows `problem` to its final reply (plan, no_plan, error or cancelled), handing
@@ -42,6 +45,7 @@ class Client {
  private:
   Participant& participant_;
   std::string id_;
+  std::string send(const std::string& name, const std::string& kind, const std::string& bytes);
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Envelope> replies_;

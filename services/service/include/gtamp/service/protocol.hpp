@@ -1,12 +1,12 @@
 #pragma once
 /// Topic names and message kinds of the planning service (all under "gtamp/<cluster>/").
 ///
-///   submit     client -> master   kind "submit" (SubmitRequest)
+///   submit     client -> master   kind "submit" (SubmitRequest) or "submit_nav" (NavigationJob)
 ///   control    client -> master   kind "cancel" | "status"
 ///   replies    master -> clients  kind "accepted" | "progress" | "plan" | "no_plan" | "error" | "cancelled" | "status"
 ///   problems   master -> workers  ProblemBundle, keyed by problem id, transient-local
 ///   cancel     master -> workers  a problem id, or a job id
-///   jobs/<id>  master -> one worker  kind "predicates" | "skeletons" | "ground"
+///   jobs/<id>  master -> one worker  kind "predicates" | "skeletons" | "ground" | "navigate"
 ///   results    workers -> master  the job's kind, status "ok" | "failed"
 ///   workers    workers -> all     WorkerStatus every 0.5 s, keyed by worker id
 #include <string>
@@ -27,8 +27,12 @@ namespace gtamp::service {
 inline constexpr const char* kPredicates = "predicates";
 inline constexpr const char* kSolver = "solver";
 inline constexpr const char* kGrounder = "grounder";
-inline std::string job_kind_of(const std::string& worker_kind) {
-  return worker_kind == kPredicates ? "predicates" : worker_kind == kSolver ? "skeletons" : "ground";
+/// Whether a worker of `worker_kind` takes jobs of `job_kind` (solver workers also plan
+/// navigation problems, CBTAMP).
+inline bool serves(const std::string& worker_kind, const std::string& job_kind) {
+  if (worker_kind == kPredicates) return job_kind == "predicates";
+  if (worker_kind == kSolver) return job_kind == "skeletons" || job_kind == "navigate";
+  return worker_kind == kGrounder && job_kind == "ground";
 }
 /// Seconds without a status sample after which a worker counts as gone.
 inline constexpr double kWorkerTimeoutS = 2.0;
