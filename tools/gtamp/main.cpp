@@ -132,6 +132,9 @@ int run_plan(const std::string& problem_path, const std::string& plan_out, doubl
 
 }  // namespace
 
+void add_generate_commands(CLI::App& app, gtamp::cli::CommandTable& commands);
+void add_bench_commands(CLI::App& app, gtamp::cli::CommandTable& commands);
+
 int main(int argc, char** argv) {
   CLI::App app{"gtamp: multi-robot task-and-motion planning"};
   app.require_subcommand(1);
@@ -172,6 +175,8 @@ int main(int argc, char** argv) {
 
   // Further command groups register here (one line each).
   gtamp::cli::CommandTable commands;
+  add_generate_commands(app, commands);
+  add_bench_commands(app, commands);
 
   CLI11_PARSE(app, argc, argv);
   try {
