@@ -394,7 +394,8 @@ std::string report_svg(const std::vector<Summary>& rows, const std::vector<Trial
     if (std::find(planners.begin(), planners.end(), r.planner) == planners.end()) planners.push_back(r.planner);
   }
   const double left = 70, top = 40, plot_h = 300, group_w = 40.0 * std::max<std::size_t>(planners.size(), 1) + 30;
-  const double width = left + group_w * std::max<std::size_t>(instances.size(), 1) + 150, height = top + plot_h + 60;
+  const double width = std::max(680.0, left + group_w * std::max<std::size_t>(instances.size(), 1) + 150);
+  const double height = top + plot_h + 60;
   // Log scale from 0.01 s to the timeout (rounded up to a power of ten).
   const double lo = -2, hi = std::ceil(std::log10(std::max(options.timeout_s, 1.0)));
   auto ypos = [&](double s) {
@@ -406,8 +407,9 @@ std::string report_svg(const std::vector<Summary>& rows, const std::vector<Trial
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg << "<text x=\"" << left << "\" y=\"20\" font-size=\"14\">Planning time per instance and planner (s, log scale; "
-      << "bar = mean of successes, whisker = standard error, dot = trial, x = failed)</text>\n";
+  svg << "<text x=\"10\" y=\"16\" font-size=\"14\">Planning time per instance and planner (s, log scale)</text>\n"
+      << "<text x=\"10\" y=\"32\" font-size=\"11\">bar: mean of the successful trials; whisker: standard error; "
+      << "dot: one trial; x: failed trial; dashed: timeout</text>\n";
   for (int e = static_cast<int>(lo); e <= static_cast<int>(hi); ++e) {
     const double y = ypos(std::pow(10.0, e));
     svg << "<line x1=\"" << left << "\" y1=\"" << y << "\" x2=\"" << width - 150 << "\" y2=\"" << y
