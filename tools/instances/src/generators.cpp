@@ -420,7 +420,7 @@ proto::Problem generate_box_moving(const BoxMovingSpec& spec, const std::string&
   constexpr double kBox = 0.2, kGap = 0.05;
   // The two goal boxes stand in the far corners of room A (walls take two of their four
   // approaches); two boxes block each of the other approaches; one box stands in front of the
-  // door; one stands somewhere in room A. Which corner holds M1, the exact places and the yaws
+  // door; one stands along a side wall of room A's west half. Which corner holds M1, the exact places and the yaws
   // are drawn from the seed.
   std::vector<std::pair<std::string, Rect>> boxes;
   auto free_of_others = [&](const Rect& r) {
@@ -446,7 +446,10 @@ proto::Problem generate_box_moving(const BoxMovingSpec& spec, const std::string&
   Rect o2;
   bool placed = false;
   for (int attempt = 0; attempt < 500 && !placed; ++attempt) {
-    o2 = {rng.uniform(1.7, 3.2), rng.uniform(-1.1, 1.1), jitter(0.4), kBox / 2, kBox / 2};
+    // Along the north or south wall of room A's west half: clutter that the transfer paths
+    // (corner to door) do not cross.
+    o2 = {rng.uniform(0.4, 2.2), (rng.uniform(0, 1) < 0.5 ? 1 : -1) * rng.uniform(1.55, 1.75), jitter(0.4), kBox / 2,
+          kBox / 2};
     placed = std::hypot(o2.x - 0.8, o2.y - 0.8) > 0.8 && std::hypot(o2.x - 0.8, o2.y + 0.8) > 0.8;
     for (const auto& [n, o] : boxes) placed = placed && !overlap(o2, o, 0.45);
     for (const auto& [n, o] : blockers) placed = placed && !overlap(o2, o, 0.45);
