@@ -158,7 +158,10 @@ TrialResult run_trial(const TrialSpec& spec, double timeout_s, bool anytime) {
     }
   } else {
     r.planning_s = r.predicate_s + search_s;
-    r.timed_out = !result.exhausted && deadline.expired();
+    // A search cut by the deadline is a timeout even when it calls itself exhausted (the MIP
+    // returns no skeleton when its time runs out).
+    r.timed_out = deadline.expired();
+    r.exhausted = result.exhausted && !r.timed_out;
     r.message = result.message.empty() ? "no plan" : result.message;
   }
   return r;
