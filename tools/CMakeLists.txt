@@ -15,3 +15,12 @@ target_link_libraries(service_bench PRIVATE gtamp_service gtamp_validator gtamp_
 add_executable(navigation_bench bench/navigation_bench.cpp)
 target_compile_definitions(navigation_bench PRIVATE GTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(navigation_bench PRIVATE gtamp_navigation gtamp_warnings)
+
+# Benchmark instances and harness (issue 5): `gtamp generate`, `gtamp bench`.
+add_subdirectory(instances)
+target_sources(gtamp PRIVATE gtamp/generate_commands.cpp)
+target_compile_definitions(gtamp PRIVATE GTAMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(gtamp PRIVATE gtamp_instances)
+add_subdirectory(bench)
+target_sources(gtamp PRIVATE gtamp/bench_commands.cpp)
+target_link_libraries(gtamp PRIVATE gtamp_bench_harness)

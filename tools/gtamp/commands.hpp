@@ -31,6 +31,10 @@ int run_plan_in_process(const std::string& problem_path, const std::string& plan
 /// CBTAMP: nav plan|validate|convert|pddl|import-plan, render.
 void add_navigation_commands(CLI::App& app, CommandTable& commands);
 
+/// Benchmark instances (`generate`) and the benchmark harness (`bench`, `bench-trial`).
+void add_generate_commands(CLI::App& app, CommandTable& commands);
+void add_bench_commands(CLI::App& app, CommandTable& commands);
+
 /// The planning service's commands: plan (embedded cluster), submit, status, cancel, workers.
 void add_service_commands(CLI::App& app, CommandTable& commands);
 

@@ -79,6 +79,7 @@ int run_cmtg(const std::string& problem_path, const std::vector<std::string>& ob
 
 }  // namespace
 
+
 int main(int argc, char** argv) {
   CLI::App app{"gtamp: multi-robot task-and-motion planning"};
   app.require_subcommand(1);
@@ -111,6 +112,8 @@ int main(int argc, char** argv) {
   gtamp::cli::CommandTable commands;
   gtamp::cli::add_service_commands(app, commands);
   gtamp::cli::add_navigation_commands(app, commands);
+  gtamp::cli::add_generate_commands(app, commands);
+  gtamp::cli::add_bench_commands(app, commands);
 
   CLI11_PARSE(app, argc, argv);
   try {
