@@ -95,3 +95,30 @@ TEST(RegressionDroppedOccluder, BoxMovingSeed1009PlansAndValidates) {
 }
 
 }  // namespace
+
+// Reported by the benchmark harness: a root MIP cut by the deadline was reported as
+// "every branch was tried" (exhausted), which made timeouts look like infeasible problems.
+TEST(RegressionFalseExhausted, RootCutByTheDeadlineIsATimeoutNotExhausted) {
+  const auto scene = gtamp::Scene::load(kExamples + "tiny.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(30));
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(0);  // already over when the MIP starts
+  const auto result = gtamp::search_plan(scene, table, options);
+  EXPECT_FALSE(result.found);
+  EXPECT_FALSE(result.exhausted);
+  EXPECT_NE(result.message.find("time budget"), std::string::npos) << result.message;
+}
+
+// The in-process search with groundings on two threads (several edges in flight) still
+// returns a validated plan.
+TEST(ParallelSearch, TwoGroundingThreadsPlanRoofBolting1) {
+  const auto scene = gtamp::Scene::load(kExamples + "roof_bolting_1.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(120));
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(240);
+  options.stop_at_first = true;
+  options.grounding_threads = 2;
+  const auto result = gtamp::search_plan(scene, table, options);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+}

@@ -56,8 +56,11 @@ class Search {
     for (const auto& [o, r] : scene_.goal()) goals.push_back(o);
     expand(0, goals);
     if (nodes_[0].edges.empty()) {
-      result_.exhausted = true;
-      result_.message = "no task skeleton moves the goal objects: the predicates show no way to pick and place them";
+      // An empty root is proof of no plan only when the MIP was not cut short.
+      result_.exhausted = !options_.deadline.expired();
+      result_.message = result_.exhausted
+                            ? "no task skeleton moves the goal objects: the predicates show no way to pick and place them"
+                            : "the time budget ran out before the skeleton MIP found a first skeleton";
       return finish();
     }
     while (!options_.deadline.expired()) {
