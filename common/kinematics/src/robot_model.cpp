@@ -2,11 +2,11 @@
 
 #include <console_bridge/console.h>
 #include <kdl/chain.hpp>
-#include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainiksolverpos_nr_jl.hpp>
-#include <kdl/chainiksolvervel_pinv.hpp>
 #include <kdl/jntarray.hpp>
 #include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+#include <Eigen/Eigenvalues>
 
 #include <cmath>
 #include <fstream>
@@ -78,12 +78,6 @@ Pose3 to_eigen(const KDL::Frame& f) {
     for (int c = 0; c < 3; ++c) pose.linear()(r, c) = f.M(r, c);
   }
   return pose;
-}
-
-KDL::Frame to_kdl(const Pose3& p) {
-  KDL::Rotation rot(p.linear()(0, 0), p.linear()(0, 1), p.linear()(0, 2), p.linear()(1, 0), p.linear()(1, 1),
-                    p.linear()(1, 2), p.linear()(2, 0), p.linear()(2, 1), p.linear()(2, 2));
-  return KDL::Frame(rot, KDL::Vector(p.translation().x(), p.translation().y(), p.translation().z()));
 }
 
 Pose3 to_eigen(const urdf::Pose& p) { return to_eigen(to_kdl(p)); }
@@ -279,6 +273,7 @@ std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, c
       if (step.coordinate >= 0 && step.coordinate != expected++)
         throw InputError(source, "joints", "internal: chain coordinates out of order");
       model->chain_->addSegment(step.segment);
+      model->chain_steps_.push_back(step);
     }
 
   // A sphere the tool cannot leave, centred where the first movable joint's axis passes:
@@ -371,23 +366,97 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
     finite_bounds(lower, upper, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
 
   // Newton-Raphson on the pseudo-inverse within the joint bounds (unbounded angles get two
-  // turns of room and are wrapped afterwards). KDL's LMA solver is not used: in Debian's
-  // build it aborts on an Eigen assertion for chains of fewer than six joints.
-  KDL::JntArray q_min(dof()), q_max(dof());
-  for (int i = 0; i < dof(); ++i) {
+  // turns of room and are wrapped afterwards), the iteration of KDL's
+  // ChainIkSolverPos_NR_JL with ChainIkSolverVel_pinv, done in Eigen on the chain's own
+  // steps: KDL's version spends most of its time in non-inlined JntArray accessors of its
+  // SVD. KDL's LMA solver is not used: in Debian's build it aborts on an Eigen assertion
+  // for chains of fewer than six joints.
+  const int n = dof();
+  Eigen::VectorXd q_min(n), q_max(n);
+  for (int i = 0; i < n; ++i) {
     const bool wraps = joints_[i].is_angular() && !joints_[i].is_bounded();
-    q_min(i) = wraps ? lower[i] - 2.0 * std::numbers::pi : lower[i];
-    q_max(i) = wraps ? upper[i] + 2.0 * std::numbers::pi : upper[i];
+    q_min[i] = wraps ? lower[i] - 2.0 * std::numbers::pi : lower[i];
+    q_max[i] = wraps ? upper[i] + 2.0 * std::numbers::pi : upper[i];
   }
-  const KDL::Chain chain = *chain_;  // private copy: KDL joints cache state (see Step)
-  KDL::ChainFkSolverPos_recursive fk_solver(chain);
-  // Householder SVD: KDL's Givens variant is faster but fails near wrist singularities and
-  // stalls on the rank-deficient Jacobians of chains shorter than six joints. 40 Newton
-  // steps: converging restarts need far fewer, failing ones would spend the rest.
-  KDL::ChainIkSolverVel_pinv velocity_solver(chain);
-  KDL::ChainIkSolverPos_NR_JL solver(chain, q_min, q_max, fk_solver, velocity_solver, 40, 1e-9);
-  const KDL::Frame goal = to_kdl(tool_in_root);
-  KDL::JntArray seed(dof()), result(dof());
+  // At most 40 Newton steps: converging solves need under 20, failing ones stop at a local
+  // minimum (below).
+  constexpr int kMaxIterations = 40;
+  constexpr double kTwistEpsilon = 1e-9;     // per twist component, as KDL's Equal()
+  constexpr double kSingularValueMin = 1e-5;  // KDL pinv's default eps
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, n);
+  // The pseudo-inverse from the eigen-decomposition of J^T J (n x n): its eigenvalues are
+  // the squared singular values of J, its eigenvectors V, so J^+ v = V S^-2 V^T J^T v over
+  // the singular values kept. Several times cheaper than an SVD of J, and exact enough
+  // here (the cut-off 1e-5 squared is far above double precision).
+  Eigen::MatrixXd normal(n, n);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(n);
+  Eigen::VectorXd seed(n), qdot(n), projected(n);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> trial_jacobian(6, n);
+  // The error twist (root frame: position, then rotation vector) of the tool at q, and the
+  // Jacobian there (reference point at the tool).
+  auto evaluate = [&](const Eigen::VectorXd& q, Eigen::Matrix<double, 6, Eigen::Dynamic>& jac) {
+    Pose3 frame = Pose3::Identity();
+    for (const Step& step : chain_steps_) {
+      if (step.coordinate >= 0) {
+        const Eigen::Vector3d axis = frame.linear() * step.axis;
+        if (step.motion == Step::Motion::kRotate) {
+          jac.col(step.coordinate).head<3>() = frame * step.origin;  // a point on the axis, crossed below
+          jac.col(step.coordinate).tail<3>() = axis;
+        } else {
+          jac.col(step.coordinate).head<3>() = axis;
+          jac.col(step.coordinate).tail<3>().setZero();
+        }
+      }
+      frame = frame * step.pose(step.coordinate >= 0 ? q[step.coordinate] : 0.0);
+    }
+    const Eigen::Vector3d tool = frame.translation();
+    for (const Step& step : chain_steps_)
+      if (step.coordinate >= 0 && step.motion == Step::Motion::kRotate) {
+        const Eigen::Vector3d point = jac.col(step.coordinate).head<3>();
+        jac.col(step.coordinate).head<3>() = jac.col(step.coordinate).tail<3>().cross(tool - point);
+      }
+    Eigen::Matrix<double, 6, 1> twist;
+    twist.head<3>() = tool_in_root.translation() - tool;
+    const Eigen::AngleAxisd error(frame.linear().transpose() * tool_in_root.linear());
+    twist.tail<3>() = frame.linear() * (error.axis() * error.angle());
+    return twist;
+  };
+  // One damped Newton solve from `q` (in place); false when it did not converge. A step
+  // that does not reduce the error is halved (up to kHalvings times): full pseudo-inverse
+  // steps from a random seed mostly jump about between the joint limits and never settle.
+  // When no halving helps, the solve is at a local minimum and stops.
+  constexpr int kHalvings = 4;
+  Eigen::VectorXd trial(n);
+  auto newton = [&](Eigen::VectorXd& q) {
+    Eigen::Matrix<double, 6, 1> twist = evaluate(q, jacobian);
+    double error = twist.squaredNorm();
+    for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+      if (twist.cwiseAbs().maxCoeff() <= kTwistEpsilon) return true;
+      normal.noalias() = jacobian.transpose() * jacobian;
+      eigen.compute(normal);
+      const auto& sigma2 = eigen.eigenvalues();
+      projected.noalias() = eigen.eigenvectors().transpose() * (jacobian.transpose() * twist);
+      for (int k = 0; k < n; ++k)
+        projected[k] = sigma2[k] >= kSingularValueMin * kSingularValueMin ? projected[k] / sigma2[k] : 0.0;
+      qdot.noalias() = eigen.eigenvectors() * projected;
+      bool improved = false;
+      for (int h = 0; h <= kHalvings && !improved; ++h, qdot *= 0.5) {
+        trial = (q + qdot).cwiseMax(q_min).cwiseMin(q_max);
+        if (!trial.allFinite()) return false;
+        const Eigen::Matrix<double, 6, 1> trial_twist = evaluate(trial, trial_jacobian);
+        const double trial_error = trial_twist.squaredNorm();
+        if (trial_error < error) {
+          improved = true;
+          q.swap(trial);
+          jacobian.swap(trial_jacobian);
+          twist = trial_twist;
+          error = trial_error;
+        }
+      }
+      if (!improved) break;
+    }
+    return false;
+  };
   std::vector<Eigen::VectorXd> solutions;
 
   // Brings a converged solution into the bounds by whole turns of angular joints.
@@ -408,11 +477,11 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
   if ((tool_in_root.translation() - reach_center_).norm() > reach_radius_) return {};
   const int total = static_cast<int>(options.seeds.size()) + options.restarts;
   for (int attempt = 0; attempt < total && static_cast<int>(solutions.size()) < options.max_solutions; ++attempt) {
-    for (int i = 0; i < dof(); ++i)
-      seed(i) = attempt < static_cast<int>(options.seeds.size()) ? options.seeds[attempt][i]
+    for (int i = 0; i < n; ++i)
+      seed[i] = attempt < static_cast<int>(options.seeds.size()) ? options.seeds[attempt][i]
                                                                   : rng.uniform(lower[i], upper[i]);
-    solver.CartToJnt(seed, goal, result);
-    Eigen::VectorXd q = result.data;
+    Eigen::VectorXd q = seed.cwiseMax(q_min).cwiseMin(q_max);
+    newton(q);  // the tolerance test below decides, as a stalled solve may still be close enough
     if (!q.allFinite() || !fit(q)) continue;  // the solver can diverge to NaN near singularities
     const Pose3 reached = tool_pose(q);
     if (!(translation_error(reached, tool_in_root) <= options.position_tolerance &&

@@ -113,6 +113,7 @@ class RobotModel {
   std::vector<std::pair<int, int>> adjacent_;
   int tool_link_ = -1;
   std::unique_ptr<KDL::Chain> chain_;  ///< root -> tool link, coordinates in order
+  std::vector<Step> chain_steps_;      ///< the same steps, for inverse kinematics
   Eigen::Vector3d reach_center_ = Eigen::Vector3d::Zero();
   double reach_radius_ = std::numeric_limits<double>::infinity();
 };
