@@ -6,7 +6,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
-#include <Eigen/Eigenvalues>
+#include <Eigen/Cholesky>
 
 #include <cmath>
 #include <fstream>
@@ -273,7 +273,10 @@ std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, c
       if (step.coordinate >= 0 && step.coordinate != expected++)
         throw InputError(source, "joints", "internal: chain coordinates out of order");
       model->chain_->addSegment(step.segment);
-      model->chain_steps_.push_back(step);
+      // For IK: fixed steps folded into the movable step before them (or the prefix).
+      if (step.coordinate >= 0) model->chain_steps_.push_back(step);
+      else if (model->chain_steps_.empty()) model->chain_prefix_ = model->chain_prefix_ * step.tip;
+      else model->chain_steps_.back().tip = model->chain_steps_.back().tip * step.tip;
     }
 
   // A sphere the tool cannot leave, centred where the first movable joint's axis passes:
@@ -382,36 +385,32 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
   // minimum (below).
   constexpr int kMaxIterations = 40;
   constexpr double kTwistEpsilon = 1e-9;     // per twist component, as KDL's Equal()
-  constexpr double kSingularValueMin = 1e-5;  // KDL pinv's default eps
+  // Damped least squares, (J^T J + lambda I) qdot = J^T e: the damping only matters near
+  // singular configurations (singular values below ~1e-3), where it bounds the step.
+  constexpr double kDamping = 1e-6;
   Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, n);
-  // The pseudo-inverse from the eigen-decomposition of J^T J (n x n): its eigenvalues are
-  // the squared singular values of J, its eigenvectors V, so J^+ v = V S^-2 V^T J^T v over
-  // the singular values kept. Several times cheaper than an SVD of J, and exact enough
-  // here (the cut-off 1e-5 squared is far above double precision).
   Eigen::MatrixXd normal(n, n);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(n);
-  Eigen::VectorXd seed(n), qdot(n), projected(n);
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(n);
+  Eigen::VectorXd seed(n), qdot(n);
   Eigen::Matrix<double, 6, Eigen::Dynamic> trial_jacobian(6, n);
   // The error twist (root frame: position, then rotation vector) of the tool at q, and the
   // Jacobian there (reference point at the tool).
   auto evaluate = [&](const Eigen::VectorXd& q, Eigen::Matrix<double, 6, Eigen::Dynamic>& jac) {
-    Pose3 frame = Pose3::Identity();
+    Pose3 frame = chain_prefix_;
     for (const Step& step : chain_steps_) {
-      if (step.coordinate >= 0) {
-        const Eigen::Vector3d axis = frame.linear() * step.axis;
-        if (step.motion == Step::Motion::kRotate) {
-          jac.col(step.coordinate).head<3>() = frame * step.origin;  // a point on the axis, crossed below
-          jac.col(step.coordinate).tail<3>() = axis;
-        } else {
-          jac.col(step.coordinate).head<3>() = axis;
-          jac.col(step.coordinate).tail<3>().setZero();
-        }
+      const Eigen::Vector3d axis = frame.linear() * step.axis;
+      if (step.motion == Step::Motion::kRotate) {
+        jac.col(step.coordinate).head<3>() = frame * step.origin;  // a point on the axis, crossed below
+        jac.col(step.coordinate).tail<3>() = axis;
+      } else {
+        jac.col(step.coordinate).head<3>() = axis;
+        jac.col(step.coordinate).tail<3>().setZero();
       }
-      frame = frame * step.pose(step.coordinate >= 0 ? q[step.coordinate] : 0.0);
+      frame = frame * step.pose(q[step.coordinate]);
     }
     const Eigen::Vector3d tool = frame.translation();
     for (const Step& step : chain_steps_)
-      if (step.coordinate >= 0 && step.motion == Step::Motion::kRotate) {
+      if (step.motion == Step::Motion::kRotate) {
         const Eigen::Vector3d point = jac.col(step.coordinate).head<3>();
         jac.col(step.coordinate).head<3>() = jac.col(step.coordinate).tail<3>().cross(tool - point);
       }
@@ -433,12 +432,10 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
     for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
       if (twist.cwiseAbs().maxCoeff() <= kTwistEpsilon) return true;
       normal.noalias() = jacobian.transpose() * jacobian;
-      eigen.compute(normal);
-      const auto& sigma2 = eigen.eigenvalues();
-      projected.noalias() = eigen.eigenvectors().transpose() * (jacobian.transpose() * twist);
-      for (int k = 0; k < n; ++k)
-        projected[k] = sigma2[k] >= kSingularValueMin * kSingularValueMin ? projected[k] / sigma2[k] : 0.0;
-      qdot.noalias() = eigen.eigenvectors() * projected;
+      normal.diagonal().array() += kDamping;
+      ldlt.compute(normal);
+      qdot.noalias() = jacobian.transpose() * twist;
+      qdot = ldlt.solve(qdot);
       bool improved = false;
       for (int h = 0; h <= kHalvings && !improved; ++h, qdot *= 0.5) {
         trial = (q + qdot).cwiseMax(q_min).cwiseMin(q_max);

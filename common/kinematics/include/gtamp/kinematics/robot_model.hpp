@@ -113,7 +113,8 @@ class RobotModel {
   std::vector<std::pair<int, int>> adjacent_;
   int tool_link_ = -1;
   std::unique_ptr<KDL::Chain> chain_;  ///< root -> tool link, coordinates in order
-  std::vector<Step> chain_steps_;      ///< the same steps, for inverse kinematics
+  std::vector<Step> chain_steps_;      ///< its movable steps with the fixed ones folded in, for IK
+  Pose3 chain_prefix_ = Pose3::Identity();  ///< fixed steps before the first movable one
   Eigen::Vector3d reach_center_ = Eigen::Vector3d::Zero();
   double reach_radius_ = std::numeric_limits<double>::infinity();
 };
