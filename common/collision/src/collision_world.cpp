@@ -6,6 +6,8 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "gtamp/core/rng.hpp"
@@ -24,6 +26,28 @@ FclGeometry make_geometry(const Shape& s) {
     case Shape::Kind::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
   }
   return nullptr;
+}
+
+/// A world-frame axis-aligned box bounding a posed shape (slightly grown, so that it
+/// never misses what FCL would report).
+struct Aabb {
+  Eigen::Vector3d lo, hi;
+  bool overlaps(const Aabb& o) const { return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all(); }
+};
+
+Aabb aabb_of(const Shape& s, const Pose3& pose) {
+  Eigen::Vector3d half;
+  const Eigen::Matrix3d abs_r = pose.linear().cwiseAbs();
+  switch (s.kind) {
+    case Shape::Kind::kBox: half = abs_r * (0.5 * s.size); break;
+    case Shape::Kind::kCylinder:  // axis = local z
+      for (int i = 0; i < 3; ++i)
+        half[i] = s.radius * std::sqrt(std::max(0.0, 1.0 - abs_r(i, 2) * abs_r(i, 2))) + 0.5 * s.length * abs_r(i, 2);
+      break;
+    default: half = Eigen::Vector3d::Constant(s.radius);
+  }
+  half.array() += 1e-9;
+  return {pose.translation() - half, pose.translation() + half};
 }
 
 bool narrow_collide(const FclObject* a, const FclObject* b) {
@@ -75,6 +99,7 @@ struct CollisionWorld::Body {
   std::vector<std::vector<std::unique_ptr<FclObject>>> robot_shapes;  // per robot, per link shape (padded)
   std::vector<std::vector<std::unique_ptr<FclObject>>> self_shapes;   // the same unpadded, for self-collision
   std::vector<Pose3> link_buffer;
+  Pose3 posed_tool = Pose3::Identity();  ///< world tool pose of the robot pose_robot() posed last
 };
 
 CollisionWorld::CollisionWorld(double link_padding) : link_padding_(link_padding), fcl_(std::make_unique<Body>()) {}
@@ -229,6 +254,7 @@ void CollisionWorld::pose_robot(int robot, const Eigen::VectorXd& q) {
     exact[k]->setTransform(pose);
     exact[k]->computeAABB();
   }
+  fcl_->posed_tool = r.base * fcl_->link_buffer[r.model->tool_link()];
 }
 
 bool CollisionWorld::robot_collides(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
@@ -251,7 +277,7 @@ bool CollisionWorld::robot_collides(int robot, const Eigen::VectorXd& q, const O
   return collides_filtered(robot, q, obstacles, carried, grasp_target);
 }
 
-bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
+bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& /*q*/, const ObstacleSet& obstacles,
                                        const std::optional<Carried>& carried, int exclude) {
   Query query{&obstacles, exclude, nullptr, 0};
   for (auto& obj : fcl_->robot_shapes[robot]) {
@@ -259,7 +285,7 @@ bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& q, cons
     if (query.found) return true;
   }
   if (carried) {
-    FclObject held = fcl_->posed(carried->object, carried_pose(robot, q, *carried));
+    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool * carried->object_in_tool);
     fcl_->manager.collide(&held, &query, query_callback);
     if (query.found) return true;
   }
@@ -287,7 +313,7 @@ bool CollisionWorld::robot_self_collides(int robot, const Eigen::VectorXd& q, co
   for (const auto& [a, b] : r.self_pairs)
     if (objs[a]->getAABB().overlap(objs[b]->getAABB()) && narrow_collide(objs[a].get(), objs[b].get())) return true;
   if (carried) {
-    FclObject held = fcl_->posed(carried->object, carried_pose(robot, q, *carried));
+    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool * carried->object_in_tool);
     for (std::size_t k = 0; k < objs.size(); ++k)
       if (!r.holds_carried[k] && held.getAABB().overlap(objs[k]->getAABB()) && narrow_collide(&held, objs[k].get()))
         return true;
@@ -302,7 +328,7 @@ int CollisionWorld::mark_objects_hit(int robot, const Eigen::VectorXd& q, const 
   Query query{&candidates, carried ? carried->object : -1, &hit, 0};
   for (auto& obj : fcl_->robot_shapes[robot]) fcl_->manager.collide(obj.get(), &query, query_callback);
   if (carried) {
-    FclObject held = fcl_->posed(carried->object, carried_pose(robot, q, *carried));
+    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool * carried->object_in_tool);
     fcl_->manager.collide(&held, &query, query_callback);
   }
   return query.found;
@@ -321,7 +347,7 @@ bool CollisionWorld::robots_collide(int a, const Eigen::VectorXd& qa, const std:
     }
     if (carried) {
       out.push_back(std::make_unique<FclObject>(fcl_->object_geometry.at(carried->object),
-                                                carried_pose(robot, q, *carried)));
+                                                fcl_->posed_tool * carried->object_in_tool));
       out.back()->computeAABB();
     }
     return out;
@@ -397,12 +423,15 @@ void SweptVolume::append(const SweptVolume& other) {
 void SweptVolume::ensure_index() const {
   if (index_) return;
   index_ = std::make_unique<Index>();
+  std::vector<FclObject*> raw;
   for (const auto& [shape, pose] : shapes_) {
     auto obj = std::make_unique<FclObject>(make_geometry(shape), pose);
     obj->computeAABB();
-    index_->manager.registerObject(obj.get());
+    raw.push_back(obj.get());
     index_->objects.push_back(std::move(obj));
   }
+  // In one go: an empty manager builds its tree top-down, far cheaper than leaf by leaf.
+  index_->manager.registerObjects(raw);
   index_->manager.setup();
 }
 
@@ -426,8 +455,27 @@ bool SweptVolume::overlaps(const Shape& shape, const Pose3& pose) const {
 
 std::vector<int> SweptVolume::objects_overlapping(const CollisionWorld& world, const ObstacleSet& candidates) const {
   std::vector<int> out;
-  for (int i = 0; i < world.object_count(); ++i)
-    if (candidates.contains(i) && overlaps(world.object_shape(i), world.object_pose(i))) out.push_back(i);
+  if (shapes_.empty()) return out;
+  // Few candidates against many shapes: world-frame boxes first, FCL only where they meet
+  // (building a broadphase tree of the whole volume costs more than the queries).
+  std::vector<Aabb> boxes;
+  boxes.reserve(shapes_.size());
+  for (const auto& [shape, pose] : shapes_) boxes.push_back(aabb_of(shape, pose));
+  std::vector<std::unique_ptr<FclObject>> fcl_shapes(shapes_.size());
+  for (int i = 0; i < world.object_count(); ++i) {
+    if (!candidates.contains(i)) continue;
+    const Aabb box = aabb_of(world.object_shape(i), world.object_pose(i));
+    std::unique_ptr<FclObject> object;
+    for (std::size_t k = 0; k < shapes_.size(); ++k) {
+      if (!box.overlaps(boxes[k])) continue;
+      if (!object) object = std::make_unique<FclObject>(make_geometry(world.object_shape(i)), world.object_pose(i));
+      if (!fcl_shapes[k]) fcl_shapes[k] = std::make_unique<FclObject>(make_geometry(shapes_[k].first), shapes_[k].second);
+      if (narrow_collide(object.get(), fcl_shapes[k].get())) {
+        out.push_back(i);
+        break;
+      }
+    }
+  }
   return out;
 }
 

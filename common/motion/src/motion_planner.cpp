@@ -195,8 +195,14 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
   const RobotModel& model = world.robot_model(request.robot);
   for (int g : valid_goals) {
     const JointPath straight = densify({request.start, request.goals[g]}, request.resolution);
+    // Coarse to fine (midpoint, quarter points, ...): a blocked segment is usually found
+    // after a few checks; a free one costs the same checks in another order.
     bool ok = true;
-    for (std::size_t i = 1; ok && i + 1 < straight.size(); ++i) ok = configuration_valid(world, request, straight[i]);
+    const std::size_t last = straight.size() - 1;  // states 1 .. last-1 are checked
+    std::size_t stride = 1;
+    while (2 * stride < last) stride *= 2;
+    for (; ok && stride >= 1; stride /= 2)  // the odd multiples of each stride: every state once
+      for (std::size_t i = stride; ok && i < last; i += 2 * stride) ok = configuration_valid(world, request, straight[i]);
     if (ok) {
       result.status = MotionResult::Status::kSolved;
       result.path = {request.start, request.goals[g]};
