@@ -99,7 +99,8 @@ struct CollisionWorld::Body {
   std::vector<std::vector<std::unique_ptr<FclObject>>> robot_shapes;  // per robot, per link shape (padded)
   std::vector<std::vector<std::unique_ptr<FclObject>>> self_shapes;   // the same unpadded, for self-collision
   std::vector<Pose3> link_buffer;
-  Pose3 posed_tool = Pose3::Identity();  ///< world tool pose of the robot pose_robot() posed last
+  std::vector<Pose3> posed_tool;           ///< per robot: world tool pose where it was posed last
+  std::vector<Eigen::VectorXd> posed_q;    ///< per robot: the configuration it was posed at last
 };
 
 CollisionWorld::CollisionWorld(double link_padding) : link_padding_(link_padding), fcl_(std::make_unique<Body>()) {}
@@ -243,6 +244,13 @@ ObstacleSet CollisionWorld::fixed_objects() const {
 
 void CollisionWorld::pose_robot(int robot, const Eigen::VectorXd& q) {
   const Robot& r = robots_.at(robot);
+  if (fcl_->posed_q.size() <= static_cast<std::size_t>(robot)) {
+    fcl_->posed_q.resize(robots_.size());
+    fcl_->posed_tool.resize(robots_.size(), Pose3::Identity());
+  }
+  // Queries in a row at one configuration (self, objects, other robots) pose it once.
+  Eigen::VectorXd& last = fcl_->posed_q[robot];
+  if (last.size() == q.size() && last == q) return;
   r.model->link_poses(q, fcl_->link_buffer);
   const auto& shapes = r.model->shapes();
   auto& objs = fcl_->robot_shapes[robot];
@@ -254,7 +262,8 @@ void CollisionWorld::pose_robot(int robot, const Eigen::VectorXd& q) {
     exact[k]->setTransform(pose);
     exact[k]->computeAABB();
   }
-  fcl_->posed_tool = r.base * fcl_->link_buffer[r.model->tool_link()];
+  fcl_->posed_tool[robot] = r.base * fcl_->link_buffer[r.model->tool_link()];
+  last = q;
 }
 
 bool CollisionWorld::robot_collides(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
@@ -285,7 +294,7 @@ bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& /*q*/, 
     if (query.found) return true;
   }
   if (carried) {
-    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool * carried->object_in_tool);
+    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool[robot] * carried->object_in_tool);
     fcl_->manager.collide(&held, &query, query_callback);
     if (query.found) return true;
   }
@@ -313,7 +322,7 @@ bool CollisionWorld::robot_self_collides(int robot, const Eigen::VectorXd& q, co
   for (const auto& [a, b] : r.self_pairs)
     if (objs[a]->getAABB().overlap(objs[b]->getAABB()) && narrow_collide(objs[a].get(), objs[b].get())) return true;
   if (carried) {
-    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool * carried->object_in_tool);
+    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool[robot] * carried->object_in_tool);
     for (std::size_t k = 0; k < objs.size(); ++k)
       if (!r.holds_carried[k] && held.getAABB().overlap(objs[k]->getAABB()) && narrow_collide(&held, objs[k].get()))
         return true;
@@ -328,7 +337,7 @@ int CollisionWorld::mark_objects_hit(int robot, const Eigen::VectorXd& q, const 
   Query query{&candidates, carried ? carried->object : -1, &hit, 0};
   for (auto& obj : fcl_->robot_shapes[robot]) fcl_->manager.collide(obj.get(), &query, query_callback);
   if (carried) {
-    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool * carried->object_in_tool);
+    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool[robot] * carried->object_in_tool);
     fcl_->manager.collide(&held, &query, query_callback);
   }
   return query.found;
@@ -347,7 +356,7 @@ bool CollisionWorld::robots_collide(int a, const Eigen::VectorXd& qa, const std:
     }
     if (carried) {
       out.push_back(std::make_unique<FclObject>(fcl_->object_geometry.at(carried->object),
-                                                fcl_->posed_tool * carried->object_in_tool));
+                                                fcl_->posed_tool[robot] * carried->object_in_tool));
       out.back()->computeAABB();
     }
     return out;
