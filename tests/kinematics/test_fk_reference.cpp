@@ -139,5 +139,41 @@ TEST(FkReference, InverseKinematicsRoundTrip) {
   }
 }
 
+// Regression: the KDL NR_JL solver took full pseudo-inverse steps, which from a random seed
+// mostly jumped about between the joint limits for all 40 iterations: for the Kinova arm
+// 9 of these 80 single random restarts converged (11%), and most of the predicate time
+// went into failing restarts. The damped solver converges from 17 of them.
+TEST(FkReference, SingleRandomRestartsConvergeOften) {
+  for (const auto& ref : load_reference()) {
+    SCOPED_TRACE(ref.urdf);
+    const auto model = load_model(ref);
+    int tried = 0, converged = 0;
+    for (std::size_t c = 0; c < ref.cases.size(); ++c) {
+      const Case& k = ref.cases[c];
+      bool inside = true;
+      for (int i = 0; i < model->dof(); ++i) {
+        const Joint& j = model->joints()[i];
+        if (j.is_bounded() && (k.q[i] < j.lower - 1e-9 || k.q[i] > j.upper + 1e-9)) inside = false;
+      }
+      if (!inside) continue;
+      const Pose3 target = model->tool_pose(k.q);
+      IkOptions options;
+      options.restarts = 1;
+      options.max_solutions = 1;
+      if (model->has_planar_base())
+        model->finite_bounds(options.lower, options.upper, k.q.head<2>().array() - 2.0, k.q.head<2>().array() + 2.0);
+      for (int s = 0; s < 20; ++s) {
+        Rng rng(7000 + 31 * c + s);
+        ++tried;
+        converged += !model->inverse_kinematics(target, options, rng).empty();
+      }
+    }
+    ASSERT_GT(tried, 0);
+    const double rate = static_cast<double>(converged) / tried;
+    std::cout << ref.urdf << ": " << converged << "/" << tried << " single random restarts converged\n";
+    EXPECT_GE(rate, 0.18) << ref.urdf;
+  }
+}
+
 }  // namespace
 }  // namespace gtamp
