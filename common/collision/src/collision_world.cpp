@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <stdexcept>
 
 #include "gtamp/core/rng.hpp"
 
@@ -101,6 +103,7 @@ struct CollisionWorld::Body {
   std::vector<Pose3> link_buffer;
   std::vector<Pose3> posed_tool;           ///< per robot: world tool pose where it was posed last
   std::vector<Eigen::VectorXd> posed_q;    ///< per robot: the configuration it was posed at last
+  std::vector<const FclObject*> scratch_a, scratch_b;  ///< robots_collide's shape lists
 };
 
 CollisionWorld::CollisionWorld(double link_padding) : link_padding_(link_padding), fcl_(std::make_unique<Body>()) {}
@@ -345,27 +348,24 @@ int CollisionWorld::mark_objects_hit(int robot, const Eigen::VectorXd& q, const 
 
 bool CollisionWorld::robots_collide(int a, const Eigen::VectorXd& qa, const std::optional<Carried>& carried_a, int b,
                                     const Eigen::VectorXd& qb, const std::optional<Carried>& carried_b) {
-  // Pose both robots into shape lists (pose_robot reuses one buffer per robot).
-  auto collect = [&](int robot, const Eigen::VectorXd& q, const std::optional<Carried>& carried) {
-    pose_robot(robot, q);
-    std::vector<std::unique_ptr<FclObject>> out;
-    for (auto& obj : fcl_->robot_shapes[robot]) {
-      out.push_back(std::make_unique<FclObject>(std::const_pointer_cast<fcl::CollisionGeometryd>(obj->collisionGeometry()),
-                                                obj->getTransform()));
-      out.back()->computeAABB();
-    }
-    if (carried) {
-      out.push_back(std::make_unique<FclObject>(fcl_->object_geometry.at(carried->object),
-                                                fcl_->posed_tool[robot] * carried->object_in_tool));
-      out.back()->computeAABB();
-    }
-    return out;
-  };
-  const auto shapes_a = collect(a, qa, carried_a);
-  const auto shapes_b = collect(b, qb, carried_b);
-  for (const auto& sa : shapes_a)
-    for (const auto& sb : shapes_b)
-      if (sa->getAABB().overlap(sb->getAABB()) && narrow_collide(sa.get(), sb.get())) return true;
+  // Each robot has its own FCL shapes, so both can stand posed at once (a == b cannot).
+  if (a == b) throw std::invalid_argument("robots_collide: a robot against itself");
+  pose_robot(a, qa);
+  pose_robot(b, qb);
+  std::optional<FclObject> held_a, held_b;
+  if (carried_a) held_a.emplace(fcl_->posed(carried_a->object, fcl_->posed_tool[a] * carried_a->object_in_tool));
+  if (carried_b) held_b.emplace(fcl_->posed(carried_b->object, fcl_->posed_tool[b] * carried_b->object_in_tool));
+  std::vector<const FclObject*>& shapes_a = fcl_->scratch_a;
+  std::vector<const FclObject*>& shapes_b = fcl_->scratch_b;
+  shapes_a.clear();
+  shapes_b.clear();
+  for (const auto& obj : fcl_->robot_shapes[a]) shapes_a.push_back(obj.get());
+  for (const auto& obj : fcl_->robot_shapes[b]) shapes_b.push_back(obj.get());
+  if (held_a) shapes_a.push_back(&*held_a);
+  if (held_b) shapes_b.push_back(&*held_b);
+  for (const FclObject* sa : shapes_a)
+    for (const FclObject* sb : shapes_b)
+      if (sa->getAABB().overlap(sb->getAABB()) && narrow_collide(sa, sb)) return true;
   return false;
 }
 

@@ -93,7 +93,8 @@ class CollisionWorld {
   /// carried object overlaps at q; returns how many new ones were marked.
   int mark_objects_hit(int robot, const Eigen::VectorXd& q, const ObstacleSet& candidates,
                        const std::optional<Carried>& carried, std::vector<char>& hit);
-  /// True when robots a and b (with their carried objects) overlap.
+  /// True when robots a and b (with their carried objects) overlap. Throws
+  /// std::invalid_argument when a == b.
   bool robots_collide(int a, const Eigen::VectorXd& qa, const std::optional<Carried>& carried_a, int b,
                       const Eigen::VectorXd& qb, const std::optional<Carried>& carried_b);
   /// True when `shape` at `pose` overlaps an active obstacle.
