@@ -381,5 +381,39 @@ TEST(CollisionWorld, LinkPaddingInflatesRobotShapes) {
   }
 }
 
+// Regression guard for the per-robot pose cache: a world that answered many queries in a
+// row (robots posed once per configuration, alternating robots, repeated configurations,
+// carried objects) gives the same answers as a fresh copy that poses everything anew.
+TEST(CollisionWorld, PoseCacheGivesTheAnswersOfAFreshWorld) {
+  CollisionWorld world(0.01);
+  const int a = world.add_robot("a", two_link(), Pose3::Identity());
+  const int b = world.add_robot("b", two_link(), at(2.0, 0, 0, kPi));
+  const int box = world.add_object("box", Shape::box({0.3, 0.1, 0.1}), at(1.0, 0.6, 0), true);
+  world.add_object("wall", Shape::box({0.1, 0.6, 0.5}), at(0.7, 0.0, 0), false);
+  EXPECT_TRUE(world.robot_collides(a, vec({0.0, 0.0}), world.all_objects()));  // through the wall
+  Rng rng(5);
+  std::vector<Eigen::VectorXd> qs{vec({0.0, 0.0}), vec({0.1, -0.3}), vec({0.0, 0.2})};  // these hit
+  for (int i = 0; i < 5; ++i) qs.push_back(vec({rng.uniform(-kPi, kPi), rng.uniform(-kPi, kPi)}));
+  int hits = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::VectorXd& qa = qs[rng.index(qs.size())];
+    const Eigen::VectorXd& qb = qs[rng.index(qs.size())];
+    const std::optional<Carried> held =
+        rng.uniform(0, 1) < 0.5 ? std::optional<Carried>{} : std::optional<Carried>{Carried{box, at(0.2, 0, 0)}};
+    CollisionWorld fresh = world;
+    const bool c1 = world.robot_collides(a, qa, world.all_objects(), held);
+    EXPECT_EQ(c1, fresh.robot_collides(a, qa, fresh.all_objects(), held)) << i;
+    CollisionWorld fresh2 = world;
+    const bool c2 = world.robots_collide(a, qa, held, b, qb, std::nullopt);
+    EXPECT_EQ(c2, fresh2.robots_collide(a, qa, held, b, qb, std::nullopt)) << i;
+    CollisionWorld fresh3 = world;
+    const bool c3 = world.robot_touches(b, qb, Shape::box({0.2, 0.2, 0.2}), at(1.0, 0.2, 0), false);
+    EXPECT_EQ(c3, fresh3.robot_touches(b, qb, Shape::box({0.2, 0.2, 0.2}), at(1.0, 0.2, 0), false)) << i;
+    hits += c1 + c2 + c3;
+  }
+  EXPECT_GT(hits, 20);  // the queries are not all trivially free
+  EXPECT_LT(hits, 580);
+}
+
 }  // namespace
 }  // namespace gtamp
