@@ -1,6 +1,7 @@
 #pragma once
 /// Robot models from URDF: joint space, forward kinematics of every link and inverse
-/// kinematics of the tool frame (Orocos KDL, chain built from the urdfdom model).
+/// kinematics of the tool frame (damped Newton in Eigen; the KDL chain is built from the
+/// urdfdom model).
 #include <Eigen/Core>
 #include <limits>
 #include <memory>
