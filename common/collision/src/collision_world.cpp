@@ -6,7 +6,11 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <optional>
+#include <stdexcept>
 
 #include "gtamp/core/rng.hpp"
 
@@ -24,6 +28,28 @@ FclGeometry make_geometry(const Shape& s) {
     case Shape::Kind::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
   }
   return nullptr;
+}
+
+/// A world-frame axis-aligned box bounding a posed shape (slightly grown, so that it
+/// never misses what FCL would report).
+struct Aabb {
+  Eigen::Vector3d lo, hi;
+  bool overlaps(const Aabb& o) const { return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all(); }
+};
+
+Aabb aabb_of(const Shape& s, const Pose3& pose) {
+  Eigen::Vector3d half;
+  const Eigen::Matrix3d abs_r = pose.linear().cwiseAbs();
+  switch (s.kind) {
+    case Shape::Kind::kBox: half = abs_r * (0.5 * s.size); break;
+    case Shape::Kind::kCylinder:  // axis = local z
+      for (int i = 0; i < 3; ++i)
+        half[i] = s.radius * std::sqrt(std::max(0.0, 1.0 - abs_r(i, 2) * abs_r(i, 2))) + 0.5 * s.length * abs_r(i, 2);
+      break;
+    default: half = Eigen::Vector3d::Constant(s.radius);
+  }
+  half.array() += 1e-9;
+  return {pose.translation() - half, pose.translation() + half};
 }
 
 bool narrow_collide(const FclObject* a, const FclObject* b) {
@@ -75,6 +101,9 @@ struct CollisionWorld::Body {
   std::vector<std::vector<std::unique_ptr<FclObject>>> robot_shapes;  // per robot, per link shape (padded)
   std::vector<std::vector<std::unique_ptr<FclObject>>> self_shapes;   // the same unpadded, for self-collision
   std::vector<Pose3> link_buffer;
+  std::vector<Pose3> posed_tool;           ///< per robot: world tool pose where it was posed last
+  std::vector<Eigen::VectorXd> posed_q;    ///< per robot: the configuration it was posed at last
+  std::vector<const FclObject*> scratch_a, scratch_b;  ///< robots_collide's shape lists
 };
 
 CollisionWorld::CollisionWorld(double link_padding) : link_padding_(link_padding), fcl_(std::make_unique<Body>()) {}
@@ -218,6 +247,13 @@ ObstacleSet CollisionWorld::fixed_objects() const {
 
 void CollisionWorld::pose_robot(int robot, const Eigen::VectorXd& q) {
   const Robot& r = robots_.at(robot);
+  if (fcl_->posed_q.size() <= static_cast<std::size_t>(robot)) {
+    fcl_->posed_q.resize(robots_.size());
+    fcl_->posed_tool.resize(robots_.size(), Pose3::Identity());
+  }
+  // Queries in a row at one configuration (self, objects, other robots) pose it once.
+  Eigen::VectorXd& last = fcl_->posed_q[robot];
+  if (last.size() == q.size() && last == q) return;
   r.model->link_poses(q, fcl_->link_buffer);
   const auto& shapes = r.model->shapes();
   auto& objs = fcl_->robot_shapes[robot];
@@ -229,6 +265,8 @@ void CollisionWorld::pose_robot(int robot, const Eigen::VectorXd& q) {
     exact[k]->setTransform(pose);
     exact[k]->computeAABB();
   }
+  fcl_->posed_tool[robot] = r.base * fcl_->link_buffer[r.model->tool_link()];
+  last = q;
 }
 
 bool CollisionWorld::robot_collides(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
@@ -251,7 +289,7 @@ bool CollisionWorld::robot_collides(int robot, const Eigen::VectorXd& q, const O
   return collides_filtered(robot, q, obstacles, carried, grasp_target);
 }
 
-bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& q, const ObstacleSet& obstacles,
+bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& /*q*/, const ObstacleSet& obstacles,
                                        const std::optional<Carried>& carried, int exclude) {
   Query query{&obstacles, exclude, nullptr, 0};
   for (auto& obj : fcl_->robot_shapes[robot]) {
@@ -259,7 +297,7 @@ bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& q, cons
     if (query.found) return true;
   }
   if (carried) {
-    FclObject held = fcl_->posed(carried->object, carried_pose(robot, q, *carried));
+    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool[robot] * carried->object_in_tool);
     fcl_->manager.collide(&held, &query, query_callback);
     if (query.found) return true;
   }
@@ -287,7 +325,7 @@ bool CollisionWorld::robot_self_collides(int robot, const Eigen::VectorXd& q, co
   for (const auto& [a, b] : r.self_pairs)
     if (objs[a]->getAABB().overlap(objs[b]->getAABB()) && narrow_collide(objs[a].get(), objs[b].get())) return true;
   if (carried) {
-    FclObject held = fcl_->posed(carried->object, carried_pose(robot, q, *carried));
+    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool[robot] * carried->object_in_tool);
     for (std::size_t k = 0; k < objs.size(); ++k)
       if (!r.holds_carried[k] && held.getAABB().overlap(objs[k]->getAABB()) && narrow_collide(&held, objs[k].get()))
         return true;
@@ -302,7 +340,7 @@ int CollisionWorld::mark_objects_hit(int robot, const Eigen::VectorXd& q, const 
   Query query{&candidates, carried ? carried->object : -1, &hit, 0};
   for (auto& obj : fcl_->robot_shapes[robot]) fcl_->manager.collide(obj.get(), &query, query_callback);
   if (carried) {
-    FclObject held = fcl_->posed(carried->object, carried_pose(robot, q, *carried));
+    FclObject held = fcl_->posed(carried->object, fcl_->posed_tool[robot] * carried->object_in_tool);
     fcl_->manager.collide(&held, &query, query_callback);
   }
   return query.found;
@@ -310,27 +348,24 @@ int CollisionWorld::mark_objects_hit(int robot, const Eigen::VectorXd& q, const 
 
 bool CollisionWorld::robots_collide(int a, const Eigen::VectorXd& qa, const std::optional<Carried>& carried_a, int b,
                                     const Eigen::VectorXd& qb, const std::optional<Carried>& carried_b) {
-  // Pose both robots into shape lists (pose_robot reuses one buffer per robot).
-  auto collect = [&](int robot, const Eigen::VectorXd& q, const std::optional<Carried>& carried) {
-    pose_robot(robot, q);
-    std::vector<std::unique_ptr<FclObject>> out;
-    for (auto& obj : fcl_->robot_shapes[robot]) {
-      out.push_back(std::make_unique<FclObject>(std::const_pointer_cast<fcl::CollisionGeometryd>(obj->collisionGeometry()),
-                                                obj->getTransform()));
-      out.back()->computeAABB();
-    }
-    if (carried) {
-      out.push_back(std::make_unique<FclObject>(fcl_->object_geometry.at(carried->object),
-                                                carried_pose(robot, q, *carried)));
-      out.back()->computeAABB();
-    }
-    return out;
-  };
-  const auto shapes_a = collect(a, qa, carried_a);
-  const auto shapes_b = collect(b, qb, carried_b);
-  for (const auto& sa : shapes_a)
-    for (const auto& sb : shapes_b)
-      if (sa->getAABB().overlap(sb->getAABB()) && narrow_collide(sa.get(), sb.get())) return true;
+  // Each robot has its own FCL shapes, so both can stand posed at once (a == b cannot).
+  if (a == b) throw std::invalid_argument("robots_collide: a robot against itself");
+  pose_robot(a, qa);
+  pose_robot(b, qb);
+  std::optional<FclObject> held_a, held_b;
+  if (carried_a) held_a.emplace(fcl_->posed(carried_a->object, fcl_->posed_tool[a] * carried_a->object_in_tool));
+  if (carried_b) held_b.emplace(fcl_->posed(carried_b->object, fcl_->posed_tool[b] * carried_b->object_in_tool));
+  std::vector<const FclObject*>& shapes_a = fcl_->scratch_a;
+  std::vector<const FclObject*>& shapes_b = fcl_->scratch_b;
+  shapes_a.clear();
+  shapes_b.clear();
+  for (const auto& obj : fcl_->robot_shapes[a]) shapes_a.push_back(obj.get());
+  for (const auto& obj : fcl_->robot_shapes[b]) shapes_b.push_back(obj.get());
+  if (held_a) shapes_a.push_back(&*held_a);
+  if (held_b) shapes_b.push_back(&*held_b);
+  for (const FclObject* sa : shapes_a)
+    for (const FclObject* sb : shapes_b)
+      if (sa->getAABB().overlap(sb->getAABB()) && narrow_collide(sa, sb)) return true;
   return false;
 }
 
@@ -397,12 +432,15 @@ void SweptVolume::append(const SweptVolume& other) {
 void SweptVolume::ensure_index() const {
   if (index_) return;
   index_ = std::make_unique<Index>();
+  std::vector<FclObject*> raw;
   for (const auto& [shape, pose] : shapes_) {
     auto obj = std::make_unique<FclObject>(make_geometry(shape), pose);
     obj->computeAABB();
-    index_->manager.registerObject(obj.get());
+    raw.push_back(obj.get());
     index_->objects.push_back(std::move(obj));
   }
+  // In one go: an empty manager builds its tree top-down, far cheaper than leaf by leaf.
+  index_->manager.registerObjects(raw);
   index_->manager.setup();
 }
 
@@ -426,8 +464,27 @@ bool SweptVolume::overlaps(const Shape& shape, const Pose3& pose) const {
 
 std::vector<int> SweptVolume::objects_overlapping(const CollisionWorld& world, const ObstacleSet& candidates) const {
   std::vector<int> out;
-  for (int i = 0; i < world.object_count(); ++i)
-    if (candidates.contains(i) && overlaps(world.object_shape(i), world.object_pose(i))) out.push_back(i);
+  if (shapes_.empty()) return out;
+  // Few candidates against many shapes: world-frame boxes first, FCL only where they meet
+  // (building a broadphase tree of the whole volume costs more than the queries).
+  std::vector<Aabb> boxes;
+  boxes.reserve(shapes_.size());
+  for (const auto& [shape, pose] : shapes_) boxes.push_back(aabb_of(shape, pose));
+  std::vector<std::unique_ptr<FclObject>> fcl_shapes(shapes_.size());
+  for (int i = 0; i < world.object_count(); ++i) {
+    if (!candidates.contains(i)) continue;
+    const Aabb box = aabb_of(world.object_shape(i), world.object_pose(i));
+    std::unique_ptr<FclObject> object;
+    for (std::size_t k = 0; k < shapes_.size(); ++k) {
+      if (!box.overlaps(boxes[k])) continue;
+      if (!object) object = std::make_unique<FclObject>(make_geometry(world.object_shape(i)), world.object_pose(i));
+      if (!fcl_shapes[k]) fcl_shapes[k] = std::make_unique<FclObject>(make_geometry(shapes_[k].first), shapes_[k].second);
+      if (narrow_collide(object.get(), fcl_shapes[k].get())) {
+        out.push_back(i);
+        break;
+      }
+    }
+  }
   return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// Robot models from URDF: joint space, forward kinematics of every link and inverse
-/// kinematics of the tool frame (Orocos KDL, chain built from the urdfdom model).
+/// kinematics of the tool frame (damped Newton in Eigen; the KDL chain is built from the
+/// urdfdom model).
 #include <Eigen/Core>
 #include <limits>
 #include <memory>
@@ -113,6 +114,8 @@ class RobotModel {
   std::vector<std::pair<int, int>> adjacent_;
   int tool_link_ = -1;
   std::unique_ptr<KDL::Chain> chain_;  ///< root -> tool link, coordinates in order
+  std::vector<Step> chain_steps_;      ///< its movable steps with the fixed ones folded in, for IK
+  Pose3 chain_prefix_ = Pose3::Identity();  ///< fixed steps before the first movable one
   Eigen::Vector3d reach_center_ = Eigen::Vector3d::Zero();
   double reach_radius_ = std::numeric_limits<double>::infinity();
 };
