@@ -182,7 +182,9 @@ void expect_deadline_held(Planner planner) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_FALSE(r.found);
     EXPECT_LE(s, budget + 1.5) << r.message;
-    if (budget > 1.0) EXPECT_GT(r.stats.groundings, 0) << r.message;  // it was searching, not turned away
+    if (budget > 1.0) {
+      EXPECT_GT(r.stats.groundings, 0) << r.message;  // it was searching, not turned away
+    }
     EXPECT_FALSE(r.message.empty());
   }
   // A cancelled token stops it as well.

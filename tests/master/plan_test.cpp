@@ -122,3 +122,22 @@ TEST(ParallelSearch, TwoGroundingThreadsPlanRoofBolting1) {
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
 }
+
+// Placements ignored the robots standing at home, where every step starts and ends: a box
+// placed in an early step was hit by a robot at home later, and all three complete
+// groundings of box-moving seed 1006 were rejected by the validator.
+TEST(RegressionPlacementOnARobotsHome, BoxMovingSeed1006PlansAndValidates) {
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(kExamples + "box_moving.json", problem);
+  problem.mutable_settings()->set_seed(1006);
+  const auto scene = gtamp::Scene::from_proto(problem, "box_moving seed 1006", kExamples);
+  const auto deadline = gtamp::Deadline::in(120);
+  const auto table = gtamp::compute_predicates(scene, deadline);
+  gtamp::SearchOptions options;
+  options.deadline = deadline;
+  options.stop_at_first = true;
+  const auto result = gtamp::search_plan(scene, table, options);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_EQ(result.stats.plans_rejected_by_validator, 0);
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+}

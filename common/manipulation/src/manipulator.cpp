@@ -102,9 +102,19 @@ std::vector<Pose3> Manipulator::sample_placements(int object, int region, const 
     if (!re.contains(o.shape, pose)) continue;
     if (world_.shape_collides(o.shape, pose, others)) continue;
     if (avoid && avoid->overlaps(o.shape, pose)) continue;
+    if (home_volume().overlaps(o.shape, pose)) continue;
     out.push_back(pose);
   }
   return out;
+}
+
+const SweptVolume& Manipulator::home_volume() {
+  if (!home_volume_) {
+    home_volume_.emplace();
+    for (std::size_t r = 0; r < scene_->robots().size(); ++r)
+      home_volume_->append(sweep(static_cast<int>(r), {scene_->robots()[r].home}, std::nullopt));
+  }
+  return *home_volume_;
 }
 
 double Manipulator::resolution(int robot) const {

@@ -63,9 +63,14 @@ class Manipulator {
   Rng& rng() { return rng_; }
 
  private:
+  /// Every robot at its home configuration: each step starts and ends there, so nothing may
+  /// be placed where a robot stands at home.
+  const SweptVolume& home_volume();
+
   const Scene* scene_;
   CollisionWorld world_;
   Rng rng_;
+  std::optional<SweptVolume> home_volume_;
 };
 
 }  // namespace gtamp
