@@ -302,6 +302,30 @@ class Mip {
   std::vector<Row> rows_;
 };
 
+/// A lower bound on the time steps any skeleton needs: an action runs no earlier than one
+/// step after its pick blockers and no earlier than its place blockers (constraints (11),
+/// (12)), so the earliest step of an object is the least fixpoint of
+///   step(M) = min over its actions a of max(1, step(pick blocker) + 1, step(place blocker)).
+/// Horizons below it are infeasible, and CBC can take minutes to prove so (many robots).
+int horizon_lower_bound(const Cmtg& graph, const GraphIndex& index) {
+  constexpr int kNever = 1 << 20;
+  std::map<int, int> step;
+  for (int m : index.objects) step[m] = kNever;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& a : graph.actions) {
+      int at = 1;
+      for (int b : a.pick_blockers) at = std::max(at, step.count(b) ? step[b] + 1 : kNever);
+      for (int b : a.place_blockers) at = std::max(at, step.count(b) ? step[b] : kNever);
+      at = std::min(at, kNever);
+      if (at < step[a.object]) step[a.object] = at, changed = true;
+    }
+  }
+  int bound = 1;
+  for (int m : index.targets) bound = std::max(bound, step.count(m) ? step[m] : kNever);
+  return bound;
+}
+
 }  // namespace
 
 std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& options) {
@@ -318,7 +342,7 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
 
   std::set<std::vector<std::vector<int>>> seen;
   const auto n_actions = static_cast<int>(graph.actions.size());
-  for (int T = 1; T <= max_t; ++T) {
+  for (int T = horizon_lower_bound(graph, index); T <= max_t; ++T) {
     if (options.deadline.expired()) break;
     Mip mip(index, n_actions, T);
     bool stop = false;
@@ -328,10 +352,14 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
         break;
       }
       std::vector<double> solution;
-      const auto result = mip.solve(options.deadline, solution);
+      // One solve may take a fifth of what is left: with many robots CBC can spend the whole
+      // budget proving one skeleton optimal. Cut short, it gives its incumbent (a valid,
+      // maybe not minimal, skeleton for this T) or, with none, leaves this T for a longer one.
+      const Deadline solve_deadline = options.deadline.capped(std::max(1.0, 0.2 * options.deadline.remaining()));
+      const auto result = mip.solve(solve_deadline, solution);
       if (result == Mip::Result::kInfeasible) break;
       if (result == Mip::Result::kStopped) {
-        stop = true;
+        if (options.deadline.expired()) stop = true;
         if (solution.empty()) break;
       }
       Skeleton s = mip.decode(solution);
