@@ -154,14 +154,20 @@ int run_plan_embedded(const PlanArgs& a) {
   return follow(client, id, budget + 30, a.plan_out, a.quiet);
 }
 
-std::unique_ptr<svc::Participant> connect(const Connection& c, std::unique_ptr<svc::Client>& client) {
-  auto p = std::make_unique<svc::Participant>(c.dds, "client");
-  client = std::make_unique<svc::Client>(*p);
-  if (!client->wait_for_master(c.connect_s)) {
-    client.reset();
-    return nullptr;
-  }
-  return p;
+/// A participant and a client on it; the client (its readers and writers) goes first.
+struct Session {
+  std::unique_ptr<svc::Participant> participant;
+  std::unique_ptr<svc::Client> client;
+  ~Session() { client.reset(); }
+};
+
+/// Nothing when no master answers within the connection timeout.
+std::unique_ptr<Session> connect(const Connection& c) {
+  auto s = std::make_unique<Session>();
+  s->participant = std::make_unique<svc::Participant>(c.dds, "client");
+  s->client = std::make_unique<svc::Client>(*s->participant);
+  if (!s->client->wait_for_master(c.connect_s)) return nullptr;
+  return s;
 }
 
 int no_master(const Connection& c) {
@@ -215,9 +221,9 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
     } else {
       request = read_submission(submit.problem, submit.budget, submit.first);
     }
-    std::unique_ptr<svc::Client> client;
-    auto p = connect(submit.conn, client);
-    if (!p) return no_master(submit.conn);
+    auto session = connect(submit.conn);
+    if (!session) return no_master(submit.conn);
+    svc::Client* client = session->client.get();
     const std::string id = navigation ? client->submit_navigation(nav_job) : client->submit(request);
     auto accepted = client->next_reply(id, submit.conn.connect_s);
     if (!accepted) return no_master(submit.conn);
@@ -241,9 +247,9 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
   status_cmd->add_option("id", status_id, "problem id (default: all)");
   add_connection_options(status_cmd, status_conn);
   commands.add(status_cmd, []() -> int {
-    std::unique_ptr<svc::Client> client;
-    auto p = connect(status_conn, client);
-    if (!p) return no_master(status_conn);
+    auto session = connect(status_conn);
+    if (!session) return no_master(status_conn);
+    svc::Client* client = session->client.get();
     auto s = client->status(status_id, status_conn.connect_s);
     if (!s) return no_master(status_conn);
     if (s->problems().empty()) {
@@ -264,9 +270,9 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
   cancel_cmd->add_option("id", cancel_id, "problem id")->required();
   add_connection_options(cancel_cmd, cancel_conn);
   commands.add(cancel_cmd, []() -> int {
-    std::unique_ptr<svc::Client> client;
-    auto p = connect(cancel_conn, client);
-    if (!p) return no_master(cancel_conn);
+    auto session = connect(cancel_conn);
+    if (!session) return no_master(cancel_conn);
+    svc::Client* client = session->client.get();
     auto s = client->status(cancel_id, cancel_conn.connect_s);
     if (!s) return no_master(cancel_conn);
     if (s->problems().empty()) {
