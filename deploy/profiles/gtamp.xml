@@ -15,6 +15,9 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
+        <!-- Discovery on loopback goes to the initial peers: 127.0.0.1 for participant ids
+             0..31 (the default range of 4 misses pairs of later participants on one host). -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>gtamp_udp</transport_id>
@@ -33,6 +36,11 @@
             <leaseDuration><sec>3</sec></leaseDuration>
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
+          <initialPeersList>
+            <locator>
+              <udpv4><address>127.0.0.1</address></udpv4>
+            </locator>
+          </initialPeersList>
         </builtin>
       </rtps>
     </participant>

@@ -137,7 +137,7 @@ class Cluster : public ::testing::Test {
     const Scene scene = Scene::load(kExamples + file);
     proto::SubmitRequest r;
     *r.mutable_problem() = scene.problem();
-    inline_urdfs(*r.mutable_problem(), kExamples);
+    inline_urdfs(*r.mutable_problem(), std::filesystem::path(kExamples + file).parent_path().string());
     r.set_budget_s(budget);
     r.set_first(first);
     return r;
@@ -249,7 +249,9 @@ TEST_F(Cluster, BadProblemsGetNamedErrorsAndTheDaemonsServeTheNext) {
 }
 
 TEST_F(Cluster, CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) {
-  const std::string slow = client_->submit(submission("box_moving.json", 200, false));  // searches its whole budget
+  // Three arms among 18 objects: minutes of work, so it is surely still running when the
+  // cancel comes (box_moving now finishes in seconds).
+  const std::string slow = client_->submit(submission("generated/t2_r3.json", 200, false));
   // Wait until it is being worked on.
   const auto t0 = Clock::now();
   bool busy = false;

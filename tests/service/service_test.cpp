@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <thread>
 
 #include "gtamp/core/error.hpp"
@@ -36,7 +37,7 @@ proto::SubmitRequest submission(const std::string& file, double budget, bool fir
   const Scene scene = Scene::load(kExamples + file);
   proto::SubmitRequest r;
   *r.mutable_problem() = scene.problem();
-  inline_urdfs(*r.mutable_problem(), kExamples);
+  inline_urdfs(*r.mutable_problem(), std::filesystem::path(kExamples + file).parent_path().string());
   r.set_budget_s(budget);
   r.set_first(first);
   return r;
@@ -144,8 +145,9 @@ TEST_F(EmbeddedService, BadProblemsGetErrorsThatNameTheCauseAndServiceGoesOn) {
 }
 
 TEST_F(EmbeddedService, CancelStopsOneProblemWithinASecondAndLeavesOthersRunning) {
-  // box_moving without --first searches for its whole budget.
-  const std::string slow = client_->submit(submission("box_moving.json", 120, false));
+  // Three arms among 18 objects: minutes of work (predicates, then a search that finds no
+  // plan), so it is surely still running when the cancel comes.
+  const std::string slow = client_->submit(submission("generated/t2_r3.json", 200, false));
   const std::string other = client_->submit(submission("tiny.json", 120, true));
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const auto t0 = std::chrono::steady_clock::now();
