@@ -13,6 +13,23 @@ namespace {
 
 const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
 
+/// Box moving with `seed` plans to the first plan, which the validator accepts at once.
+void expect_box_moving_plans_first_time(std::uint64_t seed) {
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(kExamples + "box_moving.json", problem);
+  problem.mutable_settings()->set_seed(seed);
+  const auto scene = gtamp::Scene::from_proto(problem, "box_moving seed " + std::to_string(seed), kExamples);
+  const auto deadline = gtamp::Deadline::in(120);
+  const auto table = gtamp::compute_predicates(scene, deadline);
+  gtamp::SearchOptions options;
+  options.deadline = deadline;
+  options.stop_at_first = true;
+  const auto result = gtamp::search_plan(scene, table, options);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_EQ(result.stats.plans_rejected_by_validator, 0);
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+}
+
 struct Planned {
   gtamp::Scene scene;
   gtamp::SearchResult result;
@@ -79,19 +96,7 @@ namespace {
 // grounded in that call; the complete plan then failed the validator. Seed 1009 of the
 // box-moving example hit it.
 TEST(RegressionDroppedOccluder, BoxMovingSeed1009PlansAndValidates) {
-  gtamp::proto::Problem problem;
-  gtamp::read_json_file(kExamples + "box_moving.json", problem);
-  problem.mutable_settings()->set_seed(1009);
-  const auto scene = gtamp::Scene::from_proto(problem, "box_moving seed 1009", kExamples);
-  const auto deadline = gtamp::Deadline::in(120);
-  const auto table = gtamp::compute_predicates(scene, deadline);
-  gtamp::SearchOptions options;
-  options.deadline = deadline;
-  options.stop_at_first = true;
-  const auto result = gtamp::search_plan(scene, table, options);
-  ASSERT_TRUE(result.found) << result.message;
-  EXPECT_EQ(result.stats.plans_rejected_by_validator, 0);
-  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+  expect_box_moving_plans_first_time(1009);
 }
 
 }  // namespace
@@ -127,17 +132,5 @@ TEST(ParallelSearch, TwoGroundingThreadsPlanRoofBolting1) {
 // placed in an early step was hit by a robot at home later, and all three complete
 // groundings of box-moving seed 1006 were rejected by the validator.
 TEST(RegressionPlacementOnARobotsHome, BoxMovingSeed1006PlansAndValidates) {
-  gtamp::proto::Problem problem;
-  gtamp::read_json_file(kExamples + "box_moving.json", problem);
-  problem.mutable_settings()->set_seed(1006);
-  const auto scene = gtamp::Scene::from_proto(problem, "box_moving seed 1006", kExamples);
-  const auto deadline = gtamp::Deadline::in(120);
-  const auto table = gtamp::compute_predicates(scene, deadline);
-  gtamp::SearchOptions options;
-  options.deadline = deadline;
-  options.stop_at_first = true;
-  const auto result = gtamp::search_plan(scene, table, options);
-  ASSERT_TRUE(result.found) << result.message;
-  EXPECT_EQ(result.stats.plans_rejected_by_validator, 0);
-  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+  expect_box_moving_plans_first_time(1006);
 }
