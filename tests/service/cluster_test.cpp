@@ -134,13 +134,7 @@ class Cluster : public ::testing::Test {
   }
 
   proto::SubmitRequest submission(const std::string& file, double budget, bool first) {
-    const Scene scene = Scene::load(kExamples + file);
-    proto::SubmitRequest r;
-    *r.mutable_problem() = scene.problem();
-    inline_urdfs(*r.mutable_problem(), std::filesystem::path(kExamples + file).parent_path().string());
-    r.set_budget_s(budget);
-    r.set_first(first);
-    return r;
+    return read_submission(kExamples + file, budget, first);
   }
 
   DdsConfig config_;

@@ -36,18 +36,6 @@ void add_connection_options(CLI::App* sub, Connection& c) {
   sub->add_option("--connect-timeout", c.connect_s, "seconds to wait for a master");
 }
 
-/// The problem file as a submission, with its URDFs inlined; checked locally first so that
-/// a malformed file fails before anything is sent.
-proto::SubmitRequest read_submission(const std::string& path, double budget, bool first) {
-  const Scene scene = Scene::load(path);  // throws InputError naming file, field and value
-  proto::SubmitRequest request;
-  *request.mutable_problem() = scene.problem();
-  svc::inline_urdfs(*request.mutable_problem(), std::filesystem::path(path).parent_path().string());
-  request.set_budget_s(budget);
-  request.set_first(first);
-  return request;
-}
-
 /// The end of a navigation (CBTAMP) problem: the plan listing, makespan, the plan file.
 int report_navigation(const std::string& id, const svc::Envelope& final, const std::string& plan_out) {
   proto::NavigationJobReply r;
@@ -142,7 +130,7 @@ struct PlanArgs {
 };
 
 int run_plan_embedded(const PlanArgs& a) {
-  proto::SubmitRequest request = read_submission(a.problem, a.budget, a.first);
+  proto::SubmitRequest request = svc::read_submission(a.problem, a.budget, a.first);
   svc::DdsConfig dds = a.conn.dds;
   dds.cluster = "embedded-" + svc::random_id();
   const int workers = a.workers > 0 ? a.workers : std::max(1u, std::thread::hardware_concurrency());
@@ -219,7 +207,7 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
       nav_job.set_seed(submit.seed);
       nav_job.set_budget_s(submit.budget);
     } else {
-      request = read_submission(submit.problem, submit.budget, submit.first);
+      request = svc::read_submission(submit.problem, submit.budget, submit.first);
     }
     auto session = connect(submit.conn);
     if (!session) return no_master(submit.conn);

@@ -119,4 +119,14 @@ void inline_urdfs(proto::Problem& problem, const std::string& base_dir) {
   }
 }
 
+proto::SubmitRequest read_submission(const std::string& problem_path, double budget_s, bool first) {
+  const Scene scene = Scene::load(problem_path);
+  proto::SubmitRequest request;
+  *request.mutable_problem() = scene.problem();
+  inline_urdfs(*request.mutable_problem(), std::filesystem::path(problem_path).parent_path().string());
+  request.set_budget_s(budget_s);
+  request.set_first(first);
+  return request;
+}
+
 }  // namespace gtamp::service

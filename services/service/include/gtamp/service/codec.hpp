@@ -21,4 +21,8 @@ GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan,
 /// `base_dir`); a file that cannot be read is left as a path for the master to report.
 void inline_urdfs(proto::Problem& problem, const std::string& base_dir);
 
+/// A problem file as a submission, checked locally first (throws InputError naming file,
+/// field and value) and with its URDFs inlined.
+proto::SubmitRequest read_submission(const std::string& problem_path, double budget_s, bool first);
+
 }  // namespace gtamp::service
