@@ -242,11 +242,10 @@ TEST_F(Cluster, BadProblemsGetNamedErrorsAndTheDaemonsServeTheNext) {
   for (const auto& d : daemons_) EXPECT_EQ(waitpid(d.pid, nullptr, WNOHANG), 0) << d.log;
 }
 
-// DISABLED: a known bug, open on issue 4. About one run in three, a cancel that arrives while
-// the master waits on a skeleton job gets no "cancelled" reply within 60 s. The in-process
-// test EmbeddedService.CancelStopsOneProblemWithinASecondAndLeavesOthersRunning passes.
-// Run it with --gtest_also_run_disabled_tests.
-TEST_F(Cluster, DISABLED_CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) {
+// Regression: `gtamp cancel` used to write the cancel and exit at once; a sample lost on the
+// loopback socket was then never re-sent (about one run in three here), and the problem ran
+// on. The client now waits for the master's cancel_ack, re-sending each second.
+TEST_F(Cluster, CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) {
   // Three arms among 18 objects: minutes of work, so it is surely still running when the
   // cancel comes (box_moving now finishes in seconds).
   const std::string slow = client_->submit(submission("generated/t2_r3.json", 200, false));
@@ -261,6 +260,7 @@ TEST_F(Cluster, DISABLED_CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) 
   Process cancel = gtamp({"cancel", slow}, "cancel");
   const auto tc = Clock::now();
   ASSERT_EQ(wait_exit(cancel.pid, 30), 0) << read_file(cancel.log);
+  EXPECT_NE(read_file(cancel.log).find("cancel acknowledged"), std::string::npos) << read_file(cancel.log);
   // The one-second bound is asserted in process (EmbeddedService); across processes on a
   // loaded 2-core machine the reply is given more time.
   auto r = client_->wait(slow, 60);

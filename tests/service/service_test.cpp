@@ -18,6 +18,7 @@
 #include "gtamp/service/cluster.hpp"
 #include "gtamp/service/codec.hpp"
 #include "gtamp/service/protocol.hpp"
+#include "gtamp/service/worker.hpp"
 #include "gtamp/validator/validator.hpp"
 
 namespace gtamp::service {
@@ -145,7 +146,9 @@ TEST_F(EmbeddedService, CancelStopsOneProblemWithinASecondAndLeavesOthersRunning
   const std::string other = client_->submit(submission("tiny.json", 120, true));
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const auto t0 = std::chrono::steady_clock::now();
-  client_->cancel(slow);
+  const auto ack = client_->cancel(slow, 5);
+  ASSERT_TRUE(ack);
+  EXPECT_EQ(ack->status(), "ok") << ack->message();
   auto r = client_->wait(slow, 10);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(r);
@@ -254,6 +257,48 @@ TEST(ServiceFailures, AJobThatKeepsFailingIsRetriedThreeTimesThenFailsTheProblem
   EXPECT_NE(r->message().find("3 times"), std::string::npos) << r->message();
   // Three attempts, duplicates counted once: the job was sent exactly three times.
   EXPECT_EQ(fake.jobs_seen(), kMaxAttempts);
+}
+
+// Regression: jobs and cancels travel on different topics, so a job sent just before its
+// problem was cancelled can reach the worker after the cancel. The worker used to run it.
+TEST(ServiceFailures, AWorkerDropsAJobOfAProblemCancelledBeforeTheJobArrived) {
+  Participant p(test_config(), "test");
+  Worker worker(p, kSolver, "w-test");
+  Writer<Envelope> jobs(p, topic::jobs("w-test"), kStream), cancel(p, topic::kCancel, kStream);
+  std::mutex m;
+  std::vector<std::string> results;
+  Reader<Envelope> reader(p, topic::kResults, kStream, [&](Envelope&& e) {
+    std::lock_guard lock(m);
+    results.push_back(e.problem_id());
+  });
+  for (int i = 0; i < 200 && (jobs.matched() == 0 || cancel.matched() == 0 || reader.matched() == 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  proto::NavigationJob nav_job;
+  *nav_job.mutable_problem() = nav::load_navigation_problem(kExamples + "navigation/authors/Sample.yaml", 1);
+  nav_job.set_budget_s(30);
+  Envelope c;
+  c.problem_id("p-cancelled");
+  c.kind("cancel");
+  cancel.write(c);  // intra-process: delivered before write returns
+  for (const std::string problem : {"p-cancelled", "p-live"}) {
+    Envelope j;
+    j.problem_id(problem);
+    j.job_id("navigate-" + problem);
+    j.kind("navigate");
+    j.attempt(1);
+    set_payload(j, nav_job.SerializeAsString());
+    jobs.write(j);
+  }
+  for (int i = 0; i < 1500; ++i) {
+    {
+      std::lock_guard lock(m);
+      if (!results.empty()) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::lock_guard lock(m);
+  EXPECT_EQ(results, std::vector<std::string>{"p-live"});
 }
 
 }  // namespace

@@ -261,14 +261,13 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
     auto session = connect(cancel_conn);
     if (!session) return no_master(cancel_conn);
     svc::Client* client = session->client.get();
-    auto s = client->status(cancel_id, cancel_conn.connect_s);
-    if (!s) return no_master(cancel_conn);
-    if (s->problems().empty()) {
-      std::fprintf(stderr, "error: no problem with id '%s'\n", cancel_id.c_str());
+    auto ack = client->cancel(cancel_id, cancel_conn.connect_s);
+    if (!ack) return no_master(cancel_conn);
+    if (ack->status() != "ok") {
+      std::fprintf(stderr, "error: %s\n", ack->message().c_str());
       return kRejected;
     }
-    client->cancel(cancel_id);
-    std::printf("cancel sent for %s (was %s)\n", cancel_id.c_str(), s->problems(0).state().c_str());
+    std::printf("cancel acknowledged for %s (%s)\n", cancel_id.c_str(), ack->message().c_str());
     return kOk;
   });
 

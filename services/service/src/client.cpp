@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <map>
+#include <set>
 #include <thread>
 
 #include "gtamp/service/protocol.hpp"
@@ -85,32 +86,44 @@ std::optional<Envelope> Client::wait(const std::string& problem, double seconds,
   }
 }
 
-std::optional<proto::StatusReply> Client::status(const std::string& problem, double seconds) {
+std::optional<Envelope> Client::request(const std::string& problem, const std::string& kind,
+                                       const std::set<std::string>& answers, double seconds) {
   Envelope e;
   e.problem_id(problem);
-  e.kind("status");
+  e.kind(kind);
   e.sender(id_);
-  control_.write(e);
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   std::unique_lock lock(mutex_);
   for (;;) {
-    for (auto it = replies_.begin(); it != replies_.end(); ++it)
-      if (it->kind() == "status" && it->problem_id() == problem) {
-        proto::StatusReply s;
-        s.ParseFromString(payload(*it));
-        replies_.erase(it);
-        return s;
-      }
-    if (changed_.wait_until(lock, until) == std::cv_status::timeout) return std::nullopt;
+    // Re-sent each second: a sample lost on the wire is recovered by the reliable writer
+    // only while this process lives, and a control request may be the last thing it does.
+    lock.unlock();
+    control_.write(e);
+    lock.lock();
+    const auto resend = std::min(until, Clock::now() + std::chrono::seconds(1));
+    for (;;) {
+      for (auto it = replies_.begin(); it != replies_.end(); ++it)
+        if (answers.count(it->kind()) && it->problem_id() == problem) {
+          Envelope r = std::move(*it);
+          replies_.erase(it);
+          return r;
+        }
+      if (changed_.wait_until(lock, resend) == std::cv_status::timeout) break;
+    }
+    if (Clock::now() >= until) return std::nullopt;
   }
 }
 
-void Client::cancel(const std::string& problem) {
-  Envelope e;
-  e.problem_id(problem);
-  e.kind("cancel");
-  e.sender(id_);
-  control_.write(e);
+std::optional<proto::StatusReply> Client::status(const std::string& problem, double seconds) {
+  auto r = request(problem, "status", {"status"}, seconds);
+  if (!r) return std::nullopt;
+  proto::StatusReply s;
+  s.ParseFromString(payload(*r));
+  return s;
+}
+
+std::optional<Envelope> Client::cancel(const std::string& problem, double seconds) {
+  return request(problem, "cancel", {"cancel_ack"}, seconds);
 }
 
 std::vector<WorkerStatus> Client::workers(double seconds) {

@@ -490,11 +490,12 @@ class Master::Impl {
         if (it != runs_.end()) run = it->second;
       }
       if (!run) {
-        reply(e.problem_id(), e.sender(), "error", "unknown_problem", "no problem with id '" + e.problem_id() + "'");
+        reply(e.problem_id(), e.sender(), "cancel_ack", "unknown_problem", "no problem with id '" + e.problem_id() + "'");
         return;
       }
       run->cancel.cancel();
       dispatcher_.cancel(run->id);
+      reply(run->id, e.sender(), "cancel_ack", "ok", "cancelling; state was " + state_of(*run));
       return;
     }
     if (e.kind() == "status") {
@@ -515,6 +516,11 @@ class Master::Impl {
       }
       reply(e.problem_id(), e.sender(), "status", "ok", "", status.SerializeAsString());
     }
+  }
+
+  std::string state_of(const Run& run) {
+    std::lock_guard lock(mutex_);
+    return run.state;
   }
 
   void set_state(Run& run, const std::string& state, const std::string& message = "") {

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 
@@ -91,11 +92,15 @@ Worker::Worker(Participant& participant, std::string kind, std::string id)
       status_(participant, topic::kWorkers, kState) {
   jobs_ = std::make_unique<Reader<Envelope>>(participant, topic::jobs(id_), kStream, [this](Envelope&& e) {
     std::lock_guard lock(mutex_);
+    if (is_cancelled(e)) return;
     queue_.push_back(std::move(e));
     changed_.notify_all();
   });
   cancel_ = std::make_unique<Reader<Envelope>>(participant, topic::kCancel, kStream, [this](Envelope&& e) {
     std::lock_guard lock(mutex_);
+    for (const std::string& cancelled_id : {e.problem_id(), e.job_id()})
+      if (!cancelled_id.empty()) cancelled_.push_back(cancelled_id);
+    while (cancelled_.size() > 1024) cancelled_.pop_front();
     std::erase_if(queue_, [&](const Envelope& j) {
       return (!e.problem_id().empty() && j.problem_id() == e.problem_id()) || (!e.job_id().empty() && j.job_id() == e.job_id());
     });
@@ -119,6 +124,12 @@ Worker::~Worker() {
   WorkerStatus gone;
   gone.worker_id(id_);
   status_.unregister(gone);
+}
+
+bool Worker::is_cancelled(const Envelope& job) const {
+  return std::find_if(cancelled_.begin(), cancelled_.end(), [&](const std::string& id) {
+           return id == job.problem_id() || id == job.job_id();
+         }) != cancelled_.end();
 }
 
 void Worker::publish_status() {

@@ -6,6 +6,7 @@
 #include <functional>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -37,8 +38,10 @@ class Client {
                                const std::function<void(const Envelope&)>& on_progress = {});
   /// The master's view of one problem (or all, for ""), or nothing after `seconds`.
   std::optional<proto::StatusReply> status(const std::string& problem, double seconds);
-  /// Asks the master to cancel; the final "cancelled" reply follows through `wait`.
-  void cancel(const std::string& problem);
+  /// Asks the master to cancel and waits for its "cancel_ack" (status "ok", or
+  /// "unknown_problem" for an id it does not know); nothing after `seconds`. The final
+  /// "cancelled" reply follows through `wait`.
+  std::optional<Envelope> cancel(const std::string& problem, double seconds);
   /// Workers heard from within `seconds` (the latest status of each).
   std::vector<WorkerStatus> workers(double seconds);
 
@@ -46,6 +49,10 @@ class Client {
   Participant& participant_;
   std::string id_;
   std::string send(const std::string& name, const std::string& kind, const std::string& bytes);
+  /// Sends a control request about `problem` (re-sent each second) until a reply of one
+  /// of the kinds `answers` comes; nothing after `seconds`.
+  std::optional<Envelope> request(const std::string& problem, const std::string& kind,
+                                  const std::set<std::string>& answers, double seconds);
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Envelope> replies_;

@@ -4,6 +4,7 @@
 ///   submit     client -> master   kind "submit" (SubmitRequest) or "submit_nav" (NavigationJob)
 ///   control    client -> master   kind "cancel" | "status"
 ///   replies    master -> clients  kind "accepted" | "progress" | "plan" | "no_plan" | "error" | "cancelled" | "status"
+///                                 | "cancel_ack" (status "ok" or "unknown_problem")
 ///   problems   master -> workers  ProblemBundle, keyed by problem id, transient-local
 ///   cancel     master -> workers  a problem id, or a job id
 ///   jobs/<id>  master -> one worker  kind "predicates" | "skeletons" | "ground" | "navigate"

@@ -40,6 +40,10 @@ class Worker {
   std::deque<Envelope> queue_;
   std::string current_job_, current_problem_;
   CancelToken current_cancel_;
+  /// Recent cancels (problem or job ids): a job sent before a cancel may arrive after it,
+  /// since jobs and cancels travel on different topics.
+  std::deque<std::string> cancelled_;
+  bool is_cancelled(const Envelope& job) const;
   long jobs_done_ = 0;
   bool stopping_ = false;
   Writer<Envelope> results_;
