@@ -2,8 +2,10 @@
 // cluster: master + 2 predicate workers + 1 solver + N grounding workers, intra-process)
 // against the planning library called directly (2 predicate threads, 1 grounding thread),
 // per problem and seed, all measured side by side in one run (each seed runs every
-// configuration back to back, so machine noise hits them alike).
-//   service_bench [--seeds 10] [--timeout 120] [--grounders 1,2,4] problem.json...
+// configuration back to back, so machine noise hits them alike). Then throughput: all seeds
+// of a problem submitted at once to a cluster of N workers of each kind, wall time until
+// every plan is back, as a ratio to N = 1.
+//   service_bench [--seeds 10] [--timeout 120] [--grounders 1,2,4] [--throughput 1,2,4] problem.json...
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gtamp/master/mcts.hpp"
@@ -64,12 +67,53 @@ double run_service(svc::Client& client, const gtamp::Scene& scene, const gtamp::
   return gtamp::validate_plan(scene, report.plan()).valid ? t : -1;
 }
 
+/// Wall seconds until every seed of `problem` submitted at once has a validated plan from a
+/// fresh cluster of `workers` workers of each kind; negative when one fails.
+double run_throughput(svc::DdsConfig config, int workers, const gtamp::proto::Problem& problem, const std::string& file,
+                      const std::string& dir, int seeds, double timeout) {
+  config.cluster = "bench-" + svc::random_id();
+  svc::EmbeddedCluster cluster(config, workers, workers, workers);
+  svc::Client client(cluster.participant());
+  if (!client.wait_for_master(10)) return -1;
+  // Every worker announced (the master dispatches only to workers it has heard from).
+  for (int i = 0; i < 20 && static_cast<int>(client.workers(0.6).size()) < 3 * workers; ++i) {
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  std::vector<std::pair<std::string, gtamp::Scene>> runs;
+  const auto t0 = Clock::now();
+  for (int s = 0; s < seeds; ++s) {
+    gtamp::proto::SubmitRequest request;
+    *request.mutable_problem() = problem;
+    request.mutable_problem()->mutable_settings()->set_seed(1000 + s);
+    svc::inline_urdfs(*request.mutable_problem(), dir);
+    request.set_budget_s(timeout);
+    request.set_first(true);
+    runs.emplace_back(client.submit(request), gtamp::Scene::from_proto(request.problem(), file, dir));
+  }
+  bool ok = true;
+  for (const auto& [id, scene] : runs) {
+    const auto reply = client.wait(id, timeout + 30);
+    gtamp::proto::SearchReport report;
+    if (reply && reply->kind() == "plan") report.ParseFromString(svc::payload(*reply));
+    ok = ok && reply && reply->kind() == "plan" && gtamp::validate_plan(scene, report.plan()).valid;
+  }
+  return ok ? since(t0) : -1;
+}
+
+std::vector<int> int_list(const std::string& text) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string n; std::getline(ss, n, ',');) out.push_back(std::atoi(n.c_str()));
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int seeds = 10;
   double timeout = 120.0;
   std::vector<int> grounders = {1, 2, 4};
+  std::vector<int> throughput = {1, 2, 4};
   std::vector<std::string> files;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -78,9 +122,9 @@ int main(int argc, char** argv) {
     } else if (arg == "--timeout" && a + 1 < argc) {
       timeout = std::atof(argv[++a]);
     } else if (arg == "--grounders" && a + 1 < argc) {
-      grounders.clear();
-      std::stringstream ss(argv[++a]);
-      for (std::string n; std::getline(ss, n, ',');) grounders.push_back(std::atoi(n.c_str()));
+      grounders = int_list(argv[++a]);
+    } else if (arg == "--throughput" && a + 1 < argc) {
+      throughput = int_list(argv[++a]);
     } else {
       files.push_back(arg);
     }
@@ -144,5 +188,33 @@ int main(int argc, char** argv) {
     std::printf("%d |\n", failures);
   }
   std::printf("\nratios are medians of per-seed ratios; a seed counts only when every configuration found a validated plan\n");
+  if (throughput.empty()) return 0;
+  clients.clear();
+  clusters.clear();
+  std::printf("\n| problem | problems at once | ");
+  for (int n : throughput) std::printf("%d worker%s of each kind: wall s | ", n, n > 1 ? "s" : "");
+  for (int n : throughput)
+    if (n != throughput.front()) std::printf("speed-up %d vs %d | ", n, throughput.front());
+  std::printf("\n|---|---|");
+  for (std::size_t i = 0; i + 1 < 2 * throughput.size(); ++i) std::printf("---|");
+  std::printf("\n");
+  for (const auto& file : files) {
+    gtamp::proto::Problem problem;
+    gtamp::read_json_file(file, problem);
+    const std::string dir = file.find('/') == std::string::npos ? "." : file.substr(0, file.find_last_of('/'));
+    std::map<int, double> wall;
+    for (int n : throughput) {
+      wall[n] = run_throughput(config, n, problem, file, dir, seeds, timeout);
+      std::fprintf(stderr, "%s: %d seeds at once on %d workers of each kind: %.2f s\n", file.c_str(), seeds, n, wall[n]);
+    }
+    std::printf("| %s | %d | ", problem.name().c_str(), seeds);
+    for (int n : throughput) std::printf(wall[n] > 0 ? "%.2f | " : "failed | ", wall[n]);
+    for (int n : throughput)
+      if (n != throughput.front()) {
+        if (wall[n] > 0 && wall[throughput.front()] > 0) std::printf("%.2fx | ", wall[throughput.front()] / wall[n]);
+        else std::printf("- | ");
+      }
+    std::printf("\n");
+  }
   return 0;
 }
