@@ -1,7 +1,6 @@
 // Ap2's task planner as a 0-1 program on CBC (see ap2.hpp for the rows). Each call builds a
 // fresh model for the current horizon T from the rows and cuts kept so far; CBC runs single
 // threaded with its fixed default seed, so the plans come out the same for the same inputs.
-#include <CbcEventHandler.hpp>
 #include <CbcModel.hpp>
 #include <CoinMessageHandler.hpp>
 #include <CoinPackedMatrix.hpp>
@@ -11,21 +10,10 @@
 #include <set>
 
 #include "gtamp/baselines/ap2.hpp"
+#include "gtamp/solver/cbc_deadline.hpp"
 
 namespace gtamp {
 namespace {
-
-/// Stops branch and bound once the deadline expires or its token is cancelled (the same
-/// handler as the skeleton MIP's, which is private to the solver library).
-class DeadlineHandler : public CbcEventHandler {
- public:
-  explicit DeadlineHandler(Deadline deadline) : deadline_(std::move(deadline)) {}
-  CbcAction event(CbcEvent which) override { return which == node && deadline_.expired() ? stop : noAction; }
-  CbcEventHandler* clone() const override { return new DeadlineHandler(*this); }
-
- private:
-  Deadline deadline_;
-};
 
 struct Row {
   std::map<int, double> terms;
@@ -151,7 +139,7 @@ std::optional<Skeleton> Ap2TaskPlanner::next(const Deadline& deadline) {
     model.setUseElapsedTime(true);
     const double remaining = deadline.remaining();
     if (remaining < 1e7) model.setMaximumSeconds(std::max(remaining, 1e-3));
-    const DeadlineHandler handler(deadline);
+    const CbcDeadlineHandler handler(deadline);
     model.passInEventHandler(&handler);
     model.branchAndBound();
 

@@ -22,7 +22,8 @@
 //   threaded with its default (fixed) seed, so results are deterministic.
 #include "gtamp/solver/skeleton_mip.hpp"
 
-#include <CbcEventHandler.hpp>
+#include "gtamp/solver/cbc_deadline.hpp"
+
 #include <CbcModel.hpp>
 #include <CoinMessageHandler.hpp>
 #include <CoinPackedMatrix.hpp>
@@ -71,20 +72,6 @@ class Expr {
 
  private:
   std::map<int, double> terms_;  // ordered: deterministic rows
-};
-
-/// Stops branch and bound at the next node once the deadline expires or its token is
-/// cancelled (CBC's own time limit covers only the clock).
-class DeadlineHandler : public CbcEventHandler {
- public:
-  explicit DeadlineHandler(Deadline deadline) : deadline_(std::move(deadline)) {}
-  CbcAction event(CbcEvent which) override {
-    return which == node && deadline_.expired() ? stop : noAction;
-  }
-  CbcEventHandler* clone() const override { return new DeadlineHandler(*this); }
-
- private:
-  Deadline deadline_;
 };
 
 struct BlockEdge {
@@ -184,7 +171,7 @@ class Mip {
     model.setUseElapsedTime(true);
     const double remaining = deadline.remaining();
     if (remaining < 1e7) model.setMaximumSeconds(std::max(remaining, 1e-3));
-    const DeadlineHandler handler(deadline);
+    const CbcDeadlineHandler handler(deadline);
     model.passInEventHandler(&handler);
     model.branchAndBound();
 
