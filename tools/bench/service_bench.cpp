@@ -1,6 +1,7 @@
 // Service benchmark: time to the first validated plan through the DDS service (embedded
-// cluster: master + 2 predicate workers + 1 solver + N grounding workers, intra-process)
-// against the planning library called directly (2 predicate threads, 1 grounding thread),
+// clusters, intra-process: master + 2 predicate workers + 1 solver + N grounding workers,
+// and master + N workers of each kind) against the planning library called directly (2
+// predicate threads, 1 grounding thread),
 // per problem and seed, all measured side by side in one run (each seed runs every
 // configuration back to back, so machine noise hits them alike). Then throughput: all seeds
 // of a problem submitted at once to a cluster of N workers of each kind, wall time until
@@ -130,67 +131,77 @@ int main(int argc, char** argv) {
     }
   }
   svc::DdsConfig config = svc::config_from_environment();
-  std::map<int, std::unique_ptr<svc::EmbeddedCluster>> clusters;
-  std::map<int, std::unique_ptr<svc::Client>> clients;
-  for (int n : grounders) {
+  // The clusters of the latency table: N grounders beside 2 predicate workers and 1 solver
+  // (the figure), then N workers of each kind (what `gtamp plan --workers N` runs).
+  struct Setup {
+    std::string label;
+    int predicates, solvers, grounders;
+    std::unique_ptr<svc::EmbeddedCluster> cluster;
+    std::unique_ptr<svc::Client> client;
+  };
+  std::vector<Setup> setups;
+  for (int n : grounders) setups.push_back({"DDS " + std::to_string(n) + " grounding", 2, 1, n, nullptr, nullptr});
+  for (int n : throughput) setups.push_back({"DDS " + std::to_string(n) + " of each kind", n, n, n, nullptr, nullptr});
+  for (auto& st : setups) {
     config.cluster = "bench-" + svc::random_id();
-    clusters[n] = std::make_unique<svc::EmbeddedCluster>(config, 2, 1, n);
-    clients[n] = std::make_unique<svc::Client>(clusters[n]->participant());
-    if (!clients[n]->wait_for_master(10)) {
-      std::fprintf(stderr, "the embedded master with %d grounders did not come up\n", n);
+    st.cluster = std::make_unique<svc::EmbeddedCluster>(config, st.predicates, st.solvers, st.grounders);
+    st.client = std::make_unique<svc::Client>(st.cluster->participant());
+    if (!st.client->wait_for_master(10)) {
+      std::fprintf(stderr, "the embedded master of '%s' did not come up\n", st.label.c_str());
       return 3;
     }
   }
-  std::printf("| problem | seeds | library median s | ");
-  for (int n : grounders) std::printf("DDS %d grounder%s median s | ", n, n > 1 ? "s" : "");
-  std::printf("DDS(1) / library | ");
-  for (int n : grounders)
-    if (n != 1) std::printf("speed-up %d vs 1 | ", n);
-  std::printf("failures |\n|---|---|---|");
-  for (std::size_t i = 0; i < 2 * grounders.size(); ++i) std::printf("---|");
-  std::printf("---|\n");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // every worker announced
+  // Ratios: DDS(1 grounding) / library, then each setup against the first of its family.
+  auto base_of = [&](std::size_t k) { return k < grounders.size() ? 0 : grounders.size(); };
+  std::vector<std::string> header = {"problem", "seeds", "library median s"};
+  for (const auto& st : setups) header.push_back(st.label + " median s");
+  header.push_back("DDS(1 grounding) / library");
+  for (std::size_t k = 0; k < setups.size(); ++k)
+    if (k != base_of(k)) header.push_back(setups[k].label + " vs " + setups[base_of(k)].label);
+  header.push_back("failures");
+  std::printf("|");
+  for (const auto& h : header) std::printf(" %s |", h.c_str());
+  std::printf("\n|");
+  for (std::size_t k = 0; k < header.size(); ++k) std::printf("---|");
+  std::printf("\n");
   for (const auto& file : files) {
     gtamp::proto::Problem problem;
     gtamp::read_json_file(file, problem);
     const std::string dir = file.find('/') == std::string::npos ? "." : file.substr(0, file.find_last_of('/'));
-    std::vector<double> lib;
-    std::map<int, std::vector<double>> dds;
+    std::vector<double> lib, overhead;
+    std::vector<std::vector<double>> times(setups.size()), ratios(setups.size());
     int failures = 0;
-    std::vector<double> overhead_ratio;
-    std::map<int, std::vector<double>> speedup;
     for (int s = 0; s < seeds; ++s) {
       problem.mutable_settings()->set_seed(1000 + s);
       const auto scene = gtamp::Scene::from_proto(problem, file, dir);
       const double tl = run_library(scene, timeout);
-      std::map<int, double> td;
-      for (int n : grounders) td[n] = run_service(*clients[n], scene, problem, dir, timeout);
-      bool ok = tl > 0;
-      for (int n : grounders) ok = ok && td[n] > 0;
-      if (!ok) {
+      std::vector<double> td;
+      for (auto& st : setups) td.push_back(run_service(*st.client, scene, problem, dir, timeout));
+      std::fprintf(stderr, "%s seed %d: library %.2f s", file.c_str(), 1000 + s, tl);
+      for (std::size_t k = 0; k < setups.size(); ++k) std::fprintf(stderr, ", %s %.2f s", setups[k].label.c_str(), td[k]);
+      std::fprintf(stderr, "\n");
+      if (tl <= 0 || std::any_of(td.begin(), td.end(), [](double t) { return t <= 0; })) {
         ++failures;
         continue;
       }
       lib.push_back(tl);
-      for (int n : grounders) dds[n].push_back(td[n]);
-      if (td.count(1)) {
-        overhead_ratio.push_back(td[1] / tl);
-        for (int n : grounders) speedup[n].push_back(td[1] / td[n]);
+      if (!grounders.empty()) overhead.push_back(td[0] / tl);
+      for (std::size_t k = 0; k < setups.size(); ++k) {
+        times[k].push_back(td[k]);
+        ratios[k].push_back(td[base_of(k)] / td[k]);
       }
-      std::fprintf(stderr, "%s seed %d: library %.2f s", file.c_str(), 1000 + s, tl);
-      for (int n : grounders) std::fprintf(stderr, ", %d grounders %.2f s", n, td[n]);
-      std::fprintf(stderr, "\n");
     }
     std::printf("| %s | %d | %.2f | ", problem.name().c_str(), seeds, median(lib));
-    for (int n : grounders) std::printf("%.2f | ", median(dds[n]));
-    std::printf("%.3f | ", median(overhead_ratio));
-    for (int n : grounders)
-      if (n != 1) std::printf("%.2fx | ", median(speedup[n]));
+    for (const auto& t : times) std::printf("%.2f | ", median(t));
+    std::printf("%.3f | ", median(overhead));
+    for (std::size_t k = 0; k < setups.size(); ++k)
+      if (k != base_of(k)) std::printf("%.2fx | ", median(ratios[k]));
     std::printf("%d |\n", failures);
   }
   std::printf("\nratios are medians of per-seed ratios; a seed counts only when every configuration found a validated plan\n");
+  setups.clear();
   if (throughput.empty()) return 0;
-  clients.clear();
-  clusters.clear();
   std::printf("\n| problem | problems at once | ");
   for (int n : throughput) std::printf("%d worker%s of each kind: wall s | ", n, n > 1 ? "s" : "");
   for (int n : throughput)

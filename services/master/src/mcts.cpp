@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <future>
 #include <map>
 #include <optional>
 #include <memory>
@@ -40,6 +41,16 @@ struct Node {
   std::vector<int> edges;
   int visits = 0;
   bool terminal = false;
+  bool expanding = false;  ///< its skeleton MIP is running (asynchronous expansion)
+};
+
+/// A node whose skeletons are being computed while the search goes on with other edges;
+/// the edge that led to it gets its reward (backpropagated along `path`) when they come.
+struct Expansion {
+  int node = -1, edge = -1;
+  InFlight path;
+  Clock::time_point started;
+  std::future<SkeletonBatch> batch;
 };
 
 int moved_count(const GroundedSequence& s) { return static_cast<int>(objects_moved(s).size()); }
@@ -49,6 +60,8 @@ class Search {
   Search(const Scene& scene, SearchBackend& backend, const SearchOptions& options)
       : scene_(scene), backend_(backend), options_(options), start_(Clock::now()),
         job_deadline_(options.deadline.also_cancelled_by(stop_jobs_)) {}
+  // Pending expansions end (their futures join) once their deadline is cancelled.
+  ~Search() { stop_jobs_.cancel(); }
 
   SearchResult run() {
     nodes_.push_back({std::make_shared<GroundedSequence>(), {}, 0, false});
@@ -64,6 +77,7 @@ class Search {
       return finish();
     }
     while (!options_.deadline.expired()) {
+      collect_expansions(false);
       // Fill the backend with edges, then take one result.
       bool spent = false;
       while (static_cast<int>(in_flight_.size()) < backend_.capacity()) {
@@ -74,12 +88,17 @@ class Search {
           break;
         }
       }
-      if (spent && in_flight_.empty()) {
+      if (spent && in_flight_.empty() && expansions_.empty()) {
         result_.exhausted = true;
         break;
       }
-      if (in_flight_.empty()) continue;
-      std::optional<GroundingDone> done = backend_.wait(options_.deadline);
+      if (in_flight_.empty()) {
+        collect_expansions(true);
+        continue;
+      }
+      // With expansions pending, groundings are waited for in short slices.
+      std::optional<GroundingDone> done =
+          backend_.wait(expansions_.empty() ? options_.deadline : Deadline::in(std::min(0.005, options_.deadline.remaining())));
       if (!done) continue;
       complete(std::move(*done));
       ++result_.stats.iterations;
@@ -97,9 +116,44 @@ class Search {
     const auto t0 = Clock::now();
     const GroundedSequence& s = *nodes_[node].sequence;
     const SkeletonBatch batch = backend_.skeletons(objects, objects_moved(s), options_.deadline);
+    result_.stats.mip_seconds += since(t0);
+    return attach(node, batch);
+  }
+
+  /// Starts the expansion of a partially grounded `node` on another thread.
+  void expand_async(int node, int edge, InFlight path, const std::vector<int>& objects) {
+    nodes_[node].expanding = true;
+    Expansion x{node, edge, std::move(path), Clock::now(), {}};
+    x.batch = std::async(std::launch::async, [this, objects, excluded = objects_moved(*nodes_[node].sequence)] {
+      return backend_.skeletons(objects, excluded, job_deadline_);
+    });
+    expansions_.push_back(std::move(x));
+  }
+
+  /// Takes in the finished expansions (with `block`, waits a little for one).
+  void collect_expansions(bool block) {
+    for (auto it = expansions_.begin(); it != expansions_.end();) {
+      const auto wait = block && it == expansions_.begin() ? std::chrono::milliseconds(5) : std::chrono::milliseconds(0);
+      if (it->batch.wait_for(wait) != std::future_status::ready) {
+        ++it;
+        continue;
+      }
+      Expansion x = std::move(*it);
+      it = expansions_.erase(it);
+      const SkeletonBatch batch = x.batch.get();  // rethrows a transport failure
+      result_.stats.mip_seconds += since(x.started);
+      nodes_[x.node].expanding = false;
+      const auto [steps, moved] = attach(x.node, batch);
+      const double reward = partial_reward(x.node, x.edge, steps, moved);
+      for (int e : x.path.path_edges) edges_[e].value += reward;
+    }
+  }
+
+  /// Adds the edges of `batch` under `node`; returns the minimal skeleton's (time steps,
+  /// moved objects), or (0, 0) for none.
+  std::pair<int, int> attach(int node, const SkeletonBatch& batch) {
     const auto& graph = batch.graph;
     const auto& skeletons = batch.skeletons;
-    result_.stats.mip_seconds += since(t0);
     result_.stats.skeletons_generated += static_cast<int>(skeletons.size());
     std::pair<int, int> best{0, 0};
     for (const auto& sk : skeletons) {
@@ -128,6 +182,7 @@ class Search {
     const Edge& e = edges_[edge];
     if (e.closed || e.pending) return false;
     if (e.child < 0) return true;
+    if (nodes_[e.child].expanding) return false;
     bool any_open = false;
     for (int c : nodes_[e.child].edges) {
       if (edges_[c].closed) continue;
@@ -201,11 +256,13 @@ class Search {
       last_error_ = done.error;
       done.result = GroundingResult{};
     }
-    const double reward = evaluate(edge_index, std::move(done.result));
-    for (int e : path.path_edges) edges_[e].value += reward;
+    const std::optional<double> reward = evaluate(edge_index, std::move(done.result), path);
+    if (reward)
+      for (int e : path.path_edges) edges_[e].value += *reward;
   }
 
-  double evaluate(int edge_index, GroundingResult g) {
+  /// The edge's reward, or nothing when it comes later (an asynchronous expansion).
+  std::optional<double> evaluate(int edge_index, GroundingResult g, const InFlight& path) {
     const double alpha = scene_.settings().mcts_alpha;
     nodes_.push_back({std::make_shared<GroundedSequence>(std::move(g.sequence)), {}, 0, false});
     const int head = static_cast<int>(nodes_.size()) - 1;
@@ -226,17 +283,30 @@ class Search {
       }
       case GroundingResult::Outcome::kPartial: {
         ++result_.stats.grounding_partial;
-        const auto [steps, moved] = expand(head, g.to_relocate);
-        if (steps == 0) {
-          nodes_[head].terminal = true;
-          edges_[edge_index].closed = true;
-          return 0.0;
+        // With groundings running in parallel, the MIP of the new node runs beside them;
+        // alone, it runs here (the search stays sequential and deterministic).
+        if (backend_.capacity() > 1) {
+          expand_async(head, edge_index, path, g.to_relocate);
+          return std::nullopt;
         }
-        const double len = static_cast<double>(s.size());
-        return len / (len + steps) + alpha / (moved_count(s) + moved);
+        const auto [steps, moved] = expand(head, g.to_relocate);
+        return partial_reward(head, edge_index, steps, moved);
       }
     }
     return 0.0;
+  }
+
+  /// Reward of a partial grounding whose node's shortest skeleton has `steps` time steps
+  /// and moves `moved` objects; with no skeleton the node is a dead end.
+  double partial_reward(int node, int edge, int steps, int moved) {
+    if (steps == 0) {
+      nodes_[node].terminal = true;
+      edges_[edge].closed = true;
+      return 0.0;
+    }
+    const GroundedSequence& s = *nodes_[node].sequence;
+    const double len = static_cast<double>(s.size());
+    return len / (len + steps) + scene_.settings().mcts_alpha / (moved_count(s) + moved);
   }
 
   /// Validates a complete plan independently and keeps it when it beats the best one.
@@ -296,6 +366,7 @@ class Search {
   CancelToken stop_jobs_;  ///< cancels the groundings still in flight when the search ends
   Deadline job_deadline_;
   std::map<int, InFlight> in_flight_;
+  std::vector<Expansion> expansions_;
   std::map<int, Clock::time_point> dispatched_at_;
   std::string last_error_;
   std::vector<Node> nodes_;
