@@ -3,6 +3,8 @@
 // plan returned must pass the independent validator.
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <algorithm>
 
 #include "gtamp/master/mcts.hpp"
@@ -126,6 +128,23 @@ TEST(ParallelSearch, TwoGroundingThreadsPlanRoofBolting1) {
   const auto result = gtamp::search_plan(scene, table, options);
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+}
+
+// With two grounding threads, a partially grounded node's MIP runs beside the other
+// groundings and its reward arrives later: the anytime search must still take every
+// expansion in, plan, and end on its own (optimal or exhausted) well before the deadline.
+TEST(ParallelSearch, AsynchronousExpansionsAreTakenInAndTheAnytimeSearchEnds) {
+  const auto scene = gtamp::Scene::load(kExamples + "box_moving.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(120));
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(300);
+  options.grounding_threads = 2;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto result = gtamp::search_plan(scene, table, options);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+  EXPECT_GT(result.stats.grounding_partial, 0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 300.0);
 }
 
 // Placements ignored the robots standing at home, where every step starts and ends: a box
