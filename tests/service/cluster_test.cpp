@@ -279,5 +279,42 @@ TEST_F(Cluster, CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) {
   EXPECT_NE(read_file(st.log).find("cancelled"), std::string::npos) << read_file(st.log);
 }
 
+// The multi-host setup of deploy/README.md, on one host: daemons and clients find each other
+// only through a Discovery Server (ROS_DISCOVERY_SERVER): none without it, all once it runs.
+TEST(DiscoveryServer, TheClusterMeetsOnlyThroughTheServer) {
+  const char* server_bin = "/usr/bin/fast-discovery-server";
+  ASSERT_EQ(access(server_bin, X_OK), 0) << "fastdds-tools is not installed";
+  const int port = 20000 + static_cast<int>(getpid() % 20000);
+  const std::string cluster = "ctest-ds-" + random_id();
+  const fs::path dir = fs::temp_directory_path() / ("gtamp-" + cluster);
+  fs::create_directories(dir);
+  auto log = [&](const std::string& name) { return (dir / (name + ".log")).string(); };
+  const std::vector<std::string> env = {"GTAMP_DOMAIN=" + std::to_string(getpid() % 200 + 10), "GTAMP_DDS_PROFILE=loopback",
+                                        "GTAMP_CLUSTER=" + cluster, "ROS_DISCOVERY_SERVER=127.0.0.1:" + std::to_string(port)};
+  std::vector<Process> daemons = {spawn({GTAMP_MASTER_BIN}, env, log("master")),
+                                  spawn({GTAMP_PREDICATES_BIN, "--id", "p0"}, env, log("p0")),
+                                  spawn({GTAMP_SOLVER_BIN, "--id", "s0"}, env, log("s0")),
+                                  spawn({GTAMP_GROUNDER_BIN, "--id", "g0"}, env, log("g0"))};
+  for (const auto& d : daemons) ASSERT_GT(d.pid, 0);
+  // No server yet: nobody is heard.
+  const Process alone = spawn({GTAMP_BIN, "workers", "--listen", "2"}, env, log("workers-alone"));
+  EXPECT_EQ(wait_exit(alone.pid, 30), 4) << read_file(alone.log);
+  const Process server =
+      spawn({server_bin, "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)}, {}, log("server"));
+  ASSERT_GT(server.pid, 0);
+  const std::string plan = (dir / "plan.json").string();
+  const Process submit = spawn({GTAMP_BIN, "submit", kExamples + "packaging.json", "--wait", "--first", "-o", plan,
+                                "--connect-timeout", "30"},
+                               env, log("submit"));
+  EXPECT_EQ(wait_exit(submit.pid, 150), 0) << read_file(submit.log);
+  const Process v = spawn({GTAMP_BIN, "validate", kExamples + "packaging.json", plan}, {}, log("validate"));
+  EXPECT_EQ(wait_exit(v.pid, 60), 0) << read_file(v.log);
+  for (const auto& d : daemons) kill(d.pid, SIGTERM);
+  for (const auto& d : daemons) EXPECT_EQ(wait_exit(d.pid, 15), 0) << read_file(d.log);
+  kill(server.pid, SIGINT);
+  wait_exit(server.pid, 10);
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace gtamp::service
