@@ -109,6 +109,39 @@ TEST(Generators, BadRequestsAreInputErrors) {
   EXPECT_THROW(gi::generate_packaging(spec, "../robots"), gtamp::InputError);
 }
 
+// The acceptance test of a layout: objects that occlude each other's every pick (here M2, O1
+// and O2 in a ring, each the only occluder of the next one's pick) can never be cleared; a chain can.
+TEST(Generators, ObjectsCanBeClearedOnlyWithoutAnOcclusionCycle) {
+  const auto scene = scene_of(gi::generate_family("pa5", 1, "../robots"));
+  gtamp::proto::PredicateTable table;
+  for (int o : scene.movable_objects()) {
+    auto* p = table.add_reachable_pick();
+    p->set_object(scene.objects()[o].name), p->set_robot("R1"), p->set_grasp("top");
+  }
+  auto occlude = [&](const std::string& occluder, const std::string& object) {
+    auto* occ = table.add_occludes_pick();
+    occ->set_occluder(occluder), occ->set_object(object), occ->set_robot("R1"), occ->set_grasp("top");
+  };
+  occlude("O1", "M2");
+  occlude("O2", "O1");
+  EXPECT_TRUE(gi::objects_can_be_cleared(scene, table));  // O2, then O1, then M2
+  occlude("M2", "O2");
+  EXPECT_FALSE(gi::objects_can_be_cleared(scene, table));  // M2 -> O2 -> O1 -> M2
+  // A second, free grasp breaks the cycle.
+  auto* free_pick = table.add_reachable_pick();
+  free_pick->set_object("O2"), free_pick->set_robot("R2"), free_pick->set_grasp("top");
+  EXPECT_TRUE(gi::objects_can_be_cleared(scene, table));
+}
+
+// Generated with the check (as `gtamp generate` and `gtamp bench` do), the Table 2 set can be
+// cleared; the 4-object occlusion cycle of an earlier t2_r2 layout is not drawn again.
+TEST(Generators, CheckedFamiliesCanBeCleared) {
+  for (const char* f : {"pa10", "t2_r2"}) {
+    const auto scene = scene_of(gi::generate_family(f, 1, "../robots", kRobots));
+    EXPECT_TRUE(gi::objects_can_be_cleared(scene, gtamp::compute_predicates(scene, gtamp::Deadline::in(120)))) << f;
+  }
+}
+
 // The clutter must really block: occlusions in the predicate table of a generated PA5 and
 // PA10 (a few seconds each).
 TEST(Generators, PackagingInstancesHaveOcclusions) {
@@ -116,6 +149,23 @@ TEST(Generators, PackagingInstancesHaveOcclusions) {
     const auto scene = scene_of(gi::generate_family(f, 1, "../robots"));
     const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(120));
     EXPECT_GE(table.occludes_pick_size() + table.occludes_goal_place_size(), 1) << f;
+    // Some goal object has every pick occluded: a blocker must move (a blocker on one face
+    // only leaves the other finger axis free, and the plans moved no blocker).
+    bool blocked = false;
+    for (const auto& [o, r] : scene.goal()) {
+      const std::string& name = scene.objects()[o].name;
+      bool any_pick = false, all_occluded = true;
+      for (const auto& rp : table.reachable_pick()) {
+        if (rp.object() != name) continue;
+        any_pick = true;
+        bool occluded = false;
+        for (const auto& op : table.occludes_pick())
+          occluded = occluded || (op.object() == name && op.grasp() == rp.grasp() && op.robot() == rp.robot());
+        all_occluded = all_occluded && occluded;
+      }
+      blocked = blocked || (any_pick && all_occluded);
+    }
+    EXPECT_TRUE(blocked) << f;
     // The goal objects can be picked by some robot.
     for (const auto& [o, r] : scene.goal()) {
       bool pick = false;

@@ -73,7 +73,8 @@ int run_bench(BenchArgs& a) {
   for (const auto& f : a.families) {
     const std::string file = (out / "instances" / (f + ".json")).string();
     gtamp::instances::write_checked(
-        gtamp::instances::generate_family(f, a.instance_seed, gtamp::instances::relative_urdf_dir(a.robots_dir, file)),
+        gtamp::instances::generate_family(f, a.instance_seed, gtamp::instances::relative_urdf_dir(a.robots_dir, file),
+                                          a.robots_dir),
         file);
     instances.emplace_back(f, file);
   }

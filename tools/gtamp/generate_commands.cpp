@@ -53,10 +53,11 @@ void gtamp::cli::add_generate_commands(CLI::App& app, gtamp::cli::CommandTable& 
     const std::string urdf = gtamp::instances::relative_urdf_dir(args->robots_dir, args->output);
     if (*pa) {
       args->pa.seed = args->seed;
+      args->pa.robots_dir = args->robots_dir;
       return write(gtamp::instances::generate_packaging(args->pa, urdf), *args);
     }
     if (*bo) return write(gtamp::instances::generate_box_moving({args->seed}, urdf), *args);
-    if (*fam) return write(gtamp::instances::generate_family(args->family, args->seed, urdf), *args);
+    if (*fam) return write(gtamp::instances::generate_family(args->family, args->seed, urdf, args->robots_dir), *args);
     return static_cast<int>(gtamp::cli::kBadInput);
   });
 }

@@ -15,11 +15,14 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
+#include <tuple>
 #include <sstream>
 #include <stdexcept>
 
 #include "gtamp/core/error.hpp"
 #include "gtamp/core/rng.hpp"
+#include "gtamp/predicates/predicates.hpp"
 
 namespace gtamp::instances {
 namespace {
@@ -249,25 +252,36 @@ class PackagingBuilder {
       if (!ok) return std::nullopt;
       placed_.push_back(p);
     }
-    // Blockers: the first goal objects get one or two cubes right beside them, where the
-    // fingers go (the side faces of a cube; beside an end of the bar).
+    // Blockers: some goal objects get cubes right beside them, where the fingers go. A cube
+    // gets two, on adjacent faces, so that both finger axes of the top grasp are blocked and
+    // one blocker must move (a single one leaves the other axis free); cubes come first,
+    // then the bar (one beside an end).
     int next_other = 1;
     const int blocked = std::min(G, std::max(1, spec_.others / 3));
+    std::vector<int> order;
+    for (int g = 1; g < G; ++g) order.push_back(g);
+    order.push_back(0);
     int remaining = spec_.others;
     int blockers_placed = 0;
-    for (int g = 0; g < blocked && remaining > 0; ++g) {
-      const int want = (remaining >= 2 && rng_.uniform(0, 1) < 0.5) ? 2 : 1;
+    for (int k = 0; k < blocked && remaining > 0; ++k) {
+      const int g = order[static_cast<std::size_t>(k)];
+      const int want = placed_[static_cast<std::size_t>(g)].bar ? 1 : std::min(2, remaining);
+      // `want` blockers on consecutive faces, starting from a random one; all or none.
       const int first_face = static_cast<int>(rng_.index(4));
-      for (int b = 0; b < want; ++b) {
-        for (int attempt = 0; attempt < 30; ++attempt) {
-          const Rect r = beside(placed_[g], (first_face + b + attempt) % 4, rng_.uniform(kObjectGap + 0.002, 0.016));
-          if (fits(r)) {
-            placed_.push_back({"O" + std::to_string(next_other++), false, r, -1});
-            --remaining, ++blockers_placed;
-            break;
-          }
+      bool done = false;
+      for (int attempt = 0; attempt < 40 && !done; ++attempt) {
+        const std::size_t before = placed_.size();
+        for (int b = 0; b < want; ++b) {
+          const Rect r = beside(placed_[static_cast<std::size_t>(g)], (first_face + attempt + b) % 4,
+                                rng_.uniform(kObjectGap + 0.002, 0.016));
+          if (!fits(r)) break;
+          placed_.push_back({"O" + std::to_string(next_other + b), false, r, -1});
         }
+        done = static_cast<int>(placed_.size() - before) == want;
+        if (!done) placed_.resize(before);
       }
+      if (!done) return std::nullopt;
+      next_other += want, remaining -= want, blockers_placed += want;
     }
     if (spec_.others > 0 && blockers_placed == 0) return std::nullopt;
     // Clutter: half of the rest next to an object already placed, half anywhere.
@@ -292,7 +306,43 @@ class PackagingBuilder {
       if (!ok) return std::nullopt;
       --remaining;
     }
+    if (!peelable()) return std::nullopt;
     return placed_;
+  }
+
+  /// Whether the objects can be taken away one by one, each with a grasp whose two finger
+  /// zones (3 cm deep) are clear of the objects still there. Rejects tight clusters (e.g. a
+  /// 2 x 2 block of cubes) that no order of top grasps can undo.
+  bool peelable() const {
+    constexpr double kDepth = 0.03, kWidth = 0.02;
+    auto grasp_clear = [&](const Placed& o, const std::vector<bool>& gone, std::size_t self) {
+      // Finger axes: a cube is gripped across x or across y; a bar across y at either end.
+      std::vector<std::array<double, 3>> grasps;  // (centre x along o's x, axis 0 = x / 1 = y, half extent)
+      if (o.bar) grasps = {{-0.06, 1, o.rect.hy}, {0.06, 1, o.rect.hy}};
+      else grasps = {{0, 0, o.rect.hx}, {0, 1, o.rect.hy}};
+      const double c = std::cos(o.rect.yaw), sn = std::sin(o.rect.yaw);
+      for (const auto& [cx, axis, half] : grasps) {
+        bool clear = true;
+        for (double side : {-1.0, 1.0}) {
+          const double lx = axis == 0 ? side * (half + kDepth / 2) : cx;
+          const double ly = axis == 0 ? 0.0 : side * (half + kDepth / 2);
+          const Rect zone{o.rect.x + c * lx - sn * ly, o.rect.y + sn * lx + c * ly, o.rect.yaw,
+                          axis == 0 ? kDepth / 2 : kWidth / 2, axis == 0 ? kWidth / 2 : kDepth / 2};
+          for (std::size_t k = 0; k < placed_.size() && clear; ++k)
+            if (k != self && !gone[k] && overlap(zone, placed_[k].rect, 0.0)) clear = false;
+        }
+        if (clear) return true;
+      }
+      return false;
+    };
+    std::vector<bool> gone(placed_.size(), false);
+    for (std::size_t left = placed_.size(); left > 0;) {
+      bool progress = false;
+      for (std::size_t k = 0; k < placed_.size(); ++k)
+        if (!gone[k] && grasp_clear(placed_[k], gone, k)) gone[k] = true, --left, progress = true;
+      if (!progress) return false;
+    }
+    return true;
   }
 
  private:
@@ -320,29 +370,9 @@ class PackagingBuilder {
   std::vector<Placed> placed_;
 };
 
-}  // namespace
-
-proto::Problem generate_packaging(const PackagingSpec& spec, const std::string& urdf_dir) {
-  if (spec.robots < 2 || spec.robots > 6)
-    throw InputError("generate pa", "--robots", "must be 2..6, got " + std::to_string(spec.robots));
-  if (spec.goals < 1 || spec.goals > 6)
-    throw InputError("generate pa", "--goals", "must be 1..6, got " + std::to_string(spec.goals));
-  if (spec.others < 0 || spec.others > 20)
-    throw InputError("generate pa", "--others", "must be 0..20, got " + std::to_string(spec.others));
-  // Goal box 0 holds the bar; boxes 1 and 2 grow to hold two cubes when they get two.
-  std::vector<int> per_goal(3, 0);
-  for (int g = 0; g < spec.goals; ++g) ++per_goal[g == 0 ? 0 : 1 + (g - 1) % 2];
-  std::vector<double> sizes = {0.22, per_goal[1] > 1 ? 0.20 : 0.16, per_goal[2] > 1 ? 0.20 : 0.16};
-  if (per_goal[1] > 2 || per_goal[2] > 2) sizes[1] = sizes[2] = 0.24;
-  const PackagingLayout layout = packaging_layout(spec.robots, sizes);
-
-  Rng rng(mix_seed(spec.seed, 0x5041));  // "PA"
-  std::optional<std::vector<Placed>> objects;
-  for (int attempt = 0; attempt < 2000 && !objects; ++attempt) objects = PackagingBuilder(spec, layout, rng).build();
-  if (!objects)
-    throw std::runtime_error("generate pa: no layout with " + std::to_string(spec.goals) + " goal and " +
-                             std::to_string(spec.others) + " other objects fits the start region");
-
+/// The problem of one packaging layout.
+proto::Problem packaging_problem(const PackagingSpec& spec, const PackagingLayout& layout,
+                                 const std::vector<Placed>& objects, const std::string& urdf_dir) {
   proto::Problem p;
   std::ostringstream name;
   name << "packaging PA" << spec.goals + spec.others << ": " << spec.goals << " goal objects, " << spec.others
@@ -354,7 +384,7 @@ proto::Problem generate_packaging(const PackagingSpec& spec, const std::string& 
   table->set_name("table");
   set_box(table, layout.table_x, layout.table_y, 0.05);
   set_pose(table->mutable_pose(), 0, 0, kTableTop - 0.025);
-  for (const auto& o : *objects) {
+  for (const auto& o : objects) {
     auto* m = p.add_movable_objects();
     m->set_name(o.name);
     m->set_object_class(o.bar ? "bar" : "cube");
@@ -369,7 +399,7 @@ proto::Problem generate_packaging(const PackagingSpec& spec, const std::string& 
     const Rect& g = layout.goals[k].rect;
     add_region(p, "goal" + std::to_string(k + 1), g.x, g.y, rz, g.yaw, 2 * g.hx, 2 * g.hy, 0.15);
   }
-  for (const auto& o : *objects)
+  for (const auto& o : objects)
     if (o.goal >= 0) {
       auto* t = p.add_goal();
       t->set_object(o.name);
@@ -386,6 +416,63 @@ proto::Problem generate_packaging(const PackagingSpec& spec, const std::string& 
   s->set_motion_mode(proto::CONFIGURATIONS);
   s->set_placement_samples(12);
   return p;
+}
+
+/// The generated problem with its URDFs taken from `robots_dir` passes objects_can_be_cleared.
+bool clearable(const proto::Problem& problem, const std::string& robots_dir) {
+  proto::Problem copy = problem;
+  for (auto& r : *copy.mutable_robots())
+    r.set_urdf((std::filesystem::path(robots_dir) / std::filesystem::path(r.urdf()).filename()).string());
+  const Scene scene = Scene::from_proto(copy, "generated " + problem.name(), ".");
+  return objects_can_be_cleared(scene, compute_predicates(scene, Deadline::in(300)));
+}
+
+}  // namespace
+
+bool objects_can_be_cleared(const Scene& scene, const proto::PredicateTable& table) {
+  // Occluders of each (object, robot, grasp) pick.
+  std::map<std::tuple<std::string, std::string, std::string>, std::set<std::string>> occluders;
+  for (const auto& o : table.occludes_pick()) occluders[{o.object(), o.robot(), o.grasp()}].insert(o.occluder());
+  std::set<std::string> gone;
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (const auto& pick : table.reachable_pick()) {
+      if (gone.count(pick.object())) continue;
+      const auto& occ = occluders[{pick.object(), pick.robot(), pick.grasp()}];
+      if (std::all_of(occ.begin(), occ.end(), [&](const std::string& n) { return gone.count(n) > 0; }))
+        gone.insert(pick.object()), progress = true;
+    }
+  }
+  for (int o : scene.movable_objects())
+    if (!gone.count(scene.objects()[o].name)) return false;
+  return true;
+}
+
+proto::Problem generate_packaging(const PackagingSpec& spec, const std::string& urdf_dir) {
+  if (spec.robots < 2 || spec.robots > 6)
+    throw InputError("generate pa", "--robots", "must be 2..6, got " + std::to_string(spec.robots));
+  if (spec.goals < 1 || spec.goals > 6)
+    throw InputError("generate pa", "--goals", "must be 1..6, got " + std::to_string(spec.goals));
+  if (spec.others < 0 || spec.others > 20)
+    throw InputError("generate pa", "--others", "must be 0..20, got " + std::to_string(spec.others));
+  // Goal box 0 holds the bar; boxes 1 and 2 grow to hold two cubes when they get two.
+  std::vector<int> per_goal(3, 0);
+  for (int g = 0; g < spec.goals; ++g) ++per_goal[g == 0 ? 0 : 1 + (g - 1) % 2];
+  std::vector<double> sizes = {0.22, per_goal[1] > 1 ? 0.20 : 0.16, per_goal[2] > 1 ? 0.20 : 0.16};
+  if (per_goal[1] > 2 || per_goal[2] > 2) sizes[1] = sizes[2] = 0.24;
+  const PackagingLayout layout = packaging_layout(spec.robots, sizes);
+
+  Rng rng(mix_seed(spec.seed, 0x5041));  // "PA"
+  for (int layouts = 0; layouts < 30; ++layouts) {
+    std::optional<std::vector<Placed>> objects;
+    for (int attempt = 0; attempt < 2000 && !objects; ++attempt) objects = PackagingBuilder(spec, layout, rng).build();
+    if (!objects)
+      throw std::runtime_error("generate pa: no layout with " + std::to_string(spec.goals) + " goal and " +
+                               std::to_string(spec.others) + " other objects fits the start region");
+    proto::Problem p = packaging_problem(spec, layout, *objects, urdf_dir);
+    if (spec.robots_dir.empty() || clearable(p, spec.robots_dir)) return p;
+  }
+  throw std::runtime_error("generate pa: 30 layouts drawn, none whose objects can all be picked in some order");
 }
 
 namespace {
@@ -503,10 +590,12 @@ std::vector<std::string> family_names() {
   return {"pa5", "pa7", "pa10", "bo8", "t2_r2", "t2_r3", "t2_r4", "t2_r5", "t2_r6"};
 }
 
-proto::Problem generate_family(const std::string& family, std::uint64_t seed, const std::string& urdf_dir) {
+proto::Problem generate_family(const std::string& family, std::uint64_t seed, const std::string& urdf_dir,
+                               const std::string& robots_dir) {
   if (family == "bo8") return generate_box_moving({seed}, urdf_dir);
   PackagingSpec spec;
   spec.seed = seed;
+  spec.robots_dir = robots_dir;
   if (family == "pa5") spec.others = 2;
   else if (family == "pa7") spec.others = 4;
   else if (family == "pa10") spec.others = 7;

@@ -18,6 +18,10 @@ struct PackagingSpec {
   int others = 2;   ///< other movable objects (white), 0..20
   int robots = 2;   ///< 2: the layout of examples/packaging.json; 3..6: a ring around a larger table
   std::uint64_t seed = 1;
+  /// When set (the robots/ folder, absolute or from the working directory), a layout is
+  /// kept only when its predicate table lets every object be picked in some order
+  /// (objects_can_be_cleared); otherwise the next layout is drawn.
+  std::string robots_dir;
 };
 
 /// Box moving (Fig. 1 right, BO8): two mobile bases, rooms A and B joined by a door, two goal
@@ -35,8 +39,16 @@ proto::Problem generate_box_moving(const BoxMovingSpec& spec, const std::string&
 /// The named families of the paper: pa5, pa7, pa10 (Table 1: 3 goals, 2/4/7 others, 2 robots),
 /// bo8, and t2_r2 .. t2_r6 (Table 2: 5 goals, 13 others, 2..6 robots).
 std::vector<std::string> family_names();
-/// Generates a named family; throws InputError for an unknown name.
-proto::Problem generate_family(const std::string& family, std::uint64_t seed, const std::string& urdf_dir);
+/// Generates a named family; throws InputError for an unknown name. `robots_dir` as in
+/// PackagingSpec (the check of the predicate table).
+proto::Problem generate_family(const std::string& family, std::uint64_t seed, const std::string& urdf_dir,
+                               const std::string& robots_dir = "");
+
+/// Whether the movable objects can be taken away one by one, each by a pick (robot, grasp)
+/// whose occluders are all gone: no set of objects occludes each other's every pick (a
+/// necessary condition for a plan; the geometric pre-check of the generator misses the
+/// occlusions of the arm's sweep).
+bool objects_can_be_cleared(const Scene& scene, const proto::PredicateTable& table);
 
 /// What is wrong with an instance, one line per problem (empty when valid): movable objects
 /// that collide with anything or with a robot at home, robots that collide with each other at
