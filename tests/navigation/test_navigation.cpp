@@ -381,3 +381,45 @@ TEST(NavigationPlanner, SameSeedSamePlan) {
   ASSERT_TRUE(a.found && b.found);
   EXPECT_EQ(a.plan.listing(), b.plan.listing());
 }
+
+TEST(NavigationSimulation, OneRobotAtATimeWaitsAtAHoldingWaypoint) {
+  // Regression (scalability_5, seed 9): three robots queue for one corridor; while the first
+  // holds the token, the second waits at the gate's holding waypoint and the third used to
+  // wait there as well. The two waiting robots met at one point, the conflict loop grew the
+  // regions around it until both starts lay in one region and every variant stalled.
+  namespace d = nav::detail;
+  const auto p = nav::parse_map_yaml(
+      corridor_map(1.0, 6.0,
+                   robot("a", -5.0, 0, "bolt, weld", 5, 50) + robot("b", -6.0, 2, "bolt, weld", 5, 50) +
+                       robot("c", -6.0, -2, "bolt, weld", 5, 50),
+                   goal("ga", 6, 2, "bolt") + goal("gb", 6, 0, "bolt") + goal("gc", 6, -2, "bolt")),
+      "queue.yaml", 1);
+  nav::NavigationOptions o;
+  d::Setup s = d::make_setup(p, o);
+  ASSERT_TRUE(d::build_roadmap(s, o));
+  d::RegionNodes corridor;
+  corridor.narrow = true;
+  for (int v = 0; v < static_cast<int>(s.roadmap.nodes.size()); ++v)
+    if (std::abs(s.roadmap.nodes[v].x) < 2.9) corridor.nodes.push_back(v);
+  const d::Abstraction a = d::finish_abstraction(s, d::build_abstraction(s, {corridor}));
+  const d::Simulator sim{s, a, false};
+  d::State st = sim.initial();
+  std::vector<std::vector<d::Event>> logs(3);
+  for (int r = 0; r < 3; ++r) ASSERT_LT(sim.go(st, r, a.goal_wps[r][0], 0.0, &logs[r]), 1e9);
+  int waits = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int q = r + 1; q < 3; ++q)
+      for (const auto& e : logs[r])
+        for (const auto& f : logs[q]) {
+          if (e.kind != d::Event::kWait || f.kind != d::Event::kWait || e.t1 - e.t0 < 1e-6 || f.t1 - f.t0 < 1e-6) continue;
+          ++waits;
+          EXPECT_FALSE(e.from == f.from && e.t0 < f.t1 && f.t0 < e.t1)
+              << "robots " << r << " and " << q << " wait at " << a.wps[e.from].name << " over [" << e.t0 << ", " << e.t1
+              << "] and [" << f.t0 << ", " << f.t1 << "]";
+        }
+  EXPECT_GT(waits, 0) << "the queue should make two robots wait";
+  // And the whole loop: a conflict-free, valid plan.
+  const auto r = nav::plan_navigation(p, o);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_TRUE(nav::validate_navigation_plan(p, r.plan).valid);
+}

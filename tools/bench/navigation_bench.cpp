@@ -1,6 +1,7 @@
 // CBTAMP benchmark: per map, success over N seeds (validated plans only), median runtime and
 // its split, makespan and sum of costs. Not a timed test: run it by hand.
-//   navigation_bench [--seeds N] [--budget S] [--nodes N] MAP.yaml|problem.json ...
+//   navigation_bench [--seeds N] [--budget S] [--nodes N] [--per-seed] MAP.yaml|problem.json ...
+// --per-seed also prints one line per run (seed, time, makespan or the failure).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -52,19 +53,22 @@ int main(int argc, char** argv) {
   int seeds = 10;
   double budget = 0;
   long nodes = 0;
+  bool per_seed = false;
   std::vector<std::string> maps;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc)
       seeds = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--nodes") && i + 1 < argc)
       nodes = std::atol(argv[++i]);
+    else if (!std::strcmp(argv[i], "--per-seed"))
+      per_seed = true;
     else if (!std::strcmp(argv[i], "--budget") && i + 1 < argc)
       budget = std::atof(argv[++i]);
     else
       maps.emplace_back(argv[i]);
   }
   if (maps.empty()) {
-    std::fprintf(stderr, "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] MAP.yaml|problem.json ...\n");
+    std::fprintf(stderr, "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--per-seed] MAP.yaml|problem.json ...\n");
     return 2;
   }
   std::printf("%-28s %7s %8s %8s %8s %8s %8s %9s %9s %6s %5s %8s %7s\n", "map", "success", "median_s", "roadmap", "task",
@@ -86,6 +90,12 @@ int main(int argc, char** argv) {
         task.push_back(r.timings.task_planning);
         motion.push_back(r.timings.motion);
         collision.push_back(r.timings.collision);
+        if (per_seed)
+          std::printf("  %s seed %d: %.3f s, %s\n", path.substr(path.find_last_of('/') + 1).c_str(), s, r.timings.total,
+                      r.found ? ("makespan " + std::to_string(r.plan.makespan()) + " soc " +
+                                 std::to_string(r.plan.sum_of_costs()) + " iters " + std::to_string(r.iterations))
+                                    .c_str()
+                              : r.message.c_str());
         if (!r.found) {
           last_error = r.message;
           continue;

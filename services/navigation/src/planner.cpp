@@ -397,16 +397,25 @@ const std::vector<Route>& Abstraction::routes(int from, int to) const {
 
 namespace {
 
-// Earliest t' >= t with [t', t'+occ] (occ < 0: [t', inf)) free of `busy` (sorted by start).
-double earliest_fit(std::vector<std::pair<double, double>> busy, double t, double occ) {
-  std::sort(busy.begin(), busy.end());
+// Earliest t' >= t with [t', t'+occ] (occ < 0: [t', inf)) free of the region's token: its
+// `busy` intervals (kept sorted) and, for good, the robots other than `r` parked inside.
+double earliest_fit(const RegionState& region, int r, double t, double occ) {
   double c = t;
-  for (const auto& [s0, e0] : busy) {
+  for (const auto& [s0, e0] : region.busy) {
     const bool overlap = occ < 0 ? (e0 > c) : (c < e0 && c + occ > s0);
     if (overlap) c = e0;
     if (c == kInf) return kInf;
   }
+  // One pass in start order is exact: an interval passed without overlap lies after the
+  // window, and so do all later ones.
+  for (const auto& [h, s0] : region.open)
+    if (h != r && (occ < 0 || c + occ > s0)) return kInf;
   return c;
+}
+
+void add_busy(RegionState& region, double t0, double t1) {
+  const std::pair<double, double> iv{t0, t1};
+  region.busy.insert(std::upper_bound(region.busy.begin(), region.busy.end(), iv), iv);
 }
 
 }  // namespace
@@ -448,12 +457,6 @@ double Simulator::move(State& st, int r, const Route& route, double depart, std:
     *stop = j + 1;
     return occ + release_after_exit(j);
   };
-  auto busy_of = [&](int R) {
-    std::vector<std::pair<double, double>> busy = st.regions[R].busy;
-    for (const auto& [h, s0] : st.regions[R].open)
-      if (h != r) busy.emplace_back(s0, kInf);
-    return busy;
-  };
   auto traverse = [&](int from_leg, int to_leg) {
     for (int m = from_leg; m < to_leg; ++m) {
       if (log) log->push_back({Event::kLeg, t, t + dur(m), route.wps[m], route.wps[m + 1], route.legs[m]});
@@ -464,7 +467,7 @@ double Simulator::move(State& st, int r, const Route& route, double depart, std:
     if (occ < 0)
       st.regions[R].open.emplace_back(r, t_in);
     else
-      st.regions[R].busy.emplace_back(t_in, t_in + occ);
+      add_busy(st.regions[R], t_in, t_in + occ);
   };
   int i = 0;
   while (i < L) {
@@ -474,7 +477,7 @@ double Simulator::move(State& st, int r, const Route& route, double depart, std:
       int stop = 0;
       const double occ = occupancy(i, &stop);
       const int R = wp(i + 1).region;
-      const double t_in = earliest_fit(busy_of(R), t, occ);
+      const double t_in = earliest_fit(st.regions[R], r, t, occ);
       if (t_in == kInf) return kInf;
       if (log && t_in > t) log->push_back({Event::kWait, t, t_in, a, a, nullptr});
       t = t_in;
@@ -487,8 +490,7 @@ double Simulator::move(State& st, int r, const Route& route, double depart, std:
       int stop = 0;
       const double occ = occupancy(i + 1, &stop);
       const int R = wp(i + 2).region;
-      const auto busy = busy_of(R);
-      const double t_direct = earliest_fit(busy, t + dur(i), occ);
+      const double t_direct = earliest_fit(st.regions[R], r, t + dur(i), occ);
       if (t_direct == kInf) return kInf;
       const Gate* gate = nullptr;
       for (const auto& g : abs.gates)
@@ -499,8 +501,22 @@ double Simulator::move(State& st, int r, const Route& route, double depart, std:
         // The token is taken: go to the holding waypoint beside the gate and wait there; the
         // token is held from leaving it.
         const double d1 = to_hold->length / speed, d2 = from_hold->length / speed;
-        const double t_leave = earliest_fit(busy, t + d1, occ + d2);
-        if (t_leave == kInf) return kInf;
+        // The holding waypoint takes one robot: arrive after the one waiting there has left
+        // (and is a robot diameter on its way), waiting at `a` until then.
+        double t_arrive = t + d1, t_leave = kInf;
+        for (int attempt = 0; attempt < 50; ++attempt) {
+          t_leave = earliest_fit(st.regions[R], r, t_arrive, occ + d2);
+          if (t_leave == kInf) return kInf;
+          double next = t_arrive;
+          for (const auto& h : st.holds)
+            if (h.wp == gate->hold && t_arrive < h.t1 + clear_time && t_leave + clear_time > h.t0)
+              next = std::max(next, h.t1 + clear_time);
+          if (next == t_arrive) break;
+          t_arrive = next;
+        }
+        if (log && t_arrive - d1 > t) log->push_back({Event::kWait, t, t_arrive - d1, a, a, nullptr});
+        t = t_arrive - d1;
+        st.holds.push_back({gate->hold, t_arrive, t_leave});
         if (log) log->push_back({Event::kLeg, t, t + d1, a, gate->hold, to_hold});
         t += d1;
         if (log && t_leave > t) log->push_back({Event::kWait, t, t_leave, gate->hold, gate->hold, nullptr});
@@ -525,7 +541,7 @@ double Simulator::move(State& st, int r, const Route& route, double depart, std:
       auto& open = st.regions[wa.region].open;
       for (std::size_t h = 0; h < open.size(); ++h)
         if (open[h].first == r) {
-          st.regions[wa.region].busy.emplace_back(open[h].second, t + release_after_exit(i));
+          add_busy(st.regions[wa.region], open[h].second, t + release_after_exit(i));
           open.erase(open.begin() + static_cast<long>(h));
           break;
         }
@@ -563,11 +579,13 @@ double Simulator::go(State& st, int r, int target, double not_before, std::vecto
   double best = kInf;
   int best_k = -1;
   double best_depart = 0;
+  // Trial moves on a scratch copy: assigning into it reuses its buffers (no allocation).
+  thread_local State trial;
   for (int k = 0; k < static_cast<int>(routes.size()); ++k) {
     double depart = st.robots[r].ready;
     double arrival = kInf;
     for (int attempt = 0; attempt < 30; ++attempt) {
-      State trial = st;
+      trial = st;
       arrival = move(trial, r, routes[k], depart, nullptr);
       if (arrival == kInf || arrival >= not_before - 1e-9) break;
       depart += not_before - arrival;
@@ -1084,8 +1102,13 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
       t0 = Clock::now();
       const auto conflicts = detect_conflicts(problem, motion.plan, options.safety_margin);
       if (options.progress) options.progress(variant, it + 1, motion.plan.makespan(), static_cast<int>(conflicts.size()));
-      logger()->debug("{} iteration {}: makespan {:.3f}, {} conflicts, {} regions, {} B&B nodes{}", variant, it + 1,
-                      motion.plan.makespan(), conflicts.size(), regions.size(), tp.nodes, tp.optimal ? " (exact)" : "");
+      if (logger()->should_log(spdlog::level::debug)) {
+        std::string sizes;
+        for (const auto& reg : regions) sizes += " " + std::to_string(reg.nodes.size()) + (reg.narrow ? "n" : "w");
+        logger()->debug("{} iteration {}: makespan {:.3f}, {} conflicts, {} regions (samples:{}), {} B&B nodes{}", variant,
+                        it + 1, motion.plan.makespan(), conflicts.size(), regions.size(), sizes, tp.nodes,
+                        tp.optimal ? " (exact)" : "");
+      }
       for (const auto& c : conflicts) {
         const Vec2 pa = position_at(motion.plan.trajectories(c.a), c.t_min), pb = position_at(motion.plan.trajectories(c.b), c.t_min);
         logger()->debug("  conflict {}-{} over [{:.2f}, {:.2f}], closest {:.3f} m at t={:.2f} ({:.2f},{:.2f}) / ({:.2f},{:.2f})",

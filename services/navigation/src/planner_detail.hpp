@@ -101,9 +101,15 @@ struct RegionState {
   std::vector<std::pair<int, double>> open;     // robot parked inside since t
 };
 
+struct HoldUse {
+  int wp;          // a gate's holding waypoint
+  double t0, t1;   // a robot stands there over [t0, t1]
+};
+
 struct State {
   std::vector<RobotState> robots;
   std::vector<RegionState> regions;
+  std::vector<HoldUse> holds;  // holding waypoints are exclusive: one waiting robot at a time
   std::vector<double> station_free;
   std::vector<double> task_end;
   std::vector<double> robot_end;
