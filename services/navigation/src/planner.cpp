@@ -677,6 +677,12 @@ double Simulator::lower_bound(const State& st) const {
 
 namespace {
 
+struct Child {
+  double end = 0, start = 0;
+  Decision d;
+  State st;
+};
+
 struct Search {
   const Simulator& sim;
   long node_limit;
@@ -685,6 +691,7 @@ struct Search {
   double best = kInf, best_soc = kInf;
   std::vector<Decision> best_plan, current;
   bool exhausted = true;
+  std::vector<std::vector<Child>> pool;  // per depth
 
   double soc(const State& st) const { return std::accumulate(st.robot_end.begin(), st.robot_end.end(), 0.0); }
 
@@ -700,12 +707,10 @@ struct Search {
       exhausted = false;
       return;
     }
-    struct Child {
-      double end, start;
-      Decision d;
-      State st;
-    };
-    std::vector<Child> children;
+    // Children of this depth in a per-depth pool: assigning into a pooled State reuses its
+    // buffers, so node evaluation does not allocate.
+    auto& children = pool[current.size()];
+    std::size_t n = 0;
     const int R = sim.setup.problem.robots_size();
     for (int t = 0; t < T; ++t) {
       if (st.task_end[t] >= 0) continue;
@@ -717,21 +722,26 @@ struct Search {
         if (task.cost[r1] < 0) continue;
         for (int r2 = task.dbl ? 0 : -1; r2 < (task.dbl ? R : 0); ++r2) {
           if (task.dbl && (r2 == r1 || task.cost[r2] < 0)) continue;
-          Decision d{t, r1, r2};
-          State next = st;
+          if (n == children.size()) children.emplace_back();
+          Child& c = children[n];
+          c.d = Decision{t, r1, r2};
+          c.st = st;
           double start = 0;
           ++nodes;
-          if (!sim.apply(next, d, nullptr, &start)) continue;
+          if (!sim.apply(c.st, c.d, nullptr, &start)) continue;
           // Forward-chaining order: tasks are added in nondecreasing start time.
           if (start < st.last_start - 1e-9) continue;
-          children.push_back({next.makespan, start, d, std::move(next)});
+          c.end = c.st.makespan;
+          c.start = start;
+          ++n;
         }
       }
     }
-    std::sort(children.begin(), children.end(), [](const Child& a, const Child& b) {
+    std::sort(children.begin(), children.begin() + static_cast<long>(n), [](const Child& a, const Child& b) {
       return a.end != b.end ? a.end < b.end : a.start < b.start;
     });
-    for (auto& c : children) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const Child& c = children[k];
       if (sim.lower_bound(c.st) >= best - 1e-9) continue;
       current.push_back(c.d);
       dfs(c.st);
@@ -744,7 +754,8 @@ struct Search {
 
 TaskPlan solve_tasks(const Simulator& sim, long node_limit, const Deadline& deadline,
                      const std::vector<Decision>* warm_start) {
-  Search search{sim, node_limit, deadline, 0, kInf, kInf, {}, {}, true};
+  Search search{sim, node_limit, deadline, 0, kInf, kInf, {}, {}, true, {}};
+  search.pool.resize(sim.setup.tasks.size() + 1);
   if (warm_start && !warm_start->empty()) {
     // The previous iteration's decisions, replayed on the new regions, as the first incumbent.
     State st = sim.initial();
