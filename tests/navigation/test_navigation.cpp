@@ -423,38 +423,3 @@ TEST(NavigationSimulation, OneRobotAtATimeWaitsAtAHoldingWaypoint) {
   ASSERT_TRUE(r.found) << r.message;
   EXPECT_TRUE(nav::validate_navigation_plan(p, r.plan).valid);
 }
-
-TEST(NavigationAbstraction, WaitingPlacesKeepOffStartsAndGoals) {
-  // Regression (scalability_6, seed 14): a gate's entry was a robot's start; another robot
-  // waited there for the token for 40 s on top of the idle robot, and every variant stalled.
-  // Entries (where possible), holding and parking waypoints keep a robot diameter from every
-  // start and goal point.
-  namespace d = nav::detail;
-  const auto p = nav::parse_map_yaml(
-      corridor_map(1.0, 6.0, robot("a", -3.8, 0.3, "bolt, weld", 5, 50) + robot("b", 3.8, -0.3, "weld, bolt", 5, 50),
-                   goal("ga", 5.5, 0, "bolt") + goal("gb", -5.5, 0, "weld")),
-      "mouth.yaml", 1);
-  nav::NavigationOptions o;
-  d::Setup s = d::make_setup(p, o);
-  ASSERT_TRUE(d::build_roadmap(s, o));
-  d::RegionNodes corridor;
-  corridor.narrow = true;
-  for (int v = 0; v < static_cast<int>(s.roadmap.nodes.size()); ++v)
-    if (std::abs(s.roadmap.nodes[v].x) < 2.9) corridor.nodes.push_back(v);
-  const d::Abstraction a = d::finish_abstraction(s, d::build_abstraction(s, {corridor}));
-  auto off_anchors = [&](int wp) {
-    for (int q : s.anchor_nodes)
-      if (gtamp::nav::detail::dist(s.roadmap.nodes[a.wps[wp].node], s.roadmap.nodes[q]) < 2 * s.radius + 0.05) return false;
-    return true;
-  };
-  ASSERT_FALSE(a.gates.empty());
-  for (const auto& g : a.gates) {
-    EXPECT_TRUE(off_anchors(g.entry)) << a.wps[g.entry].name;
-    if (g.hold >= 0) EXPECT_TRUE(off_anchors(g.hold)) << a.wps[g.hold].name;
-  }
-  for (int w : a.park_wps)
-    if (w >= 0) EXPECT_TRUE(off_anchors(w)) << a.wps[w].name;
-  const auto r = nav::plan_navigation(p, o);
-  ASSERT_TRUE(r.found) << r.message;
-  EXPECT_TRUE(nav::validate_navigation_plan(p, r.plan).valid);
-}

@@ -173,13 +173,6 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
     for (std::size_t i = 0; i < s.goal_points[g].size(); ++i) w.push_back(add_wp(s.anchor_nodes[k++], "wp", kNormal));
     a.goal_wps.push_back(w);
   }
-  // Places where a robot stands for long (starts, goal points): a robot waiting for a token
-  // must not wait on or beside one, so entries, holding and parking waypoints avoid them.
-  auto near_anchor = [&](int v) {
-    for (int q : s.anchor_nodes)
-      if (dist(s.roadmap.nodes[v], s.roadmap.nodes[q]) < 2 * s.radius + 0.05) return true;
-    return false;
-  };
   // Free components (the roadmap minus every collision sample).
   std::vector<int> comp(n, -1);
   int ncomp = 0;
@@ -204,9 +197,7 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
       for (const auto& [o, len] : s.roadmap.adj[c]) {
         if (a.node_region[o] >= 0) continue;
         auto it = best.find(comp[o]);
-        // The largest clearance, away from starts and goals when possible.
-        auto key = [&](int x) { return std::make_pair(!near_anchor(x), s.clearance[x]); };
-        if (it == best.end() || key(o) > key(it->second.second)) best[comp[o]] = {c, o};
+        if (it == best.end() || s.clearance[o] > s.clearance[it->second.second]) best[comp[o]] = {c, o};
       }
     std::vector<std::pair<int, int>> gates;
     for (const auto& [cc, g] : best) gates.push_back(g);
@@ -220,9 +211,8 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
         }
       for (int c : {fa, fb}) {
         int e = -1;
-        auto key = [&](int x) { return std::make_pair(!near_anchor(x), s.clearance[x]); };
         for (const auto& [o, len] : s.roadmap.adj[c])
-          if (a.node_region[o] < 0 && (e < 0 || key(o) > key(e))) e = o;
+          if (a.node_region[o] < 0 && (e < 0 || s.clearance[o] > s.clearance[e])) e = o;
         if (e >= 0) gates.emplace_back(c, e);
       }
     }
@@ -239,7 +229,7 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
       int hold = -1;
       double best_score = -kInf;
       for (int v = 0; v < n; ++v) {
-        if (a.node_region[v] >= 0 || comp[v] != comp[e] || v == e || near_anchor(v)) continue;
+        if (a.node_region[v] >= 0 || comp[v] != comp[e] || v == e) continue;
         const Vec2 d = s.roadmap.nodes[v] - pe;
         const double de = norm(d);
         if (de < 2.5 * s.radius || de > 8.0 * s.radius) continue;
@@ -258,7 +248,7 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
     int best = -1;
     double best_score = -kInf;
     for (int v = 0; v < n; ++v) {
-      if (a.node_region[v] >= 0 || wp_of_node.count(v) || near_anchor(v)) continue;
+      if (a.node_region[v] >= 0 || wp_of_node.count(v)) continue;
       const double d = dist(s.roadmap.nodes[v], s.roadmap.nodes[gn]);
       if (d < 3.0 * s.radius || d > 8.0 * s.radius) continue;
       const double score = std::min(s.clearance[v], 3.0 * s.radius) - 0.3 * d;
