@@ -89,6 +89,31 @@ TEST(SkeletonMip, TwoFreeRobotsMoveTwoTargetsInOneStep) {
   expect_valid(g, all);
 }
 
+// Actions that differ only in their grasps are one class for the MIP (symmetry breaking):
+// every grasp variant still comes back, the first of each class first, each once.
+TEST(SkeletonMip, GraspVariantsComeBackOnceEach) {
+  Cmtg g;
+  g.objects = {0, 1, 2};
+  g.targets = {0, 1};
+  g.robot_count = 2;
+  // M1 by R1 with grasps a, b (both blocked by M3); M2 by R2 with grasps a, b; M3 by R2.
+  g.actions = {action(0, 0, 0, {2}, {}, "a"), action(0, 0, 0, {2}, {}, "b"), action(1, 1, 1, {}, {}, "a"),
+               action(1, 1, 1, {}, {}, "b"), action(2, 1, 1)};
+  const auto all = gtamp::solve_skeletons(g, options(6, 100));
+  expect_valid(g, all);
+  std::set<Steps> seen;
+  for (const auto& s : all) EXPECT_TRUE(seen.insert(s.steps).second) << "returned twice";
+  // The shortest: M3 (R2) at step 1, then M1 (R1) and M2 (R2) at step 2, in 2 x 2 grasp variants.
+  ASSERT_GE(all.size(), 4u);
+  EXPECT_EQ(all[0].steps, (Steps{{4}, {0, 2}})) << "the first grasp of each class first";
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(all[i].time_steps(), 2);
+  EXPECT_EQ(std::set<Steps>(seen.begin(), seen.end()).count(Steps{{4}, {1, 3}}), 1u);
+  // With a limit of one, only the first variant.
+  const auto one = gtamp::solve_skeletons(g, options(6, 1));
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].steps, all[0].steps);
+}
+
 TEST(SkeletonMip, HandoverOccupiesBothRobots) {
   Cmtg g;
   g.objects = {0, 1};

@@ -32,6 +32,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 namespace gtamp {
@@ -294,6 +295,24 @@ class Mip {
       e.add(y(b, 1), -big);
       lower(e, (edge.pick ? 1.0 : 0.0) - big);
     }
+    // Valid inequalities, the time-indexed form of (11)/(12) (with (9), equivalent to them;
+    // they cut off none of their integer solutions but most of the big-M rows' fractional
+    // ones, which is what made CBC take minutes with 3+ arms). With X^t_{M'} the sum of
+    // X^t_{M',a'} over the actions of M' and X^{T+1} = 0, for a selected a:
+    //   pick blocker:  X^t_{M'} <= X^{t+1}_{a,M'}  (M' moved before step tau_a), t = 1..T;
+    //   place blocker: X^t_{M'} <= X^t_{a,M'}      (M' moved by step tau_a),     t = 2..T;
+    // relaxed by 1 - X^1_{a,M'} when a is not selected.
+    for (int b = 0; b < ne; ++b) {
+      const auto& edge = g_.edges[static_cast<std::size_t>(b)];
+      for (int t = edge.pick ? 1 : 2; t <= T; ++t) {
+        Expr e;
+        for (int a : g_.actions(edge.object)) e.add(x(a, t), 1);
+        const int later = edge.pick ? t + 1 : t;
+        if (later <= T) e.add(y(b, later), -1);
+        e.add(y(b, 1), 1);
+        upper(e, 1);
+      }
+    }
   }
 
   const GraphIndex& g_;
@@ -328,10 +347,67 @@ int horizon_lower_bound(const Cmtg& graph, const GraphIndex& index) {
 
 }  // namespace
 
+namespace {
+
+/// Actions that differ only in their grasps (same object, region, robots, handover point and
+/// blockers) are interchangeable in (1)-(12): any skeleton stays valid when one replaces the
+/// other. The MIP is solved over the first action of each class (symmetry breaking: with
+/// the copies, CBC branches on every permutation of equivalent grasps); the copies come
+/// back as variants of each skeleton found.
+struct ActionClasses {
+  Cmtg reduced;                              ///< the graph with one action per class
+  std::vector<std::vector<int>> members;     ///< per reduced action: graph actions, first = itself
+
+  explicit ActionClasses(const Cmtg& graph) : reduced(graph) {
+    reduced.actions.clear();
+    std::map<std::tuple<int, int, int, int, int, std::vector<int>, std::vector<int>>, int> class_of;
+    for (int i = 0; i < static_cast<int>(graph.actions.size()); ++i) {
+      const auto& a = graph.actions[static_cast<std::size_t>(i)];
+      const auto key = std::make_tuple(a.object, a.region, a.pick_robot, a.place_robot, a.handover_point,
+                                       a.pick_blockers, a.place_blockers);
+      const auto [it, added] = class_of.emplace(key, static_cast<int>(members.size()));
+      if (added) {
+        reduced.actions.push_back(a);
+        members.emplace_back();
+      }
+      members[static_cast<std::size_t>(it->second)].push_back(i);
+    }
+  }
+
+  /// Up to `limit` skeletons of `graph` from one of `reduced`, the all-first one first.
+  std::vector<Skeleton> variants(const Skeleton& s, int limit) const {
+    std::vector<std::pair<int, int>> slots;  // (step, reduced action)
+    for (std::size_t k = 0; k < s.steps.size(); ++k)
+      for (int a : s.steps[k]) slots.emplace_back(static_cast<int>(k), a);
+    std::vector<std::size_t> pick(slots.size(), 0);  // odometer over the members
+    std::vector<Skeleton> out;
+    for (;;) {
+      Skeleton v;
+      v.steps.assign(s.steps.size(), {});
+      for (std::size_t i = 0; i < slots.size(); ++i)
+        v.steps[static_cast<std::size_t>(slots[i].first)].push_back(
+            members[static_cast<std::size_t>(slots[i].second)][pick[i]]);
+      for (auto& step : v.steps) std::sort(step.begin(), step.end());
+      out.push_back(std::move(v));
+      if (static_cast<int>(out.size()) >= limit) return out;
+      std::size_t i = 0;
+      for (; i < slots.size(); ++i) {
+        if (++pick[i] < members[static_cast<std::size_t>(slots[i].second)].size()) break;
+        pick[i] = 0;
+      }
+      if (i == slots.size()) return out;
+    }
+  }
+};
+
+}  // namespace
+
 std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& options) {
   std::vector<Skeleton> out;
   if (graph.actions.empty() || options.max_skeletons <= 0) return out;
-  const GraphIndex index(graph);
+  const ActionClasses classes(graph);
+  const Cmtg& reduced = classes.reduced;
+  const GraphIndex index(reduced);
   for (int m : index.targets)
     if (index.actions(m).empty()) return out;  // (8) cannot hold
 
@@ -340,13 +416,14 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
   for (const auto& [object, acts] : index.actions_of) movable += acts.empty() ? 0 : 1;
   const int max_t = std::min(options.max_time_steps, movable);
 
+  std::vector<Skeleton> found;  // of the reduced graph, in order of (time steps, moved objects)
   std::set<std::vector<std::vector<int>>> seen;
-  const auto n_actions = static_cast<int>(graph.actions.size());
-  for (int T = horizon_lower_bound(graph, index); T <= max_t; ++T) {
+  const auto n_actions = static_cast<int>(reduced.actions.size());
+  for (int T = horizon_lower_bound(reduced, index); T <= max_t; ++T) {
     if (options.deadline.expired()) break;
     Mip mip(index, n_actions, T);
     bool stop = false;
-    while (static_cast<int>(out.size()) < options.max_skeletons) {
+    while (static_cast<int>(found.size()) < options.max_skeletons) {
       if (options.deadline.expired()) {
         stop = true;
         break;
@@ -364,16 +441,26 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
       }
       Skeleton s = mip.decode(solution);
       // Defensive: a numerically odd incumbent must not reach the grounding.
-      if (check_skeleton(graph, s).empty() && seen.insert(s.steps).second) out.push_back(std::move(s));
+      if (check_skeleton(reduced, s).empty() && seen.insert(s.steps).second) found.push_back(std::move(s));
       if (stop) break;
       mip.add_no_good(solution);
     }
-    if (stop || static_cast<int>(out.size()) >= options.max_skeletons) break;
+    if (stop || static_cast<int>(found.size()) >= options.max_skeletons) break;
   }
-  std::stable_sort(out.begin(), out.end(), [](const Skeleton& a, const Skeleton& b) {
-    if (a.time_steps() != b.time_steps()) return a.time_steps() < b.time_steps();
-    return a.moved_objects() < b.moved_objects();
+  // Each skeleton with its variants; among equals, every class's first variant comes first.
+  std::vector<std::pair<int, Skeleton>> ranked;  // (variant number, skeleton)
+  for (const auto& s : found) {
+    int k = 0;
+    for (auto& v : classes.variants(s, options.max_skeletons)) ranked.emplace_back(k++, std::move(v));
+  }
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+    return std::make_tuple(a.second.time_steps(), a.second.moved_objects(), a.first) <
+           std::make_tuple(b.second.time_steps(), b.second.moved_objects(), b.first);
   });
+  for (auto& [k, s] : ranked) {
+    if (static_cast<int>(out.size()) >= options.max_skeletons) break;
+    if (check_skeleton(graph, s).empty()) out.push_back(std::move(s));
+  }
   return out;
 }
 
