@@ -125,20 +125,35 @@ TEST_F(PlanarCmtg, BlockersOfM1AndDot) {
 }
 
 TEST_F(PlanarCmtg, ExcludedObjectsGetNoNode) {
-  const int m1 = object("M1"), m2 = object("M2"), m4 = object("M4");
+  const int m1 = object("M1"), m2 = object("M2"), m3 = object("M3"), m4 = object("M4");
   const auto table = with_m1_place(*table_);
-  const gtamp::Cmtg g = gtamp::build_cmtg(*scene_, table, {m1}, {m2});
-  EXPECT_EQ(g.objects, (std::vector<int>{m1, m4}));
+  // M3 blocks nothing of M1: excluding it changes nothing.
+  const gtamp::Cmtg g = gtamp::build_cmtg(*scene_, table, {m1}, {m3});
+  EXPECT_EQ(g.objects, (std::vector<int>{m1, m2, m4}));
   ASSERT_EQ(g.actions_of(m1).size(), 1u);
-  for (const auto& a : g.actions) {
-    EXPECT_FALSE(contains(a.pick_blockers, m2));
-    EXPECT_FALSE(contains(a.place_blockers, m2));
-  }
-  EXPECT_EQ(g.to_dot(*scene_).find("\"M2\""), std::string::npos);
   // An excluded target is not a target.
   const gtamp::Cmtg none = gtamp::build_cmtg(*scene_, table, {m1}, {m1});
   EXPECT_TRUE(none.targets.empty());
   EXPECT_TRUE(none.objects.empty());
+}
+
+// Regression: an excluded object (moved by the grounded sequence S' that follows) was
+// dropped from the blockers, so sub-skeletons picked M1 with M2 still in the cup's mouth and
+// every grounding of them failed at the pick (3+ arm packaging instances). It stands in
+// place until S' runs: the actions it blocks are infeasible.
+TEST_F(PlanarCmtg, ActionsBlockedByExcludedObjectsAreLeftOut) {
+  const int m1 = object("M1"), m2 = object("M2"), m4 = object("M4");
+  const auto table = with_m1_place(*table_);
+  for (int excluded : {m2, m4}) {  // pick blocker, place blocker
+    SCOPED_TRACE(scene_->objects()[static_cast<std::size_t>(excluded)].name);
+    const gtamp::Cmtg g = gtamp::build_cmtg(*scene_, table, {m1}, {excluded});
+    EXPECT_EQ(g.targets, std::vector<int>{m1});
+    EXPECT_EQ(g.objects, std::vector<int>{m1});
+    EXPECT_TRUE(g.actions_of(m1).empty());
+    EXPECT_EQ(g.to_dot(*scene_).find("\"" + scene_->objects()[static_cast<std::size_t>(excluded)].name + "\""),
+              std::string::npos);
+    EXPECT_TRUE(gtamp::solve_skeletons(g, {}).empty());
+  }
 }
 
 }  // namespace

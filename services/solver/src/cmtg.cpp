@@ -79,13 +79,15 @@ class Builder {
   Cmtg take() { return std::move(graph_); }
 
  private:
-  /// Scene indices of the named movable occluders, minus `excluded` and `m`, ascending.
-  std::vector<int> blockers(const std::vector<std::string>* names, int m) const {
+  /// Scene indices of the named movable occluders but `m`, ascending. Sets `excluded_hit`
+  /// when one of them is in `excluded`.
+  std::vector<int> blockers(const std::vector<std::string>* names, int m, bool& excluded_hit) const {
     std::vector<int> out;
     if (names == nullptr) return out;
     for (const auto& name : *names) {
       const int j = scene_.find_object(name);
-      if (j < 0 || j == m || excluded_.count(j) || !scene_.objects()[static_cast<std::size_t>(j)].movable) continue;
+      if (j < 0 || j == m || !scene_.objects()[static_cast<std::size_t>(j)].movable) continue;
+      if (excluded_.count(j)) excluded_hit = true;
       out.push_back(j);
     }
     std::sort(out.begin(), out.end());
@@ -144,14 +146,19 @@ class Builder {
           }
         }
         for (auto& a : found) {  // lines 21-36
+          // An object of `excluded` moves only in the grounded sequence that follows, so it
+          // stands in place while this graph's actions run: an action it blocks is left out.
+          bool excluded_hit = false;
           const auto pick_it = predicates_.occludes_pick.find({object, robot, a.pick_grasp});
-          a.pick_blockers = blockers(pick_it == predicates_.occludes_pick.end() ? nullptr : &pick_it->second, m);
+          a.pick_blockers =
+              blockers(pick_it == predicates_.occludes_pick.end() ? nullptr : &pick_it->second, m, excluded_hit);
           if (goal) {
             const std::string& place_robot = robots[static_cast<std::size_t>(a.place_robot)].name;
             const auto place_it = predicates_.occludes_place.find({object, region_name, place_robot, a.place_grasp});
-            a.place_blockers =
-                blockers(place_it == predicates_.occludes_place.end() ? nullptr : &place_it->second, m);
+            a.place_blockers = blockers(place_it == predicates_.occludes_place.end() ? nullptr : &place_it->second,
+                                        m, excluded_hit);
           }
+          if (excluded_hit) continue;
           const std::vector<int> pick_blockers = a.pick_blockers, place_blockers = a.place_blockers;
           graph_.actions.push_back(std::move(a));  // before recursing: indices stay stable
           for (int j : pick_blockers) add_object(j);

@@ -37,7 +37,8 @@ struct Cmtg {
 
 /// Builds the CMTG for moving `targets` (M*) by adding each with Alg. 1, recursing into
 /// blockers. Objects in `excluded` (moved by the already grounded sequence S') get no node
-/// and no edge: the problem is monotone. A non-goal object is relocated within the region
+/// and no edge: the problem is monotone. They stand in place until S' runs, so an action
+/// they block (pick or place) gets no node either. A non-goal object is relocated within the region
 /// that holds it at the start (no handover); an object with no such region gets no action.
 Cmtg build_cmtg(const Scene& scene, const proto::PredicateTable& predicates, const std::vector<int>& targets,
                 const std::vector<int>& excluded = {});
