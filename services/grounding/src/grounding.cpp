@@ -42,7 +42,11 @@ class Timeline {
       p.configs.push_back(path[i]);
     }
     current_[robot] = path.back();
+    log_.emplace_back(robot, path);
   }
+
+  /// The paths appended so far, in order, with their robots.
+  const std::vector<std::pair<int, JointPath>>& log() const { return log_; }
 
   double now() const { return now_; }
   const Eigen::VectorXd& at(int robot) const { return current_[robot]; }
@@ -58,6 +62,7 @@ class Timeline {
   const Scene* scene_;
   std::vector<Eigen::VectorXd> current_;
   std::vector<TimedPath> paths_;
+  std::vector<std::pair<int, JointPath>> log_;
   double now_ = 0.0;
 };
 
@@ -66,45 +71,59 @@ class StepGrounder {
   StepGrounder(const Scene& scene, Manipulator& m, const Deadline& deadline)
       : scene_(scene), m_(m), world_(m.world()), deadline_(deadline) {}
 
-  /// Grounds the actions of one step in sequence. `obstacles` holds every object that
-  /// stands in the way during the step (the step's own objects included); placements must
-  /// also stay out of `v_fut`. World poses are restored before returning.
+  /// Grounds the actions of one step, which run one after the other. `obstacles` holds
+  /// every object that stands in the way during the step (the step's own objects included);
+  /// placements must also stay out of `v_fut`. World poses are restored before returning.
+  ///
+  /// Within the step the actions are grounded last to first, as Alg. 2 does across steps:
+  /// each starts and ends with every robot at home, so it can be planned on its own, with the
+  /// objects of the actions before it still at their start poses; their placements then
+  /// avoid its volume (its pick included), which is where it would have run into them.
   std::optional<GroundedStep> ground(const Cmtg& graph, const std::vector<int>& actions, const ObstacleSet& obstacles,
                                      const SweptVolume& v_fut) {
-    Timeline timeline(scene_);
-    GroundedStep step;
-    std::vector<int> placed;
-    bool ok = true;
-    for (int index : actions) {
-      const CmtgAction& a = graph.actions[index];
+    const std::size_t n = actions.size();
+    std::vector<Timeline> parts(n, Timeline(scene_));
+    std::vector<GroundedAction> grounded(n);
+    std::vector<SweptVolume> volumes(n);
+    SweptVolume avoid = v_fut;
+    for (std::size_t k = n; k-- > 0;) {
+      const CmtgAction& a = graph.actions[actions[k]];
+      const Pose3& start_pose = scene_.objects()[a.object].pose;
       bool done = false;
-      const auto placements = m_.sample_placements(a.object, a.region, obstacles, kPlacementCandidates, &v_fut,
+      const auto placements = m_.sample_placements(a.object, a.region, obstacles, kPlacementCandidates, &avoid,
                                                    4 * scene_.settings().placement_samples);
       for (const Pose3& p : placements) {
         if (deadline_.expired()) break;
-        Timeline attempt = timeline;
+        Timeline attempt(scene_);
         SweptVolume volume;
         GroundedAction g;
-        if (!ground_action(a, p, obstacles, attempt, volume, g)) {
-          world_.set_object_pose(a.object, scene_.objects()[a.object].pose);
-          continue;
-        }
-        timeline = attempt;
+        const bool ok = ground_action(a, p, obstacles, attempt, volume, g);
+        world_.set_object_pose(a.object, start_pose);
+        if (!ok) continue;
         volume.add(scene_.objects()[a.object].shape, p);
-        step.volume.append(volume);
-        step.actions.push_back(g);
-        placed.push_back(a.object);
+        avoid.append(volume);
+        parts[k] = std::move(attempt);
+        grounded[k] = g;
+        volumes[k] = std::move(volume);
         done = true;
         break;
       }
       if (!done) {
         spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[a.object].name, placements.size());
-        ok = false;
-        break;
+        return std::nullopt;
       }
     }
-    for (int o : placed) world_.set_object_pose(o, scene_.objects()[o].pose);
-    if (!ok) return std::nullopt;
+    // The actions in their order, each from where the one before left off.
+    Timeline timeline(scene_);
+    GroundedStep step;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double offset = timeline.now();
+      for (const auto& [robot, path] : parts[k].log()) timeline.append(robot, path);
+      GroundedAction g = grounded[k];
+      g.t_pick += offset, g.t_handover += offset, g.t_place += offset;
+      step.actions.push_back(g);
+      step.volume.append(volumes[k]);
+    }
     step.motions = timeline.take();
     return step;
   }
