@@ -101,6 +101,14 @@ TEST(RegressionDroppedOccluder, BoxMovingSeed1009PlansAndValidates) {
   expect_box_moving_plans_first_time(1009);
 }
 
+// Regression: grounding the actions of a step last to first, each earlier placement avoiding
+// the whole sweep of the later actions (a change made for the 3-arm packaging set), left the
+// two goal boxes of box-moving seed 1005 no placement in room B: every skeleton failed and
+// the search ran dry. Reverted to execution order.
+TEST(RegressionStepOrder, BoxMovingSeed1005PlansAndValidates) {
+  expect_box_moving_plans_first_time(1005);
+}
+
 }  // namespace
 
 // Reported by the benchmark harness: a root MIP cut by the deadline was reported as

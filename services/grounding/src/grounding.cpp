@@ -42,11 +42,7 @@ class Timeline {
       p.configs.push_back(path[i]);
     }
     current_[robot] = path.back();
-    log_.emplace_back(robot, path);
   }
-
-  /// The paths appended so far, in order, with their robots.
-  const std::vector<std::pair<int, JointPath>>& log() const { return log_; }
 
   double now() const { return now_; }
   const Eigen::VectorXd& at(int robot) const { return current_[robot]; }
@@ -62,7 +58,6 @@ class Timeline {
   const Scene* scene_;
   std::vector<Eigen::VectorXd> current_;
   std::vector<TimedPath> paths_;
-  std::vector<std::pair<int, JointPath>> log_;
   double now_ = 0.0;
 };
 
@@ -71,59 +66,45 @@ class StepGrounder {
   StepGrounder(const Scene& scene, Manipulator& m, const Deadline& deadline)
       : scene_(scene), m_(m), world_(m.world()), deadline_(deadline) {}
 
-  /// Grounds the actions of one step, which run one after the other. `obstacles` holds
-  /// every object that stands in the way during the step (the step's own objects included);
-  /// placements must also stay out of `v_fut`. World poses are restored before returning.
-  ///
-  /// Within the step the actions are grounded last to first, as Alg. 2 does across steps:
-  /// each starts and ends with every robot at home, so it can be planned on its own, with the
-  /// objects of the actions before it still at their start poses; their placements then
-  /// avoid its volume (its pick included), which is where it would have run into them.
+  /// Grounds the actions of one step in sequence. `obstacles` holds every object that
+  /// stands in the way during the step (the step's own objects included); placements must
+  /// also stay out of `v_fut`. World poses are restored before returning.
   std::optional<GroundedStep> ground(const Cmtg& graph, const std::vector<int>& actions, const ObstacleSet& obstacles,
                                      const SweptVolume& v_fut) {
-    const std::size_t n = actions.size();
-    std::vector<Timeline> parts(n, Timeline(scene_));
-    std::vector<GroundedAction> grounded(n);
-    std::vector<SweptVolume> volumes(n);
-    SweptVolume avoid = v_fut;
-    for (std::size_t k = n; k-- > 0;) {
-      const CmtgAction& a = graph.actions[actions[k]];
-      const Pose3& start_pose = scene_.objects()[a.object].pose;
+    Timeline timeline(scene_);
+    GroundedStep step;
+    std::vector<int> placed;
+    bool ok = true;
+    for (int index : actions) {
+      const CmtgAction& a = graph.actions[index];
       bool done = false;
-      const auto placements = m_.sample_placements(a.object, a.region, obstacles, kPlacementCandidates, &avoid,
+      const auto placements = m_.sample_placements(a.object, a.region, obstacles, kPlacementCandidates, &v_fut,
                                                    4 * scene_.settings().placement_samples);
       for (const Pose3& p : placements) {
         if (deadline_.expired()) break;
-        Timeline attempt(scene_);
+        Timeline attempt = timeline;
         SweptVolume volume;
         GroundedAction g;
-        const bool ok = ground_action(a, p, obstacles, attempt, volume, g);
-        world_.set_object_pose(a.object, start_pose);
-        if (!ok) continue;
+        if (!ground_action(a, p, obstacles, attempt, volume, g)) {
+          world_.set_object_pose(a.object, scene_.objects()[a.object].pose);
+          continue;
+        }
+        timeline = attempt;
         volume.add(scene_.objects()[a.object].shape, p);
-        avoid.append(volume);
-        parts[k] = std::move(attempt);
-        grounded[k] = g;
-        volumes[k] = std::move(volume);
+        step.volume.append(volume);
+        step.actions.push_back(g);
+        placed.push_back(a.object);
         done = true;
         break;
       }
       if (!done) {
         spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[a.object].name, placements.size());
-        return std::nullopt;
+        ok = false;
+        break;
       }
     }
-    // The actions in their order, each from where the one before left off.
-    Timeline timeline(scene_);
-    GroundedStep step;
-    for (std::size_t k = 0; k < n; ++k) {
-      const double offset = timeline.now();
-      for (const auto& [robot, path] : parts[k].log()) timeline.append(robot, path);
-      GroundedAction g = grounded[k];
-      g.t_pick += offset, g.t_handover += offset, g.t_place += offset;
-      step.actions.push_back(g);
-      step.volume.append(volumes[k]);
-    }
+    for (int o : placed) world_.set_object_pose(o, scene_.objects()[o].pose);
+    if (!ok) return std::nullopt;
     step.motions = timeline.take();
     return step;
   }
