@@ -155,6 +155,27 @@ TEST(ParallelSearch, AsynchronousExpansionsAreTakenInAndTheAnytimeSearchEnds) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 300.0);
 }
 
+// The first round of the 4-arm Table 2 instance fails every grounding within seconds; the
+// search used to stop there ("every branch was tried") with most of its budget left. It now
+// searches again with new grounding seeds while time is left.
+TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
+  const auto scene = gtamp::Scene::load(kExamples + "generated/t2_r4.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
+  gtamp::SearchOptions options;
+  options.stop_at_first = true;
+  options.max_restarts = 0;
+  options.deadline = gtamp::Deadline::in(120);
+  const auto once = gtamp::search_plan(scene, table, options);
+  ASSERT_FALSE(once.found);
+  EXPECT_TRUE(once.exhausted);
+  options.max_restarts = 1000;
+  options.deadline = gtamp::Deadline::in(120);
+  const auto again = gtamp::search_plan(scene, table, options);
+  ASSERT_TRUE(again.found) << again.message;
+  EXPECT_GT(again.restarts, 0);
+  EXPECT_TRUE(gtamp::validate_plan(scene, again.plan).valid);
+}
+
 // Placements ignored the robots standing at home, where every step starts and ends: a box
 // placed in an early step was hit by a robot at home later, and all three complete
 // groundings of box-moving seed 1006 were rejected by the validator.

@@ -57,8 +57,9 @@ int moved_count(const GroundedSequence& s) { return static_cast<int>(objects_mov
 
 class Search {
  public:
-  Search(const Scene& scene, SearchBackend& backend, const SearchOptions& options)
-      : scene_(scene), backend_(backend), options_(options), start_(Clock::now()),
+  /// `round` > 0 grounds with other seeds (a restart); `start` is when the first round began.
+  Search(const Scene& scene, SearchBackend& backend, const SearchOptions& options, int round, Clock::time_point start)
+      : scene_(scene), backend_(backend), options_(options), start_(start), round_(round),
         job_deadline_(options.deadline.also_cancelled_by(stop_jobs_)) {}
   // Pending expansions end (their futures join) once their deadline is cancelled.
   ~Search() { stop_jobs_.cancel(); }
@@ -233,7 +234,9 @@ class Search {
       job.excluded = edges_[edge].excluded;
       job.skeleton = edges_[edge].skeleton;
       job.future = nodes_[path_nodes.back()].sequence;
-      job.seed = mix_seed(scene_.settings().seed, static_cast<std::uint64_t>(edge));
+      const std::uint64_t seed = round_ == 0 ? scene_.settings().seed
+                                             : mix_seed(scene_.settings().seed, 0x5245u + static_cast<std::uint64_t>(round_));
+      job.seed = mix_seed(seed, static_cast<std::uint64_t>(edge));
       in_flight_[edge] = {path_nodes, path_edges};
       dispatched_at_[edge] = Clock::now();
       backend_.start(edge, std::move(job), job_deadline_);
@@ -363,6 +366,7 @@ class Search {
   SearchBackend& backend_;
   SearchOptions options_;
   Clock::time_point start_;
+  int round_ = 0;
   CancelToken stop_jobs_;  ///< cancels the groundings still in flight when the search ends
   Deadline job_deadline_;
   std::map<int, InFlight> in_flight_;
@@ -384,7 +388,29 @@ SearchResult search_plan(const Scene& scene, const proto::PredicateTable& predic
 }
 
 SearchResult search_plan(const Scene& scene, SearchBackend& backend, const SearchOptions& options) {
-  return Search(scene, backend, options).run();
+  const auto start = Clock::now();
+  SearchResult result = Search(scene, backend, options, 0, start).run();
+  // Groundings sample placements and motions at random, so skeletons that all failed may
+  // ground with other samples: while time is left, search again with new seeds (the paper
+  // names running out of skeletons as its main cause of failure, Sec. 5.3). A root without
+  // skeletons is final.
+  for (int round = 1; round <= options.max_restarts && !result.found && result.exhausted &&
+                      result.stats.skeletons_generated > 0 && !options.deadline.expired();
+       ++round) {
+    SearchResult next = Search(scene, backend, options, round, start).run();
+    SearchStats& a = next.stats;
+    const SearchStats& b = result.stats;
+    a.iterations += b.iterations, a.skeletons_generated += b.skeletons_generated, a.groundings += b.groundings;
+    a.grounding_failures += b.grounding_failures, a.grounding_partial += b.grounding_partial;
+    a.grounding_complete += b.grounding_complete, a.plans_rejected_by_validator += b.plans_rejected_by_validator;
+    a.mip_seconds += b.mip_seconds, a.grounding_seconds += b.grounding_seconds;
+    a.validation_seconds += b.validation_seconds;
+    next.restarts = round;
+    result = std::move(next);
+  }
+  if (!result.found && result.restarts > 0)
+    result.message += "; " + std::to_string(result.restarts + 1) + " rounds with new grounding seeds (counts above: the last)";
+  return result;
 }
 
 }  // namespace gtamp

@@ -24,7 +24,8 @@ struct SearchResult {
   proto::Plan plan;      ///< the best validated plan (fewest time steps, then fewest moved)
   int time_steps = 0, moved_objects = 0;
   double seconds_to_first = 0, seconds_to_best = 0;
-  bool exhausted = false;  ///< every branch was tried
+  bool exhausted = false;  ///< every branch was tried (in the last round)
+  int restarts = 0;        ///< rounds run again with new grounding seeds after every branch failed
   SearchStats stats;
   std::string message;     ///< a summary of what was tried when nothing was found
 };
@@ -34,6 +35,9 @@ struct SearchOptions {
   bool stop_at_first = false;  ///< return the first validated plan
   /// Groundings run at once by the in-process search (threads); 1 is fully deterministic.
   int grounding_threads = 1;
+  /// When every branch failed and time is left, the search runs again with new grounding
+  /// seeds, at most this many times (0: report "exhausted" at once).
+  int max_restarts = 1000;
   /// Called for every improvement of the best plan and about once per iteration.
   std::function<void(const SearchResult& progress, bool improved)> progress;
 };
