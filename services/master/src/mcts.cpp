@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <future>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <memory>
 #include <set>
@@ -387,8 +388,44 @@ SearchResult search_plan(const Scene& scene, const proto::PredicateTable& predic
   return search_plan(scene, backend, options);
 }
 
-SearchResult search_plan(const Scene& scene, SearchBackend& backend, const SearchOptions& options) {
+namespace {
+
+/// Remembers the skeleton batches of a search for its restarts: a batch depends only on the
+/// objects to move and those excluded, not on the grounding seeds, so a restart need not
+/// solve its MIPs again (on 4-6 arms they were most of each round). A batch cut short by the
+/// deadline is not kept.
+class BatchCache final : public SearchBackend {
+ public:
+  explicit BatchCache(SearchBackend& inner) : inner_(inner) {}
+  SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
+                          const Deadline& deadline) override {
+    const auto key = std::make_pair(targets, excluded);
+    {
+      std::lock_guard lock(mutex_);
+      if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+    }
+    SkeletonBatch batch = inner_.skeletons(targets, excluded, deadline);
+    if (!deadline.expired()) {
+      std::lock_guard lock(mutex_);
+      cache_.emplace(key, batch);
+    }
+    return batch;
+  }
+  int capacity() const override { return inner_.capacity(); }
+  void start(int ticket, GroundingJob job, const Deadline& deadline) override { inner_.start(ticket, std::move(job), deadline); }
+  std::optional<GroundingDone> wait(const Deadline& deadline) override { return inner_.wait(deadline); }
+
+ private:
+  SearchBackend& inner_;
+  std::mutex mutex_;
+  std::map<std::pair<std::vector<int>, std::vector<int>>, SkeletonBatch> cache_;
+};
+
+}  // namespace
+
+SearchResult search_plan(const Scene& scene, SearchBackend& inner, const SearchOptions& options) {
   const auto start = Clock::now();
+  BatchCache backend(inner);
   SearchResult result = Search(scene, backend, options, 0, start).run();
   // Groundings sample placements and motions at random, so skeletons that all failed may
   // ground with other samples: while time is left, search again with new seeds (the paper
