@@ -99,6 +99,15 @@ TEST(FkReference, ForwardKinematicsMatches) {
   }
 }
 
+/// Whether `q` lies inside every bounded joint's limits.
+bool within_limits(const RobotModel& model, const Eigen::VectorXd& q) {
+  for (int i = 0; i < model.dof(); ++i) {
+    const auto& j = model.joints()[i];
+    if (j.is_bounded() && (q[i] < j.lower - 1e-9 || q[i] > j.upper + 1e-9)) return false;
+  }
+  return true;
+}
+
 TEST(FkReference, InverseKinematicsRoundTrip) {
   for (const auto& ref : load_reference()) {
     SCOPED_TRACE(ref.urdf);
@@ -107,11 +116,7 @@ TEST(FkReference, InverseKinematicsRoundTrip) {
     for (std::size_t c = 0; c < ref.cases.size(); ++c) {
       const Case& k = ref.cases[c];
       // Only configurations inside the limits are guaranteed to have a solution.
-      bool inside = true;
-      for (int i = 0; i < model->dof(); ++i) {
-        const Joint& j = model->joints()[i];
-        if (j.is_bounded() && (k.q[i] < j.lower - 1e-9 || k.q[i] > j.upper + 1e-9)) inside = false;
-      }
+      const bool inside = within_limits(*model, k.q);
       const Pose3 target = model->tool_pose(k.q);
       Rng rng(1000 + c);
       IkOptions options;
@@ -150,11 +155,7 @@ TEST(FkReference, SingleRandomRestartsConvergeOften) {
     int tried = 0, converged = 0;
     for (std::size_t c = 0; c < ref.cases.size(); ++c) {
       const Case& k = ref.cases[c];
-      bool inside = true;
-      for (int i = 0; i < model->dof(); ++i) {
-        const Joint& j = model->joints()[i];
-        if (j.is_bounded() && (k.q[i] < j.lower - 1e-9 || k.q[i] > j.upper + 1e-9)) inside = false;
-      }
+      const bool inside = within_limits(*model, k.q);
       if (!inside) continue;
       const Pose3 target = model->tool_pose(k.q);
       IkOptions options;
