@@ -63,6 +63,13 @@ void add_grasp(proto::GraspSet* set, const std::string& name, double x, double y
   t->add_rpy(roll), t->add_rpy(0.0), t->add_rpy(yaw);
 }
 
+proto::GraspSet* add_grasp_set(proto::Robot* robot, const std::string& object_class, int symmetric_about_z) {
+  auto* set = robot->add_grasp_sets();
+  set->set_object_class(object_class);
+  set->set_symmetric_about_z(symmetric_about_z);
+  return set;
+}
+
 // A Kinova Gen2 on the table with the recommended home and the grasps of examples/packaging.json.
 void add_kinova(proto::Problem& p, const std::string& name, const std::string& urdf_dir, double x, double y,
                 double yaw) {
@@ -77,13 +84,9 @@ void add_kinova(proto::Problem& p, const std::string& name, const std::string& u
   home["joint_4"] = 1.570796327;
   home["joint_5"] = 3.141592654;
   home["joint_6"] = 0.0;
-  auto* cube = r->add_grasp_sets();
-  cube->set_object_class("cube");
-  cube->set_symmetric_about_z(4);
+  auto* cube = add_grasp_set(r, "cube", 4);
   add_grasp(cube, "top", 0, 0, 0, 3.141592654, 0);
-  auto* bar = r->add_grasp_sets();
-  bar->set_object_class("bar");
-  bar->set_symmetric_about_z(2);
+  auto* bar = add_grasp_set(r, "bar", 2);
   add_grasp(bar, "end_a", -0.06, 0, 0, 3.141592654, 1.570796327);
   add_grasp(bar, "end_b", 0.06, 0, 0, 3.141592654, 1.570796327);
 }
@@ -486,9 +489,7 @@ void add_mobile(proto::Problem& p, const std::string& name, const std::string& u
   home["base_planar/y"] = y;
   home["base_planar/yaw"] = 0.0;
   home["lift"] = 0.33;
-  auto* box = r->add_grasp_sets();
-  box->set_object_class("box");
-  box->set_symmetric_about_z(4);
+  auto* box = add_grasp_set(r, "box", 4);
   add_grasp(box, "top", 0, 0, 0.1, 3.141592654, 0);
 }
 
