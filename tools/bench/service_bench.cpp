@@ -38,8 +38,15 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-/// Seconds to a validated first plan, or a negative number on failure.
-double run_library(const gtamp::Scene& scene, double timeout) {
+/// A library run: seconds to a validated first plan (negative on failure), and the part of
+/// them spent grounding (one grounding thread), which bounds what grounding workers can give.
+struct LibraryRun {
+  double seconds = -1;
+  double grounding_seconds = 0;
+  int groundings = 0;
+};
+
+LibraryRun run_library(const gtamp::Scene& scene, double timeout) {
   const auto t0 = Clock::now();
   const auto deadline = gtamp::Deadline::in(timeout);
   const auto table = gtamp::compute_predicates(scene, deadline, 2);
@@ -48,7 +55,11 @@ double run_library(const gtamp::Scene& scene, double timeout) {
   options.stop_at_first = true;
   const auto result = gtamp::search_plan(scene, table, options);
   const double t = since(t0);
-  return result.found && gtamp::validate_plan(scene, result.plan).valid ? t : -1;
+  LibraryRun run;
+  run.seconds = result.found && gtamp::validate_plan(scene, result.plan).valid ? t : -1;
+  run.grounding_seconds = result.stats.grounding_seconds;
+  run.groundings = result.stats.groundings;
+  return run;
 }
 
 double run_service(svc::Client& client, const gtamp::Scene& scene, const gtamp::proto::Problem& problem,
@@ -126,9 +137,16 @@ int main(int argc, char** argv) {
       grounders = int_list(argv[++a]);
     } else if (arg == "--throughput" && a + 1 < argc) {
       throughput = int_list(argv[++a]);
+    } else if (!arg.empty() && arg[0] == '-') {
+      std::fprintf(stderr, "usage: service_bench [--seeds 10] [--timeout 120] [--grounders 1,2,4] [--throughput 1,2,4] problem.json...\n");
+      return arg == "--help" || arg == "-h" ? 0 : 2;
     } else {
       files.push_back(arg);
     }
+  }
+  if (files.empty()) {
+    std::fprintf(stderr, "service_bench: no problem file given (--help for usage)\n");
+    return 2;
   }
   svc::DdsConfig config = svc::config_from_environment();
   // The clusters of the latency table: N grounders beside 2 predicate workers and 1 solver
@@ -159,6 +177,10 @@ int main(int argc, char** argv) {
   header.push_back("DDS(1 grounding) / library");
   for (std::size_t k = 0; k < setups.size(); ++k)
     if (k != base_of(k)) header.push_back(setups[k].label + " vs " + setups[base_of(k)].label);
+  // Amdahl: with grounding a fraction g of the time, 2 grounding workers give at most 1/(1-g/2).
+  header.push_back("groundings to first plan");
+  header.push_back("grounding share");
+  header.push_back("bound for 2 grounding");
   header.push_back("failures");
   std::printf("|");
   for (const auto& h : header) std::printf(" %s |", h.c_str());
@@ -169,13 +191,14 @@ int main(int argc, char** argv) {
     gtamp::proto::Problem problem;
     gtamp::read_json_file(file, problem);
     const std::string dir = file.find('/') == std::string::npos ? "." : file.substr(0, file.find_last_of('/'));
-    std::vector<double> lib, overhead;
+    std::vector<double> lib, overhead, groundings, share, bound;
     std::vector<std::vector<double>> times(setups.size()), ratios(setups.size());
     int failures = 0;
     for (int s = 0; s < seeds; ++s) {
       problem.mutable_settings()->set_seed(1000 + s);
       const auto scene = gtamp::Scene::from_proto(problem, file, dir);
-      const double tl = run_library(scene, timeout);
+      const LibraryRun library = run_library(scene, timeout);
+      const double tl = library.seconds;
       std::vector<double> td;
       for (auto& st : setups) td.push_back(run_service(*st.client, scene, problem, dir, timeout));
       std::fprintf(stderr, "%s seed %d: library %.2f s", file.c_str(), 1000 + s, tl);
@@ -186,6 +209,9 @@ int main(int argc, char** argv) {
         continue;
       }
       lib.push_back(tl);
+      groundings.push_back(library.groundings);
+      share.push_back(std::min(1.0, library.grounding_seconds / tl));
+      bound.push_back(1.0 / (1.0 - share.back() / 2.0));
       if (!grounders.empty()) overhead.push_back(td[0] / tl);
       for (std::size_t k = 0; k < setups.size(); ++k) {
         times[k].push_back(td[k]);
@@ -197,9 +223,11 @@ int main(int argc, char** argv) {
     std::printf("%.3f | ", median(overhead));
     for (std::size_t k = 0; k < setups.size(); ++k)
       if (k != base_of(k)) std::printf("%.2fx | ", median(ratios[k]));
-    std::printf("%d |\n", failures);
+    std::printf("%.0f | %.2f | %.2fx | %d |\n", median(groundings), median(share), median(bound), failures);
   }
-  std::printf("\nratios are medians of per-seed ratios; a seed counts only when every configuration found a validated plan\n");
+  std::printf("\nratios are medians of per-seed ratios; a seed counts only when every configuration found a validated plan;\n"
+              "grounding share: the library run's grounding time over its total; bound: 1/(1 - share/2), the most 2\n"
+              "grounding workers can give when every grounding could run in parallel (Amdahl)\n");
   setups.clear();
   if (throughput.empty()) return 0;
   std::printf("\n| problem | problems at once | ");
