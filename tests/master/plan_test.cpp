@@ -7,6 +7,10 @@
 
 #include <algorithm>
 
+#include <condition_variable>
+#include <mutex>
+
+#include "gtamp/master/backend.hpp"
 #include "gtamp/master/mcts.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/validator/validator.hpp"
@@ -153,6 +157,74 @@ TEST(ParallelSearch, AsynchronousExpansionsAreTakenInAndTheAnytimeSearchEnds) {
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
   EXPECT_GT(result.stats.grounding_partial, 0);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 300.0);
+}
+
+/// A local backend (2 grounding threads) that records the skeleton requests and holds a
+/// request for a whole batch until a grounding has started.
+class HoldingBackend final : public gtamp::SearchBackend {
+ public:
+  HoldingBackend(const gtamp::Scene& scene, const gtamp::proto::PredicateTable& table) : inner_(scene, table, 2) {}
+  gtamp::SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
+                                 const gtamp::Deadline& deadline, int limit) override {
+    bool started = false;
+    if (limit == 0) {
+      std::unique_lock lock(mutex_);
+      started = changed_.wait_for(lock, std::chrono::seconds(30), [&] { return starts_ > 0; });
+    }
+    auto batch = inner_.skeletons(targets, excluded, deadline, limit);
+    std::lock_guard lock(mutex_);
+    requests.push_back({limit, static_cast<int>(batch.skeletons.size()), started});
+    return batch;
+  }
+  int capacity() const override { return inner_.capacity(); }
+  void start(int ticket, gtamp::GroundingJob job, const gtamp::Deadline& deadline) override {
+    {
+      std::lock_guard lock(mutex_);
+      ++starts_;
+    }
+    changed_.notify_all();
+    inner_.start(ticket, std::move(job), deadline);
+  }
+  std::optional<gtamp::GroundingDone> wait(const gtamp::Deadline& deadline) override { return inner_.wait(deadline); }
+
+  struct Request {
+    int limit, returned;
+    bool after_a_grounding_started;
+  };
+  std::vector<Request> requests;
+
+ private:
+  gtamp::LocalBackend inner_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  int starts_ = 0;
+};
+
+// With groundings to spare, the root's first skeleton is asked for alone and grounded while
+// the solver finds the rest of the batch (on box moving one MIP solve takes 0.3 s, a batch
+// of 5 1.1 s); the rest must still come and be searched.
+TEST(ParallelSearch, TheFirstSkeletonIsGroundedWhileTheRestOfTheBatchIsSolved) {
+  const auto scene = gtamp::Scene::load(kExamples + "packaging.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
+  HoldingBackend backend(scene, table);
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(120);
+  const auto result = gtamp::search_plan(scene, backend, options);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+  ASSERT_GE(backend.requests.size(), 2u);
+  EXPECT_EQ(backend.requests[0].limit, 1);
+  EXPECT_EQ(backend.requests[0].returned, 1);
+  int firsts = 0, rests = 0;
+  for (const auto& r : backend.requests) {
+    if (r.limit == 1 && r.returned > 0) ++firsts;
+    if (r.limit == 0) {
+      ++rests;
+      EXPECT_TRUE(r.after_a_grounding_started);
+    }
+  }
+  EXPECT_EQ(firsts, rests);  // every first skeleton was followed by the rest of its batch
+  EXPECT_GT(result.stats.skeletons_generated, 1);
 }
 
 // The first round of the 4-arm Table 2 instance fails every grounding within seconds; the

@@ -7,13 +7,13 @@ namespace gtamp {
 
 SkeletonBatch solve_skeleton_batch(const Scene& scene, const proto::PredicateTable& predicates,
                                    const std::vector<int>& targets, const std::vector<int>& excluded,
-                                   const Deadline& deadline) {
+                                   const Deadline& deadline, int limit) {
   SkeletonBatch batch;
   batch.graph = std::make_shared<const Cmtg>(build_cmtg(scene, predicates, targets, excluded));
   batch.excluded = excluded;
   SkeletonOptions options;
   options.max_time_steps = scene.settings().max_time_steps;
-  options.max_skeletons = scene.settings().max_skeletons;
+  options.max_skeletons = limit > 0 ? std::min(limit, scene.settings().max_skeletons) : scene.settings().max_skeletons;
   options.deadline = deadline;
   batch.skeletons = solve_skeletons(*batch.graph, options);
   return batch;
@@ -35,8 +35,8 @@ LocalBackend::~LocalBackend() {
 }
 
 SkeletonBatch LocalBackend::skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
-                                      const Deadline& deadline) {
-  return solve_skeleton_batch(scene_, predicates_, targets, excluded, deadline);
+                                      const Deadline& deadline, int limit) {
+  return solve_skeleton_batch(scene_, predicates_, targets, excluded, deadline, limit);
 }
 
 void LocalBackend::start(int ticket, GroundingJob job, const Deadline& deadline) {

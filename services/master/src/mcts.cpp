@@ -1,5 +1,6 @@
 #include "gtamp/master/mcts.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -43,14 +44,18 @@ struct Node {
   int visits = 0;
   bool terminal = false;
   bool expanding = false;  ///< its skeleton MIP is running (asynchronous expansion)
+  bool extending = false;  ///< its first skeleton came alone; the rest of its batch is coming
 };
 
 /// A node whose skeletons are being computed while the search goes on with other edges;
 /// the edge that led to it gets its reward (backpropagated along `path`) when they come.
+/// With `edge` < 0 it is an extension: the rest of a batch whose first skeleton is in.
 struct Expansion {
   int node = -1, edge = -1;
   InFlight path;
   Clock::time_point started;
+  std::vector<int> objects;  ///< what the node's skeletons move
+  bool first_only = false;   ///< asked for one skeleton; the rest follows as an extension
   std::future<SkeletonBatch> batch;
 };
 
@@ -117,17 +122,33 @@ class Search {
   std::pair<int, int> expand(int node, const std::vector<int>& objects) {
     const auto t0 = Clock::now();
     const GroundedSequence& s = *nodes_[node].sequence;
-    const SkeletonBatch batch = backend_.skeletons(objects, objects_moved(s), options_.deadline);
+    const bool first_only = first_skeleton_first();
+    const SkeletonBatch batch = backend_.skeletons(objects, objects_moved(s), options_.deadline, first_only ? 1 : 0);
     result_.stats.mip_seconds += since(t0);
-    return attach(node, batch);
+    const auto best = attach(node, batch);
+    if (first_only && !batch.skeletons.empty()) start_expansion(node, -1, {}, objects, false);
+    return best;
   }
+
+  /// With groundings to spare, a node's first skeleton is asked for alone (one MIP solve,
+  /// e.g. 0.3 s instead of 1.1 s for a batch of 5 on box moving) and goes to a grounding
+  /// worker while the solver finds the rest of the batch. With one grounding at a time the
+  /// whole batch comes at once, so that search stays deterministic.
+  bool first_skeleton_first() const { return backend_.capacity() > 1 && scene_.settings().max_skeletons > 1; }
 
   /// Starts the expansion of a partially grounded `node` on another thread.
   void expand_async(int node, int edge, InFlight path, const std::vector<int>& objects) {
     nodes_[node].expanding = true;
-    Expansion x{node, edge, std::move(path), Clock::now(), {}};
-    x.batch = std::async(std::launch::async, [this, objects, excluded = objects_moved(*nodes_[node].sequence)] {
-      return backend_.skeletons(objects, excluded, job_deadline_);
+    start_expansion(node, edge, std::move(path), objects, first_skeleton_first());
+  }
+
+  /// Asks for `node`'s skeletons on another thread: its first one (`first_only`), its whole
+  /// batch, or (`edge` < 0) the rest of a batch whose first skeleton is attached.
+  void start_expansion(int node, int edge, InFlight path, const std::vector<int>& objects, bool first_only) {
+    if (edge < 0) nodes_[node].extending = true;
+    Expansion x{node, edge, std::move(path), Clock::now(), objects, first_only, {}};
+    x.batch = std::async(std::launch::async, [this, objects, first_only, excluded = objects_moved(*nodes_[node].sequence)] {
+      return backend_.skeletons(objects, excluded, job_deadline_, first_only ? 1 : 0);
     });
     expansions_.push_back(std::move(x));
   }
@@ -144,21 +165,29 @@ class Search {
       it = expansions_.erase(it);
       const SkeletonBatch batch = x.batch.get();  // rethrows a transport failure
       result_.stats.mip_seconds += since(x.started);
-      nodes_[x.node].expanding = false;
       const auto [steps, moved] = attach(x.node, batch);
+      if (x.edge < 0) {  // the rest of a batch: more edges, no reward
+        nodes_[x.node].extending = false;
+        continue;
+      }
+      nodes_[x.node].expanding = false;
       const double reward = partial_reward(x.node, x.edge, steps, moved);
       for (int e : x.path.path_edges) edges_[e].value += reward;
+      if (x.first_only && !batch.skeletons.empty()) start_expansion(x.node, -1, {}, x.objects, false);
     }
   }
 
-  /// Adds the edges of `batch` under `node`; returns the minimal skeleton's (time steps,
-  /// moved objects), or (0, 0) for none.
+  /// Adds the edges of `batch` under `node` (but for skeletons it already has); returns the
+  /// minimal skeleton's (time steps, moved objects), or (0, 0) for none.
   std::pair<int, int> attach(int node, const SkeletonBatch& batch) {
     const auto& graph = batch.graph;
     const auto& skeletons = batch.skeletons;
-    result_.stats.skeletons_generated += static_cast<int>(skeletons.size());
     std::pair<int, int> best{0, 0};
     for (const auto& sk : skeletons) {
+      if (std::any_of(nodes_[node].edges.begin(), nodes_[node].edges.end(),
+                      [&](int e) { return edges_[e].skeleton.steps == sk.steps; }))
+        continue;  // the CMTG of a node is built the same way every time: same action ids
+      ++result_.stats.skeletons_generated;
       Edge e;
       e.graph = graph;
       e.excluded = batch.excluded;
@@ -168,7 +197,7 @@ class Search {
       nodes_[node].edges.push_back(static_cast<int>(edges_.size()) - 1);
       if (best.first == 0 || sk.time_steps() < best.first) best = {sk.time_steps(), sk.moved_objects()};
     }
-    if (node == 0 && !skeletons.empty()) root_bound_ = best;
+    if (node == 0 && best.first > 0 && (root_bound_.first == 0 || best < root_bound_)) root_bound_ = best;
     return best;
   }
 
@@ -191,7 +220,7 @@ class Search {
       any_open = true;
       if (selectable(c)) return true;
     }
-    return !any_open;
+    return !any_open && !nodes_[e.child].extending;
   }
 
   /// Selection down to an unevaluated edge, which is sent to the backend with a virtual
@@ -211,6 +240,7 @@ class Search {
           any_open = true;
           if (selectable(e) && ucb(d, edges_[e]) > best_value) best_value = ucb(d, edges_[e]), best = e;
         }
+        if (!any_open && d.extending) return Pick::kBusy;  // more skeletons are coming
         if (!any_open) {  // everything below is spent: close the edge that led here
           d.terminal = true;
           if (path_edges.empty()) return Pick::kSpent;
@@ -344,7 +374,8 @@ class Search {
   /// No plan can have fewer time steps than the root's shortest skeleton, nor fewer moved
   /// objects at that length.
   bool best_is_optimal() const {
-    return result_.found && result_.time_steps == root_bound_.first && result_.moved_objects <= root_bound_.second;
+    return result_.found && !nodes_[0].extending && result_.time_steps == root_bound_.first &&
+           result_.moved_objects <= root_bound_.second;
   }
 
   SearchResult finish() {
@@ -398,16 +429,23 @@ class BatchCache final : public SearchBackend {
  public:
   explicit BatchCache(SearchBackend& inner) : inner_(inner) {}
   SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
-                          const Deadline& deadline) override {
+                          const Deadline& deadline, int limit) override {
     const auto key = std::make_pair(targets, excluded);
     {
       std::lock_guard lock(mutex_);
-      if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+      // A kept batch answers any request for no more skeletons than it was asked for.
+      if (auto it = cache_.find(key); it != cache_.end() && covers(it->second.limit, limit)) {
+        SkeletonBatch batch = it->second.batch;
+        if (limit > 0 && static_cast<int>(batch.skeletons.size()) > limit) batch.skeletons.resize(limit);
+        return batch;
+      }
     }
-    SkeletonBatch batch = inner_.skeletons(targets, excluded, deadline);
+    SkeletonBatch batch = inner_.skeletons(targets, excluded, deadline, limit);
     if (!deadline.expired()) {
       std::lock_guard lock(mutex_);
-      cache_.emplace(key, batch);
+      auto it = cache_.find(key);
+      if (it == cache_.end()) cache_.emplace(key, Kept{batch, limit});
+      else if (covers(limit, it->second.limit)) it->second = Kept{batch, limit};
     }
     return batch;
   }
@@ -416,9 +454,16 @@ class BatchCache final : public SearchBackend {
   std::optional<GroundingDone> wait(const Deadline& deadline) override { return inner_.wait(deadline); }
 
  private:
+  struct Kept {
+    SkeletonBatch batch;
+    int limit;  ///< what it was asked for (0: a whole batch)
+  };
+  /// A batch asked for with limit `kept` holds the answer for limit `asked`.
+  static bool covers(int kept, int asked) { return kept == 0 || (asked > 0 && asked <= kept); }
+
   SearchBackend& inner_;
   std::mutex mutex_;
-  std::map<std::pair<std::vector<int>, std::vector<int>>, SkeletonBatch> cache_;
+  std::map<std::pair<std::vector<int>, std::vector<int>>, Kept> cache_;
 };
 
 }  // namespace

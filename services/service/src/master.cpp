@@ -296,11 +296,12 @@ class DdsBackend final : public SearchBackend {
   }
 
   SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
-                          const Deadline& deadline) override {
+                          const Deadline& deadline, int limit) override {
     proto::SkeletonJob job;
     job.mutable_targets()->Add(targets.begin(), targets.end());
     job.mutable_excluded()->Add(excluded.begin(), excluded.end());
     job.set_budget_s(deadline.remaining());
+    job.set_limit(limit);
     auto wait = std::make_shared<JobWait>();
     const std::string id = dispatcher_.add("skeletons", problem_, job.SerializeAsString(), wait->callback());
     SkeletonBatch batch;

@@ -255,7 +255,7 @@ Envelope Worker::run_job(const Envelope& job, const Deadline& cancel_only) {
       if (!sj.ParseFromString(payload(job))) throw InputError("job", "payload", "a skeletons job that does not parse");
       const Deadline d = sj.budget_s() > 0 ? Deadline::in(sj.budget_s(), cancel_only.token()) : cancel_only;
       const SkeletonBatch batch = solve_skeleton_batch(scene, entry->predicates, {sj.targets().begin(), sj.targets().end()},
-                                                       {sj.excluded().begin(), sj.excluded().end()}, d);
+                                                       {sj.excluded().begin(), sj.excluded().end()}, d, sj.limit());
       proto::SkeletonReply reply;
       for (const auto& s : batch.skeletons) *reply.add_skeletons() = skeleton_to_proto(s);
       out = reply.SerializeAsString();

@@ -47,9 +47,10 @@ struct GroundingDone {
 class SearchBackend {
  public:
   virtual ~SearchBackend() = default;
-  /// Builds the CMTG and solves the skeleton MIP (blocking). Throws on a transport failure.
+  /// Builds the CMTG and solves the skeleton MIP (blocking) for at most `limit` skeletons
+  /// (0: the scene's `max_skeletons`). Throws on a transport failure.
   virtual SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
-                                  const Deadline& deadline) = 0;
+                                  const Deadline& deadline, int limit) = 0;
   /// Groundings the search should keep in flight at once.
   virtual int capacity() const = 0;
   /// Starts grounding `job` and returns at once; its result comes from `wait` with `ticket`.
@@ -68,7 +69,7 @@ class LocalBackend final : public SearchBackend {
   LocalBackend& operator=(const LocalBackend&) = delete;
 
   SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
-                          const Deadline& deadline) override;
+                          const Deadline& deadline, int limit) override;
   int capacity() const override { return threads_; }
   void start(int ticket, GroundingJob job, const Deadline& deadline) override;
   std::optional<GroundingDone> wait(const Deadline& deadline) override;
@@ -93,10 +94,11 @@ class LocalBackend final : public SearchBackend {
   std::vector<std::thread> workers_;
 };
 
-/// Builds the CMTG and solves its skeleton MIP with the scene's settings (what both the
-/// local backend and the solver service run).
+/// Builds the CMTG and solves its skeleton MIP with the scene's settings, for at most
+/// `limit` skeletons (0: `max_skeletons`); what both the local backend and the solver
+/// service run.
 SkeletonBatch solve_skeleton_batch(const Scene& scene, const proto::PredicateTable& predicates,
                                    const std::vector<int>& targets, const std::vector<int>& excluded,
-                                   const Deadline& deadline);
+                                   const Deadline& deadline, int limit = 0);
 
 }  // namespace gtamp
