@@ -7,6 +7,8 @@
 // of a problem submitted at once to a cluster of N workers of each kind, wall time until
 // every plan is back, as a ratio to N = 1.
 //   service_bench [--seeds 10] [--timeout 120] [--grounders 1,2,4] [--throughput 1,2,4] problem.json...
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -79,10 +81,18 @@ double run_service(svc::Client& client, const gtamp::Scene& scene, const gtamp::
   return gtamp::validate_plan(scene, report.plan()).valid ? t : -1;
 }
 
+/// CPU seconds (user + system) this process has used so far: the embedded cluster's threads.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 /// Wall seconds until every seed of `problem` submitted at once has a validated plan from a
-/// fresh cluster of `workers` workers of each kind; negative when one fails.
+/// fresh cluster of `workers` workers of each kind; negative when one fails. `cpu` gets the
+/// CPU seconds the run used.
 double run_throughput(svc::DdsConfig config, int workers, const gtamp::proto::Problem& problem, const std::string& file,
-                      const std::string& dir, int seeds, double timeout) {
+                      const std::string& dir, int seeds, double timeout, double& cpu) {
   config.cluster = "bench-" + svc::random_id();
   svc::EmbeddedCluster cluster(config, workers, workers, workers);
   svc::Client client(cluster.participant());
@@ -93,6 +103,7 @@ double run_throughput(svc::DdsConfig config, int workers, const gtamp::proto::Pr
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   std::vector<std::pair<std::string, gtamp::Scene>> runs;
   const auto t0 = Clock::now();
+  const double cpu0 = cpu_seconds();
   for (int s = 0; s < seeds; ++s) {
     gtamp::proto::SubmitRequest request;
     *request.mutable_problem() = problem;
@@ -109,6 +120,7 @@ double run_throughput(svc::DdsConfig config, int workers, const gtamp::proto::Pr
     if (reply && reply->kind() == "plan") report.ParseFromString(svc::payload(*reply));
     ok = ok && reply && reply->kind() == "plan" && gtamp::validate_plan(scene, report.plan()).valid;
   }
+  cpu = cpu_seconds() - cpu0;
   return ok ? since(t0) : -1;
 }
 
@@ -234,16 +246,19 @@ int main(int argc, char** argv) {
   for (int n : throughput) std::printf("%d worker%s of each kind: wall s | ", n, n > 1 ? "s" : "");
   for (int n : throughput)
     if (n != throughput.front()) std::printf("speed-up %d vs %d | ", n, throughput.front());
+  // A run cannot end before its CPU work is spread over the machine's cores.
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  std::printf("CPU s with %d | bound on any speed-up (%u cores) |", throughput.front(), cores);
   std::printf("\n|---|---|");
-  for (std::size_t i = 0; i + 1 < 2 * throughput.size(); ++i) std::printf("---|");
+  for (std::size_t i = 0; i + 1 < 2 * throughput.size() + 2; ++i) std::printf("---|");
   std::printf("\n");
   for (const auto& file : files) {
     gtamp::proto::Problem problem;
     gtamp::read_json_file(file, problem);
     const std::string dir = file.find('/') == std::string::npos ? "." : file.substr(0, file.find_last_of('/'));
-    std::map<int, double> wall;
+    std::map<int, double> wall, cpu;
     for (int n : throughput) {
-      wall[n] = run_throughput(config, n, problem, file, dir, seeds, timeout);
+      wall[n] = run_throughput(config, n, problem, file, dir, seeds, timeout, cpu[n]);
       std::fprintf(stderr, "%s: %d seeds at once on %d workers of each kind: %.2f s\n", file.c_str(), seeds, n, wall[n]);
     }
     std::printf("| %s | %d | ", problem.name().c_str(), seeds);
@@ -253,7 +268,8 @@ int main(int argc, char** argv) {
         if (wall[n] > 0 && wall[throughput.front()] > 0) std::printf("%.2fx | ", wall[throughput.front()] / wall[n]);
         else std::printf("- | ");
       }
-    std::printf("\n");
+    const double first = wall[throughput.front()];
+    std::printf("%.1f | %.2fx |\n", cpu[throughput.front()], first > 0 ? first / (cpu[throughput.front()] / cores) : 0.0);
   }
   return 0;
 }
