@@ -423,3 +423,155 @@ TEST(NavigationSimulation, OneRobotAtATimeWaitsAtAHoldingWaypoint) {
   ASSERT_TRUE(r.found) << r.message;
   EXPECT_TRUE(nav::validate_navigation_plan(p, r.plan).valid);
 }
+
+namespace {
+// Time interval over which a trajectory is inside the band lo <= x <= hi (a passage across
+// x), from the first to the last point there; {inf, -inf} when never.
+std::pair<double, double> inside_x(const gtamp::proto::NavTrajectory& tr, double lo, double hi) {
+  std::pair<double, double> iv{1e300, -1e300};
+  for (const auto& q : tr.points())
+    if (q.x() >= lo && q.x() <= hi) iv.first = std::min(iv.first, q.t()), iv.second = std::max(iv.second, q.t());
+  return iv;
+}
+
+int laned_regions(const gtamp::proto::NavigationPlan& plan) {
+  int n = 0;
+  for (const auto& reg : plan.regions()) n += reg.lanes_size() >= 2;
+  return n;
+}
+}  // namespace
+
+TEST(NavigationLanes, WidePassageRobotsCrossAtOverlappingTimes) {
+  // Scenario IV: a 2 m passage (x in [-0.5, 0.5]). The robots swap rooms head-on; the wide
+  // conflict region gets two lanes, so both are in the passage at once (one token per lane),
+  // and the plan still validates (pairwise separation of the timed trajectories).
+  const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario4_wide_passage.yaml", 1);
+  const auto r = plan(p, 1);
+  ASSERT_TRUE(r.found) << r.message;
+  const auto v = nav::validate_navigation_plan(p, r.plan);
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
+  EXPECT_EQ(laned_regions(r.plan), 1);
+  const auto a = inside_x(r.plan.trajectories(0), -0.5, 0.5), b = inside_x(r.plan.trajectories(1), -0.5, 0.5);
+  ASSERT_LT(a.first, a.second);
+  ASSERT_LT(b.first, b.second);
+  EXPECT_TRUE(a.first < b.second && b.first < a.second)
+      << "crossings [" << a.first << ", " << a.second << "] and [" << b.first << ", " << b.second << "] do not overlap";
+  // Without lanes (one token per region) the same seed serialises the crossings and is slower;
+  // so is scenario II (the 1 m passage).
+  nav::NavigationOptions o;
+  o.max_lanes = 0;
+  const auto mutex = nav::plan_navigation(p, o);
+  ASSERT_TRUE(mutex.found) << mutex.message;
+  EXPECT_EQ(laned_regions(mutex.plan), 0);
+  const auto ma = inside_x(mutex.plan.trajectories(0), -0.5, 0.5), mb = inside_x(mutex.plan.trajectories(1), -0.5, 0.5);
+  EXPECT_FALSE(ma.first < mb.second && mb.first < ma.second);
+  EXPECT_LT(r.plan.makespan(), mutex.plan.makespan() - 1.0);
+  const auto p2 = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario2_short_costly.yaml", 1);
+  const auto r2 = plan(p2, 1);
+  ASSERT_TRUE(r2.found) << r2.message;
+  EXPECT_LT(r.plan.makespan(), r2.plan.makespan() - 1.0);
+  // The PDDL problem has one semaphore per lane, each with its gates, and the planner's
+  // listing imports back into a valid plan.
+  const auto prob = nav::pddl_problem(p, r.plan.abstraction());
+  EXPECT_NE(prob.find("the lanes of collision region 0 (capacity 2)"), std::string::npos) << prob;
+  for (const auto& reg : r.plan.regions())
+    for (const auto& lane : reg.lanes()) {
+      const std::string c = " c" + std::to_string(lane.token()) + ")";
+      int gates = 0;
+      for (std::size_t at = prob.find("(gate_of "); at != std::string::npos; at = prob.find("(gate_of ", at + 1))
+        gates += prob.compare(prob.find(')', at) - c.size() + 1, c.size(), c) == 0;
+      EXPECT_EQ(gates, 2) << "lane token " << lane.token();
+    }
+  const auto imported = nav::import_optic_plan(p, r.plan, r.plan.listing(), "listing");
+  EXPECT_TRUE(nav::validate_navigation_plan(p, imported, 5e-3).valid);
+}
+
+TEST(NavigationLanes, OffCentreWiderPassageOnAGeneratedMap) {
+  // Another map: a 2.4 m wide, 1.5 m long passage off the map's centre line (y in [0.2, 2.6]).
+  // The robots start level with it and must cross to goals low in the other room (their
+  // unskilled work costs 50 s), so their shortest paths meet head-on along its lower wall.
+  const std::string map = "robots:\n  robot:\n" + robot("left", -4.0, 1.4, "bolt, weld", 5, 50) +
+                          robot("right", 4.0, 1.4, "weld, bolt", 5, 50) + "goals:\n  goal:\n" + goal("gr", 4.0, -1.5, "bolt") +
+                          goal("gl", -4.0, -1.5, "weld") +
+                          "environment:\n  num_of_samples: 500\n  bounds: -5, -3, 5, 3\n  obstacles:\n"
+                          "    low:\n      corners: [[-0.75, -3], [-0.75, 0.2], [0.75, 0.2], [0.75, -3]]\n"
+                          "    high:\n      corners: [[-0.75, 2.6], [-0.75, 3], [0.75, 3], [0.75, 2.6]]\n";
+  const auto p = nav::parse_map_yaml(map, "offcentre.yaml", 1);
+  int laned = 0, overlapping = 0, faster = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto r = plan(p, seed);
+    ASSERT_TRUE(r.found) << "seed " << seed << ": " << r.message;
+    const auto v = nav::validate_navigation_plan(p, r.plan);
+    EXPECT_TRUE(v.valid) << "seed " << seed << ": " << (v.violations.empty() ? "" : v.violations[0]);
+    nav::NavigationOptions o;
+    o.seed = seed;
+    o.max_lanes = 0;
+    const auto mutex = nav::plan_navigation(p, o);
+    ASSERT_TRUE(mutex.found) << mutex.message;
+    EXPECT_LE(r.plan.makespan(), mutex.plan.makespan() + 1e-9) << "seed " << seed;  // the better of both runs
+    laned += laned_regions(r.plan) > 0;
+    const auto a = inside_x(r.plan.trajectories(0), -0.75, 0.75), b = inside_x(r.plan.trajectories(1), -0.75, 0.75);
+    overlapping += a.first < b.second && b.first < a.second;
+    faster += r.plan.makespan() < mutex.plan.makespan() - 1.0;
+  }
+  EXPECT_GE(laned, 2);
+  EXPECT_GE(overlapping, 2);
+  EXPECT_GE(faster, 2);
+}
+
+TEST(NavigationLanes, ConflictOnLanesFallsBackToOneToken) {
+  // A laned region hit by a conflict goes back to its samples before the lanes, as one token,
+  // and the lane nodes leave the roadmap.
+  namespace d = nav::detail;
+  const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario4_wide_passage.yaml", 1);
+  nav::NavigationOptions o;
+  d::Setup s = d::make_setup(p, o);
+  ASSERT_TRUE(d::build_roadmap(s, o));
+  d::Motion first;
+  {  // iteration 1 (no regions): the head-on conflict in the passage
+    const d::Abstraction a0 = d::finish_abstraction(s, d::build_abstraction(s, {}));
+    const d::Simulator sim{s, a0, false};
+    first = d::build_motion(sim, d::solve_tasks(sim, o.task_node_limit, o.deadline));
+  }
+  const auto conflicts = d::detect_conflicts(p, first.plan, o.safety_margin);
+  ASSERT_EQ(conflicts.size(), 1u);
+  d::RegionNodes cand = d::conflict_region(s, first.plan, conflicts[0]);
+  EXPECT_FALSE(cand.narrow);
+  const std::size_t before = s.roadmap.nodes.size();
+  const auto base = cand.nodes;
+  ASSERT_TRUE(d::add_lanes(s, {}, first.plan, conflicts[0], 2, cand));
+  ASSERT_EQ(cand.lanes.size(), 2u);
+  EXPECT_GT(s.roadmap.nodes.size(), before);
+  EXPECT_EQ(cand.base, base);
+  // Lanes are parallel and at least 2 r + 0.1 m apart (segment distance of every lane edge pair).
+  double closest = 1e300;
+  for (std::size_t i = 0; i + 1 < cand.lanes[0].size(); ++i)
+    for (std::size_t j = 0; j + 1 < cand.lanes[1].size(); ++j)
+      closest = std::min(closest, d::segment_segment_distance(s.roadmap.nodes[cand.lanes[0][i]], s.roadmap.nodes[cand.lanes[0][i + 1]],
+                                                               s.roadmap.nodes[cand.lanes[1][j]], s.roadmap.nodes[cand.lanes[1][j + 1]]));
+  EXPECT_GE(closest, 2 * s.radius + 0.1 - 1e-9);
+  // The abstraction: two tokens of one region, the other samples closed, two gates per lane.
+  std::vector<d::RegionNodes> regions{cand};
+  const d::Abstraction a = d::finish_abstraction(s, d::build_abstraction(s, regions));
+  EXPECT_EQ(a.num_regions, 2);
+  EXPECT_EQ(a.token_region, (std::vector<int>{0, 0}));
+  int closed = 0;
+  for (int v : cand.nodes) closed += a.node_region[v] == d::kClosedNode;
+  EXPECT_EQ(closed, static_cast<int>(cand.nodes.size() - cand.lanes[0].size() - cand.lanes[1].size()));
+  for (int t = 0; t < 2; ++t) {
+    int gates = 0;
+    for (const auto& g : a.gates) gates += g.region == t;
+    EXPECT_EQ(gates, 2);
+  }
+  // A new candidate touching it merges into one token (unify) over the old samples.
+  d::RegionNodes touch;
+  touch.nodes = {cand.lanes[0][1]};
+  std::vector<int> retired;
+  d::unify(regions, touch, &retired);
+  ASSERT_EQ(regions.size(), 1u);
+  EXPECT_TRUE(regions[0].lanes.empty());
+  EXPECT_EQ(regions[0].nodes, base);
+  EXPECT_EQ(retired.size(), cand.lanes[0].size() + cand.lanes[1].size());
+  d::retire_nodes(s, retired);
+  for (int v : retired) EXPECT_TRUE(s.roadmap.adj[v].empty());
+}

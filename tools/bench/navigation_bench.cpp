@@ -1,6 +1,6 @@
 // CBTAMP benchmark: per map, success over N seeds (validated plans only), median runtime and
 // its split, makespan and sum of costs. Not a timed test: run it by hand.
-//   navigation_bench [--seeds N] [--budget S] [--nodes N] [--per-seed] MAP.yaml|problem.json ...
+//   navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--per-seed] MAP.yaml|problem.json ...
 // --per-seed also prints one line per run (seed, time, makespan or the failure).
 #include <algorithm>
 #include <cstdio>
@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   int seeds = 10;
   double budget = 0;
   long nodes = 0;
+  int lanes = -1;
   bool per_seed = false;
   std::vector<std::string> maps;
   for (int i = 1; i < argc; ++i) {
@@ -60,6 +61,8 @@ int main(int argc, char** argv) {
       seeds = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--nodes") && i + 1 < argc)
       nodes = std::atol(argv[++i]);
+    else if (!std::strcmp(argv[i], "--lanes") && i + 1 < argc)
+      lanes = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--per-seed"))
       per_seed = true;
     else if (!std::strcmp(argv[i], "--budget") && i + 1 < argc)
@@ -68,7 +71,9 @@ int main(int argc, char** argv) {
       maps.emplace_back(argv[i]);
   }
   if (maps.empty()) {
-    std::fprintf(stderr, "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--per-seed] MAP.yaml|problem.json ...\n");
+    std::fprintf(stderr,
+                 "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--per-seed] MAP.yaml|problem.json ...\n"
+                 "  --lanes N: lanes per wide collision region (default 2; 0: one token per region)\n");
     return 2;
   }
   std::printf("%-28s %7s %8s %8s %8s %8s %8s %9s %9s %6s %5s %8s %7s\n", "map", "success", "median_s", "roadmap", "task",
@@ -83,6 +88,7 @@ int main(int argc, char** argv) {
         gtamp::nav::NavigationOptions o;
         o.seed = static_cast<std::uint64_t>(s);
         if (nodes > 0) o.task_node_limit = nodes;
+        if (lanes >= 0) o.max_lanes = lanes;
         if (budget > 0) o.deadline = gtamp::Deadline::in(budget);
         const auto r = gtamp::nav::plan_navigation(problem, o);
         total.push_back(r.timings.total);

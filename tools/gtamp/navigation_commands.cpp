@@ -54,6 +54,7 @@ struct NavArgs {
   std::uint64_t seed = 1;
   double budget = 0;
   int iterations = 15;
+  int lanes = 2;
   bool quiet = false, late = false;
   std::string variant = "both";
 };
@@ -72,12 +73,15 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   plan_cmd->add_option("--budget", args->budget, "time budget in s (default none)");
   plan_cmd->add_option("--iterations", args->iterations, "Alg. 3 iteration limit per domain variant");
   plan_cmd->add_option("--variant", args->variant, "early, late or both")->check(CLI::IsMember({"early", "late", "both"}));
+  plan_cmd->add_option("--lanes", args->lanes, "lanes per wide collision region (its capacity); 0 or 1: one token per region")
+      ->check(CLI::NonNegativeNumber);
   plan_cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   commands.add(plan_cmd, [args] {
     const auto problem = gtamp::nav::load_navigation_problem(args->problem, args->seed);
     gtamp::nav::NavigationOptions o;
     o.seed = args->seed;
     o.max_iterations = args->iterations;
+    o.max_lanes = args->lanes;
     o.early_release = args->variant != "late";
     o.late_release = args->variant != "early";
     if (args->budget > 0) o.deadline = gtamp::Deadline::in(args->budget);

@@ -50,6 +50,10 @@ class World {
   /// Width of free space through p: clearance plus the free distance in the direction away
   /// from the nearest obstacle point (a narrow passage is narrower than two robots).
   double free_width(Vec2 p) const;
+  /// Distance from p along the unit direction u to the first obstacle or bound edge.
+  double ray(Vec2 p, Vec2 u) const;
+  /// The obstacle or bound point nearest to p (on an edge); its distance in `distance`.
+  Vec2 nearest_point(Vec2 p, double* distance) const;
   double xmin, ymin, xmax, ymax;
   std::vector<Polygon> obstacles;
 };

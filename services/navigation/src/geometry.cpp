@@ -79,8 +79,7 @@ double World::clearance(Vec2 p) const {
   return c;
 }
 
-double World::free_width(Vec2 p) const {
-  // Nearest obstacle / bound point.
+Vec2 World::nearest_point(Vec2 p, double* distance) const {
   double best = kInf;
   Vec2 nearest = p;
   auto consider = [&](Vec2 a, Vec2 b) {
@@ -95,11 +94,22 @@ double World::free_width(Vec2 p) const {
   for (int i = 0; i < 4; ++i) consider(box[i], box[(i + 1) % 4]);
   for (const auto& poly : obstacles)
     for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) consider(poly[j], poly[i]);
+  if (distance) *distance = best;
+  return nearest;
+}
+
+double World::free_width(Vec2 p) const {
+  double best = kInf;
+  const Vec2 nearest = nearest_point(p, &best);
   if (best <= 1e-9) return 0;
-  const Vec2 u = (1.0 / best) * (p - nearest);
+  return best + ray(p, (1.0 / best) * (p - nearest));
+}
+
+double World::ray(Vec2 p, Vec2 u) const {
+  const Vec2 box[] = {{xmin, ymin}, {xmax, ymin}, {xmax, ymax}, {xmin, ymax}};
   // Ray from p along u: first hit with any edge.
   double hit = kInf;
-  auto ray = [&](Vec2 a, Vec2 b) {
+  auto cast = [&](Vec2 a, Vec2 b) {
     const Vec2 e = b - a;
     const double den = u.x * e.y - u.y * e.x;
     if (std::abs(den) < 1e-12) return;
@@ -108,10 +118,10 @@ double World::free_width(Vec2 p) const {
     const double t = (w.x * u.y - w.y * u.x) / den;   // along the edge
     if (s > 1e-9 && t >= 0 && t <= 1) hit = std::min(hit, s);
   };
-  for (int i = 0; i < 4; ++i) ray(box[i], box[(i + 1) % 4]);
+  for (int i = 0; i < 4; ++i) cast(box[i], box[(i + 1) % 4]);
   for (const auto& poly : obstacles)
-    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) ray(poly[j], poly[i]);
-  return best + hit;
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) cast(poly[j], poly[i]);
+  return hit;
 }
 
 bool World::point_ok(Vec2 p, double r) const { return clearance(p) >= r; }

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "detail.hpp"
 #include "gtamp/core/error.hpp"
@@ -132,6 +133,16 @@ std::string pddl_problem(const proto::NavigationProblem& problem, const proto::N
     o << "  ";
     for (int r = 0; r < a.num_regions(); ++r) o << " c" << r;
     o << " - region\n";
+    // Lanes: a wide collision region crossed in several disjoint lanes has one semaphore per
+    // lane (its capacity), as the planner's simulation has.
+    std::map<int, std::vector<int>> lanes;
+    for (int t = 0; t < a.token_region_size(); ++t) lanes[a.token_region(t)].push_back(t);
+    for (const auto& [region, tokens] : lanes) {
+      if (tokens.size() < 2) continue;
+      o << "   ;";
+      for (int t : tokens) o << " c" << t;
+      o << ": the lanes of collision region " << region << " (capacity " << tokens.size() << ")\n";
+    }
   }
   if (a.gates_size() > 0) {
     o << "  ";

@@ -5,10 +5,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <numeric>
 #include <queue>
 #include <set>
@@ -41,7 +43,7 @@ std::shared_ptr<spdlog::logger> logger() {
 // ---------------------------------------------------------------- setup -----------------
 
 Setup make_setup(const proto::NavigationProblem& problem, const NavigationOptions& options) {
-  Setup s{problem, World(problem), 0, {}, {}, {}, {}, {}, {}};
+  Setup s{problem, World(problem), 0, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   s.radius = 0;
   for (const auto& r : problem.robots()) s.radius = std::max(s.radius, r.radius());
   // Task list: one task per (goal, service).
@@ -131,6 +133,8 @@ bool build_roadmap(Setup& s, const NavigationOptions& options) {
     if (connected) {
       s.clearance.resize(s.roadmap.nodes.size());
       s.width.resize(s.roadmap.nodes.size());
+      s.retired.assign(s.roadmap.nodes.size(), 0);
+      s.lane_failed.assign(s.roadmap.nodes.size(), 0);
       for (std::size_t i = 0; i < s.roadmap.nodes.size(); ++i) {
         s.clearance[i] = s.world.clearance(s.roadmap.nodes[i]);
         s.width[i] = s.world.free_width(s.roadmap.nodes[i]);
@@ -149,16 +153,35 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
   Abstraction a;
   const int n = static_cast<int>(s.roadmap.nodes.size());
   a.node_region.assign(n, -1);
-  for (int r = 0; r < static_cast<int>(regions.size()); ++r)
-    for (int v : regions[r].nodes) a.node_region[v] = r;
-  a.num_regions = static_cast<int>(regions.size());
+  // Tokens (the semaphores of the domain): one per region without lanes, one per lane of a
+  // laned region, whose other nodes are closed.
+  struct Token {
+    const std::vector<int>* nodes;
+    bool narrow, lane;
+  };
+  std::vector<Token> tokens;
+  for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
+    if (regions[r].lanes.size() >= 2) {
+      for (int v : regions[r].nodes) a.node_region[v] = kClosedNode;
+      for (const auto& lane : regions[r].lanes) {
+        for (int v : lane) a.node_region[v] = static_cast<int>(tokens.size());
+        tokens.push_back({&lane, false, true});
+        a.token_region.push_back(r);
+      }
+    } else {
+      for (int v : regions[r].nodes) a.node_region[v] = static_cast<int>(tokens.size());
+      tokens.push_back({&regions[r].nodes, regions[r].narrow, false});
+      a.token_region.push_back(r);
+    }
+  }
+  a.num_regions = static_cast<int>(tokens.size());
   std::map<int, int> wp_of_node;
   auto add_wp = [&](int node, const std::string& prefix, WaypointKind kind) {
     auto it = wp_of_node.find(node);
     if (it != wp_of_node.end()) return it->second;
     Waypoint w;
     w.node = node;
-    w.region = a.node_region[node];
+    w.region = std::max(a.node_region[node], -1);  // starts and goals are never closed (add_lanes)
     w.kind = w.region >= 0 ? kCol : kind;
     w.name = prefix + std::to_string(a.wps.size());
     a.wps.push_back(w);
@@ -177,42 +200,60 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
   std::vector<int> comp(n, -1);
   int ncomp = 0;
   for (int v = 0; v < n; ++v) {
-    if (a.node_region[v] >= 0 || comp[v] >= 0) continue;
+    if (a.node_region[v] != -1 || comp[v] >= 0) continue;
     std::vector<int> stack{v};
     comp[v] = ncomp;
     while (!stack.empty()) {
       const int u = stack.back();
       stack.pop_back();
       for (const auto& [w, len] : s.roadmap.adj[u])
-        if (a.node_region[w] < 0 && comp[w] < 0) comp[w] = ncomp, stack.push_back(w);
+        if (a.node_region[w] == -1 && comp[w] < 0) comp[w] = ncomp, stack.push_back(w);
     }
     ++ncomp;
   }
   // Gates: per region and adjacent free component, the boundary edge whose outside node has
   // the largest clearance (a place to wait); plus, for non-narrow regions, the two samples
-  // farthest apart (COL_WAY_SIMPLE_EXTRACT).
+  // farthest apart (COL_WAY_SIMPLE_EXTRACT). A lane has a gate at each end: the free
+  // neighbour straightest ahead.
   for (int r = 0; r < a.num_regions; ++r) {
-    std::map<int, std::pair<int, int>> best;  // component -> (col node, entry node)
-    for (int c : regions[r].nodes)
-      for (const auto& [o, len] : s.roadmap.adj[c]) {
-        if (a.node_region[o] >= 0) continue;
-        auto it = best.find(comp[o]);
-        if (it == best.end() || s.clearance[o] > s.clearance[it->second.second]) best[comp[o]] = {c, o};
-      }
+    const std::vector<int>& tnodes = *tokens[r].nodes;
     std::vector<std::pair<int, int>> gates;
-    for (const auto& [cc, g] : best) gates.push_back(g);
-    if (!regions[r].narrow && regions[r].nodes.size() >= 2) {
+    if (tokens[r].lane) {
+      const std::size_t L = tnodes.size();
+      for (const auto& [c, inner] : {std::pair{tnodes[0], tnodes[1]}, std::pair{tnodes[L - 1], tnodes[L - 2]}}) {
+        const Vec2 pc = s.roadmap.nodes[c];
+        const Vec2 ahead = pc - s.roadmap.nodes[inner];
+        int e = -1;
+        double best_cos = -kInf;
+        for (const auto& [o, len] : s.roadmap.adj[c]) {
+          if (a.node_region[o] != -1) continue;
+          const double cs = dot(s.roadmap.nodes[o] - pc, ahead) / std::max(1e-12, len * norm(ahead));
+          if (cs > best_cos) best_cos = cs, e = o;
+        }
+        if (e >= 0) gates.emplace_back(c, e);
+      }
+    } else {
+      std::map<int, std::pair<int, int>> best;  // component -> (col node, entry node)
+      for (int c : tnodes)
+        for (const auto& [o, len] : s.roadmap.adj[c]) {
+          if (a.node_region[o] != -1) continue;
+          auto it = best.find(comp[o]);
+          if (it == best.end() || s.clearance[o] > s.clearance[it->second.second]) best[comp[o]] = {c, o};
+        }
+      for (const auto& [cc, g] : best) gates.push_back(g);
+    }
+    if (!tokens[r].lane && !tokens[r].narrow && tnodes.size() >= 2) {
       double far = -1;
       int fa = -1, fb = -1;
-      for (int x : regions[r].nodes)
-        for (int y : regions[r].nodes) {
+      for (int x : tnodes)
+        for (int y : tnodes) {
           const double d = dist(s.roadmap.nodes[x], s.roadmap.nodes[y]);
           if (d > far) far = d, fa = x, fb = y;
         }
       for (int c : {fa, fb}) {
         int e = -1;
         for (const auto& [o, len] : s.roadmap.adj[c])
-          if (a.node_region[o] < 0 && (e < 0 || s.clearance[o] > s.clearance[e])) e = o;
+          if (a.node_region[o] == -1 && (e < 0 || s.clearance[o] > s.clearance[e])) e = o;
         if (e >= 0) gates.emplace_back(c, e);
       }
     }
@@ -229,7 +270,7 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
       int hold = -1;
       double best_score = -kInf;
       for (int v = 0; v < n; ++v) {
-        if (a.node_region[v] >= 0 || comp[v] != comp[e] || v == e) continue;
+        if (a.node_region[v] != -1 || comp[v] != comp[e] || v == e) continue;
         const Vec2 d = s.roadmap.nodes[v] - pe;
         const double de = norm(d);
         if (de < 2.5 * s.radius || de > 8.0 * s.radius) continue;
@@ -248,7 +289,7 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
     int best = -1;
     double best_score = -kInf;
     for (int v = 0; v < n; ++v) {
-      if (a.node_region[v] >= 0 || wp_of_node.count(v)) continue;
+      if (a.node_region[v] != -1 || wp_of_node.count(v)) continue;
       const double d = dist(s.roadmap.nodes[v], s.roadmap.nodes[gn]);
       if (d < 3.0 * s.radius || d > 8.0 * s.radius) continue;
       const double score = std::min(s.clearance[v], 3.0 * s.radius) - 0.3 * d;
@@ -267,7 +308,7 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
   };
   // Free-class waypoints: Dijkstra on the collision-free roadmap.
   std::vector<char> free_mask(n);
-  for (int v = 0; v < n; ++v) free_mask[v] = a.node_region[v] < 0;
+  for (int v = 0; v < n; ++v) free_mask[v] = a.node_region[v] == -1;
   for (int i = 0; i < W; ++i) {
     if (a.wps[i].kind == kCol) continue;
     std::vector<int> prev;
@@ -286,11 +327,11 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
     for (const auto& [v, len] : s.roadmap.adj[e])
       if (v == c) add_leg(g.entry, g.col, {e, c}, len);
   }
-  // Col waypoints of one region: Dijkstra inside the region's samples.
+  // Col waypoints of one token: Dijkstra inside its samples (a lane: along the lane).
   for (int i = 0; i < W; ++i) {
     if (a.wps[i].kind != kCol) continue;
     std::vector<char> mask(n, 0);
-    for (int v : regions[a.wps[i].region].nodes) mask[v] = 1;
+    for (int v : *tokens[a.wps[i].region].nodes) mask[v] = 1;
     std::vector<int> prev;
     const auto d = dijkstra_all(s.roadmap, a.wps[i].node, mask, &prev);
     for (int j = i + 1; j < W; ++j) {
@@ -940,16 +981,18 @@ RegionNodes conflict_region(const Setup& s, const proto::NavigationPlan& plan, c
   positions.push_back(position_at(plan.trajectories(c.b), c.t_min));
   RegionNodes region;
   for (int v = 0; v < static_cast<int>(s.roadmap.nodes.size()); ++v)
-    for (const auto& p : positions)
+    for (const auto& p : positions) {
+      if (s.retired[v]) break;
       if (dist(s.roadmap.nodes[v], p) <= rad) {
         region.nodes.push_back(v);
         break;
       }
+    }
   if (region.nodes.empty()) {
     for (const auto& p : positions) {
       int best = 0;
       for (int v = 1; v < static_cast<int>(s.roadmap.nodes.size()); ++v)
-        if (dist(s.roadmap.nodes[v], p) < dist(s.roadmap.nodes[best], p)) best = v;
+        if (!s.retired[v] && dist(s.roadmap.nodes[v], p) < dist(s.roadmap.nodes[best], p)) best = v;
       region.nodes.push_back(best);
     }
     std::sort(region.nodes.begin(), region.nodes.end());
@@ -978,22 +1021,209 @@ RegionNodes conflict_region(const Setup& s, const proto::NavigationPlan& plan, c
   return region;
 }
 
-void unify(std::vector<RegionNodes>& regions, RegionNodes candidate) {
+bool add_lanes(Setup& s, const std::vector<RegionNodes>& regions, const proto::NavigationPlan& plan, const Conflict& c,
+               int max_lanes, RegionNodes& cand) {
+  if (cand.narrow || max_lanes < 2 || cand.nodes.empty()) return false;
+  const int n0 = static_cast<int>(s.roadmap.nodes.size());
+  const double r = s.radius;
+  const double spacing = 2 * r + 0.1;  // between lane centre lines (conflicts: 2 r + 0.02)
+  const double reach = 6.0 * r;        // longest edge from a lane end to its entry (the casting distance)
+  const auto& ta = plan.trajectories(c.a);
+  const auto& tb = plan.trajectories(c.b);
+  // Lanes only help robots passing each other or following each other: both moving, along
+  // directions within 30 degrees (or opposite). Crossing paths still need one token.
+  auto heading = [&](const proto::NavTrajectory& t, Vec2* d) {
+    const Vec2 v = position_at(t, c.t_min + 0.5) - position_at(t, c.t_min - 0.5);
+    if (norm(v) < 0.1) return false;
+    *d = (1.0 / norm(v)) * v;
+    return true;
+  };
+  Vec2 da, db;
+  if (!heading(ta, &da) || !heading(tb, &db)) return false;
+  const double cos_ab = dot(da, db);
+  const double max_angle = std::numbers::pi / 6;
+  if (-cos_ab < std::cos(max_angle)) return false;
+  Vec2 u0 = cos_ab > 0 ? da + db : da - db;
+  u0 = (1.0 / norm(u0)) * u0;
+  const Vec2 p0 = 0.5 * (position_at(ta, c.t_min) + position_at(tb, c.t_min));
+  // Nodes that cannot be closed: starts, goals, earlier regions.
+  std::vector<char> fixed(n0, 0), in_cand(n0, 0);
+  for (int v : s.anchor_nodes) fixed[v] = 1;
+  for (int v = 0; v < n0; ++v) fixed[v] = fixed[v] || s.lane_failed[v];
+  for (const auto& reg : regions)
+    for (int v : reg.nodes) fixed[v] = 1;
+  for (int v : cand.nodes) {
+    if (fixed[v]) return false;
+    in_cand[v] = 1;
+  }
+  // Where the robots were during the conflict, and the region's samples: the lanes span them.
+  std::vector<Vec2> pts;
+  for (double t = c.t0; t <= std::min(c.t1, c.t0 + 60.0) + 1e-9; t += 0.1) {
+    pts.push_back(position_at(ta, t));
+    pts.push_back(position_at(tb, t));
+  }
+  for (int v : cand.nodes) pts.push_back(s.roadmap.nodes[v]);
+  // Lane directions tried: the robots' mean direction, along the nearest wall (a passage's
+  // axis), and the mean direction turned by 10 and 20 degrees.
+  auto turned = [](Vec2 u, double deg) {
+    const double a = deg * std::numbers::pi / 180, cs = std::cos(a), sn = std::sin(a);
+    return Vec2{cs * u.x - sn * u.y, sn * u.x + cs * u.y};
+  };
+  std::vector<Vec2> axes{u0};
+  {
+    double dn = 0;
+    const Vec2 q = s.world.nearest_point(p0, &dn);
+    if (dn > 1e-9) axes.push_back(Vec2{-(p0.y - q.y) / dn, (p0.x - q.x) / dn});
+  }
+  for (double deg : {10.0, -10.0, 20.0, -20.0}) axes.push_back(turned(u0, deg));
+  struct Placement {
+    double cost;
+    Vec2 u;
+    double smin, smax;
+    std::vector<double> offsets;
+  };
+  for (int k = max_lanes; k >= 2; --k) {
+    std::vector<Placement> places;
+    for (const Vec2& u : axes) {
+      const double deviation = std::acos(std::min(1.0, std::abs(dot(u, u0))));
+      if (deviation > max_angle + 1e-9) continue;
+      const Vec2 nrm{-u.y, u.x};
+      double smin = kInf, smax = -kInf;
+      for (const auto& p : pts) smin = std::min(smin, dot(p - p0, u)), smax = std::max(smax, dot(p - p0, u));
+      smin -= r, smax += r;
+      for (double shift = -1.5 * spacing; shift <= 1.5 * spacing + 1e-9; shift += 0.05) {
+        Placement pl{std::abs(shift) + deviation, u, smin, smax, {}};
+        bool ok = true;
+        for (int i = 0; i < k && ok; ++i) {
+          const double o = shift + (i - 0.5 * (k - 1)) * spacing;
+          pl.offsets.push_back(o);
+          ok = s.world.segment_ok(p0 + smin * u + o * nrm, p0 + smax * u + o * nrm, r + 0.02);
+        }
+        // A passage: somewhere along the lanes, obstacles bound the free space across them on
+        // both sides with room for at most one more lane. In open space the closed band would
+        // only push other robots' paths around (a region there stays one token, as in the paper).
+        bool passage = false;
+        for (double a = smin; ok && !passage && a <= smax + 1e-9; a += 0.5 * r) {
+          const Vec2 q = p0 + a * u + shift * nrm;
+          passage = s.world.clearance(q) > 0 && s.world.ray(q, nrm) + s.world.ray(q, -1.0 * nrm) <= (k + 1) * spacing + 2 * r;
+        }
+        if (ok && passage) places.push_back(std::move(pl));
+      }
+    }
+    std::stable_sort(places.begin(), places.end(), [](const Placement& a, const Placement& b) { return a.cost < b.cost; });
+    for (const auto& pl : places) {
+      const Vec2 u = pl.u, nrm{-u.y, u.x};
+      auto axial = [&](Vec2 p) { return dot(p - p0, u); };
+      auto lateral = [&](Vec2 p) { return dot(p - p0, nrm); };
+      const double lo = pl.offsets.front() - spacing, hi = pl.offsets.back() + spacing;
+      // Close the samples between and beside the lanes over their length.
+      std::vector<char> closed(n0, 0);
+      bool ok = true;
+      for (int v = 0; v < n0 && ok; ++v) {
+        const Vec2 p = s.roadmap.nodes[v];
+        if (in_cand[v] || axial(p) < pl.smin || axial(p) > pl.smax || lateral(p) <= lo || lateral(p) >= hi) continue;
+        if (fixed[v]) ok = false;
+        closed[v] = 1;
+      }
+      if (!ok) continue;
+      auto usable = [&](int v) { return !closed[v] && !in_cand[v] && !fixed[v]; };
+      // Entries: free samples ahead of each lane end, within half a lane spacing of its line,
+      // joined to the rest of the free roadmap.
+      std::vector<std::array<std::vector<int>, 2>> entries(pl.offsets.size());
+      for (std::size_t i = 0; i < pl.offsets.size() && ok; ++i)
+        for (int end = 0; end < 2 && ok; ++end) {
+          const double s_end = end == 0 ? pl.smin : pl.smax;
+          const Vec2 pe = p0 + s_end * u + pl.offsets[i] * nrm;
+          std::vector<std::pair<double, int>> cands;
+          for (int v = 0; v < n0; ++v) {
+            const Vec2 p = s.roadmap.nodes[v];
+            const double ahead = end == 0 ? pl.smin - axial(p) : axial(p) - pl.smax;
+            const double side = std::abs(lateral(p) - pl.offsets[i]);
+            if (!usable(v) || ahead <= 0 || side >= 0.5 * spacing || dist(p, pe) > reach) continue;
+            bool joined = false;
+            for (const auto& [w, len] : s.roadmap.adj[v]) joined = joined || usable(w);
+            if (!joined || !s.world.segment_ok(pe, p, r)) continue;
+            cands.emplace_back(side + 0.1 * dist(p, pe), v);
+          }
+          std::sort(cands.begin(), cands.end());
+          for (std::size_t j = 0; j < cands.size() && j < 2; ++j) entries[i][end].push_back(cands[j].second);
+          ok = !entries[i][end].empty();
+        }
+      if (!ok) continue;
+      // Build: lane nodes every <= r along each centre line, chained, ends joined to the entries.
+      const int m = std::max(2, static_cast<int>(std::ceil((pl.smax - pl.smin) / r)) + 1);
+      std::vector<std::vector<int>> lanes;
+      for (std::size_t i = 0; i < pl.offsets.size(); ++i) {
+        std::vector<int> lane;
+        for (int j = 0; j < m; ++j) {
+          const Vec2 p = p0 + (pl.smin + (pl.smax - pl.smin) * j / (m - 1)) * u + pl.offsets[i] * nrm;
+          const int id = s.roadmap.add_node(p);
+          s.clearance.push_back(s.world.clearance(p));
+          s.width.push_back(s.world.free_width(p));
+          s.retired.push_back(0);
+          s.lane_failed.push_back(0);
+          if (!lane.empty()) s.roadmap.add_edge(lane.back(), id, dist(s.roadmap.nodes[lane.back()], p));
+          lane.push_back(id);
+        }
+        for (int end = 0; end < 2; ++end) {
+          const int e = end == 0 ? lane.front() : lane.back();
+          for (int v : entries[i][end]) s.roadmap.add_edge(e, v, dist(s.roadmap.nodes[e], s.roadmap.nodes[v]));
+        }
+        lanes.push_back(std::move(lane));
+      }
+      cand.base = cand.nodes;
+      for (int v = 0; v < n0; ++v)
+        if (closed[v]) cand.nodes.push_back(v);
+      for (const auto& lane : lanes) cand.nodes.insert(cand.nodes.end(), lane.begin(), lane.end());
+      std::sort(cand.nodes.begin(), cand.nodes.end());
+      cand.lanes = std::move(lanes);
+      return true;
+    }
+  }
+  return false;
+}
+
+void unify(std::vector<RegionNodes>& regions, RegionNodes candidate, std::vector<int>* retired) {
   std::set<int> nodes(candidate.nodes.begin(), candidate.nodes.end());
   bool narrow = candidate.narrow;
+  bool merged = false;
+  std::set<int> dropped;  // lane nodes of merged laned regions
   std::vector<RegionNodes> kept;
   for (auto& r : regions) {
     bool overlap = false;
     for (int v : r.nodes) overlap = overlap || nodes.count(v);
     if (overlap) {
-      nodes.insert(r.nodes.begin(), r.nodes.end());
+      // A conflict touching a laned region: the lanes did not keep the robots apart (or the
+      // region grows), so it falls back to one token over its samples before the lanes.
+      if (r.lanes.size() >= 2) {
+        nodes.insert(r.base.begin(), r.base.end());
+        for (const auto& lane : r.lanes) dropped.insert(lane.begin(), lane.end());
+      } else {
+        nodes.insert(r.nodes.begin(), r.nodes.end());
+      }
       narrow = narrow || r.narrow;
+      merged = true;
     } else {
       kept.push_back(std::move(r));
     }
   }
-  kept.push_back({std::vector<int>(nodes.begin(), nodes.end()), narrow});
+  for (int v : dropped) nodes.erase(v);
+  if (retired) retired->insert(retired->end(), dropped.begin(), dropped.end());
+  RegionNodes region{std::vector<int>(nodes.begin(), nodes.end()), narrow, {}, {}};
+  if (!merged) region.lanes = std::move(candidate.lanes), region.base = std::move(candidate.base);
+  kept.push_back(std::move(region));
   regions = std::move(kept);
+}
+
+void retire_nodes(Setup& s, const std::vector<int>& nodes) {
+  for (int v : nodes) {
+    for (const auto& [w, len] : s.roadmap.adj[v]) {
+      auto& back = s.roadmap.adj[w];
+      back.erase(std::remove_if(back.begin(), back.end(), [v](const auto& e) { return e.first == v; }), back.end());
+    }
+    s.roadmap.adj[v].clear();
+    s.retired[v] = 1;
+  }
 }
 
 void fill_plan_extras(const Setup& s, const Abstraction& a, const std::vector<RegionNodes>& regions,
@@ -1003,10 +1233,18 @@ void fill_plan_extras(const Setup& s, const Abstraction& a, const std::vector<Re
     reg->set_narrow(regions[r].narrow);
     for (int v : regions[r].nodes) *reg->add_samples() = to_proto(s.roadmap.nodes[v]);
     for (const auto& g : a.gates)
-      if (g.region == r) {
+      if (a.token_region[g.region] == r) {
         *reg->add_col_waypoints() = to_proto(s.roadmap.nodes[a.wps[g.col].node]);
         *reg->add_entry_waypoints() = to_proto(s.roadmap.nodes[a.wps[g.entry].node]);
       }
+    if (regions[r].lanes.size() >= 2)
+      for (int t = 0; t < a.num_regions; ++t)
+        if (a.token_region[t] == r) {
+          auto* lane = reg->add_lanes();
+          lane->set_token(t);
+          const auto& nodes = regions[r].lanes[reg->lanes_size() - 1];  // tokens follow the lane order
+          for (int v : nodes) *lane->add_samples() = to_proto(s.roadmap.nodes[v]);
+        }
   }
   auto* rm = plan.mutable_roadmap();
   for (const auto& p : s.roadmap.nodes) *rm->add_nodes() = to_proto(p);
@@ -1045,6 +1283,7 @@ void fill_plan_extras(const Setup& s, const Abstraction& a, const std::vector<Re
     (*ab->mutable_goal_at())[s.problem.goals(g).name()] = names;
   }
   ab->set_num_regions(a.num_regions);
+  for (int r : a.token_region) ab->add_token_region(r);
 }
 
 Abstraction finish_abstraction(const Setup& s, Abstraction a) {
@@ -1084,93 +1323,153 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
       return result;
     }
   }
-  Rng rng(mix_seed(attempt_options.seed, 0x636f6c));
+  Rng region_rng(mix_seed(attempt_options.seed, 0x636f6c));
   for (const bool late : {false, true}) {
     if ((late && !options.late_release) || (!late && !options.early_release)) continue;
-    const std::string variant = std::string(late ? "late" : "early") + (attempt > 0 ? " (roadmap " + std::to_string(attempt + 1) + ")" : "");
-    std::vector<RegionNodes> regions;
-    std::vector<Decision> previous;
-    bool done = false;
-    for (int it = 0; it < options.max_iterations && !done; ++it) {
-      if (options.deadline.expired()) {
-        notes.push_back(variant + ": deadline");
-        break;
-      }
-      auto t0 = Clock::now();
-      const Abstraction abs = finish_abstraction(setup, build_abstraction(setup, regions));
-      const Simulator sim{setup, abs, late};
-      const TaskPlan tp = solve_tasks(sim, options.task_node_limit, options.deadline, &previous);
-      previous = tp.decisions;
-      result.timings.task_planning += since(t0);
-      ++result.iterations;
-      if (!tp.found) {
-        notes.push_back(variant + ": no task plan in iteration " + std::to_string(it + 1));
-        break;
-      }
-      t0 = Clock::now();
-      Motion motion = build_motion(sim, tp);
-      result.timings.motion += since(t0);
-      t0 = Clock::now();
-      const auto conflicts = detect_conflicts(problem, motion.plan, options.safety_margin);
-      if (options.progress) options.progress(variant, it + 1, motion.plan.makespan(), static_cast<int>(conflicts.size()));
-      if (logger()->should_log(spdlog::level::debug)) {
-        std::string sizes;
-        for (const auto& reg : regions) sizes += " " + std::to_string(reg.nodes.size()) + (reg.narrow ? "n" : "w");
-        logger()->debug("{} iteration {}: makespan {:.3f}, {} conflicts, {} regions (samples:{}), {} B&B nodes{}", variant,
-                        it + 1, motion.plan.makespan(), conflicts.size(), regions.size(), sizes, tp.nodes,
-                        tp.optimal ? " (exact)" : "");
-      }
-      for (const auto& c : conflicts) {
-        const Vec2 pa = position_at(motion.plan.trajectories(c.a), c.t_min), pb = position_at(motion.plan.trajectories(c.b), c.t_min);
-        logger()->debug("  conflict {}-{} over [{:.2f}, {:.2f}], closest {:.3f} m at t={:.2f} ({:.2f},{:.2f}) / ({:.2f},{:.2f})",
-                        c.a, c.b, c.t0, c.t1, c.distance, c.t_min, pa.x, pa.y, pb.x, pb.y);
-      }
-      if (logger()->should_log(spdlog::level::trace)) logger()->trace("plan:\n{}", listing(motion.plan));
-      if (conflicts.empty()) {
-        done = true;
-        const double soc = motion.plan.sum_of_costs();
-        if (motion.plan.makespan() < best_makespan - 1e-9 ||
-            (motion.plan.makespan() < best_makespan + 1e-9 && soc < best_soc - 1e-9)) {
-          best_makespan = motion.plan.makespan();
-          best_soc = soc;
-          fill_plan_extras(setup, abs, regions, motion.plan);
-          motion.plan.set_domain_variant(late ? "late" : "early");
-          motion.plan.set_iterations(it + 1);
-          motion.plan.set_listing(listing(motion.plan));
-          result.plan = std::move(motion.plan);
-          result.found = true;
-        }
-      } else {
-        // Alg. 2: classify, pick one (narrow first, at random), unify with earlier regions.
-        std::vector<RegionNodes> cands;
-        for (const auto& c : conflicts) cands.push_back(conflict_region(setup, motion.plan, c));
-        std::vector<int> narrow, wide;
-        for (int k = 0; k < static_cast<int>(cands.size()); ++k) (cands[k].narrow ? narrow : wide).push_back(k);
-        // Narrow ones first, in random order, then the others; the paper takes one per
-        // iteration, with many robots several (options.regions_per_iteration) save iterations.
-        std::shuffle(narrow.begin(), narrow.end(), rng.engine());
-        std::shuffle(wide.begin(), wide.end(), rng.engine());
-        std::vector<int> order = narrow;
-        order.insert(order.end(), wide.begin(), wide.end());
-        const int per_iteration = options.regions_per_iteration > 0 ? options.regions_per_iteration
-                                                                    : std::max(1, problem.robots_size() / 2);
-        const auto before = regions.size();
-        const std::size_t nodes_before = std::accumulate(regions.begin(), regions.end(), std::size_t{0},
-            [](std::size_t acc, const RegionNodes& r) { return acc + r.nodes.size(); });
-        for (int k = 0; k < per_iteration && k < static_cast<int>(order.size()); ++k) unify(regions, cands[order[k]]);
-        const std::size_t nodes_after = std::accumulate(regions.begin(), regions.end(), std::size_t{0},
-            [](std::size_t acc, const RegionNodes& r) { return acc + r.nodes.size(); });
-        if (regions.size() == before && nodes_after == nodes_before) {
-          notes.push_back(variant + ": stalled (no new collision region) in iteration " + std::to_string(it + 1));
-          result.timings.collision += since(t0);
+    // One run of Alg. 3 for this variant; `made` (if not null) tells whether lanes were built.
+    auto run = [&](Rng& rng, int max_lanes, bool* made) {
+      const std::string variant = std::string(late ? "late" : "early") + (attempt > 0 ? " (roadmap " + std::to_string(attempt + 1) + ")" : "") +
+                                (max_lanes < 2 && options.max_lanes >= 2 ? ", without lanes" : "");
+      // Lanes add roadmap nodes: each variant starts from the roadmap of Alg. 1.
+      Setup vs = setup;
+      std::vector<RegionNodes> regions;
+      std::vector<Decision> previous;
+      bool done = false;
+      for (int it = 0; it < options.max_iterations && !done; ++it) {
+        if (options.deadline.expired()) {
+          notes.push_back(variant + ": deadline");
           break;
         }
+        auto t0 = Clock::now();
+        const Abstraction abs = finish_abstraction(vs, build_abstraction(vs, regions));
+        const Simulator sim{vs, abs, late};
+        const TaskPlan tp = solve_tasks(sim, options.task_node_limit, options.deadline, &previous);
+        previous = tp.decisions;
+        result.timings.task_planning += since(t0);
+        ++result.iterations;
+        if (!tp.found) {
+          notes.push_back(variant + ": no task plan in iteration " + std::to_string(it + 1));
+          break;
+        }
+        t0 = Clock::now();
+        Motion motion = build_motion(sim, tp);
+        result.timings.motion += since(t0);
+        t0 = Clock::now();
+        const auto conflicts = detect_conflicts(problem, motion.plan, options.safety_margin);
+        if (options.progress) options.progress(variant, it + 1, motion.plan.makespan(), static_cast<int>(conflicts.size()));
+        if (logger()->should_log(spdlog::level::debug)) {
+          std::string sizes;
+          for (const auto& reg : regions)
+            sizes += " " + std::to_string(reg.nodes.size()) + (reg.narrow ? "n" : "w") +
+                     (reg.lanes.empty() ? "" : "/" + std::to_string(reg.lanes.size()) + " lanes");
+          logger()->debug("{} iteration {}: makespan {:.3f}, {} conflicts, {} regions (samples:{}), {} B&B nodes{}", variant,
+                          it + 1, motion.plan.makespan(), conflicts.size(), regions.size(), sizes, tp.nodes,
+                          tp.optimal ? " (exact)" : "");
+        }
+        for (const auto& c : conflicts) {
+          const Vec2 pa = position_at(motion.plan.trajectories(c.a), c.t_min), pb = position_at(motion.plan.trajectories(c.b), c.t_min);
+          logger()->debug("  conflict {}-{} over [{:.2f}, {:.2f}], closest {:.3f} m at t={:.2f} ({:.2f},{:.2f}) / ({:.2f},{:.2f})",
+                          c.a, c.b, c.t0, c.t1, c.distance, c.t_min, pa.x, pa.y, pb.x, pb.y);
+        }
+        if (logger()->should_log(spdlog::level::trace)) logger()->trace("plan:\n{}", listing(motion.plan));
+        if (conflicts.empty()) {
+          done = true;
+          const double soc = motion.plan.sum_of_costs();
+          if (motion.plan.makespan() < best_makespan - 1e-9 ||
+              (motion.plan.makespan() < best_makespan + 1e-9 && soc < best_soc - 1e-9)) {
+            best_makespan = motion.plan.makespan();
+            best_soc = soc;
+            fill_plan_extras(vs, abs, regions, motion.plan);
+            motion.plan.set_domain_variant(late ? "late" : "early");
+            motion.plan.set_iterations(it + 1);
+            motion.plan.set_listing(listing(motion.plan));
+            result.plan = std::move(motion.plan);
+            result.found = true;
+          }
+        } else {
+          // Alg. 2: classify, pick one (narrow first, at random), unify with earlier regions.
+          std::vector<RegionNodes> cands;
+          for (const auto& c : conflicts) cands.push_back(conflict_region(vs, motion.plan, c));
+          std::vector<int> narrow, wide;
+          for (int k = 0; k < static_cast<int>(cands.size()); ++k) (cands[k].narrow ? narrow : wide).push_back(k);
+          // Narrow ones first, in random order, then the others; the paper takes one per
+          // iteration, with many robots several (options.regions_per_iteration) save iterations.
+          std::shuffle(narrow.begin(), narrow.end(), rng.engine());
+          std::shuffle(wide.begin(), wide.end(), rng.engine());
+          std::vector<int> order = narrow;
+          order.insert(order.end(), wide.begin(), wide.end());
+          const int per_iteration = options.regions_per_iteration > 0 ? options.regions_per_iteration
+                                                                      : std::max(1, problem.robots_size() / 2);
+          const auto before = regions.size();
+          // Progress: more regions, more samples, or lanes given up (a laned region made one token).
+          auto size = [&] {
+            return std::accumulate(regions.begin(), regions.end(), std::size_t{0},
+                                   [](std::size_t acc, const RegionNodes& r) { return acc + r.nodes.size(); });
+          };
+          auto lanes = [&] {
+            return std::accumulate(regions.begin(), regions.end(), std::size_t{0},
+                                   [](std::size_t acc, const RegionNodes& r) { return acc + r.lanes.size(); });
+          };
+          const std::size_t nodes_before = size(), lanes_before = lanes();
+          for (int k = 0; k < per_iteration && k < static_cast<int>(order.size()); ++k) {
+            RegionNodes cand = cands[order[k]];
+            auto overlaps = [&](const RegionNodes& reg) {
+              for (int v : reg.nodes)
+                if (std::binary_search(cand.nodes.begin(), cand.nodes.end(), v)) return true;
+              return false;
+            };
+            // A conflict on a laned region: the lanes did not keep the robots apart. The region
+            // falls back to one token over its samples before the lanes (today's region), the
+            // lane nodes leave the roadmap, no lanes are tried there again, and the conflict
+            // (on the lanes' paths, which are gone) is dropped.
+            bool on_lanes = false;
+            for (auto& reg : regions) {
+              if (reg.lanes.size() < 2 || !overlaps(reg)) continue;
+              on_lanes = true;
+              logger()->debug("  lanes of region {} failed (conflict {}-{} at t={:.2f}); back to one token", &reg - regions.data(),
+                              conflicts[order[k]].a, conflicts[order[k]].b, conflicts[order[k]].t_min);
+              std::vector<int> lane_nodes;
+              for (const auto& lane : reg.lanes) lane_nodes.insert(lane_nodes.end(), lane.begin(), lane.end());
+              for (int v : reg.nodes) vs.lane_failed[v] = 1;
+              retire_nodes(vs, lane_nodes);
+              reg.nodes = std::move(reg.base);
+              reg.lanes.clear();
+              reg.base.clear();
+            }
+            if (on_lanes) continue;
+            // A wide region that overlaps no earlier one may get lanes.
+            bool alone = true;
+            for (const auto& reg : regions) alone = alone && !overlaps(reg);
+            if (alone && max_lanes >= 2 && !cand.narrow &&
+                add_lanes(vs, regions, motion.plan, conflicts[order[k]], max_lanes, cand)) {
+              if (made) *made = true;
+              logger()->debug("  {} lanes for the conflict {}-{} at t={:.2f}", cand.lanes.size(), conflicts[order[k]].a,
+                              conflicts[order[k]].b, conflicts[order[k]].t_min);
+            }
+            unify(regions, std::move(cand));
+          }
+          if (regions.size() == before && size() == nodes_before && lanes() == lanes_before) {
+            notes.push_back(variant + ": stalled (no new collision region) in iteration " + std::to_string(it + 1));
+            result.timings.collision += since(t0);
+            break;
+          }
+        }
+        result.timings.collision += since(t0);
       }
-      result.timings.collision += since(t0);
-    }
-    if (!done && (notes.empty() || notes.back().rfind(variant + ":", 0) != 0))
-      notes.push_back(variant + ": iteration limit (" + std::to_string(options.max_iterations) +
-                      ") reached with conflicts left");
+      if (!done && (notes.empty() || notes.back().rfind(variant + ":", 0) != 0))
+        notes.push_back(variant + ": iteration limit (" + std::to_string(options.max_iterations) +
+                        ") reached with conflicts left");
+    };
+    // With lanes first; when it built any, the run without lanes (today's capacity-1 regions,
+    // from the same random state) too, and the better plan wins: lanes never make a plan worse.
+    // A run that built no lanes is the run without them, which is then skipped.
+    Rng with_lanes = region_rng;
+    bool made = false;
+    run(with_lanes, options.max_lanes, &made);
+    if (made)
+      run(region_rng, 0, nullptr);
+    else
+      region_rng = with_lanes;
   }
   }
   if (!result.found) {

@@ -31,6 +31,8 @@ struct Setup {
   std::vector<int> anchor_nodes;
   std::vector<double> clearance;               // per roadmap node
   std::vector<double> width;                   // per roadmap node, World::free_width
+  std::vector<char> retired;                   // per roadmap node: a lane node cut out again
+  std::vector<char> lane_failed;               // per roadmap node: closed by lanes that failed (no lanes here again)
 };
 
 Setup make_setup(const proto::NavigationProblem& problem, const NavigationOptions& options);
@@ -40,6 +42,12 @@ bool build_roadmap(Setup& s, const NavigationOptions& options);
 struct RegionNodes {
   std::vector<int> nodes;  // sorted roadmap nodes (collision samples)
   bool narrow = false;
+  /// A wide region crossed in disjoint lanes: per lane its roadmap nodes in order from one end
+  /// to the other (a subset of `nodes`; lanes are straight, parallel and at least two robot
+  /// radii + 0.1 m apart, so robots in different lanes cannot meet inside). One token per lane,
+  /// the region's other nodes are closed to everyone. Empty: the region is one token.
+  std::vector<std::vector<int>> lanes;
+  std::vector<int> base;  // a laned region: its nodes before the lanes (the conflict's samples)
 };
 
 enum WaypointKind { kNormal = 0, kCol = 1, kEntry = 2 };
@@ -68,16 +76,20 @@ struct Route {
   double length = 0;
 };
 
+/// node_region of a closed node: a sample of a laned region outside its lanes (no one passes).
+constexpr int kClosedNode = -2;
+
 struct Abstraction {
   std::vector<Waypoint> wps;
   std::vector<std::vector<Leg>> legs;
   std::vector<Gate> gates;
-  std::vector<int> node_region;
+  std::vector<int> node_region;  // token, -1 free, kClosedNode
+  std::vector<int> token_region;  // per token: the collision region (RegionNodes index) it belongs to
   std::vector<int> robot_wp;
   std::vector<std::vector<int>> goal_wps;
   std::vector<int> park_wps;  // per goal: a free waypoint near it where a finished robot moves aside
   std::vector<Vec2> wp_pos_cache;
-  int num_regions = 0;
+  int num_regions = 0;  // tokens: one per region without lanes, one per lane
   /// Candidate routes between two waypoints: shortest, region-avoiding, detours via entries.
   const std::vector<Route>& routes(int from, int to) const;
   const Leg* leg(int from, int to) const {
@@ -169,7 +181,19 @@ struct Conflict {
 std::vector<Conflict> detect_conflicts(const proto::NavigationProblem& problem, const proto::NavigationPlan& plan,
                                        double margin);
 RegionNodes conflict_region(const Setup& s, const proto::NavigationPlan& plan, const Conflict& c);
-void unify(std::vector<RegionNodes>& regions, RegionNodes candidate);
+/// Merges `candidate` with every region it overlaps. A merged region has no lanes: a conflict
+/// on a laned region falls back to one token over the region's samples before the lanes; the
+/// lane nodes are appended to `retired` (to be cut out of the roadmap).
+void unify(std::vector<RegionNodes>& regions, RegionNodes candidate, std::vector<int>* retired = nullptr);
+/// Cuts `nodes` out of the roadmap (no edges left) and marks them in s.retired.
+void retire_nodes(Setup& s, const std::vector<int>& nodes);
+/// Lanes for a wide conflict region `cand` (robots c.a and c.b travelling in parallel or
+/// opposite directions): up to `max_lanes` straight lanes along their direction of travel,
+/// added to the roadmap as new nodes, with the roadmap samples between and around them closed.
+/// Returns false (and leaves `s` and `cand` alone) when the robots cross at an angle, one of
+/// them stands, or no placement fits (obstacles, a start or goal, an earlier region in the way).
+bool add_lanes(Setup& s, const std::vector<RegionNodes>& regions, const proto::NavigationPlan& plan, const Conflict& c,
+               int max_lanes, RegionNodes& cand);
 void fill_plan_extras(const Setup& s, const Abstraction& a, const std::vector<RegionNodes>& regions,
                       proto::NavigationPlan& plan);
 

@@ -55,6 +55,14 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
                       r.narrow() ? "#ff69b4" : "#f4b6d2");
         o << buf;
       }
+      for (const auto& lane : r.lanes()) {  // a lane of a wide region: one token each
+        o << "<polyline fill=\"none\" stroke=\"#c2185b\" stroke-width=\"2\" stroke-dasharray=\"6,3\" points=\"";
+        for (const auto& s : lane.samples()) {
+          std::snprintf(buf, sizeof buf, "%.1f,%.1f ", X(s.x()), Y(s.y()));
+          o << buf;
+        }
+        o << "\"/>\n";
+      }
       for (const auto& s : r.col_waypoints()) {
         std::snprintf(buf, sizeof buf, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"#ffd600\" stroke=\"black\"/>\n", X(s.x()), Y(s.y()));
         o << buf;

@@ -32,6 +32,10 @@ struct NavigationOptions {
   /// Conflicts turned into regions per iteration; 0: max(1, robots / 2). The paper takes one.
   int regions_per_iteration = 0;
   double safety_margin = 0.02;   ///< m added to the sum of radii in conflict detection
+  /// Lanes per wide collision region (its capacity): a head-on or following conflict in a
+  /// region that is not narrow gets up to this many parallel lanes, one token each, 2 r + 0.1 m
+  /// apart. 0 or 1: every region is one token (a mutex).
+  int max_lanes = 2;
   /// Called after every task-planning iteration (variant, iteration, makespan, conflicts).
   std::function<void(const std::string&, int, double, int)> progress;
 };
