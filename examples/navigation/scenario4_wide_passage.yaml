@@ -1,5 +1,5 @@
 # Scenario IV (paper): a passage wide enough for two robots (2 m), costly unskilled work.
-# Predicted: no unskilled work; both robots cross, at the same time, without a collision region that serialises them.
+# Predicted: no unskilled work; both robots cross, at the same time (the wide region gets two lanes, one token each).
 robots:
   num_of_robot: 2
   robot:
