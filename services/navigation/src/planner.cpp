@@ -1030,8 +1030,8 @@ bool add_lanes(Setup& s, const std::vector<RegionNodes>& regions, const proto::N
   const double reach = 6.0 * r;        // longest edge from a lane end to its entry (the casting distance)
   const auto& ta = plan.trajectories(c.a);
   const auto& tb = plan.trajectories(c.b);
-  // Lanes only help robots passing each other or following each other: both moving, along
-  // directions within 30 degrees (or opposite). Crossing paths still need one token.
+  // Lanes are for robots passing each other: both moving, in directions within 30 degrees of
+  // opposite. Crossing paths need one token; following robots would merge again at the end.
   auto heading = [&](const proto::NavTrajectory& t, Vec2* d) {
     const Vec2 v = position_at(t, c.t_min + 0.5) - position_at(t, c.t_min - 0.5);
     if (norm(v) < 0.1) return false;

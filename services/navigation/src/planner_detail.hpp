@@ -187,11 +187,12 @@ RegionNodes conflict_region(const Setup& s, const proto::NavigationPlan& plan, c
 void unify(std::vector<RegionNodes>& regions, RegionNodes candidate, std::vector<int>* retired = nullptr);
 /// Cuts `nodes` out of the roadmap (no edges left) and marks them in s.retired.
 void retire_nodes(Setup& s, const std::vector<int>& nodes);
-/// Lanes for a wide conflict region `cand` (robots c.a and c.b travelling in parallel or
-/// opposite directions): up to `max_lanes` straight lanes along their direction of travel,
-/// added to the roadmap as new nodes, with the roadmap samples between and around them closed.
-/// Returns false (and leaves `s` and `cand` alone) when the robots cross at an angle, one of
-/// them stands, or no placement fits (obstacles, a start or goal, an earlier region in the way).
+/// Lanes for a wide conflict region `cand` (robots c.a and c.b meeting head-on): up to
+/// `max_lanes` straight lanes along their direction of travel inside a passage, added to the
+/// roadmap as new nodes, with the roadmap samples between and beside them closed (cand.base
+/// keeps the samples before). Returns false (and leaves `s` and `cand` alone) when the robots
+/// do not meet head-on, one of them stands, the place is open space, or no placement fits
+/// (obstacles, a start or goal, an earlier region or failed lanes in the way).
 bool add_lanes(Setup& s, const std::vector<RegionNodes>& regions, const proto::NavigationPlan& plan, const Conflict& c,
                int max_lanes, RegionNodes& cand);
 void fill_plan_extras(const Setup& s, const Abstraction& a, const std::vector<RegionNodes>& regions,
