@@ -5,4 +5,4 @@ pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc osi-cbc)
 
 add_library(gtamp_solver STATIC src/cmtg.cpp src/skeleton_mip.cpp)
 target_include_directories(gtamp_solver PUBLIC include)
-target_link_libraries(gtamp_solver PUBLIC gtamp_problem PRIVATE PkgConfig::CBC gtamp_warnings)
+target_link_libraries(gtamp_solver PUBLIC gtamp_problem PRIVATE PkgConfig::CBC spdlog::spdlog gtamp_warnings)

@@ -141,8 +141,10 @@ TEST(ParallelSearch, TwoGroundingThreadsPlanRoofBolting1) {
 // With two grounding threads, a partially grounded node's MIP runs beside the other
 // groundings and its reward arrives later: the anytime search must still take every
 // expansion in, plan, and end on its own (optimal or exhausted) well before the deadline.
+// (Box moving used to be the instance here; its first skeletons now ground completely, so
+// it has no partial node. The 6-arm Table 2 instance has many.)
 TEST(ParallelSearch, AsynchronousExpansionsAreTakenInAndTheAnytimeSearchEnds) {
-  const auto scene = gtamp::Scene::load(kExamples + "box_moving.json");
+  const auto scene = gtamp::Scene::load(kExamples + "generated/t2_r6.json");
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(120));
   gtamp::SearchOptions options;
   options.deadline = gtamp::Deadline::in(300);
@@ -155,11 +157,16 @@ TEST(ParallelSearch, AsynchronousExpansionsAreTakenInAndTheAnytimeSearchEnds) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 300.0);
 }
 
-// The first round of the 4-arm Table 2 instance fails every grounding within seconds; the
-// search used to stop there ("every branch was tried") with most of its budget left. It now
-// searches again with new grounding seeds while time is left.
+// The first round of the 4-arm Table 2 instance used to fail every grounding within seconds;
+// the search stopped there ("every branch was tried") with most of its budget left. It now
+// searches again with new grounding seeds while time is left. Since the grounding samples
+// more placements that instance plans in its first round; the 6-arm one with planner seed 2
+// still exhausts its first round (in about a second) and plans after a few more.
 TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
-  const auto scene = gtamp::Scene::load(kExamples + "generated/t2_r4.json");
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
+  problem.mutable_settings()->set_seed(2);
+  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 2", kExamples + "generated/");
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   gtamp::SearchOptions options;
   options.stop_at_first = true;
@@ -181,4 +188,23 @@ TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
 // groundings of box-moving seed 1006 were rejected by the validator.
 TEST(RegressionPlacementOnARobotsHome, BoxMovingSeed1006PlansAndValidates) {
   expect_box_moving_plans_first_time(1006);
+}
+
+// The 6-arm Table 2 instance (18 objects, 5 goals) timed out in 40-80% of the trials at 60 s:
+// the root MIP took 10-35 s (bare branch and bound in CBC, no cut generators) and most
+// blocker groundings failed because each action tried only 4 placements in the crowded start
+// region, planning the pick again for each. With CBC's cut generators, the pick planned once
+// and up to 16 placements per action, planner seed 1 plans in about 3 s (it took 44 s).
+TEST(RegressionCrowdedStart, SixArmTable2InstancePlansWithinTwentySeconds) {
+  const auto scene = gtamp::Scene::load(kExamples + "generated/t2_r6.json");
+  const auto t0 = std::chrono::steady_clock::now();
+  const gtamp::Deadline deadline = gtamp::Deadline::in(20);
+  const auto table = gtamp::compute_predicates(scene, deadline);
+  gtamp::SearchOptions options;
+  options.stop_at_first = true;
+  options.deadline = deadline;
+  const auto result = gtamp::search_plan(scene, table, options);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
 }

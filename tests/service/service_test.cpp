@@ -140,9 +140,12 @@ TEST_F(EmbeddedService, BadProblemsGetErrorsThatNameTheCauseAndServiceGoesOn) {
 }
 
 TEST_F(EmbeddedService, CancelStopsOneProblemWithinASecondAndLeavesOthersRunning) {
-  // Three arms among 18 objects: minutes of work (predicates, then a search that finds no
-  // plan), so it is surely still running when the cancel comes.
-  const std::string slow = client_->submit(submission("generated/t2_r3.json", 200, false));
+  // Three arms among 18 objects, anytime, with planned trajectories (RRTConnect among the
+  // clutter) instead of configurations: far more than the 2 s before the cancel (in
+  // CONFIGURATIONS mode the instance now plans to its optimum within them).
+  proto::SubmitRequest slow_request = submission("generated/t2_r3.json", 200, false);
+  slow_request.mutable_problem()->mutable_settings()->set_motion_mode(proto::TRAJECTORIES);
+  const std::string slow = client_->submit(slow_request);
   const std::string other = client_->submit(submission("tiny.json", 120, true));
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const auto t0 = std::chrono::steady_clock::now();

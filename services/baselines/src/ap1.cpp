@@ -19,7 +19,8 @@
 //   descendant either (constraints only tighten going back in time), so the node is a dead end.
 //   These groundings are cached and reused as children.
 // - A joint action is grounded up to kGroundingAttempts times with fresh samples before it
-//   counts as failed.
+//   counts as failed. A grounded child whose node fails the forward check (its placements or
+//   paths leave a pending object no way to move) is grounded again, up to as many times.
 // - After the first plan (unless stop_at_first), the depth-first search goes on and skips
 //   nodes that cannot end shorter than the best plan (branch and bound).
 #include <algorithm>
@@ -59,7 +60,7 @@ class Ap1 {
         return keeper_.finish("ap1", "goal object " + scene_.objects()[g].name +
                                          " has no action: the reachability predicates show no way to pick and place it");
       }
-    const bool complete = search(GroundedSequence{}, goals);
+    const bool complete = search(GroundedSequence{}, goals) != Outcome::kStopped;
     keeper_.result().exhausted = complete && !truncated_;
     return keeper_.finish("ap1", std::to_string(keeper_.result().stats.iterations) + " nodes expanded, " +
                                      std::to_string(keeper_.result().stats.skeletons_generated) +
@@ -123,9 +124,12 @@ class Ap1 {
     return std::move(g.sequence);
   }
 
-  /// Depth-first search below (S, P); false when it stopped early (deadline, first plan).
-  bool search(const GroundedSequence& s, const std::vector<int>& pending) {
-    if (stop()) return false;
+  enum class Outcome { kStopped, kDone, kDeadEnd };
+
+  /// Depth-first search below (S, P): kStopped when it stopped early (deadline, first plan),
+  /// kDeadEnd when the forward check found a pending object that cannot move at all.
+  Outcome search(const GroundedSequence& s, const std::vector<int>& pending) {
+    if (stop()) return Outcome::kStopped;
     auto& st = keeper_.result().stats;
     ++st.iterations;
     bool cut = false;
@@ -140,30 +144,37 @@ class Ap1 {
       bool movable = false;
       for (const auto& child : children) {
         if (child.size() != 1 || catalogue_.action(child[0]).object != o) continue;
-        if (stop()) return false;
+        if (stop()) return Outcome::kStopped;
         auto g = ground(child, s);
         movable = g.has_value();
         cache.emplace(child, std::move(g));
         if (movable) break;
       }
-      if (!movable) return true;  // dead end: this subtree holds no plan
+      if (!movable) return Outcome::kDeadEnd;  // this subtree holds no plan
     }
     for (const auto& child : children) {
-      if (stop()) return false;
       auto it = cache.find(child);
-      std::optional<GroundedSequence> g = it != cache.end() ? std::move(it->second) : ground(child, s);
-      if (!g) continue;
-      const std::vector<int> next = pending_before(*g);
-      const auto& r = keeper_.result();
-      if (next.empty()) {
-        keeper_.accept(*g);
-        continue;
+      // A grounding whose placements or paths leave a pending object no way to move is drawn
+      // again with fresh samples, up to kGroundingAttempts times (as RSC redraws an action).
+      for (int draw = 0; draw < kGroundingAttempts; ++draw) {
+        if (stop()) return Outcome::kStopped;
+        std::optional<GroundedSequence> g =
+            draw == 0 && it != cache.end() ? std::move(it->second) : ground(child, s);
+        if (!g) break;
+        const std::vector<int> next = pending_before(*g);
+        const auto& r = keeper_.result();
+        if (next.empty()) {
+          keeper_.accept(*g);
+          break;
+        }
+        // Branch and bound: a plan below needs at least one more step.
+        if (r.found && static_cast<int>(g->size()) + 1 > r.time_steps) break;
+        const Outcome below = search(*g, next);
+        if (below == Outcome::kStopped) return Outcome::kStopped;
+        if (below == Outcome::kDone) break;
       }
-      // Branch and bound: a plan below needs at least one more step.
-      if (r.found && static_cast<int>(g->size()) + 1 > r.time_steps) continue;
-      if (!search(*g, next)) return false;
     }
-    return true;
+    return Outcome::kDone;
   }
 
   const Scene& scene_;

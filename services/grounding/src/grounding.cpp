@@ -9,8 +9,15 @@
 namespace gtamp {
 namespace {
 
-/// Placements per action that are tried with motion planning before the step gives up.
-constexpr int kPlacementCandidates = 4;
+/// Placements per action that are tried with motion planning before the step gives up. The
+/// pick (and a handover) is planned once per action, so a candidate costs one grasp IK and
+/// the place and retreat motions.
+constexpr int kPlacementCandidates = 16;
+/// Of those, the ones drawn (from that many times `settings.placement_samples`) before the pick.
+constexpr int kFirstPlacementCandidates = 4;
+/// Placement samples drawn per `settings.placement_samples` to find those candidates; a
+/// sample costs one shape check against the objects and the future's swept volume.
+constexpr int kPlacementAttemptsPerSample = 16;
 /// Shortest duration (s) of a segment between two waypoints.
 constexpr double kMinSegmentTime = 0.02;
 
@@ -76,32 +83,11 @@ class StepGrounder {
     std::vector<int> placed;
     bool ok = true;
     for (int index : actions) {
-      const CmtgAction& a = graph.actions[index];
-      bool done = false;
-      const auto placements = m_.sample_placements(a.object, a.region, obstacles, kPlacementCandidates, &v_fut,
-                                                   4 * scene_.settings().placement_samples);
-      for (const Pose3& p : placements) {
-        if (deadline_.expired()) break;
-        Timeline attempt = timeline;
-        SweptVolume volume;
-        GroundedAction g;
-        if (!ground_action(a, p, obstacles, attempt, volume, g)) {
-          world_.set_object_pose(a.object, scene_.objects()[a.object].pose);
-          continue;
-        }
-        timeline = attempt;
-        volume.add(scene_.objects()[a.object].shape, p);
-        step.volume.append(volume);
-        step.actions.push_back(g);
-        placed.push_back(a.object);
-        done = true;
-        break;
-      }
-      if (!done) {
-        spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[a.object].name, placements.size());
+      if (deadline_.expired() || !ground_action(graph.actions[index], obstacles, v_fut, timeline, step)) {
         ok = false;
         break;
       }
+      placed.push_back(graph.actions[index].object);
     }
     for (int o : placed) world_.set_object_pose(o, scene_.objects()[o].pose);
     if (!ok) return std::nullopt;
@@ -110,72 +96,119 @@ class StepGrounder {
   }
 
  private:
-  /// Plans one pick-and-place (or handover) given its placement; on success the object
-  /// stands at `place` in the world.
-  bool ground_action(const CmtgAction& a, const Pose3& place, const ObstacleSet& obstacles, Timeline& tl,
-                     SweptVolume& volume, GroundedAction& g) {
+  /// Plans one pick-and-place (or handover). The part before the place (the pick, and for a
+  /// handover the transfer) does not depend on the placement, so it is planned once; then
+  /// placements are sampled until the placing robot can put the object there and go home.
+  /// On success the action is appended to `step`, `tl` advanced and the object stands at its
+  /// placement in the world; on failure the world and `tl` are as they were.
+  bool ground_action(const CmtgAction& a, const ObstacleSet& obstacles, const SweptVolume& v_fut, Timeline& tl,
+                     GroundedStep& step) {
     const int m = a.object;
     const GraspInfo* g_pick = scene_.find_grasp(a.pick_robot, m, a.pick_grasp);
     const GraspInfo* g_place = scene_.find_grasp(a.place_robot, m, a.place_grasp);
     if (!g_pick || !g_place) return false;
     const Carried held_pick = Manipulator::carried(m, *g_pick), held_place = Manipulator::carried(m, *g_place);
     const Pose3 start_pose = scene_.objects()[m].pose;
-    g = {m, a.region, a.pick_robot, a.place_robot, a.pick_grasp, a.place_grasp, a.handover_point, place, 0, 0, 0};
+    GroundedAction g{m, a.region, a.pick_robot, a.place_robot, a.pick_grasp, a.place_grasp, a.handover_point,
+                     Pose3::Identity(), 0, 0, 0};
+    Timeline attempt = tl;
+    SweptVolume volume;
+    // The first few candidates are drawn before anything else, more only when they all fail.
+    std::vector<Pose3> placements = m_.sample_placements(m, a.region, obstacles, kFirstPlacementCandidates, &v_fut,
+                                                         kFirstPlacementCandidates * scene_.settings().placement_samples);
+    bool more_sampled = false;
 
     int phase_index = 0;
-    auto phase = [&](int robot, const std::vector<Eigen::VectorXd>& goals, const std::optional<Carried>& carried,
-                     int target) -> bool {
+    auto phase = [&](Timeline& timeline, SweptVolume& swept, int robot, const std::vector<Eigen::VectorXd>& goals,
+                     const std::optional<Carried>& carried, int target) -> bool {
       ++phase_index;
       if (goals.empty()) {
         spdlog::debug("grounding {}: phase {} of {}: no collision-free grasp configuration", scene_.objects()[m].name,
                       phase_index, scene_.robots()[robot].name);
         return false;
       }
-      const MotionResult r = m_.move(robot, tl.at(robot), goals, obstacles, carried, deadline_, tl.others(robot), target);
+      const MotionResult r =
+          m_.move(robot, timeline.at(robot), goals, obstacles, carried, deadline_, timeline.others(robot), target);
       if (!r.solved()) {
         spdlog::debug("grounding {}: phase {} of {}: motion failed (status {}, {} goals)", scene_.objects()[m].name,
                       phase_index, scene_.robots()[robot].name, static_cast<int>(r.status), goals.size());
         return false;
       }
-      volume.append(m_.sweep(robot, r.path, carried));
-      tl.append(robot, r.path);
+      swept.append(m_.sweep(robot, r.path, carried));
+      timeline.append(robot, r.path);
       return true;
     };
-    const Eigen::VectorXd& home_pick = scene_.robots()[a.pick_robot].home;
-    const Eigen::VectorXd& home_place = scene_.robots()[a.place_robot].home;
+    auto restore = [&] { world_.set_object_pose(m, start_pose); };
 
     // Pick robot: home -> grasp.
-    if (!phase(a.pick_robot, m_.grasp_configurations(a.pick_robot, m, start_pose, *g_pick, obstacles, tl.others(a.pick_robot)),
+    if (!phase(attempt, volume, a.pick_robot,
+               m_.grasp_configurations(a.pick_robot, m, start_pose, *g_pick, obstacles, attempt.others(a.pick_robot)),
                std::nullopt, m))
       return false;
-    g.t_pick = tl.now();
-    if (!a.handover()) {
-      if (!phase(a.pick_robot, m_.grasp_configurations(a.pick_robot, m, place, *g_pick, obstacles, tl.others(a.pick_robot)),
+    g.t_pick = attempt.now();
+    // Handover: the pick robot brings the object to the handover point, the place robot takes
+    // it there and the pick robot leaves; then the place robot places it and goes home.
+    Pose3 held_at = start_pose;
+    if (a.handover()) {
+      held_at = scene_.handover_points().at(a.handover_point).object_pose;
+      if (!phase(attempt, volume, a.pick_robot,
+                 m_.grasp_configurations(a.pick_robot, m, held_at, *g_pick, obstacles, attempt.others(a.pick_robot)),
                  held_pick, -1))
         return false;
-      g.t_place = g.t_handover = tl.now();
-      world_.set_object_pose(m, place);
-      return phase(a.pick_robot, {home_pick}, std::nullopt, m);
+      world_.set_object_pose(m, held_at);
+      if (!phase(attempt, volume, a.place_robot,
+                 m_.grasp_configurations(a.place_robot, m, held_at, *g_place, obstacles, attempt.others(a.place_robot)),
+                 std::nullopt, m)) {
+        restore();
+        return false;
+      }
+      g.t_handover = attempt.now();
+      if (!phase(attempt, volume, a.pick_robot, {scene_.robots()[a.pick_robot].home}, std::nullopt, m)) {
+        restore();
+        return false;
+      }
     }
-    // Handover: the pick robot brings the object to the handover point, the place robot
-    // takes it there, the pick robot leaves, the place robot places it and goes home.
-    const Pose3 at_point = scene_.handover_points().at(a.handover_point).object_pose;
-    if (!phase(a.pick_robot, m_.grasp_configurations(a.pick_robot, m, at_point, *g_pick, obstacles, tl.others(a.pick_robot)),
-               held_pick, -1))
-      return false;
-    world_.set_object_pose(m, at_point);
-    if (!phase(a.place_robot,
-               m_.grasp_configurations(a.place_robot, m, at_point, *g_place, obstacles, tl.others(a.place_robot)),
-               std::nullopt, m))
-      return false;
-    g.t_handover = tl.now();
-    if (!phase(a.pick_robot, {home_pick}, std::nullopt, m)) return false;
-    if (!phase(a.place_robot, m_.grasp_configurations(a.place_robot, m, place, *g_place, obstacles, tl.others(a.place_robot)),
-               held_place, -1))
-      return false;
-    g.t_place = tl.now();
-    world_.set_object_pose(m, place);
-    return phase(a.place_robot, {home_place}, std::nullopt, m);
+    const int placer = a.handover() ? a.place_robot : a.pick_robot;
+    const GraspInfo& g_placer = a.handover() ? *g_place : *g_pick;
+    const Carried& held = a.handover() ? held_place : held_pick;
+
+    const int prefix_phases = phase_index;
+    for (std::size_t i = 0;; ++i) {
+      if (i == placements.size()) {
+        if (i == 0 || more_sampled) break;
+        // The first candidates failed: sample more, aimed at the same region.
+        more_sampled = true;
+        const auto more =
+            m_.sample_placements(m, a.region, obstacles, kPlacementCandidates - kFirstPlacementCandidates, &v_fut,
+                                 kPlacementAttemptsPerSample * scene_.settings().placement_samples);
+        placements.insert(placements.end(), more.begin(), more.end());
+        if (i == placements.size()) break;
+      }
+      if (deadline_.expired()) break;
+      const Pose3 p = placements[i];
+      phase_index = prefix_phases;
+      Timeline t = attempt;
+      SweptVolume v = volume;
+      if (!phase(t, v, placer, m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer)), held, -1))
+        continue;
+      const double t_place = t.now();
+      world_.set_object_pose(m, p);
+      if (!phase(t, v, placer, {scene_.robots()[placer].home}, std::nullopt, m)) {
+        world_.set_object_pose(m, held_at);
+        continue;
+      }
+      g.place_pose = p;
+      g.t_place = t_place;
+      if (!a.handover()) g.t_handover = t_place;
+      v.add(scene_.objects()[m].shape, p);
+      tl = std::move(t);
+      step.volume.append(v);
+      step.actions.push_back(g);
+      return true;
+    }
+    spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[m].name, placements.size());
+    restore();
+    return false;
   }
 
   const Scene& scene_;
