@@ -18,8 +18,9 @@
 //   malformed hand-built graph), so that (3) and (10) hold for every moved object.
 // - No-good cut after each solution, over the X^t_{M,a} only (they fix every execution
 //   time, the X^t_{a,M'} are copies): sum_{x=1} (1 - x) + sum_{x=0} x >= 1.
-// - CBC gets its standard cut generators (probing, Gomory, knapsack, clique, MIR) and the
-//   rounding heuristic, and a cutoff increment of 1 (the objective counts objects). They
+// - CBC gets a cutoff increment of 1 (the objective counts objects) and, from 300 columns
+//   on, its standard cut generators (probing, Gomory, knapsack, clique, MIR) and the
+//   rounding heuristic. They
 //   change how the same model is solved, not the model: on 6 arms the root solve went from
 //   3-9 s to about 0.6 s.
 // - Each solve builds a fresh CBC model from the rows (problems are tiny); CBC runs single
@@ -127,6 +128,9 @@ struct GraphIndex {
   }
 };
 
+/// Columns from which CBC's cut generators pay for themselves (measured on Tables 1 and 2).
+constexpr int kCutGeneratorColumns = 300;
+
 /// The MIP for one horizon T: rows (1)-(12) plus the no-good cuts added so far.
 class Mip {
  public:
@@ -188,30 +192,34 @@ class Mip {
     // The objective (moved objects) is integral, so a node must beat the incumbent by 1.
     model.setCutoffIncrement(1.0 - 1e-6);
     // CBC's standard cut generators and rounding heuristic (what its stand-alone solver adds
-    // by default): bare branch and bound took seconds per solve on 6 arms, these take tenths.
+    // by default) on large models: bare branch and bound took seconds per solve on 4-6 arms,
+    // with them tenths. On small models (Table 1: up to about 200 columns) their overhead is
+    // larger than the search they save, so those are solved bare.
     CglProbing probing;
-    probing.setUsingObjective(1);
-    probing.setMaxPass(1);
-    probing.setMaxPassRoot(5);
-    probing.setMaxProbe(10);
-    probing.setMaxProbeRoot(50);
-    probing.setMaxLook(10);
-    probing.setMaxLookRoot(50);
-    probing.setRowCuts(3);
     CglGomory gomory;
-    gomory.setLimit(300);
     CglKnapsackCover knapsack;
     CglClique clique;
-    clique.setStarCliqueReport(false);
-    clique.setRowCliqueReport(false);
     CglMixedIntegerRounding2 mir;
-    model.addCutGenerator(&probing, -1, "Probing");
-    model.addCutGenerator(&gomory, -1, "Gomory");
-    model.addCutGenerator(&knapsack, -1, "Knapsack");
-    model.addCutGenerator(&clique, -1, "Clique");
-    model.addCutGenerator(&mir, -1, "MIR");
-    CbcRounding rounding(model);
-    model.addHeuristic(&rounding);
+    if (n >= kCutGeneratorColumns) {
+      probing.setUsingObjective(1);
+      probing.setMaxPass(1);
+      probing.setMaxPassRoot(5);
+      probing.setMaxProbe(10);
+      probing.setMaxProbeRoot(50);
+      probing.setMaxLook(10);
+      probing.setMaxLookRoot(50);
+      probing.setRowCuts(3);
+      gomory.setLimit(300);
+      clique.setStarCliqueReport(false);
+      clique.setRowCliqueReport(false);
+      model.addCutGenerator(&probing, -1, "Probing");
+      model.addCutGenerator(&gomory, -1, "Gomory");
+      model.addCutGenerator(&knapsack, -1, "Knapsack");
+      model.addCutGenerator(&clique, -1, "Clique");
+      model.addCutGenerator(&mir, -1, "MIR");
+      CbcRounding rounding(model);
+      model.addHeuristic(&rounding);
+    }
     const CbcDeadlineHandler handler(deadline);
     model.passInEventHandler(&handler);
     model.branchAndBound();
@@ -462,7 +470,7 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
       const Deadline solve_deadline = options.deadline.capped(std::max(1.0, 0.2 * options.deadline.remaining()));
       const auto t0 = std::chrono::steady_clock::now();
       const auto result = mip.solve(solve_deadline, solution);
-      spdlog::debug("skeleton MIP: {} actions, T = {}, solve {}: {} in {:.3f} s", n_actions, T, found.size() + 1,
+      spdlog::debug("skeleton MIP: {} actions, {} columns, T = {}, solve {}: {} in {:.3f} s", n_actions, mip.columns(), T, found.size() + 1,
                     result == Mip::Result::kSolved ? "solved" : result == Mip::Result::kInfeasible ? "infeasible" : "stopped",
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       if (result == Mip::Result::kInfeasible) break;
