@@ -40,11 +40,11 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-/// A library run: seconds to a validated first plan (negative on failure), and the part of
-/// them spent grounding (one grounding thread), which bounds what grounding workers can give.
+/// A library run: seconds to a validated first plan (negative on failure), the part of them
+/// spent on the predicates (which grounding workers cannot shorten) and the groundings run.
 struct LibraryRun {
   double seconds = -1;
-  double grounding_seconds = 0;
+  double predicate_seconds = 0;
   int groundings = 0;
 };
 
@@ -52,6 +52,7 @@ LibraryRun run_library(const gtamp::Scene& scene, double timeout) {
   const auto t0 = Clock::now();
   const auto deadline = gtamp::Deadline::in(timeout);
   const auto table = gtamp::compute_predicates(scene, deadline, 2);
+  const double predicate_seconds = since(t0);
   gtamp::SearchOptions options;
   options.deadline = deadline;
   options.stop_at_first = true;
@@ -59,7 +60,7 @@ LibraryRun run_library(const gtamp::Scene& scene, double timeout) {
   const double t = since(t0);
   LibraryRun run;
   run.seconds = result.found && gtamp::validate_plan(scene, result.plan).valid ? t : -1;
-  run.grounding_seconds = result.stats.grounding_seconds;
+  run.predicate_seconds = predicate_seconds;
   run.groundings = result.stats.groundings;
   return run;
 }
@@ -189,9 +190,10 @@ int main(int argc, char** argv) {
   header.push_back("DDS(1 grounding) / library");
   for (std::size_t k = 0; k < setups.size(); ++k)
     if (k != base_of(k)) header.push_back(setups[k].label + " vs " + setups[base_of(k)].label);
-  // Amdahl: with grounding a fraction g of the time, 2 grounding workers give at most 1/(1-g/2).
+  // Amdahl: the predicates (2 workers in every "N grounding" cluster) come before the search;
+  // with the search a fraction s of the time, 2 grounding workers give at most 1/(1-s/2).
   header.push_back("groundings to first plan");
-  header.push_back("grounding share");
+  header.push_back("search share");
   header.push_back("bound for 2 grounding");
   header.push_back("failures");
   std::printf("|");
@@ -222,7 +224,7 @@ int main(int argc, char** argv) {
       }
       lib.push_back(tl);
       groundings.push_back(library.groundings);
-      share.push_back(std::min(1.0, library.grounding_seconds / tl));
+      share.push_back(std::clamp((tl - library.predicate_seconds) / tl, 0.0, 1.0));
       bound.push_back(1.0 / (1.0 - share.back() / 2.0));
       if (!grounders.empty()) overhead.push_back(td[0] / tl);
       for (std::size_t k = 0; k < setups.size(); ++k) {
@@ -238,8 +240,8 @@ int main(int argc, char** argv) {
     std::printf("%.0f | %.2f | %.2fx | %d |\n", median(groundings), median(share), median(bound), failures);
   }
   std::printf("\nratios are medians of per-seed ratios; a seed counts only when every configuration found a validated plan;\n"
-              "grounding share: the library run's grounding time over its total; bound: 1/(1 - share/2), the most 2\n"
-              "grounding workers can give when every grounding could run in parallel (Amdahl)\n");
+              "search share: the library run's time after its predicates (MIP and groundings) over its total; bound:\n"
+              "1/(1 - share/2), the most 2 grounding workers can give if they halved the whole search (Amdahl)\n");
   setups.clear();
   if (throughput.empty()) return 0;
   std::printf("\n| problem | problems at once | ");
