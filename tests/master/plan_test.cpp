@@ -19,18 +19,23 @@ namespace {
 
 const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
 
+/// The search to the first plan, with the predicates, within `seconds` in all.
+gtamp::SearchResult first_plan(const gtamp::Scene& scene, double seconds) {
+  const auto deadline = gtamp::Deadline::in(seconds);
+  const auto table = gtamp::compute_predicates(scene, deadline);
+  gtamp::SearchOptions options;
+  options.deadline = deadline;
+  options.stop_at_first = true;
+  return gtamp::search_plan(scene, table, options);
+}
+
 /// Box moving with `seed` plans to the first plan, which the validator accepts at once.
 void expect_box_moving_plans_first_time(std::uint64_t seed) {
   gtamp::proto::Problem problem;
   gtamp::read_json_file(kExamples + "box_moving.json", problem);
   problem.mutable_settings()->set_seed(seed);
   const auto scene = gtamp::Scene::from_proto(problem, "box_moving seed " + std::to_string(seed), kExamples);
-  const auto deadline = gtamp::Deadline::in(120);
-  const auto table = gtamp::compute_predicates(scene, deadline);
-  gtamp::SearchOptions options;
-  options.deadline = deadline;
-  options.stop_at_first = true;
-  const auto result = gtamp::search_plan(scene, table, options);
+  const auto result = first_plan(scene, 120);
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_EQ(result.stats.plans_rejected_by_validator, 0);
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
@@ -40,14 +45,7 @@ struct Planned {
   gtamp::Scene scene;
   gtamp::SearchResult result;
   explicit Planned(const std::string& file, double budget = 120)
-      : scene(gtamp::Scene::load(kExamples + file)) {
-    const auto deadline = gtamp::Deadline::in(budget);
-    const auto table = gtamp::compute_predicates(scene, deadline);
-    gtamp::SearchOptions options;
-    options.deadline = deadline;
-    options.stop_at_first = true;
-    result = gtamp::search_plan(scene, table, options);
-  }
+      : scene(gtamp::Scene::load(kExamples + file)), result(first_plan(scene, budget)) {}
   /// Time step (1-based) in which an object is moved, or 0.
   int step_of(const std::string& object) const {
     for (int i = 0; i < result.plan.steps_size(); ++i)
@@ -270,12 +268,7 @@ TEST(RegressionPlacementOnARobotsHome, BoxMovingSeed1006PlansAndValidates) {
 // 30 s budget leaves room for a loaded machine and still fails the old planner.
 TEST(RegressionCrowdedStart, SixArmTable2InstancePlansWithinThirtySeconds) {
   const auto scene = gtamp::Scene::load(kExamples + "generated/t2_r6.json");
-  const gtamp::Deadline deadline = gtamp::Deadline::in(30);
-  const auto table = gtamp::compute_predicates(scene, deadline);
-  gtamp::SearchOptions options;
-  options.stop_at_first = true;
-  options.deadline = deadline;
-  const auto result = gtamp::search_plan(scene, table, options);
+  const auto result = first_plan(scene, 30);
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
 }

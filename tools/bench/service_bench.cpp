@@ -1,7 +1,7 @@
 // Service benchmark: time to the first validated plan through the DDS service (embedded
 // clusters, intra-process: master + 2 predicate workers + 1 solver + N grounding workers,
-// and master + N workers of each kind) against the planning library called directly (2
-// predicate threads, 1 grounding thread),
+// and master + N workers of each kind) against the planning library called directly (scene
+// built from the problem message inside the timing, 2 predicate threads, 1 grounding thread),
 // per problem and seed, all measured side by side in one run (each seed runs every
 // configuration back to back, so machine noise hits them alike). Then throughput: all seeds
 // of a problem submitted at once to a cluster of N workers of each kind, wall time until
@@ -48,8 +48,12 @@ struct LibraryRun {
   int groundings = 0;
 };
 
-LibraryRun run_library(const gtamp::Scene& scene, double timeout) {
+/// From the problem message to a plan, as the service goes: the scene (URDFs, collision
+/// world) is built inside the timing, as every daemon builds it for a submitted problem.
+LibraryRun run_library(const gtamp::proto::Problem& problem, const std::string& file, const std::string& dir,
+                       double timeout) {
   const auto t0 = Clock::now();
+  const auto scene = gtamp::Scene::from_proto(problem, file, dir);
   const auto deadline = gtamp::Deadline::in(timeout);
   const auto table = gtamp::compute_predicates(scene, deadline, 2);
   const double predicate_seconds = since(t0);
@@ -211,7 +215,7 @@ int main(int argc, char** argv) {
     for (int s = 0; s < seeds; ++s) {
       problem.mutable_settings()->set_seed(1000 + s);
       const auto scene = gtamp::Scene::from_proto(problem, file, dir);
-      const LibraryRun library = run_library(scene, timeout);
+      const LibraryRun library = run_library(problem, file, dir, timeout);
       const double tl = library.seconds;
       std::vector<double> td;
       for (auto& st : setups) td.push_back(run_service(*st.client, scene, problem, dir, timeout));
