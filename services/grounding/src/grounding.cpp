@@ -114,9 +114,8 @@ class StepGrounder {
     Timeline attempt = tl;
     SweptVolume volume;
     // The first few candidates are drawn before anything else, more only when they all fail.
-    std::vector<Pose3> placements = m_.sample_placements(m, a.region, obstacles, kFirstPlacementCandidates, &v_fut,
+    const std::vector<Pose3> placements = m_.sample_placements(m, a.region, obstacles, kFirstPlacementCandidates, &v_fut,
                                                          kFirstPlacementCandidates * scene_.settings().placement_samples);
-    bool more_sampled = false;
 
     int phase_index = 0;
     auto phase = [&](Timeline& timeline, SweptVolume& swept, int robot, const std::vector<Eigen::VectorXd>& goals,
@@ -173,40 +172,42 @@ class StepGrounder {
     const Carried& held = a.handover() ? held_place : held_pick;
 
     const int prefix_phases = phase_index;
-    for (std::size_t i = 0;; ++i) {
-      if (i == placements.size()) {
-        if (i == 0 || more_sampled) break;
-        // The first candidates failed: sample more, aimed at the same region.
-        more_sampled = true;
-        const auto more =
-            m_.sample_placements(m, a.region, obstacles, kPlacementCandidates - kFirstPlacementCandidates, &v_fut,
-                                 kPlacementAttemptsPerSample * scene_.settings().placement_samples);
-        placements.insert(placements.end(), more.begin(), more.end());
-        if (i == placements.size()) break;
+    // Places the object at one of `candidates` and takes the placing robot home.
+    auto place_at_one_of = [&](const std::vector<Pose3>& candidates) -> bool {
+      for (const Pose3& p : candidates) {
+        if (deadline_.expired()) return false;
+        phase_index = prefix_phases;
+        Timeline t = attempt;
+        SweptVolume v = volume;
+        if (!phase(t, v, placer, m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer)), held, -1))
+          continue;
+        const double t_place = t.now();
+        world_.set_object_pose(m, p);
+        if (!phase(t, v, placer, {scene_.robots()[placer].home}, std::nullopt, m)) {
+          world_.set_object_pose(m, held_at);
+          continue;
+        }
+        g.place_pose = p;
+        g.t_place = t_place;
+        if (!a.handover()) g.t_handover = t_place;
+        v.add(scene_.objects()[m].shape, p);
+        tl = std::move(t);
+        step.volume.append(v);
+        step.actions.push_back(g);
+        return true;
       }
-      if (deadline_.expired()) break;
-      const Pose3 p = placements[i];
-      phase_index = prefix_phases;
-      Timeline t = attempt;
-      SweptVolume v = volume;
-      if (!phase(t, v, placer, m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer)), held, -1))
-        continue;
-      const double t_place = t.now();
-      world_.set_object_pose(m, p);
-      if (!phase(t, v, placer, {scene_.robots()[placer].home}, std::nullopt, m)) {
-        world_.set_object_pose(m, held_at);
-        continue;
-      }
-      g.place_pose = p;
-      g.t_place = t_place;
-      if (!a.handover()) g.t_handover = t_place;
-      v.add(scene_.objects()[m].shape, p);
-      tl = std::move(t);
-      step.volume.append(v);
-      step.actions.push_back(g);
-      return true;
+      return false;
+    };
+    if (place_at_one_of(placements)) return true;
+    std::size_t tried = placements.size();
+    if (!placements.empty() && !deadline_.expired()) {
+      // The first candidates failed: sample more, aimed at the same region.
+      const auto more = m_.sample_placements(m, a.region, obstacles, kPlacementCandidates - kFirstPlacementCandidates,
+                                             &v_fut, kPlacementAttemptsPerSample * scene_.settings().placement_samples);
+      if (place_at_one_of(more)) return true;
+      tried += more.size();
     }
-    spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[m].name, placements.size());
+    spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[m].name, tried);
     restore();
     return false;
   }
