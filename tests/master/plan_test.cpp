@@ -9,6 +9,7 @@
 
 #include <condition_variable>
 #include <mutex>
+#include <set>
 
 #include "gtamp/master/backend.hpp"
 #include "gtamp/master/mcts.hpp"
@@ -159,11 +160,12 @@ TEST(ParallelSearch, AsynchronousExpansionsAreTakenInAndTheAnytimeSearchEnds) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 300.0);
 }
 
-/// A local backend (2 grounding threads) that records the skeleton requests and holds a
-/// request for a whole batch until a grounding has started.
+/// A local backend (`threads` grounding threads) that records the skeleton requests and
+/// holds a request for a whole batch until a grounding has started.
 class HoldingBackend final : public gtamp::SearchBackend {
  public:
-  HoldingBackend(const gtamp::Scene& scene, const gtamp::proto::PredicateTable& table) : inner_(scene, table, 2) {}
+  HoldingBackend(const gtamp::Scene& scene, const gtamp::proto::PredicateTable& table, int threads = 2)
+      : inner_(scene, table, threads) {}
   gtamp::SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
                                  const gtamp::Deadline& deadline, int limit) override {
     bool started = false;
@@ -173,7 +175,7 @@ class HoldingBackend final : public gtamp::SearchBackend {
     }
     auto batch = inner_.skeletons(targets, excluded, deadline, limit);
     std::lock_guard lock(mutex_);
-    requests.push_back({limit, static_cast<int>(batch.skeletons.size()), started});
+    requests.push_back({limit, static_cast<int>(batch.skeletons.size()), started, {targets, excluded}});
     return batch;
   }
   int capacity() const override { return inner_.capacity(); }
@@ -190,6 +192,7 @@ class HoldingBackend final : public gtamp::SearchBackend {
   struct Request {
     int limit, returned;
     bool after_a_grounding_started;
+    std::pair<std::vector<int>, std::vector<int>> key;  ///< (targets, excluded)
   };
   std::vector<Request> requests;
 
@@ -225,6 +228,55 @@ TEST(ParallelSearch, TheFirstSkeletonIsGroundedWhileTheRestOfTheBatchIsSolved) {
   }
   EXPECT_EQ(firsts, rests);  // every first skeleton was followed by the rest of its batch
   EXPECT_GT(result.stats.skeletons_generated, 1);
+}
+
+// With one grounding at a time the first skeleton also comes alone (one MIP solve instead of
+// a batch of 5: on PA10 0.12 s of MIP was most of what ours spent after the predicates), and
+// it is the edge the selection takes first anyway: a first plan from it needs no other MIP
+// solve. The rest of a batch is solved when the search comes back to the node, and every
+// node the search came back to got it.
+TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBack) {
+  const auto scene = gtamp::Scene::load(kExamples + "packaging.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
+  {
+    HoldingBackend backend(scene, table, 1);
+    gtamp::SearchOptions options;
+    options.deadline = gtamp::Deadline::in(120);
+    options.stop_at_first = true;
+    const auto result = gtamp::search_plan(scene, backend, options);
+    ASSERT_TRUE(result.found) << result.message;
+    EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+    ASSERT_EQ(result.stats.groundings, 1);  // the first skeleton grounds completely
+    ASSERT_EQ(backend.requests.size(), 1u);
+    EXPECT_EQ(backend.requests[0].limit, 1);
+    EXPECT_EQ(result.stats.skeletons_generated, 1);
+  }
+  // The 6-arm instance with planner seed 2 tries every branch of its first round and finds
+  // nothing: a node is spent only once the rest of its batch has been searched too.
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
+  problem.mutable_settings()->set_seed(2);
+  const auto crowded = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 2", kExamples + "generated/");
+  const auto crowded_table = gtamp::compute_predicates(crowded, gtamp::Deadline::in(60));
+  HoldingBackend backend(crowded, crowded_table, 1);
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(120);
+  options.stop_at_first = true;
+  options.max_restarts = 0;
+  const auto round = gtamp::search_plan(crowded, backend, options);
+  ASSERT_FALSE(round.found);
+  ASSERT_TRUE(round.exhausted) << round.message;
+  std::set<std::pair<std::vector<int>, std::vector<int>>> firsts, rests;
+  for (const auto& r : backend.requests) {
+    ASSERT_TRUE(r.limit == 1 || r.limit == 0);
+    if (r.limit == 1 && r.returned > 0) firsts.insert(r.key);
+    if (r.limit == 0) {
+      EXPECT_TRUE(firsts.count(r.key)) << "a whole batch was asked for before its first skeleton";
+      rests.insert(r.key);
+    }
+  }
+  EXPECT_GT(firsts.size(), 1u);
+  EXPECT_EQ(firsts, rests);
 }
 
 // The first round of the 4-arm Table 2 instance used to fail every grounding within seconds;

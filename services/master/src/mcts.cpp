@@ -45,6 +45,9 @@ struct Node {
   bool terminal = false;
   bool expanding = false;  ///< its skeleton MIP is running (asynchronous expansion)
   bool extending = false;  ///< its first skeleton came alone; the rest of its batch is coming
+  /// Its first skeleton came alone and the rest of its batch is asked for when the search
+  /// comes back to it (one grounding at a time): what its skeletons move.
+  std::optional<std::vector<int>> rest_of_batch;
 };
 
 /// A node whose skeletons are being computed while the search goes on with other edges;
@@ -126,15 +129,35 @@ class Search {
     const SkeletonBatch batch = backend_.skeletons(objects, objects_moved(s), options_.deadline, first_only ? 1 : 0);
     result_.stats.mip_seconds += since(t0);
     const auto best = attach(node, batch);
-    if (first_only && !batch.skeletons.empty()) start_expansion(node, -1, {}, objects, false);
+    if (first_only && !batch.skeletons.empty()) {
+      if (backend_.capacity() > 1) start_expansion(node, -1, {}, objects, false);
+      else nodes_[node].rest_of_batch = objects;
+    }
     return best;
   }
 
-  /// With groundings to spare, a node's first skeleton is asked for alone (one MIP solve,
-  /// e.g. 0.3 s instead of 1.1 s for a batch of 5 on box moving) and goes to a grounding
-  /// worker while the solver finds the rest of the batch. With one grounding at a time the
-  /// whole batch comes at once, so that search stays deterministic.
-  bool first_skeleton_first() const { return backend_.capacity() > 1 && scene_.settings().max_skeletons > 1; }
+  /// A node's first skeleton is asked for alone: one MIP solve (e.g. 0.03 s instead of
+  /// 0.12 s for a batch of 5 on PA10, 0.3 s instead of 1.1 s on box moving), and it is the
+  /// edge the selection takes first anyway. With groundings to spare, the solver finds the
+  /// rest of the batch while a worker grounds it; with one grounding at a time, the rest is
+  /// solved when the search comes back to the node (`complete_batch`), so that search stays
+  /// sequential and deterministic, and a first skeleton that grounds saves the rest.
+  bool first_skeleton_first() const { return scene_.settings().max_skeletons > 1; }
+
+  /// Solves the rest of `node`'s batch when the search comes back to the node: it was
+  /// visited before, or its first skeleton is spent.
+  void complete_batch(int node) {
+    Node& d = nodes_[node];
+    if (!d.rest_of_batch) return;
+    const bool spent = std::all_of(d.edges.begin(), d.edges.end(), [&](int e) { return edges_[e].closed; });
+    if (d.visits == 0 && !spent) return;
+    const std::vector<int> objects = std::move(*d.rest_of_batch);
+    d.rest_of_batch.reset();
+    const auto t0 = Clock::now();
+    const SkeletonBatch batch = backend_.skeletons(objects, objects_moved(*d.sequence), options_.deadline, 0);
+    result_.stats.mip_seconds += since(t0);
+    attach(node, batch);
+  }
 
   /// Starts the expansion of a partially grounded `node` on another thread.
   void expand_async(int node, int edge, InFlight path, const std::vector<int>& objects) {
@@ -231,6 +254,7 @@ class Search {
       int node = 0;
       bool restart = false;
       for (;;) {
+        complete_batch(node);
         Node& d = nodes_[node];
         bool any_open = false;
         int best = -1;
