@@ -42,6 +42,8 @@ TEST(Harness, RunTrialInProcessValidatesThePlan) {
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_EQ(r.makespan, 1);
   EXPECT_EQ(r.motion_cost, 1);
+  EXPECT_EQ(r.root_steps, 1);  // the plan is the root's shortest skeleton
+  EXPECT_EQ(r.root_moved, 1);
   EXPECT_GT(r.planning_s, 0);
   EXPECT_LE(r.predicate_s, r.planning_s);
   EXPECT_THROW(gb::run_trial({"tiny", kTiny, "nope", 0, 5}, 30, false), gtamp::InputError);
@@ -51,6 +53,7 @@ TEST(Harness, TrialJsonRoundTrips) {
   gb::TrialResult r;
   r.spec = {"pa5", "x.json", "ap1", 3, 1003};
   r.exhausted = true, r.planning_s = 1.5, r.makespan = 2, r.motion_cost = 4, r.message = "all tried";
+  r.root_steps = 2, r.root_moved = 3;
   const auto back = gb::trial_from_json(gb::trial_to_json(r), "t");
   EXPECT_EQ(back.spec.instance, "pa5");
   EXPECT_EQ(back.spec.seed, 1003u);
@@ -58,6 +61,8 @@ TEST(Harness, TrialJsonRoundTrips) {
   EXPECT_FALSE(back.success);
   EXPECT_DOUBLE_EQ(back.planning_s, 1.5);
   EXPECT_EQ(back.message, "all tried");
+  EXPECT_EQ(back.root_steps, 2);
+  EXPECT_EQ(back.root_moved, 3);
   EXPECT_THROW(gb::trial_from_json("{\"trial\": \"x\"}", "t"), gtamp::InputError);
 }
 
@@ -69,6 +74,7 @@ TEST(Harness, SummaryStatistics) {
     results[i].success = i < 3;
     results[i].planning_s = times[i];
     results[i].makespan = 2, results[i].motion_cost = 3 + i;
+    results[i].root_steps = 2, results[i].root_moved = 3;
   }
   results[3].timed_out = true;
   const auto rows = gb::summarize(results);
@@ -79,6 +85,11 @@ TEST(Harness, SummaryStatistics) {
   EXPECT_NEAR(rows[0].time_se, 1.0 / std::sqrt(3.0), 1e-12);  // sd 1 over sqrt(3)
   EXPECT_DOUBLE_EQ(rows[0].cost_mean, 4.0);
   EXPECT_EQ(rows[0].timeouts, 1);
+  EXPECT_DOUBLE_EQ(rows[0].root_moved_mean, 3.0);
+  EXPECT_EQ(rows[0].at_root, 1);  // only the first plan moves no more than the root skeleton
+  results.resize(1);
+  results[0].root_steps = 0;  // a baseline: no root skeleton
+  EXPECT_EQ(gb::summarize(results)[0].at_root, -1);
 }
 
 // The CLI end to end: two trials on the tiny example, files with the paper's columns.
@@ -91,6 +102,7 @@ TEST(Harness, BenchCommandWritesJsonMarkdownAndSvg) {
   for (const char* col : {"success %", "planning time s", "median s", "makespan", "motion cost", "predicates s"})
     EXPECT_NE(md.find(col), std::string::npos) << col;
   EXPECT_NE(md.find("| tiny | ours | 100.0 (2/2) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1.0 / 1.0 (2/2) |"), std::string::npos) << md;  // both plans at the root skeleton
   google::protobuf::Struct json;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(read(dir / "tiny_run.json"), &json).ok());
   const auto& summary = json.fields().at("summary").list_value();

@@ -47,7 +47,7 @@ struct Node {
   bool extending = false;  ///< its first skeleton came alone; the rest of its batch is coming
   /// Its first skeleton came alone and the rest of its batch is asked for when the search
   /// comes back to it (one grounding at a time): what its skeletons move.
-  std::optional<std::vector<int>> rest_of_batch;
+  std::optional<std::vector<int>> rest_of_batch = std::nullopt;
 };
 
 /// A node whose skeletons are being computed while the search goes on with other edges;
@@ -403,6 +403,7 @@ class Search {
   }
 
   SearchResult finish() {
+    result_.root_skeleton_steps = root_bound_.first, result_.root_skeleton_moved = root_bound_.second;
     if (!result_.found) {
       const auto& st = result_.stats;
       const std::string cause = result_.message.empty() ? "" : result_.message + "; ";

@@ -71,6 +71,8 @@ Struct trial_struct(const TrialResult& r) {
   put(s, "validation_s", r.validation_s);
   put(s, "makespan", r.makespan);
   put(s, "motion_cost", r.motion_cost);
+  put(s, "root_steps", r.root_steps);
+  put(s, "root_moved", r.root_moved);
   put(s, "message", r.message);
   return s;
 }
@@ -140,6 +142,7 @@ TrialResult run_trial(const TrialSpec& spec, double timeout_s, bool anytime) {
   r.grounding_s = result.stats.grounding_seconds;
   r.validation_s = result.stats.validation_seconds;
   r.exhausted = result.exhausted;
+  r.root_steps = result.root_skeleton_steps, r.root_moved = result.root_skeleton_moved;
   if (result.found) {
     // With stop_at_first the search returns at its first plan; anytime runs report the time
     // at which the best plan was found.
@@ -199,6 +202,7 @@ TrialResult trial_from_json(const std::string& json, const std::string& source) 
   r.planning_s = num("planning_s"), r.predicate_s = num("predicate_s"), r.mip_s = num("mip_s");
   r.grounding_s = num("grounding_s"), r.validation_s = num("validation_s");
   r.makespan = static_cast<int>(num("makespan")), r.motion_cost = static_cast<int>(num("motion_cost"));
+  r.root_steps = static_cast<int>(num("root_steps")), r.root_moved = static_cast<int>(num("root_moved"));
   r.message = str("message");
   return r;
 }
@@ -300,13 +304,17 @@ std::vector<Summary> summarize(const std::vector<TrialResult>& results) {
   }
   for (auto& row : rows) {
     const auto& g = groups[{row.instance, row.planner}];
-    std::vector<double> times, spans, costs;
+    std::vector<double> times, spans, costs, root_spans, root_costs;
     double pred = 0, mip = 0, ground = 0;
     for (const auto* r : g) {
       ++row.trials;
       if (r->success) {
         ++row.successes;
         times.push_back(r->planning_s), spans.push_back(r->makespan), costs.push_back(r->motion_cost);
+        if (r->root_steps > 0) {
+          root_spans.push_back(r->root_steps), root_costs.push_back(r->root_moved);
+          row.at_root = std::max(row.at_root, 0) + (r->makespan == r->root_steps && r->motion_cost == r->root_moved);
+        }
       } else if (r->timed_out) {
         ++row.timeouts;
       } else if (r->exhausted) {
@@ -320,6 +328,7 @@ std::vector<Summary> summarize(const std::vector<TrialResult>& results) {
     row.time_mean = mean(times), row.time_se = std_error(times), row.time_median = median(times);
     row.makespan_mean = mean(spans), row.makespan_se = std_error(spans);
     row.cost_mean = mean(costs), row.cost_se = std_error(costs);
+    row.root_steps_mean = mean(root_spans), row.root_moved_mean = mean(root_costs);
     if (row.trials) row.predicate_mean = pred / row.trials, row.mip_mean = mip / row.trials, row.grounding_mean = ground / row.trials;
   }
   return rows;
@@ -353,6 +362,11 @@ std::string report_json(const std::vector<Summary>& rows, const std::vector<Tria
     put(s, "makespan_se", r.makespan_se);
     put(s, "motion_cost_mean", r.cost_mean);
     put(s, "motion_cost_se", r.cost_se);
+    if (r.at_root >= 0) {
+      put(s, "root_skeleton_steps_mean", r.root_steps_mean);
+      put(s, "root_skeleton_moved_mean", r.root_moved_mean);
+      put(s, "plans_at_root_skeleton", r.at_root);
+    }
     put(s, "predicate_mean_s", r.predicate_mean);
     put(s, "mip_mean_s", r.mip_mean);
     put(s, "grounding_mean_s", r.grounding_mean);
@@ -370,10 +384,12 @@ std::string report_markdown(const std::vector<Summary>& rows, const std::string&
      << " trials at once. Planning time: predicates + search to the "
      << (options.anytime ? "best plan within the timeout" : "first validated plan")
      << "; mean (± standard error) and median over the successful trials. Makespan: time steps; motion cost: "
-        "objects moved. The time split is the mean over all trials.\n\n";
+        "objects moved. The time split is the mean over all trials. Root skeleton (ours): the root's shortest "
+        "skeleton, time steps / objects moved, the least the predicates' task graph allows, and how many "
+        "plans match it.\n\n";
   md << "| instance | planner | success % | planning time s | median s | makespan | motion cost | failures "
-        "(timeout/exhausted/other) | predicates s | MIP s | grounding s |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "(timeout/exhausted/other) | predicates s | MIP s | grounding s | root skeleton (plans at it) |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     md << "| " << r.instance << " | " << r.planner << " | " << fmt("%.1f", r.success_rate) << " (" << r.successes << "/"
        << r.trials << ") | ";
@@ -384,7 +400,11 @@ std::string report_markdown(const std::vector<Summary>& rows, const std::string&
       md << "N/A | N/A | N/A | N/A";
     }
     md << " | " << r.timeouts << "/" << r.exhausted << "/" << r.other_failures << " | " << fmt("%.2f", r.predicate_mean) << " | "
-       << fmt("%.2f", r.mip_mean) << " | " << fmt("%.2f", r.grounding_mean) << " |\n";
+       << fmt("%.2f", r.mip_mean) << " | " << fmt("%.2f", r.grounding_mean) << " | "
+       << (r.at_root < 0 ? std::string("-")
+                         : fmt2("%.1f / %.1f", r.root_steps_mean, r.root_moved_mean) + " (" + std::to_string(r.at_root) + "/" +
+                               std::to_string(r.successes) + ")")
+       << " |\n";
   }
   return md.str();
 }

@@ -26,6 +26,10 @@ struct SearchResult {
   double seconds_to_first = 0, seconds_to_best = 0;
   bool exhausted = false;  ///< every branch was tried (in the last round)
   int restarts = 0;        ///< rounds run again with new grounding seeds after every branch failed
+  /// The root's shortest skeleton (time steps, then objects moved), 0 without one: what the
+  /// task graph of the predicates allows at best, so a plan that matches it is optimal for
+  /// the search (a plan assembled from partial groundings is normally longer).
+  int root_skeleton_steps = 0, root_skeleton_moved = 0;
   SearchStats stats;
   std::string message;     ///< a summary of what was tried when nothing was found
 };

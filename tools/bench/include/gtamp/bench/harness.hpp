@@ -29,6 +29,8 @@ struct TrialResult {
   double predicate_s = 0, mip_s = 0, grounding_s = 0, validation_s = 0;
   int makespan = 0;        ///< time steps of the plan
   int motion_cost = 0;     ///< objects moved by the plan
+  /// Ours only: the root's shortest skeleton (time steps, objects moved), 0 when unknown.
+  int root_steps = 0, root_moved = 0;
   std::string message;     ///< why it failed, or empty
 };
 
@@ -66,6 +68,10 @@ struct Summary {
   double time_mean = 0, time_se = 0, time_median = 0;  ///< over successful trials (s)
   double makespan_mean = 0, makespan_se = 0;
   double cost_mean = 0, cost_se = 0;
+  /// Over the successful trials that know their root skeleton: its mean (time steps, objects
+  /// moved), and how many plans match it in both (-1: no trial knows it).
+  double root_steps_mean = 0, root_moved_mean = 0;
+  int at_root = -1;
   double predicate_mean = 0, mip_mean = 0, grounding_mean = 0;  ///< over all trials (s)
 };
 
