@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include <spdlog/spdlog.h>
 
@@ -18,6 +19,10 @@ constexpr int kFirstPlacementCandidates = 4;
 /// Placement samples drawn per `settings.placement_samples` to find those candidates; a
 /// sample costs one shape check against the objects and the future's swept volume.
 constexpr int kPlacementAttemptsPerSample = 16;
+/// Reverse passes over a skeleton, at most: another pass is made while the last one relaxed a
+/// step because an action found no placement (see ground_skeleton). A pass costs about as
+/// much as the first one, so only such steps pay for it.
+constexpr int kGroundingPasses = 16;
 /// Shortest duration (s) of a segment between two waypoints.
 constexpr double kMinSegmentTime = 0.02;
 
@@ -70,6 +75,10 @@ class Timeline {
 
 class StepGrounder {
  public:
+  /// Whether the last ground() failed (also) because an action found no placement it could
+  /// reach; the placements of the later steps, in V_fut, may have taken the room.
+  bool out_of_placements() const { return out_of_placements_; }
+
   StepGrounder(const Scene& scene, Manipulator& m, const Deadline& deadline)
       : scene_(scene), m_(m), world_(m.world()), deadline_(deadline) {}
 
@@ -78,6 +87,7 @@ class StepGrounder {
   /// also stay out of `v_fut`. World poses are restored before returning.
   std::optional<GroundedStep> ground(const Cmtg& graph, const std::vector<int>& actions, const ObstacleSet& obstacles,
                                      const SweptVolume& v_fut) {
+    out_of_placements_ = false;
     Timeline timeline(scene_);
     GroundedStep step;
     std::vector<int> placed;
@@ -208,6 +218,7 @@ class StepGrounder {
       tried += more.size();
     }
     spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[m].name, tried);
+    out_of_placements_ = true;
     restore();
     return false;
   }
@@ -216,6 +227,7 @@ class StepGrounder {
   Manipulator& m_;
   CollisionWorld& world_;
   Deadline deadline_;
+  bool out_of_placements_ = false;
 };
 
 }  // namespace
@@ -240,10 +252,15 @@ std::vector<int> objects_moved(const GroundedSequence& sequence) {
   return out;
 }
 
-GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Skeleton& skeleton,
-                                const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline) {
+namespace {
+
+/// One reverse pass of Alg. 2 over `skeleton` with the samples of `m`. `relaxed_any` is set when
+/// a step found no strict grounding because an action ran out of placements (the result is
+/// then a failure or a relaxed partial, and other samples of the later steps may do better).
+GroundingResult ground_once(const Scene& scene, Manipulator& m, const Cmtg& graph, const Skeleton& skeleton,
+                            const GroundedSequence& future, const Deadline& deadline, bool& relaxed_any) {
   GroundingResult result;
-  Manipulator m(scene, seed);
+  relaxed_any = false;
   CollisionWorld& world = m.world();
   StepGrounder grounder(scene, m, deadline);
 
@@ -284,8 +301,10 @@ GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Ske
     for (int o : m_out) relaxed.remove(o);
 
     std::optional<GroundedStep> step = grounder.ground(graph, actions, strict, v_fut);
+    const bool out_of_room = !step && grounder.out_of_placements();
     bool relaxed_step = false;
     if (!step) {
+      relaxed_any = relaxed_any || (!deadline.expired() && out_of_room);
       // Relaxation (Alg. 2 lines 10-29): placements and trajectories may hit M_out.
       step = grounder.ground(graph, actions, relaxed, v_fut);
       if (!step) {
@@ -335,6 +354,36 @@ GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Ske
     result.to_relocate = left;
   }
   return result;
+}
+
+/// Complete beats partial beats failure; of two partials, the one that leaves fewer objects
+/// to relocate (then the one with more steps grounded) is better.
+bool better(const GroundingResult& a, const GroundingResult& b) {
+  auto rank = [](const GroundingResult& r) {
+    const int kind = r.outcome == GroundingResult::Outcome::kComplete  ? 0
+                     : r.outcome == GroundingResult::Outcome::kPartial ? 1
+                                                                       : 2;
+    return std::make_tuple(kind, r.to_relocate.size(), -r.steps_grounded);
+  };
+  return rank(a) < rank(b);
+}
+
+}  // namespace
+
+GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Skeleton& skeleton,
+                                const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline) {
+  Manipulator m(scene, seed);
+  bool out_of_room = false;
+  GroundingResult best = ground_once(scene, m, graph, skeleton, future, deadline, out_of_room);
+  // Alg. 2 is greedy: the placements chosen for the later steps fill V_fut, and in a crowded
+  // region they can leave no room for an earlier step, which then relaxes and makes a longer
+  // plan. Other samples of the later steps (the same generator, drawn on) may leave room.
+  for (int pass = 1; pass < kGroundingPasses && out_of_room && !deadline.expired(); ++pass) {
+    GroundingResult next = ground_once(scene, m, graph, skeleton, future, deadline, out_of_room);
+    spdlog::debug("grounding pass {}: {}", pass + 1, next.reason.empty() ? "complete" : next.reason);
+    if (better(next, best)) best = std::move(next);
+  }
+  return best;
 }
 
 proto::Plan to_plan(const Scene& scene, const GroundedSequence& sequence) {

@@ -50,6 +50,9 @@ struct GroundingResult {
 };
 
 /// Grounds `skeleton` (actions of `graph`) in front of `future` (S_fut, grounded before).
+/// When a pass has to relax a step because an action found no placement, the skeleton is
+/// grounded again with further samples (a bounded number of passes) and the best result is
+/// returned: complete, else the partial leaving the fewest objects to relocate.
 /// Deterministic for a seed and independent of machine load except through `deadline`.
 GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Skeleton& skeleton,
                                 const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline);
