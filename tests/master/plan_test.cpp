@@ -272,3 +272,23 @@ TEST(RegressionCrowdedStart, SixArmTable2InstancePlansWithinThirtySeconds) {
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
 }
+
+// Alg. 2 grounds a skeleton greedily from its last step: on t2_r6 the placements and arm
+// configurations of steps 2-3 (V_fut) often left no room in the crowded start region for the
+// blockers of step 1, which then relaxed, and the first plan came from a chain of partial
+// nodes (planner seeds 1005 and 1010: 6 steps / 14 objects and 8 / 17, against the root's
+// optimum of 3 / 10). The skeleton is now grounded again with further samples while a step
+// runs out of placements, and both seeds plan at the root's optimum in about 3 s.
+TEST(RegressionCrowdedStart, SixArmFirstPlansReachTheRootOptimum) {
+  for (const std::uint64_t seed : {1005u, 1010u}) {
+    gtamp::proto::Problem problem;
+    gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
+    problem.mutable_settings()->set_seed(seed);
+    const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 seed " + std::to_string(seed), kExamples + "generated/");
+    const auto result = first_plan(scene, 30);
+    ASSERT_TRUE(result.found) << "seed " << seed << ": " << result.message;
+    EXPECT_EQ(result.time_steps, 3) << "seed " << seed;
+    EXPECT_EQ(result.moved_objects, 10) << "seed " << seed;
+    EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid) << "seed " << seed;
+  }
+}
