@@ -230,13 +230,14 @@ TEST(ParallelSearch, TheFirstSkeletonIsGroundedWhileTheRestOfTheBatchIsSolved) {
 // The first round of the 4-arm Table 2 instance used to fail every grounding within seconds;
 // the search stopped there ("every branch was tried") with most of its budget left. It now
 // searches again with new grounding seeds while time is left. Since the grounding samples
-// more placements that instance plans in its first round; the 6-arm one with planner seed 2
-// still exhausts its first round (in about a second) and plans after a few more.
+// more placements that instance plans in its first round, and since a skeleton is grounded
+// again while a step runs out of placements, so does the 6-arm one with planner seed 2; with
+// planner seed 6 that one still exhausts its first round (in about 8 s) and plans after more.
 TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
   gtamp::proto::Problem problem;
   gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
-  problem.mutable_settings()->set_seed(2);
-  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 2", kExamples + "generated/");
+  problem.mutable_settings()->set_seed(6);
+  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 6", kExamples + "generated/");
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   gtamp::SearchOptions options;
   options.stop_at_first = true;
