@@ -282,13 +282,14 @@ TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBac
 // The first round of the 4-arm Table 2 instance used to fail every grounding within seconds;
 // the search stopped there ("every branch was tried") with most of its budget left. It now
 // searches again with new grounding seeds while time is left. Since the grounding samples
-// more placements that instance plans in its first round; the 6-arm one with planner seed 2
-// still exhausts its first round (in about a second) and plans after a few more.
+// more placements that instance plans in its first round, and since a skeleton is grounded
+// again while a step runs out of placements, so does the 6-arm one with planner seed 2; with
+// planner seed 6 that one still exhausts its first round (in about 8 s) and plans after more.
 TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
   gtamp::proto::Problem problem;
   gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
-  problem.mutable_settings()->set_seed(2);
-  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 2", kExamples + "generated/");
+  problem.mutable_settings()->set_seed(6);
+  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 6", kExamples + "generated/");
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   gtamp::SearchOptions options;
   options.stop_at_first = true;
@@ -323,4 +324,24 @@ TEST(RegressionCrowdedStart, SixArmTable2InstancePlansWithinThirtySeconds) {
   const auto result = first_plan(scene, 30);
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+}
+
+// Alg. 2 grounds a skeleton greedily from its last step: on t2_r6 the placements and arm
+// configurations of steps 2-3 (V_fut) often left no room in the crowded start region for the
+// blockers of step 1, which then relaxed, and the first plan came from a chain of partial
+// nodes (planner seeds 1005 and 1010: 6 steps / 14 objects and 8 / 17, against the root's
+// optimum of 3 / 10). The skeleton is now grounded again with further samples while a step
+// runs out of placements, and both seeds plan at the root's optimum in about 3 s.
+TEST(RegressionCrowdedStart, SixArmFirstPlansReachTheRootOptimum) {
+  for (const std::uint64_t seed : {1005u, 1010u}) {
+    gtamp::proto::Problem problem;
+    gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
+    problem.mutable_settings()->set_seed(seed);
+    const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 seed " + std::to_string(seed), kExamples + "generated/");
+    const auto result = first_plan(scene, 30);
+    ASSERT_TRUE(result.found) << "seed " << seed << ": " << result.message;
+    EXPECT_EQ(result.time_steps, 3) << "seed " << seed;
+    EXPECT_EQ(result.moved_objects, 10) << "seed " << seed;
+    EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid) << "seed " << seed;
+  }
 }
