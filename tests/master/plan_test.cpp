@@ -251,12 +251,12 @@ TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBac
     EXPECT_EQ(backend.requests[0].limit, 1);
     EXPECT_EQ(result.stats.skeletons_generated, 1);
   }
-  // The 6-arm instance with planner seed 2 tries every branch of its first round and finds
+  // The 6-arm instance with planner seed 11 tries every branch of its first round and finds
   // nothing: a node is spent only once the rest of its batch has been searched too.
   gtamp::proto::Problem problem;
   gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
-  problem.mutable_settings()->set_seed(2);
-  const auto crowded = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 2", kExamples + "generated/");
+  problem.mutable_settings()->set_seed(11);
+  const auto crowded = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 11", kExamples + "generated/");
   const auto crowded_table = gtamp::compute_predicates(crowded, gtamp::Deadline::in(60));
   HoldingBackend backend(crowded, crowded_table, 1);
   gtamp::SearchOptions options;
@@ -283,13 +283,13 @@ TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBac
 // the search stopped there ("every branch was tried") with most of its budget left. It now
 // searches again with new grounding seeds while time is left. Since the grounding samples
 // more placements that instance plans in its first round, and since a skeleton is grounded
-// again while a step runs out of placements, so does the 6-arm one with planner seed 2; with
-// planner seed 6 that one still exhausts its first round (in about 8 s) and plans after more.
+// again while a step runs out of placements, so do most seeds of the 6-arm one; with planner
+// seed 11 it still exhausts its first round (in about 3 s) and plans after more.
 TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
   gtamp::proto::Problem problem;
   gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
-  problem.mutable_settings()->set_seed(6);
-  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 6", kExamples + "generated/");
+  problem.mutable_settings()->set_seed(11);
+  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 11", kExamples + "generated/");
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   gtamp::SearchOptions options;
   options.stop_at_first = true;
