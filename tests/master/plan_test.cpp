@@ -232,12 +232,12 @@ TEST(ParallelSearch, TheFirstSkeletonIsGroundedWhileTheRestOfTheBatchIsSolved) {
 // searches again with new grounding seeds while time is left. Since the grounding samples
 // more placements that instance plans in its first round, and since a skeleton is grounded
 // again while a step runs out of placements, so does the 6-arm one with planner seed 2; with
-// planner seed 6 that one still exhausts its first round (in about 8 s) and plans after more.
+// planner seed 11 that one still exhausts its first round (in a few seconds) and plans after more.
 TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
   gtamp::proto::Problem problem;
   gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
-  problem.mutable_settings()->set_seed(6);
-  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 6", kExamples + "generated/");
+  problem.mutable_settings()->set_seed(11);
+  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 11", kExamples + "generated/");
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   gtamp::SearchOptions options;
   options.stop_at_first = true;
