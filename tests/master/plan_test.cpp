@@ -345,3 +345,24 @@ TEST(RegressionCrowdedStart, SixArmFirstPlansReachTheRootOptimum) {
     EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid) << "seed " << seed;
   }
 }
+
+// The repeated passes paid for a skeleton that fails outright pass after pass: box moving
+// with planner seed 1006 grounds its root skeleton with motion planning (about 2 s a pass),
+// finds no placement for M1 even hitting M_out, and made all 16 passes (its test took 44 s
+// instead of 15). Such a skeleton is now left after three more failed passes.
+TEST(RegressionRepeatedPasses, ASkeletonThatFailsOutrightIsLeftAfterFourPasses) {
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(kExamples + "box_moving.json", problem);
+  problem.mutable_settings()->set_seed(1006);
+  const auto scene = gtamp::Scene::from_proto(problem, "box_moving seed 1006", kExamples);
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
+  std::vector<int> goals;
+  for (const auto& [o, r] : scene.goal()) goals.push_back(o);
+  const auto batch = gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(60), 1);
+  ASSERT_EQ(batch.skeletons.size(), 1u);
+  // The seed the search gives its first edge.
+  const auto g = gtamp::ground_skeleton(scene, *batch.graph, batch.skeletons[0], {}, gtamp::mix_seed(1006, 0),
+                                        gtamp::Deadline::in(120));
+  ASSERT_EQ(g.outcome, gtamp::GroundingResult::Outcome::kFailure) << g.reason;
+  EXPECT_EQ(g.passes, 4);
+}

@@ -108,7 +108,9 @@ class Ap1 {
     sk.steps.push_back(joint);
     const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t seed = mix_seed(scene_.settings().seed, 0xA1000000ULL + counter_++);
-    GroundingResult g = ground_skeleton(scene_, catalogue_.graph, sk, future, seed, options_.deadline);
+    // One reverse pass, as before the repeated passes of ours: Ap1 redraws a failed joint
+    // action itself (kGroundingAttempts, and again at a dead end).
+    GroundingResult g = ground_skeleton(scene_, catalogue_.graph, sk, future, seed, options_.deadline, 1);
     auto& st = keeper_.result().stats;
     st.grounding_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++st.groundings;

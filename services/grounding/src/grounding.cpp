@@ -19,10 +19,10 @@ constexpr int kFirstPlacementCandidates = 4;
 /// Placement samples drawn per `settings.placement_samples` to find those candidates; a
 /// sample costs one shape check against the objects and the future's swept volume.
 constexpr int kPlacementAttemptsPerSample = 16;
-/// Reverse passes over a skeleton, at most: another pass is made while the last one relaxed a
-/// step because an action found no placement (see ground_skeleton). A pass costs about as
-/// much as the first one, so only such steps pay for it.
-constexpr int kGroundingPasses = 16;
+/// Another reverse pass is made while the last one relaxed a step because an action found no
+/// placement (see ground_skeleton). A pass costs about as much as the first (2 s with motion
+/// planning on box moving), so a skeleton that fails outright is left after this many.
+constexpr int kPassesWithoutGain = 3;
 /// Shortest duration (s) of a segment between two waypoints.
 constexpr double kMinSegmentTime = 0.02;
 
@@ -371,18 +371,26 @@ bool better(const GroundingResult& a, const GroundingResult& b) {
 }  // namespace
 
 GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Skeleton& skeleton,
-                                const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline) {
+                                const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline,
+                                int max_passes) {
   Manipulator m(scene, seed);
   bool out_of_room = false;
   GroundingResult best = ground_once(scene, m, graph, skeleton, future, deadline, out_of_room);
   // Alg. 2 is greedy: the placements chosen for the later steps fill V_fut, and in a crowded
   // region they can leave no room for an earlier step, which then relaxes and makes a longer
   // plan. Other samples of the later steps (the same generator, drawn on) may leave room.
-  for (int pass = 1; pass < kGroundingPasses && out_of_room && !deadline.expired(); ++pass) {
+  int without_gain = 0, passes = 1;
+  for (int pass = 1; pass < max_passes && out_of_room && without_gain < kPassesWithoutGain && !deadline.expired();
+       ++pass) {
     GroundingResult next = ground_once(scene, m, graph, skeleton, future, deadline, out_of_room);
     spdlog::debug("grounding pass {}: {}", pass + 1, next.reason.empty() ? "complete" : next.reason);
     if (better(next, best)) best = std::move(next);
+    // Passes that fail outright stop sooner: a partial may still turn complete, a skeleton
+    // that fails pass after pass (no placement even hitting M_out) rarely does.
+    without_gain = best.outcome == GroundingResult::Outcome::kFailure ? without_gain + 1 : 0;
+    passes = pass + 1;
   }
+  best.passes = passes;
   return best;
 }
 

@@ -47,15 +47,21 @@ struct GroundingResult {
   std::vector<int> to_relocate;   ///< M* for a partial result
   std::string reason;             ///< why it failed or stopped, for reports
   int steps_grounded = 0;
+  int passes = 1;                 ///< reverse passes made over the skeleton
 };
+
+/// Reverse passes over a skeleton that `ground_skeleton` makes at most.
+inline constexpr int kGroundingPasses = 16;
 
 /// Grounds `skeleton` (actions of `graph`) in front of `future` (S_fut, grounded before).
 /// When a pass has to relax a step because an action found no placement, the skeleton is
-/// grounded again with further samples (a bounded number of passes) and the best result is
-/// returned: complete, else the partial leaving the fewest objects to relocate.
+/// grounded again with further samples (at most `max_passes` passes in all, and no more after
+/// three more passes that all failed outright) and the best result is returned: complete, else the
+/// partial leaving the fewest objects to relocate. `max_passes` = 1 is Alg. 2 run once.
 /// Deterministic for a seed and independent of machine load except through `deadline`.
 GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Skeleton& skeleton,
-                                const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline);
+                                const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline,
+                                int max_passes = kGroundingPasses);
 
 /// Objects moved anywhere in a sequence.
 std::vector<int> objects_moved(const GroundedSequence& sequence);
