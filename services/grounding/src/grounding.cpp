@@ -22,7 +22,7 @@ constexpr int kPlacementAttemptsPerSample = 16;
 /// Another reverse pass is made while the last one relaxed a step because an action found no
 /// placement (see ground_skeleton). A pass costs about as much as the first (2 s with motion
 /// planning on box moving), so a skeleton that fails outright is left after this many.
-constexpr int kPassesWithoutGain = 3;
+constexpr int kFailedPasses = 3;
 /// Shortest duration (s) of a segment between two waypoints.
 constexpr double kMinSegmentTime = 0.02;
 
@@ -379,16 +379,15 @@ GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Ske
   // Alg. 2 is greedy: the placements chosen for the later steps fill V_fut, and in a crowded
   // region they can leave no room for an earlier step, which then relaxes and makes a longer
   // plan. Other samples of the later steps (the same generator, drawn on) may leave room.
-  int without_gain = 0, passes = 1;
-  for (int pass = 1; pass < max_passes && out_of_room && without_gain < kPassesWithoutGain && !deadline.expired();
-       ++pass) {
+  int passes = 1, failed_passes = 0;
+  while (passes < max_passes && out_of_room && failed_passes < kFailedPasses && !deadline.expired()) {
+    ++passes;
     GroundingResult next = ground_once(scene, m, graph, skeleton, future, deadline, out_of_room);
-    spdlog::debug("grounding pass {}: {}", pass + 1, next.reason.empty() ? "complete" : next.reason);
+    spdlog::debug("grounding pass {}: {}", passes, next.reason.empty() ? "complete" : next.reason);
     if (better(next, best)) best = std::move(next);
     // Passes that fail outright stop sooner: a partial may still turn complete, a skeleton
     // that fails pass after pass (no placement even hitting M_out) rarely does.
-    without_gain = best.outcome == GroundingResult::Outcome::kFailure ? without_gain + 1 : 0;
-    passes = pass + 1;
+    failed_passes = best.outcome == GroundingResult::Outcome::kFailure ? failed_passes + 1 : 0;
   }
   best.passes = passes;
   return best;

@@ -149,8 +149,7 @@ class Search {
   void complete_batch(int node) {
     Node& d = nodes_[node];
     if (!d.rest_of_batch) return;
-    const bool spent = std::all_of(d.edges.begin(), d.edges.end(), [&](int e) { return edges_[e].closed; });
-    if (d.visits == 0 && !spent) return;
+    if (d.visits == 0 && std::any_of(d.edges.begin(), d.edges.end(), [&](int e) { return !edges_[e].closed; })) return;
     const std::vector<int> objects = std::move(*d.rest_of_batch);
     d.rest_of_batch.reset();
     const auto t0 = Clock::now();
