@@ -19,6 +19,19 @@
 namespace {
 
 const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
+// `gtamp generate pa --robots 6 --goals 5 --others 16 --seed 2`: 21 objects in the start region
+// of the 6-arm ring, denser than Table 2's 18. Its first skeletons often ground only partially,
+// and with planner seeds 4 and 9 the first round of the search runs out (in 8-11 s).
+const std::string kDenseSixArms = std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/dense_r6.json";
+
+/// The dense 6-arm instance with planner seed `seed`.
+gtamp::Scene dense_six_arms(std::uint64_t seed) {
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(kDenseSixArms, problem);
+  problem.mutable_settings()->set_seed(seed);
+  return gtamp::Scene::from_proto(problem, "dense_r6 planner seed " + std::to_string(seed),
+                                  std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/");
+}
 
 /// The search to the first plan, with the predicates, within `seconds` in all.
 gtamp::SearchResult first_plan(const gtamp::Scene& scene, double seconds) {
@@ -144,10 +157,11 @@ TEST(ParallelSearch, TwoGroundingThreadsPlanRoofBolting1) {
 // With two grounding threads, a partially grounded node's MIP runs beside the other
 // groundings and its reward arrives later: the anytime search must still take every
 // expansion in, plan, and end on its own (optimal or exhausted) well before the deadline.
-// (Box moving used to be the instance here; its first skeletons now ground completely, so
-// it has no partial node. The 6-arm Table 2 instance has many.)
+// (Box moving and then the 6-arm Table 2 instance used to be the instance here; their first
+// skeletons now ground completely, so they have no partial node. The dense one, planner seed 1,
+// grounds its root's first skeleton partially.)
 TEST(ParallelSearch, AsynchronousExpansionsAreTakenInAndTheAnytimeSearchEnds) {
-  const auto scene = gtamp::Scene::load(kExamples + "generated/t2_r6.json");
+  const auto scene = dense_six_arms(1);
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(120));
   gtamp::SearchOptions options;
   options.deadline = gtamp::Deadline::in(300);
@@ -251,12 +265,9 @@ TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBac
     EXPECT_EQ(backend.requests[0].limit, 1);
     EXPECT_EQ(result.stats.skeletons_generated, 1);
   }
-  // The 6-arm instance with planner seed 11 tries every branch of its first round and finds
-  // nothing: a node is spent only once the rest of its batch has been searched too.
-  gtamp::proto::Problem problem;
-  gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
-  problem.mutable_settings()->set_seed(11);
-  const auto crowded = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 11", kExamples + "generated/");
+  // The dense 6-arm instance with planner seed 9 tries every branch of its first round and
+  // finds nothing: a node is spent only once the rest of its batch has been searched too.
+  const auto crowded = dense_six_arms(9);
   const auto crowded_table = gtamp::compute_predicates(crowded, gtamp::Deadline::in(60));
   HoldingBackend backend(crowded, crowded_table, 1);
   gtamp::SearchOptions options;
@@ -283,13 +294,10 @@ TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBac
 // the search stopped there ("every branch was tried") with most of its budget left. It now
 // searches again with new grounding seeds while time is left. Since the grounding samples
 // more placements that instance plans in its first round, and since a skeleton is grounded
-// again while a step runs out of placements, so do most seeds of the 6-arm one; with planner
-// seed 11 it still exhausts its first round (in about 3 s) and plans after more.
+// again while a step runs out of room, so does the 6-arm one; the dense 6-arm instance with
+// planner seed 4 still exhausts its first round and plans after more.
 TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
-  gtamp::proto::Problem problem;
-  gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
-  problem.mutable_settings()->set_seed(11);
-  const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 planner seed 11", kExamples + "generated/");
+  const auto scene = dense_six_arms(4);
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   gtamp::SearchOptions options;
   options.stop_at_first = true;
@@ -344,6 +352,31 @@ TEST(RegressionCrowdedStart, SixArmFirstPlansReachTheRootOptimum) {
     EXPECT_EQ(result.moved_objects, 10) << "seed " << seed;
     EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid) << "seed " << seed;
   }
+}
+
+// In the crowded start region of t2_r6 the grounding of the root's first skeleton (3 steps, 10
+// objects) was complete for 4 of 20 grounding seeds: a blocker's first draw of 48 placement
+// samples found no free spot and no more were drawn (one sample in several hundred is free),
+// and a pick that failed because the step's earlier actions had placed their objects in its
+// way did not count as a want of room, so no further pass was made. Now every seed grounds it.
+TEST(RegressionCrowdedStart, SixArmRootSkeletonGroundsCompletelyForEveryGroundingSeed) {
+  const auto scene = gtamp::Scene::load(kExamples + "generated/t2_r6.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
+  std::vector<int> goals;
+  for (const auto& [o, r] : scene.goal()) goals.push_back(o);
+  const auto batch = gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(60), 1);
+  ASSERT_EQ(batch.skeletons.size(), 1u);
+  ASSERT_EQ(batch.skeletons[0].time_steps(), 3);
+  int complete = 0;
+  for (std::uint64_t seed = 1000; seed < 1020; ++seed) {
+    const auto g = gtamp::ground_skeleton(scene, *batch.graph, batch.skeletons[0], {}, gtamp::mix_seed(seed, 0),
+                                          gtamp::Deadline::in(60));
+    if (g.outcome == gtamp::GroundingResult::Outcome::kComplete) {
+      ++complete;
+      EXPECT_TRUE(gtamp::validate_plan(scene, gtamp::to_plan(scene, g.sequence)).valid) << "seed " << seed;
+    }
+  }
+  EXPECT_EQ(complete, 20);
 }
 
 // The repeated passes paid for a skeleton that fails outright pass after pass: box moving

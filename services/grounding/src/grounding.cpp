@@ -16,9 +16,11 @@ namespace {
 constexpr int kPlacementCandidates = 16;
 /// Of those, the ones drawn (from that many times `settings.placement_samples`) before the pick.
 constexpr int kFirstPlacementCandidates = 4;
-/// Placement samples drawn per `settings.placement_samples` to find those candidates; a
-/// sample costs one shape check against the objects and the future's swept volume.
-constexpr int kPlacementAttemptsPerSample = 16;
+/// Placement samples drawn per `settings.placement_samples` to find the later candidates; a
+/// sample costs one shape check against the objects and the future's swept volume. In the
+/// crowded start region of the 6-arm Table 2 instance one sample in several hundred is free
+/// (with 16 per sample, 11 of 20 planner seeds grounded its root skeleton; with 256, 20 of 20).
+constexpr int kPlacementAttemptsPerSample = 256;
 /// Another reverse pass is made while the last one relaxed a step because an action found no
 /// placement (see ground_skeleton). A pass costs about as much as the first (2 s with motion
 /// planning on box moving), so a skeleton that fails outright is left after this many.
@@ -75,9 +77,10 @@ class Timeline {
 
 class StepGrounder {
  public:
-  /// Whether the last ground() failed (also) because an action found no placement it could
-  /// reach; the placements of the later steps, in V_fut, may have taken the room.
-  bool out_of_placements() const { return out_of_placements_; }
+  /// Whether the last ground() failed (also) for want of room: an action found no placement
+  /// it could reach (the placements of the later steps, in V_fut, may have taken it), or an
+  /// action failed after the step's earlier actions had placed their objects.
+  bool out_of_room() const { return out_of_room_; }
 
   StepGrounder(const Scene& scene, Manipulator& m, const Deadline& deadline)
       : scene_(scene), m_(m), world_(m.world()), deadline_(deadline) {}
@@ -87,13 +90,16 @@ class StepGrounder {
   /// also stay out of `v_fut`. World poses are restored before returning.
   std::optional<GroundedStep> ground(const Cmtg& graph, const std::vector<int>& actions, const ObstacleSet& obstacles,
                                      const SweptVolume& v_fut) {
-    out_of_placements_ = false;
+    out_of_room_ = false;
     Timeline timeline(scene_);
     GroundedStep step;
     std::vector<int> placed;
     bool ok = true;
     for (int index : actions) {
       if (deadline_.expired() || !ground_action(graph.actions[index], obstacles, v_fut, timeline, step)) {
+        // The objects this step has placed may stand where this action's grasp must go:
+        // other placements (another pass) may leave it room.
+        if (!placed.empty()) out_of_room_ = true;
         ok = false;
         break;
       }
@@ -210,15 +216,15 @@ class StepGrounder {
     };
     if (place_at_one_of(placements)) return true;
     std::size_t tried = placements.size();
-    if (!placements.empty() && !deadline_.expired()) {
-      // The first candidates failed: sample more, aimed at the same region.
+    if (!deadline_.expired()) {
+      // The first candidates failed, or the first draw found none: sample more.
       const auto more = m_.sample_placements(m, a.region, obstacles, kPlacementCandidates - kFirstPlacementCandidates,
                                              &v_fut, kPlacementAttemptsPerSample * scene_.settings().placement_samples);
       if (place_at_one_of(more)) return true;
       tried += more.size();
     }
     spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[m].name, tried);
-    out_of_placements_ = true;
+    out_of_room_ = true;
     restore();
     return false;
   }
@@ -227,7 +233,7 @@ class StepGrounder {
   Manipulator& m_;
   CollisionWorld& world_;
   Deadline deadline_;
-  bool out_of_placements_ = false;
+  bool out_of_room_ = false;
 };
 
 }  // namespace
@@ -255,7 +261,7 @@ std::vector<int> objects_moved(const GroundedSequence& sequence) {
 namespace {
 
 /// One reverse pass of Alg. 2 over `skeleton` with the samples of `m`. `relaxed_any` is set when
-/// a step found no strict grounding because an action ran out of placements (the result is
+/// a step found no strict grounding for want of room (see StepGrounder::out_of_room; the result is
 /// then a failure or a relaxed partial, and other samples of the later steps may do better).
 GroundingResult ground_once(const Scene& scene, Manipulator& m, const Cmtg& graph, const Skeleton& skeleton,
                             const GroundedSequence& future, const Deadline& deadline, bool& relaxed_any) {
@@ -301,7 +307,7 @@ GroundingResult ground_once(const Scene& scene, Manipulator& m, const Cmtg& grap
     for (int o : m_out) relaxed.remove(o);
 
     std::optional<GroundedStep> step = grounder.ground(graph, actions, strict, v_fut);
-    const bool out_of_room = !step && grounder.out_of_placements();
+    const bool out_of_room = !step && grounder.out_of_room();
     bool relaxed_step = false;
     if (!step) {
       relaxed_any = relaxed_any || (!deadline.expired() && out_of_room);
