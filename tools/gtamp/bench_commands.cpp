@@ -80,9 +80,12 @@ int run_bench(BenchArgs& a) {
   }
   for (const auto& p : a.problems) instances.emplace_back(fs::path(p).stem().string(), p);
   std::vector<gtamp::bench::TrialSpec> trials;
+  // The planners take turns, seed by seed: trials run side by side on the same machine load
+  // (all of one planner's trials first let the first planner meet a cold cache or a busier
+  // neighbour alone).
   for (const auto& [name, file] : instances)
-    for (const auto& planner : a.planners)
-      for (int t = 0; t < a.trials; ++t)
+    for (int t = 0; t < a.trials; ++t)
+      for (const auto& planner : a.planners)
         trials.push_back({name, file, planner, t, a.trial_seed + static_cast<std::uint64_t>(t)});
   gtamp::bench::RunOptions options;
   options.worker_exe = fs::read_symlink("/proc/self/exe").string();
