@@ -1,10 +1,10 @@
 // Ap2's forward grounding and its constraint learning.
 //
-// The timeline and the pick / transfer / handover / place phases are copied from the private
-// StepGrounder of services/grounding/src/grounding.cpp (Timeline, ground_action), so that both
-// planners produce steps of the same shape; what differs is the world they run in: here the
-// world holds the current poses (objects moved earlier stand where they were put) and
-// placements avoid only what stands there now, not a future volume.
+// The steps are built on the reverse grounding's Timeline, and the pick / transfer / handover /
+// place phases follow its StepGrounder, so that both planners produce steps of the same shape.
+// What differs is the world they run in: here the world holds the current poses (objects moved
+// earlier stand where they were put), placements avoid only what stands there now, not a future
+// volume, and each placement is drawn before the pick is planned.
 #include <spdlog/spdlog.h>
 
 #include "gtamp/baselines/ap2.hpp"
@@ -14,57 +14,8 @@ namespace {
 
 /// Placements per action tried with motion planning (as in the reverse grounding).
 constexpr int kPlacementCandidates = 4;
-/// Shortest duration (s) of a segment between two waypoints (as in the reverse grounding).
-constexpr double kMinSegmentTime = 0.02;
 /// Relaxed groundings (fresh samples each) that learn_blockers tries before it gives up.
 constexpr int kLearnAttempts = 3;
-
-using RobotStates = std::vector<std::pair<int, Eigen::VectorXd>>;
-
-/// The robots' timed paths of one step: one robot moves while the others hold still.
-class Timeline {
- public:
-  explicit Timeline(const Scene& scene) : scene_(&scene) {
-    for (const auto& r : scene.robots()) current_.push_back(r.home);
-    paths_.resize(scene.robots().size());
-  }
-
-  void append(int robot, const JointPath& path) {
-    if (path.empty()) return;
-    TimedPath& p = paths_[static_cast<std::size_t>(robot)];
-    if (p.times.empty() || p.times.back() < now_) {
-      p.times.push_back(now_);
-      p.configs.push_back(current_[static_cast<std::size_t>(robot)]);
-    }
-    const auto& joints = scene_->robots()[static_cast<std::size_t>(robot)].model->joints();
-    for (std::size_t i = 1; i < path.size(); ++i) {
-      double dt = kMinSegmentTime;
-      for (std::size_t j = 0; j < joints.size(); ++j)
-        dt = std::max(dt, std::abs(path[i][static_cast<Eigen::Index>(j)] - path[i - 1][static_cast<Eigen::Index>(j)]) /
-                              joints[j].max_velocity);
-      now_ += dt;
-      p.times.push_back(now_);
-      p.configs.push_back(path[i]);
-    }
-    current_[static_cast<std::size_t>(robot)] = path.back();
-  }
-
-  double now() const { return now_; }
-  const Eigen::VectorXd& at(int robot) const { return current_[static_cast<std::size_t>(robot)]; }
-  RobotStates others(int robot) const {
-    RobotStates out;
-    for (std::size_t r = 0; r < current_.size(); ++r)
-      if (static_cast<int>(r) != robot) out.emplace_back(static_cast<int>(r), current_[r]);
-    return out;
-  }
-  std::vector<TimedPath> take() { return std::move(paths_); }
-
- private:
-  const Scene* scene_;
-  std::vector<Eigen::VectorXd> current_;
-  std::vector<TimedPath> paths_;
-  double now_ = 0.0;
-};
 
 class ForwardGrounder {
  public:

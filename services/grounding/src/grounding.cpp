@@ -28,53 +28,6 @@ constexpr int kFailedPasses = 3;
 /// Shortest duration (s) of a segment between two waypoints.
 constexpr double kMinSegmentTime = 0.02;
 
-using RobotStates = std::vector<std::pair<int, Eigen::VectorXd>>;
-
-/// The robots' timed paths of one step, built phase after phase: one robot moves while
-/// every other robot holds still, so robots never move at the same time.
-class Timeline {
- public:
-  explicit Timeline(const Scene& scene) : scene_(&scene) {
-    for (const auto& r : scene.robots()) current_.push_back(r.home);
-    paths_.resize(scene.robots().size());
-  }
-
-  void append(int robot, const JointPath& path) {
-    if (path.empty()) return;
-    TimedPath& p = paths_[robot];
-    if (p.times.empty() || p.times.back() < now_) {
-      p.times.push_back(now_);
-      p.configs.push_back(current_[robot]);
-    }
-    const auto& joints = scene_->robots()[robot].model->joints();
-    for (std::size_t i = 1; i < path.size(); ++i) {
-      double dt = kMinSegmentTime;
-      for (std::size_t j = 0; j < joints.size(); ++j)
-        dt = std::max(dt, std::abs(path[i][j] - path[i - 1][j]) / joints[j].max_velocity);
-      now_ += dt;
-      p.times.push_back(now_);
-      p.configs.push_back(path[i]);
-    }
-    current_[robot] = path.back();
-  }
-
-  double now() const { return now_; }
-  const Eigen::VectorXd& at(int robot) const { return current_[robot]; }
-  RobotStates others(int robot) const {
-    RobotStates out;
-    for (std::size_t r = 0; r < current_.size(); ++r)
-      if (static_cast<int>(r) != robot) out.emplace_back(static_cast<int>(r), current_[r]);
-    return out;
-  }
-  std::vector<TimedPath> take() { return std::move(paths_); }
-
- private:
-  const Scene* scene_;
-  std::vector<Eigen::VectorXd> current_;
-  std::vector<TimedPath> paths_;
-  double now_ = 0.0;
-};
-
 class StepGrounder {
  public:
   /// Whether the last ground() failed (also) for want of room: an action found no placement
@@ -237,6 +190,40 @@ class StepGrounder {
 };
 
 }  // namespace
+
+Timeline::Timeline(const Scene& scene) : scene_(&scene) {
+  for (const auto& r : scene.robots()) current_.push_back(r.home);
+  paths_.resize(scene.robots().size());
+}
+
+void Timeline::append(int robot, const JointPath& path) {
+  if (path.empty()) return;
+  const auto r = static_cast<std::size_t>(robot);
+  TimedPath& p = paths_.at(r);
+  if (p.times.empty() || p.times.back() < now_) {
+    p.times.push_back(now_);
+    p.configs.push_back(current_[r]);
+  }
+  const auto& joints = scene_->robots()[r].model->joints();
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    double dt = kMinSegmentTime;
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      const auto k = static_cast<Eigen::Index>(j);
+      dt = std::max(dt, std::abs(path[i][k] - path[i - 1][k]) / joints[j].max_velocity);
+    }
+    now_ += dt;
+    p.times.push_back(now_);
+    p.configs.push_back(path[i]);
+  }
+  current_[r] = path.back();
+}
+
+std::vector<std::pair<int, Eigen::VectorXd>> Timeline::others(int robot) const {
+  std::vector<std::pair<int, Eigen::VectorXd>> out;
+  for (std::size_t r = 0; r < current_.size(); ++r)
+    if (static_cast<int>(r) != robot) out.emplace_back(static_cast<int>(r), current_[r]);
+  return out;
+}
 
 std::vector<int> GroundedStep::moved() const {
   std::vector<int> out;

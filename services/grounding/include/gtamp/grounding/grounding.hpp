@@ -4,6 +4,7 @@
 /// the already grounded future as constraints.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gtamp.pb.h"
@@ -35,6 +36,28 @@ struct GroundedStep {
   SweptVolume volume;              ///< robots, carried objects and the placed objects
   std::vector<int> moved() const;
   double duration() const;
+};
+
+/// The robots' timed paths of one step, built phase after phase: one robot moves while
+/// every other robot holds still, so robots never move at the same time. Both the reverse
+/// grounding and Ap2's forward grounding build their steps with it.
+class Timeline {
+ public:
+  explicit Timeline(const Scene& scene);
+  /// Appends `robot`'s path from where it stands; each segment takes as long as its slowest
+  /// joint needs at full velocity.
+  void append(int robot, const JointPath& path);
+  double now() const { return now_; }
+  const Eigen::VectorXd& at(int robot) const { return current_.at(static_cast<std::size_t>(robot)); }
+  /// Every other robot and where it stands now.
+  std::vector<std::pair<int, Eigen::VectorXd>> others(int robot) const;
+  std::vector<TimedPath> take() { return std::move(paths_); }
+
+ private:
+  const Scene* scene_;
+  std::vector<Eigen::VectorXd> current_;
+  std::vector<TimedPath> paths_;
+  double now_ = 0.0;
 };
 
 /// S: grounded joint actions in time order.
