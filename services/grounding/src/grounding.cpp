@@ -21,8 +21,8 @@ constexpr int kFirstPlacementCandidates = 4;
 /// crowded start region of the 6-arm Table 2 instance one sample in several hundred is free
 /// (with 16 per sample, 11 of 20 planner seeds grounded its root skeleton; with 256, 20 of 20).
 constexpr int kPlacementAttemptsPerSample = 256;
-/// Another reverse pass is made while the last one relaxed a step because an action found no
-/// placement (see ground_skeleton). A pass costs about as much as the first (2 s with motion
+/// Another reverse pass is made while the last one relaxed a step for want of room (see
+/// StepGrounder::out_of_room and ground_skeleton). A pass costs about as much as the first (2 s with motion
 /// planning on box moving), so a skeleton that fails outright is left after this many.
 constexpr int kFailedPasses = 3;
 /// Shortest duration (s) of a segment between two waypoints.
