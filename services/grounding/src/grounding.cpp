@@ -22,8 +22,9 @@ constexpr int kFirstPlacementCandidates = 4;
 /// (with 16 per sample, 11 of 20 planner seeds grounded its root skeleton; with 256, 20 of 20).
 constexpr int kPlacementAttemptsPerSample = 256;
 /// Another reverse pass is made while the last one relaxed a step for want of room (see
-/// StepGrounder::out_of_room and ground_skeleton). A pass costs about as much as the first (2 s with motion
-/// planning on box moving), so a skeleton that fails outright is left after this many.
+/// StepGrounder::out_of_room and ground_skeleton). A pass costs about as much as the first
+/// (2 s with motion planning on box moving), so a skeleton that fails outright is left after
+/// this many.
 constexpr int kFailedPasses = 3;
 /// Shortest duration (s) of a segment between two waypoints.
 constexpr double kMinSegmentTime = 0.02;
@@ -247,13 +248,13 @@ std::vector<int> objects_moved(const GroundedSequence& sequence) {
 
 namespace {
 
-/// One reverse pass of Alg. 2 over `skeleton` with the samples of `m`. `relaxed_any` is set when
-/// a step found no strict grounding for want of room (see StepGrounder::out_of_room; the result is
-/// then a failure or a relaxed partial, and other samples of the later steps may do better).
+/// One reverse pass of Alg. 2 over `skeleton` with the samples of `m`. `out_of_room` is set
+/// when a step found no strict grounding for want of room (see StepGrounder::out_of_room): the
+/// result is then a failure or a relaxed partial, and other samples may do better.
 GroundingResult ground_once(const Scene& scene, Manipulator& m, const Cmtg& graph, const Skeleton& skeleton,
-                            const GroundedSequence& future, const Deadline& deadline, bool& relaxed_any) {
+                            const GroundedSequence& future, const Deadline& deadline, bool& out_of_room) {
   GroundingResult result;
-  relaxed_any = false;
+  out_of_room = false;
   CollisionWorld& world = m.world();
   StepGrounder grounder(scene, m, deadline);
 
@@ -294,10 +295,9 @@ GroundingResult ground_once(const Scene& scene, Manipulator& m, const Cmtg& grap
     for (int o : m_out) relaxed.remove(o);
 
     std::optional<GroundedStep> step = grounder.ground(graph, actions, strict, v_fut);
-    const bool out_of_room = !step && grounder.out_of_room();
     bool relaxed_step = false;
     if (!step) {
-      relaxed_any = relaxed_any || (!deadline.expired() && out_of_room);
+      out_of_room = out_of_room || (!deadline.expired() && grounder.out_of_room());
       // Relaxation (Alg. 2 lines 10-29): placements and trajectories may hit M_out.
       step = grounder.ground(graph, actions, relaxed, v_fut);
       if (!step) {

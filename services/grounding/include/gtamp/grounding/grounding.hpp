@@ -78,9 +78,10 @@ inline constexpr int kGroundingPasses = 16;
 
 /// Grounds `skeleton` (actions of `graph`) in front of `future` (S_fut, grounded before).
 /// When a pass has to relax a step for want of room (an action found no placement, or the
-/// step's own placements stood in a later action's way), the skeleton is grounded again with further samples (at most `max_passes` passes in all, and no more after
-/// three more passes that all failed outright) and the best result is returned: complete, else the
-/// partial leaving the fewest objects to relocate. `max_passes` = 1 is Alg. 2 run once.
+/// step's own placements stood in a later action's way), the skeleton is grounded again with
+/// further samples: at most `max_passes` passes in all, and no more after three more passes
+/// that all failed outright. The best result is returned: complete, else the partial leaving
+/// the fewest objects to relocate. `max_passes` = 1 is Alg. 2 run once.
 /// Deterministic for a seed and independent of machine load except through `deadline`.
 GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Skeleton& skeleton,
                                 const GroundedSequence& future, std::uint64_t seed, const Deadline& deadline,
