@@ -211,6 +211,44 @@ TEST_F(Cluster, KilledPredicateAndGroundingWorkersDoNotLoseTheProblem) {
   EXPECT_NE(master.find("gone"), std::string::npos) << master;  // it noticed and re-sent
 }
 
+// Regression: the master dropped a gone worker's job writer while holding its dispatch lock.
+// Deleting a DDS writer waits for the receive thread, and that thread could be waiting for
+// the same lock to deliver another worker's status: the master deadlocked (it dispatched
+// nothing more and ignored SIGTERM). Workers now come and go by the dozen while others
+// report; the master must keep serving and stop cleanly (TearDown).
+TEST_F(Cluster, WorkersComingAndGoingWhileOthersReportDoNotStallTheMaster) {
+  constexpr int kInstances = 16;
+  std::vector<Process> crowds;
+  auto start_crowd = [&](int k) {
+    crowds.push_back(spawn({GTAMP_PREDICATES_BIN, "--instances", std::to_string(kInstances), "--id", "crowd" + std::to_string(k)},
+                           env_, log("crowd" + std::to_string(k))));
+    ASSERT_GT(crowds.back().pid, 0);
+  };
+  auto heard = [&](const std::string& prefix) {
+    std::size_t n = 0;
+    for (const auto& w : client_->workers(0.6)) n += w.worker_id().rfind(prefix, 0) == 0;
+    return n;
+  };
+  start_crowd(0);
+  for (int k = 1; k <= 4; ++k) {
+    start_crowd(k);  // the next crowd reports while the previous one is dropped
+    const auto t0 = Clock::now();
+    while (heard("crowd" + std::to_string(k) + "-") < kInstances && since(t0) < 30) {}
+    Process& gone = crowds[k - 1];
+    kill(gone.pid, SIGKILL);
+    waitpid(gone.pid, nullptr, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(kWorkerTimeoutS * 1000) + 1500));
+  }
+  // The master still dispatches: a problem submitted now gets a valid plan.
+  const std::string plan = (dir_ / "tiny_plan.json").string();
+  Process ok = gtamp({"submit", kExamples + "tiny.json", "--wait", "--first", "-o", plan}, "after-churn");
+  EXPECT_EQ(wait_exit(ok.pid, 120), 0) << read_file(ok.log) << read_file(daemons_[0].log);
+  validate(kExamples + "tiny.json", plan);
+  kill(crowds.back().pid, SIGTERM);
+  EXPECT_EQ(wait_exit(crowds.back().pid, 15), 0) << read_file(crowds.back().log);
+  EXPECT_NE(read_file(daemons_[0].log).find("crowd3-15 gone"), std::string::npos);
+}
+
 TEST_F(Cluster, BadProblemsGetNamedErrorsAndTheDaemonsServeTheNext) {
   // A malformed file fails in the client, naming the file.
   const std::string bad = (dir_ / "bad.json").string();

@@ -4,8 +4,11 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "gtamp/core/error.hpp"
@@ -66,6 +69,13 @@ int run_daemon(const std::string& role, int argc, char** argv) {
     int sig = 0;
     sigwait(&stop, &sig);
     spdlog::info("gtamp-{}: signal {}, stopping", role, sig);
+    // The stop is bounded: should a job ignore its cancel or a DDS call never return, the
+    // process still exits, with an error and a non-zero code.
+    std::thread([role] {
+      std::this_thread::sleep_for(std::chrono::duration<double>(kStopTimeoutS));
+      spdlog::error("gtamp-{}: not stopped {:.0f} s after the signal; exiting without clean-up", role, kStopTimeoutS);
+      std::_Exit(1);
+    }).detach();
     workers.clear();
     master.reset();
   } catch (const InputError& e) {

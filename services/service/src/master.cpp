@@ -156,12 +156,15 @@ class Dispatcher {
     call(std::move(outcome));
   }
 
-  /// DDS calls are made without mutex_ held: intra-process delivery runs listeners (which
-  /// take mutex_) on the writing thread.
+  /// DDS calls (writes, and making or deleting writers) are made without mutex_ held:
+  /// listeners take mutex_ on DDS threads (the writing thread, for intra-process delivery).
   void loop() {
     for (;;) {
       std::vector<std::string> need_writer;
       std::map<std::string, std::shared_ptr<Writer<Envelope>>> writers;
+      // Writers of gone workers are deleted after mutex_ is released: deleting one waits for
+      // the DDS receive thread, which may be waiting for mutex_ in on_status (a deadlock).
+      std::vector<std::shared_ptr<Writer<Envelope>>> retired;
       {
         std::unique_lock lock(mutex_);
         changed_.wait_for(lock, std::chrono::milliseconds(50));
@@ -183,6 +186,7 @@ class Dispatcher {
             j->second.last_error = "worker " + it->first + " went away";
             queue_.push_front(id);
           }
+          retired.push_back(std::move(it->second.writer));
           it = workers_.erase(it);
         }
       }
@@ -459,27 +463,32 @@ class Master::Impl {
   }
 
   void on_submit(Envelope&& e) {
-    std::lock_guard lock(mutex_);
-    if (stopping_ || runs_.count(e.problem_id())) return;  // a re-sent submission counts once
-    auto run = std::make_shared<Run>();
-    run->id = e.problem_id();
-    run->client = e.sender();
-    runs_[run->id] = run;
-    // Keep the last finished runs for `status`.
-    std::vector<std::string> finished;
-    for (const auto& [id, r] : runs_)
-      if (r->finished_after >= 0) finished.push_back(id);
-    if (finished.size() > 100) {
-      std::sort(finished.begin(), finished.end(), [&](const auto& a, const auto& b) { return runs_[a]->start < runs_[b]->start; });
-      for (std::size_t i = 0; i + 100 < finished.size(); ++i) {
-        if (runs_[finished[i]]->thread.joinable()) runs_[finished[i]]->thread.join();
-        runs_.erase(finished[i]);
+    std::vector<std::shared_ptr<Run>> dropped;  // joined after mutex_ is released
+    {
+      std::lock_guard lock(mutex_);
+      if (stopping_ || runs_.count(e.problem_id())) return;  // a re-sent submission counts once
+      auto run = std::make_shared<Run>();
+      run->id = e.problem_id();
+      run->client = e.sender();
+      runs_[run->id] = run;
+      // Keep the last finished runs for `status`.
+      std::vector<std::string> finished;
+      for (const auto& [id, r] : runs_)
+        if (r->finished_after >= 0) finished.push_back(id);
+      if (finished.size() > 100) {
+        std::sort(finished.begin(), finished.end(), [&](const auto& a, const auto& b) { return runs_[a]->start < runs_[b]->start; });
+        for (std::size_t i = 0; i + 100 < finished.size(); ++i) {
+          dropped.push_back(runs_[finished[i]]);
+          runs_.erase(finished[i]);
+        }
       }
+      if (e.kind() == "submit_nav")
+        run->thread = std::thread([this, run, bytes = payload(e)] { serve_navigation(*run, bytes); });
+      else
+        run->thread = std::thread([this, run, bytes = payload(e)] { serve(*run, bytes); });
     }
-    if (e.kind() == "submit_nav")
-      run->thread = std::thread([this, run, bytes = payload(e)] { serve_navigation(*run, bytes); });
-    else
-      run->thread = std::thread([this, run, bytes = payload(e)] { serve(*run, bytes); });
+    for (auto& r : dropped)
+      if (r->thread.joinable()) r->thread.join();
   }
 
   void on_control(Envelope&& e) {

@@ -40,6 +40,8 @@ inline constexpr double kWorkerTimeoutS = 2.0;
 inline constexpr double kStatusPeriodS = 0.5;
 /// Sends of one job (the first included) before its problem fails.
 inline constexpr int kMaxAttempts = 3;
+/// Seconds a daemon may take to stop cleanly after SIGINT or SIGTERM before it exits anyway.
+inline constexpr double kStopTimeoutS = 10.0;
 
 /// A short random hex id (for problem, job, worker and client ids).
 std::string random_id(int chars = 8);
