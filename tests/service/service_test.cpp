@@ -202,13 +202,18 @@ TEST_F(EmbeddedService, StatusOfAnUnknownProblemIsEmpty) {
 namespace gtamp::service {
 namespace {
 
-/// A predicate worker that answers every job `answers` times with `status`.
+/// A predicate worker that answers every job `answers` times with `status`. With
+/// `restart_on_first_job`, the first job is dropped and the status goes on without a gap but
+/// from another pid, as when a daemon is restarted under the same id.
 class FakePredicateWorker {
  public:
-  FakePredicateWorker(Participant& p, std::string status, int answers)
+  FakePredicateWorker(Participant& p, std::string status, int answers, bool restart_on_first_job = false)
       : status_(std::move(status)), answers_(answers), results_(p, topic::kResults, kStream), presence_(p, topic::kWorkers, kState) {
-    jobs_ = std::make_unique<Reader<Envelope>>(p, topic::jobs("fake"), kStream, [this](Envelope&& job) {
-      ++jobs_seen_;
+    jobs_ = std::make_unique<Reader<Envelope>>(p, topic::jobs("fake"), kStream, [this, restart_on_first_job](Envelope&& job) {
+      if (++jobs_seen_ == 1 && restart_on_first_job) {
+        pid_ = 2;
+        return;
+      }
       Envelope r;
       r.problem_id(job.problem_id());
       r.job_id(job.job_id());
@@ -225,6 +230,7 @@ class FakePredicateWorker {
         s.worker_id("fake");
         s.kind(kPredicates);
         s.capacity(1);
+        s.pid(pid_);
         presence_.write(s);
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
       }
@@ -239,7 +245,7 @@ class FakePredicateWorker {
  private:
   std::string status_;
   int answers_;
-  std::atomic<int> jobs_seen_{0};
+  std::atomic<int> jobs_seen_{0}, pid_{1};
   std::atomic<bool> stop_{false};
   Writer<Envelope> results_;
   Writer<WorkerStatus> presence_;
@@ -260,6 +266,69 @@ TEST(ServiceFailures, AJobThatKeepsFailingIsRetriedThreeTimesThenFailsTheProblem
   EXPECT_NE(r->message().find("3 times"), std::string::npos) << r->message();
   // Three attempts, duplicates counted once: the job was sent exactly three times.
   EXPECT_EQ(fake.jobs_seen(), kMaxAttempts);
+}
+
+// Regression: a worker restarted under its id within kWorkerTimeoutS never counted as gone,
+// so the job its old process held was never re-sent and the problem waited out its budget.
+TEST(ServiceFailures, AJobOfAWorkerRestartedUnderTheSameIdIsSentAgain) {
+  EmbeddedCluster cluster(test_config(), 0, 1, 1);
+  FakePredicateWorker fake(cluster.participant(), "failed", 1, true);
+  Client client(cluster.participant());
+  ASSERT_TRUE(client.wait_for_master(10));
+  const std::string id = client.submit(submission("tiny.json", 120, true));
+  const auto r = client.wait(id, 30);
+  ASSERT_TRUE(r) << "the job held by the restarted worker was not sent again";
+  EXPECT_EQ(r->kind(), "error");
+  EXPECT_NE(r->message().find("synthetic failure"), std::string::npos) << r->message();
+  EXPECT_EQ(fake.jobs_seen(), kMaxAttempts);
+}
+
+// Regression: the worker's problem cache counted each publication of a problem (a master
+// publishes each twice) and dropped a problem after 32 newer ones, even while it ran: its
+// next jobs failed with "never published".
+TEST(ServiceFailures, AWorkerKeepsARunningProblemWhileManyOthersArePublished) {
+  Participant p(test_config(), "test");
+  Worker worker(p, kPredicates, "w-cache");
+  Writer<Envelope> problems(p, topic::kProblems, kState), jobs(p, topic::jobs("w-cache"), kStream);
+  std::mutex m;
+  std::vector<Envelope> results;
+  Reader<Envelope> reader(p, topic::kResults, kStream, [&](Envelope&& e) {
+    std::lock_guard lock(m);
+    results.push_back(std::move(e));
+  });
+  for (int i = 0; i < 200 && (jobs.matched() == 0 || problems.matched() == 0 || reader.matched() == 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  proto::ProblemBundle bundle;
+  *bundle.mutable_problem() = submission("tiny.json", 30, true).problem();
+  auto publish = [&](const std::string& id) {
+    Envelope e;
+    e.problem_id(id);
+    e.kind("problem");
+    set_payload(e, bundle.SerializeAsString());
+    problems.write(e);
+  };
+  publish("p-running");
+  publish("p-running");
+  for (int k = 0; k < 40; ++k) publish("p-other-" + std::to_string(k)), publish("p-other-" + std::to_string(k));
+  proto::PredicateJob job;
+  job.set_robot(bundle.problem().robots(0).name());
+  Envelope j;
+  j.problem_id("p-running");
+  j.job_id("predicates-p-running");
+  j.kind("predicates");
+  j.attempt(1);
+  set_payload(j, job.SerializeAsString());
+  jobs.write(j);
+  for (int i = 0; i < 1500; ++i) {
+    {
+      std::lock_guard lock(m);
+      if (!results.empty()) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::lock_guard lock(m);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results[0].status(), "ok") << results[0].message();
 }
 
 // Regression: jobs and cancels travel on different topics, so a job sent just before its

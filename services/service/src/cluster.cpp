@@ -22,8 +22,9 @@ EmbeddedCluster::EmbeddedCluster(const DdsConfig& config, int predicate_workers,
 }
 
 EmbeddedCluster::~EmbeddedCluster() {
-  workers_.clear();
+  for (auto& w : workers_) w->stop();
   master_.reset();
+  workers_.clear();
 }
 
 }  // namespace gtamp::service

@@ -76,6 +76,7 @@ int run_daemon(const std::string& role, int argc, char** argv) {
       spdlog::error("gtamp-{}: not stopped {:.0f} s after the signal; exiting without clean-up", role, kStopTimeoutS);
       std::_Exit(1);
     }).detach();
+    for (auto& w : workers) w->stop();
     workers.clear();
     master.reset();
   } catch (const InputError& e) {

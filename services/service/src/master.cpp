@@ -107,7 +107,7 @@ class Dispatcher {
     JobCallback done;
   };
   struct WorkerInfo {
-    std::string kind;
+    std::string kind, incarnation;  ///< incarnation: host and pid of the process behind the id
     Clock::time_point last_seen;
     int capacity = 1;
     std::set<std::string> jobs;
@@ -117,7 +117,15 @@ class Dispatcher {
   void on_status(WorkerStatus&& s) {
     std::lock_guard lock(mutex_);
     WorkerInfo& w = workers_[s.worker_id()];
-    if (w.kind.empty()) spdlog::info("master: worker {} ({}) on {} pid {} joined", s.worker_id(), s.kind(), s.host(), s.pid());
+    const std::string incarnation = s.host() + ":" + std::to_string(s.pid());
+    if (w.kind.empty()) {
+      spdlog::info("master: worker {} ({}) on {} pid {} joined", s.worker_id(), s.kind(), s.host(), s.pid());
+    } else if (w.incarnation != incarnation) {
+      // Restarted under the same id before it counted as gone: the old process's jobs died with it.
+      spdlog::warn("master: worker {} restarted (now {}); re-sending its {} jobs", s.worker_id(), incarnation, w.jobs.size());
+      requeue(w, "worker " + s.worker_id() + " restarted");
+    }
+    w.incarnation = incarnation;
     w.kind = s.kind();
     w.capacity = std::max(1, static_cast<int>(s.capacity()));
     w.last_seen = Clock::now();
@@ -156,6 +164,19 @@ class Dispatcher {
     call(std::move(outcome));
   }
 
+  /// Puts the jobs held by `w` back at the front of the queue (mutex_ held).
+  void requeue(WorkerInfo& w, const std::string& why) {
+    for (const auto& id : w.jobs) {
+      auto j = jobs_.find(id);
+      if (j == jobs_.end()) continue;
+      j->second.worker.clear();
+      j->second.last_error = why;
+      queue_.push_front(id);
+    }
+    w.jobs.clear();
+    changed_.notify_all();
+  }
+
   /// DDS calls (writes, and making or deleting writers) are made without mutex_ held:
   /// listeners take mutex_ on DDS threads (the writing thread, for intra-process delivery).
   void loop() {
@@ -179,13 +200,7 @@ class Dispatcher {
           }
           spdlog::warn("master: worker {} gone (no status for {:.1f} s); re-sending its {} jobs", it->first,
                        since(it->second.last_seen), it->second.jobs.size());
-          for (const auto& id : it->second.jobs) {
-            auto j = jobs_.find(id);
-            if (j == jobs_.end()) continue;
-            j->second.worker.clear();
-            j->second.last_error = "worker " + it->first + " went away";
-            queue_.push_front(id);
-          }
+          requeue(it->second, "worker " + it->first + " went away");
           retired.push_back(std::move(it->second.writer));
           it = workers_.erase(it);
         }
@@ -242,8 +257,17 @@ class Dispatcher {
           q = queue_.erase(q);
         }
       }
-      for (auto& [w, e] : sends)
-        if (!w->write(e)) spdlog::warn("master: sending job {} to {} failed", e.job_id(), e.target());
+      for (auto& [w, e] : sends) {
+        if (w->write(e)) continue;
+        spdlog::warn("master: sending job {} to {} failed; it goes back in the queue", e.job_id(), e.target());
+        std::lock_guard lock(mutex_);
+        auto j = jobs_.find(e.job_id());
+        if (j == jobs_.end() || j->second.worker != e.target()) continue;
+        if (auto wi = workers_.find(e.target()); wi != workers_.end()) wi->second.jobs.erase(e.job_id());
+        j->second.worker.clear();
+        j->second.last_error = "sending it to " + e.target() + " failed";
+        queue_.push_front(e.job_id());
+      }
       for (auto& [call, outcome] : calls) call(std::move(outcome));
     }
   }
@@ -533,6 +557,11 @@ class Master::Impl {
     return run.state;
   }
 
+  void set_name(Run& run, const std::string& name) {
+    std::lock_guard lock(mutex_);
+    run.name = name;
+  }
+
   void set_state(Run& run, const std::string& state, const std::string& message = "") {
     std::lock_guard lock(mutex_);
     run.state = state;
@@ -562,7 +591,7 @@ class Master::Impl {
       reply(run.id, run.client, "error", "bad_input", "the submission does not parse as a SubmitRequest");
       return;
     }
-    run.name = request.problem().name();
+    set_name(run, request.problem().name());
     std::unique_ptr<Scene> scene;
     try {
       scene = std::make_unique<Scene>(Scene::from_proto(request.problem(), "problem '" + run.name + "'", "."));
@@ -573,6 +602,16 @@ class Master::Impl {
     }
     const double budget = request.budget_s() > 0 ? request.budget_s() : scene->settings().time_budget_s;
     const Deadline deadline = Deadline::in(budget, run.cancel);
+    // However the run ends, its bundle leaves the problems topic's (transient-local) history.
+    struct Unpublish {
+      Writer<Envelope>& problems;
+      std::string id;
+      ~Unpublish() {
+        Envelope key;
+        key.problem_id(id);
+        problems.unregister(key);
+      }
+    } unpublish{problems_, run.id};
     try {
       publish_bundle(run.id, request.problem(), nullptr);
       set_state(run, "predicates");
@@ -640,9 +679,6 @@ class Master::Impl {
       dispatcher_.cancel(run.id);
       reply(run.id, run.client, "error", "failed", ex.what());
     }
-    Envelope key;
-    key.problem_id(run.id);
-    problems_.unregister(key);
   }
 
   /// A CBTAMP problem: checked here, planned by one solver worker.
@@ -654,7 +690,7 @@ class Master::Impl {
       reply(run.id, run.client, "error", "bad_input", "the submission does not parse as a NavigationJob");
       return;
     }
-    run.name = job.problem().name();
+    set_name(run, job.problem().name());
     try {
       nav::check_problem(job.problem(), "problem '" + run.name + "'");
     } catch (const std::exception& ex) {

@@ -5,6 +5,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <random>
 
 #include "gtamp/core/error.hpp"
@@ -25,7 +29,9 @@ std::string random_id(int chars) {
   return s;
 }
 
-/// The problems published by masters, as scenes, by problem id (the last few).
+/// The problems published by masters, by problem id: the most recently used few. The DDS
+/// thread only keeps a bundle's bytes; it is parsed on the worker's thread, by the first job
+/// that needs it (a URDF parse on the receive thread would hold up every other sample).
 class ProblemCache {
  public:
   struct Entry {
@@ -38,48 +44,74 @@ class ProblemCache {
   explicit ProblemCache(Participant& p)
       : reader_(p, topic::kProblems, kState, [this](Envelope&& e) { add(std::move(e)); }) {}
 
-  /// Waits up to `seconds` for the problem (and, when asked, its predicate table).
-  std::optional<Entry> get(const std::string& id, bool need_predicates, double seconds) {
+  /// Waits until `until` for the problem (and, when asked, its predicate table).
+  std::optional<Entry> get(const std::string& id, bool need_predicates, const Deadline& until) {
     std::unique_lock lock(mutex_);
-    changed_.wait_for(lock, std::chrono::duration<double>(seconds), [&] {
-      auto it = entries_.find(id);
-      return it != entries_.end() && (!need_predicates || it->second.has_predicates || !it->second.error.empty());
-    });
-    auto it = entries_.find(id);
-    if (it == entries_.end()) return std::nullopt;
-    return it->second;
+    for (;;) {
+      if (auto it = slots_.find(id); it != slots_.end()) {
+        it->second.last_used = ++uses_;
+        if (!it->second.parsed) {
+          const auto bytes = it->second.bytes;
+          const std::uint64_t version = it->second.version;
+          lock.unlock();
+          Entry parsed = parse(id, *bytes);
+          lock.lock();
+          it = slots_.find(id);
+          if (it == slots_.end() || it->second.version != version) continue;  // replaced meanwhile
+          it->second.parsed = std::move(parsed);
+        }
+        const Entry& e = *it->second.parsed;
+        if (!need_predicates || e.has_predicates || !e.error.empty()) return e;
+      }
+      if (until.expired()) return std::nullopt;
+      changed_.wait_for(lock, std::chrono::milliseconds(100));
+    }
   }
 
  private:
-  void add(Envelope&& e) {
+  struct Slot {
+    std::shared_ptr<const std::string> bytes;
+    std::uint64_t version = 0, last_used = 0;
+    std::optional<Entry> parsed;
+  };
+  static constexpr std::size_t kKept = 64;
+
+  static Entry parse(const std::string& id, const std::string& bytes) {
     proto::ProblemBundle bundle;
     Entry entry;
-    if (!bundle.ParseFromString(payload(e))) {
+    if (!bundle.ParseFromString(bytes)) {
       entry.error = "the problem bundle does not parse";
-    } else {
-      try {
-        entry.scene = std::make_shared<const Scene>(Scene::from_proto(bundle.problem(), "problem " + e.problem_id(), "."));
-        entry.predicates = bundle.predicates();
-        entry.has_predicates = bundle.predicates_known();
-      } catch (const std::exception& ex) {
-        entry.error = ex.what();
-      }
+      return entry;
     }
+    try {
+      entry.scene = std::make_shared<const Scene>(Scene::from_proto(bundle.problem(), "problem " + id, "."));
+      entry.predicates = bundle.predicates();
+      entry.has_predicates = bundle.predicates_known();
+    } catch (const std::exception& ex) {
+      entry.error = ex.what();
+    }
+    return entry;
+  }
+
+  void add(Envelope&& e) {
+    auto bytes = std::make_shared<const std::string>(payload(e));
     std::lock_guard lock(mutex_);
-    entries_[e.problem_id()] = std::move(entry);
-    order_.push_back(e.problem_id());
-    while (order_.size() > 64) {  // keep the last problems; an id may appear more than once
-      const std::string old = order_.front();
-      order_.pop_front();
-      if (std::find(order_.begin(), order_.end(), old) == order_.end()) entries_.erase(old);
-    }
+    Slot& slot = slots_[e.problem_id()];
+    slot.bytes = std::move(bytes);
+    slot.version = ++versions_;
+    slot.last_used = ++uses_;
+    slot.parsed.reset();
+    if (slots_.size() > kKept)  // drop the least recently used problem
+      slots_.erase(std::min_element(slots_.begin(), slots_.end(), [](const auto& a, const auto& b) {
+        return a.second.last_used < b.second.last_used;
+      }));
     changed_.notify_all();
   }
 
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::map<std::string, Entry> entries_;
-  std::deque<std::string> order_;
+  std::map<std::string, Slot> slots_;
+  std::uint64_t versions_ = 0, uses_ = 0;
   Reader<Envelope> reader_;
 };
 
@@ -111,13 +143,17 @@ Worker::Worker(Participant& participant, std::string kind, std::string id)
   spdlog::info("worker {} ({}) up", id_, kind_);
 }
 
-Worker::~Worker() {
+void Worker::stop() {
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
     current_cancel_.cancel();
   }
   changed_.notify_all();
+}
+
+Worker::~Worker() {
+  stop();
   thread_.join();
   jobs_.reset();
   cancel_.reset();
@@ -236,7 +272,7 @@ Envelope Worker::run_job(const Envelope& job, const Deadline& cancel_only) {
       return r;
     }
     const bool need_predicates = job.kind() != "predicates";
-    auto entry = problems_->get(job.problem_id(), need_predicates, 10.0);
+    auto entry = problems_->get(job.problem_id(), need_predicates, Deadline::in(10.0, cancel_only.token()));
     if (!entry) throw std::runtime_error("problem " + job.problem_id() + " was never published to this worker");
     if (!entry->error.empty()) throw std::runtime_error(entry->error);
     if (need_predicates && !entry->has_predicates)

@@ -22,7 +22,10 @@ class Worker {
  public:
   /// `kind` is kPredicates, kSolver or kGrounder; `id` must be unique in the cluster.
   Worker(Participant& participant, std::string kind, std::string id);
-  ~Worker();  ///< stops: the running job is cancelled, its result is not sent
+  ~Worker();  ///< stops (see stop()) and waits for the worker's thread
+  /// Takes no more jobs; the running one is cancelled and its result is not sent (the
+  /// master re-sends it). Stopping every worker of a process first makes its stop quick.
+  void stop();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
   const std::string& id() const { return id_; }
