@@ -331,6 +331,60 @@ TEST(ServiceFailures, AWorkerKeepsARunningProblemWhileManyOthersArePublished) {
   EXPECT_EQ(results[0].status(), "ok") << results[0].message();
 }
 
+// Regression: a submission written before any master had matched was lost (the writer is
+// volatile), and so was a reply written before the master's writer matched the client: the
+// client then waited out its whole timeout. Unanswered submissions are now re-sent each
+// second, and the master answers a re-sent one again instead of ignoring it.
+TEST(ServiceFailures, ASubmissionSentBeforeTheMasterIsUpIsServedOnceItIs) {
+  const DdsConfig config = test_config();
+  Participant p(config, "test");
+  Client client(p);
+  const std::string id = client.submit(submission("tiny.json", 60, true));  // nobody listens yet
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EmbeddedCluster cluster(config, 1);
+  const auto r = client.wait(id, 90);
+  ASSERT_TRUE(r) << "the submission was lost";
+  EXPECT_EQ(r->kind(), "plan") << r->message();
+}
+
+TEST(ServiceFailures, AReSentSubmissionIsAnsweredAgainAndRunsOnce) {
+  EmbeddedCluster cluster(test_config(), 1);
+  Participant& p = cluster.participant();
+  Writer<Envelope> submit(p, topic::kSubmit, kStream);
+  std::mutex m;
+  std::vector<std::string> kinds;
+  Reader<Envelope> replies(p, topic::kReplies, kStream, [&](Envelope&& e) {
+    if (e.target() != "raw-client") return;
+    std::lock_guard lock(m);
+    kinds.push_back(e.kind());
+  });
+  for (int i = 0; i < 200 && (submit.matched() == 0 || replies.matched() == 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  Envelope e;
+  e.problem_id("p-resent");
+  e.kind("submit");
+  e.sender("raw-client");
+  set_payload(e, "not a submission");
+  auto count = [&](const std::string& kind) {
+    std::lock_guard lock(m);
+    return std::count(kinds.begin(), kinds.end(), kind);
+  };
+  auto wait_for = [&](const std::string& kind, long n) {
+    for (int i = 0; i < 500 && count(kind) < n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return count(kind);
+  };
+  submit.write(e);
+  EXPECT_EQ(wait_for("error", 1), 1);
+  submit.write(e);  // as a client that heard nothing would
+  EXPECT_EQ(wait_for("error", 2), 2);
+  EXPECT_EQ(count("accepted"), 2);
+  Client client(p);
+  ASSERT_TRUE(client.wait_for_master(10));
+  const auto status = client.status("p-resent", 10);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->problems_size(), 1);  // one run
+}
+
 // Regression: jobs and cancels travel on different topics, so a job sent just before its
 // problem was cancelled can reach the worker after the cancel. The worker used to run it.
 TEST(ServiceFailures, AWorkerDropsAJobOfAProblemCancelledBeforeTheJobArrived) {

@@ -23,6 +23,10 @@ Client::Client(Participant& participant)
   reader_ = std::make_unique<Reader<Envelope>>(participant, topic::kReplies, kStream, [this](Envelope&& e) {
     if (e.target() != id_) return;
     std::lock_guard lock(mutex_);
+    unanswered_.erase(e.problem_id());
+    // A second final reply or a late "accepted" answers a re-sent submission: dropped.
+    if (finished_.count(e.problem_id()) && (is_final(e) || e.kind() == "accepted")) return;
+    if (is_final(e)) finished_.insert(e.problem_id());
     replies_.push_back(std::move(e));
     changed_.notify_all();
   });
@@ -47,6 +51,10 @@ std::string Client::send(const std::string& name, const std::string& kind, const
   e.kind(kind);
   e.sender(id_);
   set_payload(e, bytes);
+  {
+    std::lock_guard lock(mutex_);
+    unanswered_[e.problem_id()] = e;
+  }
   submit_.write(e);
   return e.problem_id();
 }
@@ -62,6 +70,7 @@ std::string Client::submit_navigation(const proto::NavigationJob& job) {
 std::optional<Envelope> Client::next_reply(const std::string& problem, double seconds) {
   std::unique_lock lock(mutex_);
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  auto resend = Clock::now() + std::chrono::seconds(1);
   for (;;) {
     for (auto it = replies_.begin(); it != replies_.end(); ++it)
       if (it->problem_id() == problem) {
@@ -69,7 +78,17 @@ std::optional<Envelope> Client::next_reply(const std::string& problem, double se
         replies_.erase(it);
         return e;
       }
-    if (changed_.wait_until(lock, until) == std::cv_status::timeout) return std::nullopt;
+    if (Clock::now() >= until) return std::nullopt;
+    if (Clock::now() >= resend) {
+      if (auto it = unanswered_.find(problem); it != unanswered_.end()) {
+        const Envelope again = it->second;
+        lock.unlock();
+        submit_.write(again);
+        lock.lock();
+      }
+      resend = Clock::now() + std::chrono::seconds(1);
+    }
+    changed_.wait_until(lock, std::min(until, resend));
   }
 }
 

@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -17,6 +18,7 @@
 #include "gtamp/master/mcts.hpp"
 #include "gtamp/navigation/problem.hpp"
 #include "gtamp/predicates/predicates.hpp"
+#include "gtamp/service/client.hpp"
 #include "gtamp/service/codec.hpp"
 #include "gtamp/service/protocol.hpp"
 
@@ -470,6 +472,7 @@ class Master::Impl {
     std::string state = "queued", message;
     int best_steps = 0;
     double finished_after = -1;
+    std::optional<Envelope> final_reply;
     std::thread thread;
   };
 
@@ -483,14 +486,32 @@ class Master::Impl {
     e.target(client);
     e.message(message);
     set_payload(e, bytes);
+    if (is_final(e)) {  // kept to answer a re-sent submission
+      std::lock_guard lock(mutex_);
+      if (auto it = runs_.find(problem); it != runs_.end()) it->second->final_reply = e;
+    }
     replies_.write(e);
   }
 
   void on_submit(Envelope&& e) {
     std::vector<std::shared_ptr<Run>> dropped;  // joined after mutex_ is released
+    bool again = false;
+    std::optional<Envelope> final_reply;
     {
       std::lock_guard lock(mutex_);
-      if (stopping_ || runs_.count(e.problem_id())) return;  // a re-sent submission counts once
+      if (stopping_) return;
+      if (auto it = runs_.find(e.problem_id()); it != runs_.end()) again = true, final_reply = it->second->final_reply;
+    }
+    if (again) {
+      // A re-sent submission (its client has heard nothing yet) counts once; the replies it
+      // may have missed (sent before the replies writer matched its reader) are sent again.
+      reply(e.problem_id(), e.sender(), "accepted", "ok", "");
+      if (final_reply) replies_.write(*final_reply);
+      return;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      if (stopping_ || runs_.count(e.problem_id())) return;
       auto run = std::make_shared<Run>();
       run->id = e.problem_id();
       run->client = e.sender();

@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -56,6 +57,10 @@ class Client {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Envelope> replies_;
+  /// Submissions with no reply yet, re-sent each second while a reply is awaited: a reply
+  /// written before the master's writer matched this client's reader is lost.
+  std::map<std::string, Envelope> unanswered_;
+  std::set<std::string> finished_;  ///< problems whose final reply came
   Writer<Envelope> submit_, control_;
   std::unique_ptr<Reader<Envelope>> reader_;
 };
