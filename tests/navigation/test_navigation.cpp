@@ -1,6 +1,8 @@
 // CBTAMP navigation: map reading, roadmap, task planner, collision loop, validator, PDDL.
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -129,6 +131,47 @@ TEST(NavigationYaml, ErrorsNameKeyAndLine) {
     EXPECT_NE(m.find("action_cost"), std::string::npos) << m;
     EXPECT_NE(m.find("line 7"), std::string::npos) << m;
   }
+}
+
+// Regression (found by mutating maps): a robot or goal that is not a mapping made yaml-cpp
+// throw past the checks (an internal error, exit 3), and a sample count of 1e12 overflowed.
+TEST(NavigationYaml, WrongShapesAndAbsurdCountsAreInputErrors) {
+  const std::string env = "environment:\n  num_of_samples: 10\n  bounds: -1, -1, 1, 1\n";
+  const std::string robot = "robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n";
+  auto error_of = [](const std::string& text) -> std::string {
+    try {
+      nav::parse_map_yaml(text, "shape.yaml", 1);
+    } catch (const gtamp::InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  std::string m = error_of("robots:\n  robot:\n    r0: 5\ngoals:\n  goal: {}\n" + env);
+  EXPECT_NE(m.find("robots.robot.r0"), std::string::npos) << m;
+  EXPECT_NE(m.find("expected a mapping"), std::string::npos) << m;
+  m = error_of(robot + "goals:\n  goal:\n    g0: [1, 2]\n" + env);
+  EXPECT_NE(m.find("goals.goal.g0"), std::string::npos) << m;
+  m = error_of(robot + "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 1e12\n  bounds: -1, -1, 1, 1\n");
+  EXPECT_NE(m.find("environment.num_of_samples"), std::string::npos) << m;
+  m = error_of(robot + "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 2.5\n  bounds: -1, -1, 1, 1\n");
+  EXPECT_NE(m.find("whole number"), std::string::npos) << m;
+}
+
+// Regression: the roadmap's sampling ignored the deadline; a map asking for more samples
+// than fit at the sampling distance drew for hours.
+TEST(NavigationRoadmap, ASaturatedRoadmapStopsAtTheDeadlineWithAMessage) {
+  auto p = nav::parse_map_yaml(
+      "robots:\n  robot:\n    r0:\n      state: [-3, -3]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
+      "goals:\n  goal:\n    g0:\n      corners: [[2, 2], [2, 3], [3, 3], [3, 2], [2, 2]]\n      service: weld\n"
+      "environment:\n  num_of_samples: 500000\n  bounds: -5, -5, 5, 5\n",
+      "saturated.yaml", 1);
+  nav::NavigationOptions o;
+  o.deadline = gtamp::Deadline::in(1.0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = nav::plan_navigation(p, o);
+  EXPECT_FALSE(r.found);
+  EXPECT_NE(r.message.find("while building the roadmap"), std::string::npos) << r.message;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
 }
 
 TEST(NavigationRoadmap, ConnectsStartsAndGoalsAndSamplesThePassage) {

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "gtamp/core/deadline.hpp"
 #include "navigation.pb.h"
 
 namespace gtamp::nav::detail {
@@ -82,6 +83,7 @@ struct RoadmapParams {
   double bridge_fraction = 0.5;
   double radius = 0.3;
   std::uint64_t seed = 1;
+  Deadline deadline = Deadline::never();  ///< when it expires, the roadmap so far is returned
 };
 
 /// Samples `params.samples` nodes (uniform and OMPL bridge-test), connects k nearest within

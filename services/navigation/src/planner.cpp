@@ -122,10 +122,12 @@ bool build_roadmap(Setup& s, const NavigationOptions& options) {
   p.sampling_distance = options.sampling_distance_factor * s.radius;
   p.casting_distance = options.casting_distance_factor * s.radius;
   p.bridge_fraction = options.bridge_fraction;
+  p.deadline = options.deadline;
   Rng rng(mix_seed(options.seed, 0x70726d));
   for (int attempt = 0; attempt < 6; ++attempt) {
     p.seed = rng.fork();
     s.roadmap = build_prm(s.world, p, s.anchors, s.anchor_nodes);
+    if (options.deadline.expired()) return false;  // cut short: the caller says why
     std::vector<char> all(s.roadmap.nodes.size(), 1);
     const auto d = dijkstra_all(s.roadmap, s.anchor_nodes[0], all, nullptr);
     bool connected = true;
@@ -1318,7 +1320,10 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
     result.timings.roadmap += since(t0);
     result.roadmap_nodes = static_cast<int>(setup.roadmap.nodes.size());
     if (!ok) {
-      result.message = "the roadmap does not connect every start and goal (resampled up to 6 times)";
+      result.message = options.deadline.expired()
+                           ? "the time budget ran out (or the problem was cancelled) while building the roadmap of " +
+                                 std::to_string(problem.environment().num_samples()) + " samples"
+                           : "the roadmap does not connect every start and goal (resampled up to 6 times)";
       result.timings.total = since(t_start);
       return result;
     }

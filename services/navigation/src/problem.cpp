@@ -20,6 +20,9 @@ namespace {
 
 using detail::Vec2;
 
+/// More samples than this is a typo, not a map (the roadmap would take hours).
+constexpr int kMaxSamples = 1000000;
+
 struct Ctx {
   std::string source;
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& msg) const {
@@ -40,6 +43,13 @@ struct Ctx {
     } catch (const YAML::Exception&) {
       fail(node, path, "expected a number, got '" + (node.IsScalar() ? node.Scalar() : std::string("<non-scalar>")) + "'");
     }
+  }
+  /// A whole number in [lo, hi].
+  int count(const YAML::Node& node, const std::string& path, int lo, int hi) const {
+    const double v = number(node, path);
+    if (v != std::floor(v) || v < lo || v > hi)
+      fail(node, path, "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + node.Scalar());
+    return static_cast<int>(v);
   }
   // "a, b, c" or a sequence [a, b, c] -> strings
   std::vector<std::string> list(const YAML::Node& node, const std::string& path) const {
@@ -120,13 +130,13 @@ void draw_random(proto::NavigationProblem& problem, const YAML::Node& random, co
   env->set_xmax(b[2]);
   env->set_ymax(b[3]);
   if (random["number_of_samples"])
-    env->set_num_samples(static_cast<int>(ctx.number(random["number_of_samples"], "random.number_of_samples")));
+    env->set_num_samples(ctx.count(random["number_of_samples"], "random.number_of_samples", 1, kMaxSamples));
   const double diameter = random["diameter"] ? ctx.number(random["diameter"], "random.diameter") : 1.0;
-  const int max_goals = random["max_num_goals"] ? static_cast<int>(ctx.number(random["max_num_goals"], "random.max_num_goals")) : 0;
+  const int max_goals = random["max_num_goals"] ? ctx.count(random["max_num_goals"], "random.max_num_goals", 0, 10000) : 0;
   const int max_obst = random["max_num_obstacles"]
-                           ? static_cast<int>(ctx.number(random["max_num_obstacles"], "random.max_num_obstacles"))
+                           ? ctx.count(random["max_num_obstacles"], "random.max_num_obstacles", 0, 10000)
                            : 0;
-  const int max_polygon = random["max_polygon"] ? static_cast<int>(ctx.number(random["max_polygon"], "random.max_polygon")) : 7;
+  const int max_polygon = random["max_polygon"] ? ctx.count(random["max_polygon"], "random.max_polygon", 3, 1000) : 7;
   Rng rng(mix_seed(seed, 0x6d6170));
   std::vector<std::pair<Vec2, double>> placed;  // centre, radius
   auto clear = [&](Vec2 p, double r, double gap) {
@@ -227,105 +237,114 @@ proto::NavigationProblem parse_map_yaml(const std::string& text, const std::stri
   }
   if (!root.IsMap()) throw InputError(source, "yaml", "the map must be a YAML mapping");
   proto::NavigationProblem problem;
-  {
-    auto stem = source.substr(source.find_last_of('/') + 1);
-    problem.set_name(stem.substr(0, stem.find_last_of('.')));
-  }
-  const YAML::Node random = root["random"];
-  const YAML::Node robots = ctx.need(root, "robots", "map");
-  const YAML::Node robot_map = ctx.need(robots, "robot", "robots");
-  if (!robot_map.IsMap()) ctx.fail(robot_map, "robots.robot", "expected a mapping of robot names");
-  for (const auto& entry : robot_map) {
-    const std::string name = entry.first.as<std::string>();
-    const std::string path = "robots.robot." + name;
-    const YAML::Node r = entry.second;
-    auto* robot = problem.add_robots();
-    robot->set_name(name);
-    if (r["state"]) {
-      const auto s = ctx.numbers(r["state"], path + ".state");
-      if (s.size() < 2) ctx.fail(r["state"], path + ".state", "expected [x, y, yaw, v, omega]");
-      robot->mutable_start()->set_x(s[0]);
-      robot->mutable_start()->set_y(s[1]);
-    } else if (!random) {
-      ctx.need(r, "state", path);
+  // The checks below name what they expect; yaml-cpp's own (a key looked up in a scalar,
+  // a number that is not one) are bad input too, not internal errors.
+  try {
+
+    {
+      auto stem = source.substr(source.find_last_of('/') + 1);
+      problem.set_name(stem.substr(0, stem.find_last_of('.')));
     }
-    robot->set_radius(ctx.number(ctx.need(r, "robot_radius", path), path + ".robot_radius"));
-    for (const auto& s : ctx.list(ctx.need(r, "service", path), path + ".service")) robot->add_services(s);
-    for (double c : ctx.numbers(ctx.need(r, "action_cost", path), path + ".action_cost")) robot->add_action_costs(c);
-    if (robot->services_size() != robot->action_costs_size())
-      ctx.fail(r["action_cost"], path + ".action_cost",
-               "has " + std::to_string(robot->action_costs_size()) + " costs for " +
-                   std::to_string(robot->services_size()) + " services");
-    if (r["ctr_parameter"]) {
-      const auto c = ctx.numbers(r["ctr_parameter"], path + ".ctr_parameter");
-      if (c.empty() || c[0] <= 0) ctx.fail(r["ctr_parameter"], path + ".ctr_parameter", "max speed must be > 0");
-      robot->set_speed(c[0]);
-    }
-  }
-  if (root["goals"]) {
-    const YAML::Node goal_map = ctx.need(root["goals"], "goal", "goals");
-    if (!goal_map.IsMap()) ctx.fail(goal_map, "goals.goal", "expected a mapping of goal names");
-    for (const auto& entry : goal_map) {
+    const YAML::Node random = root["random"];
+    const YAML::Node robots = ctx.need(root, "robots", "map");
+    const YAML::Node robot_map = ctx.need(robots, "robot", "robots");
+    if (!robot_map.IsMap()) ctx.fail(robot_map, "robots.robot", "expected a mapping of robot names");
+    for (const auto& entry : robot_map) {
       const std::string name = entry.first.as<std::string>();
-      const std::string path = "goals.goal." + name;
-      const YAML::Node g = entry.second;
-      auto* goal = problem.add_goals();
-      goal->set_name(name);
-      *goal->mutable_region() = ctx.polygon(g, name, path);
-      for (const auto& s : ctx.list(ctx.need(g, "service", path), path + ".service")) goal->add_services(s);
-      std::vector<std::string> types;
-      if (g["service_type"]) types = ctx.list(g["service_type"], path + ".service_type");
-      if (!types.empty() && static_cast<int>(types.size()) != goal->services_size())
-        ctx.fail(g["service_type"], path + ".service_type", "needs one type per service");
-      for (int i = 0; i < goal->services_size(); ++i) {
-        const std::string t = types.empty() ? "single_task" : types[i];
-        if (t == "single_task")
-          goal->add_service_types(proto::SINGLE_TASK);
-        else if (t == "double_task")
-          goal->add_service_types(proto::DOUBLE_TASK);
-        else
-          ctx.fail(g["service_type"], path + ".service_type", "unknown type '" + t + "' (single_task or double_task)");
+      const std::string path = "robots.robot." + name;
+      const YAML::Node r = entry.second;
+      if (!r.IsMap()) ctx.fail(r, path, "expected a mapping (state, robot_radius, service, action_cost)");
+      auto* robot = problem.add_robots();
+      robot->set_name(name);
+      if (r["state"]) {
+        const auto s = ctx.numbers(r["state"], path + ".state");
+        if (s.size() < 2) ctx.fail(r["state"], path + ".state", "expected [x, y, yaw, v, omega]");
+        robot->mutable_start()->set_x(s[0]);
+        robot->mutable_start()->set_y(s[1]);
+      } else if (!random) {
+        ctx.need(r, "state", path);
       }
-      if (g["order"]) {
-        for (const auto& o : ctx.list(g["order"], path + ".order")) {
-          const auto dash = o.find('-');
-          if (dash == std::string::npos) ctx.fail(g["order"], path + ".order", "expected 'first-second', got '" + o + "'");
-          const std::string a = o.substr(0, dash), b = o.substr(dash + 1);
-          for (const auto& s : {a, b})
-            if (std::find(goal->services().begin(), goal->services().end(), s) == goal->services().end())
-              ctx.fail(g["order"], path + ".order", "service '" + s + "' is not a service of the goal");
-          goal->add_before(a);
-          goal->add_after(b);
+      robot->set_radius(ctx.number(ctx.need(r, "robot_radius", path), path + ".robot_radius"));
+      for (const auto& s : ctx.list(ctx.need(r, "service", path), path + ".service")) robot->add_services(s);
+      for (double c : ctx.numbers(ctx.need(r, "action_cost", path), path + ".action_cost")) robot->add_action_costs(c);
+      if (robot->services_size() != robot->action_costs_size())
+        ctx.fail(r["action_cost"], path + ".action_cost",
+                 "has " + std::to_string(robot->action_costs_size()) + " costs for " +
+                     std::to_string(robot->services_size()) + " services");
+      if (r["ctr_parameter"]) {
+        const auto c = ctx.numbers(r["ctr_parameter"], path + ".ctr_parameter");
+        if (c.empty() || c[0] <= 0) ctx.fail(r["ctr_parameter"], path + ".ctr_parameter", "max speed must be > 0");
+        robot->set_speed(c[0]);
+      }
+    }
+    if (root["goals"]) {
+      const YAML::Node goal_map = ctx.need(root["goals"], "goal", "goals");
+      if (!goal_map.IsMap()) ctx.fail(goal_map, "goals.goal", "expected a mapping of goal names");
+      for (const auto& entry : goal_map) {
+        const std::string name = entry.first.as<std::string>();
+        const std::string path = "goals.goal." + name;
+        const YAML::Node g = entry.second;
+        if (!g.IsMap()) ctx.fail(g, path, "expected a mapping (corners, service, service_type)");
+        auto* goal = problem.add_goals();
+        goal->set_name(name);
+        *goal->mutable_region() = ctx.polygon(g, name, path);
+        for (const auto& s : ctx.list(ctx.need(g, "service", path), path + ".service")) goal->add_services(s);
+        std::vector<std::string> types;
+        if (g["service_type"]) types = ctx.list(g["service_type"], path + ".service_type");
+        if (!types.empty() && static_cast<int>(types.size()) != goal->services_size())
+          ctx.fail(g["service_type"], path + ".service_type", "needs one type per service");
+        for (int i = 0; i < goal->services_size(); ++i) {
+          const std::string t = types.empty() ? "single_task" : types[i];
+          if (t == "single_task")
+            goal->add_service_types(proto::SINGLE_TASK);
+          else if (t == "double_task")
+            goal->add_service_types(proto::DOUBLE_TASK);
+          else
+            ctx.fail(g["service_type"], path + ".service_type", "unknown type '" + t + "' (single_task or double_task)");
+        }
+        if (g["order"]) {
+          for (const auto& o : ctx.list(g["order"], path + ".order")) {
+            const auto dash = o.find('-');
+            if (dash == std::string::npos) ctx.fail(g["order"], path + ".order", "expected 'first-second', got '" + o + "'");
+            const std::string a = o.substr(0, dash), b = o.substr(dash + 1);
+            for (const auto& s : {a, b})
+              if (std::find(goal->services().begin(), goal->services().end(), s) == goal->services().end())
+                ctx.fail(g["order"], path + ".order", "service '" + s + "' is not a service of the goal");
+            goal->add_before(a);
+            goal->add_after(b);
+          }
         }
       }
+    } else if (!random) {
+      ctx.need(root, "goals", "map");
     }
-  } else if (!random) {
-    ctx.need(root, "goals", "map");
-  }
-  bool have_obstacles = false;
-  if (root["environment"]) {
-    const YAML::Node env = root["environment"];
-    const auto b = ctx.numbers(ctx.need(env, "bounds", "environment"), "environment.bounds");
-    if (b.size() != 4) ctx.fail(env["bounds"], "environment.bounds", "expected xmin, ymin, xmax, ymax");
-    auto* e = problem.mutable_environment();
-    e->set_xmin(b[0]);
-    e->set_ymin(b[1]);
-    e->set_xmax(b[2]);
-    e->set_ymax(b[3]);
-    e->set_num_samples(static_cast<int>(ctx.number(ctx.need(env, "num_of_samples", "environment"), "environment.num_of_samples")));
-    if (env["obstacles"]) {
-      if (!env["obstacles"].IsMap()) ctx.fail(env["obstacles"], "environment.obstacles", "expected a mapping of obstacles");
-      for (const auto& entry : env["obstacles"]) {
-        const std::string name = entry.first.as<std::string>();
-        *e->add_obstacles() = ctx.polygon(entry.second, name, "environment.obstacles." + name);
+    bool have_obstacles = false;
+    if (root["environment"]) {
+      const YAML::Node env = root["environment"];
+      const auto b = ctx.numbers(ctx.need(env, "bounds", "environment"), "environment.bounds");
+      if (b.size() != 4) ctx.fail(env["bounds"], "environment.bounds", "expected xmin, ymin, xmax, ymax");
+      auto* e = problem.mutable_environment();
+      e->set_xmin(b[0]);
+      e->set_ymin(b[1]);
+      e->set_xmax(b[2]);
+      e->set_ymax(b[3]);
+      e->set_num_samples(ctx.count(ctx.need(env, "num_of_samples", "environment"), "environment.num_of_samples", 1, kMaxSamples));
+      if (env["obstacles"]) {
+        if (!env["obstacles"].IsMap()) ctx.fail(env["obstacles"], "environment.obstacles", "expected a mapping of obstacles");
+        for (const auto& entry : env["obstacles"]) {
+          const std::string name = entry.first.as<std::string>();
+          *e->add_obstacles() = ctx.polygon(entry.second, name, "environment.obstacles." + name);
+        }
+        have_obstacles = true;
       }
-      have_obstacles = true;
+    } else if (!random) {
+      ctx.need(root, "environment", "map");
     }
-  } else if (!random) {
-    ctx.need(root, "environment", "map");
+    if (random) draw_random(problem, random, ctx, seed, have_obstacles, root["goals"].IsDefined());
+    check_problem(problem, source);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, "yaml", (e.mark.is_null() ? std::string() : "line " + std::to_string(e.mark.line + 1) + ": ") + e.msg);
   }
-  if (random) draw_random(problem, random, ctx, seed, have_obstacles, root["goals"].IsDefined());
-  check_problem(problem, source);
   return problem;
 }
 
@@ -362,6 +381,8 @@ void check_problem(const proto::NavigationProblem& problem, const std::string& s
   const auto& env = problem.environment();
   if (!(env.xmax() > env.xmin() && env.ymax() > env.ymin()))
     throw InputError(source, "environment.bounds", "empty bounds");
+  if (problem.environment().num_samples() < 0 || problem.environment().num_samples() > kMaxSamples)
+    throw InputError(source, "environment.num_samples", "must be from 0 (the default, 500) to " + std::to_string(kMaxSamples));
   const detail::World world(problem);
   std::map<std::string, int> names;
   for (const auto& r : problem.robots()) {

@@ -76,6 +76,7 @@ Roadmap build_prm(const World& world, const RoadmapParams& params, const std::ve
   const double sd2 = params.sampling_distance * params.sampling_distance;
   const long max_draws = 200L * params.samples + 1000;
   for (long draw = 0; draw < max_draws && static_cast<int>(roadmap.nodes.size()) < params.samples; ++draw) {
+    if (draw % 256 == 0 && params.deadline.expired()) return roadmap;
     const bool use_bridge = rng.uniform(0, 1) < params.bridge_fraction;
     const bool ok = use_bridge ? bridge.sample(state.get()) : uniform.sample(state.get());
     if (!ok) continue;
@@ -88,7 +89,10 @@ Roadmap build_prm(const World& world, const RoadmapParams& params, const std::ve
       }
     if (far) roadmap.add_node(q);
   }
-  for (int q = 0; q < static_cast<int>(roadmap.nodes.size()); ++q) connect(world, roadmap, q, params);
+  for (int q = 0; q < static_cast<int>(roadmap.nodes.size()); ++q) {
+    if (q % 64 == 0 && params.deadline.expired()) return roadmap;
+    connect(world, roadmap, q, params);
+  }
   anchor_nodes.clear();
   for (const auto& a : anchors) {
     const int q = roadmap.add_node(a);
