@@ -134,7 +134,8 @@ TEST(NavigationYaml, ErrorsNameKeyAndLine) {
 }
 
 // Regression (found by mutating maps): a robot or goal that is not a mapping made yaml-cpp
-// throw past the checks (an internal error, exit 3), and a sample count of 1e12 overflowed.
+// throw past the checks (an internal error, exit 3), a sample count of 1e12 overflowed, and a
+// self-crossing goal or an absurd speed gave plans that failed validation (exit 3).
 TEST(NavigationYaml, WrongShapesAndAbsurdCountsAreInputErrors) {
   const std::string env = "environment:\n  num_of_samples: 10\n  bounds: -1, -1, 1, 1\n";
   const std::string robot = "robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n";
@@ -155,6 +156,14 @@ TEST(NavigationYaml, WrongShapesAndAbsurdCountsAreInputErrors) {
   EXPECT_NE(m.find("environment.num_of_samples"), std::string::npos) << m;
   m = error_of(robot + "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 2.5\n  bounds: -1, -1, 1, 1\n");
   EXPECT_NE(m.find("whole number"), std::string::npos) << m;
+  // A bow-tie goal (its centroid outside it): the work point could fall outside the region.
+  m = error_of(robot + "goals:\n  goal:\n    g0:\n      corners: [[0, 0], [0, 0.8], [0.8, -0.8], [0.8, 0]]\n      service: weld\n" + env);
+  EXPECT_NE(m.find("goals.g0.region"), std::string::npos) << m;
+  EXPECT_NE(m.find("crosses itself"), std::string::npos) << m;
+  // A speed of 1e12 m/s: leg times below the rounding of plan times, plans that fail validation.
+  m = error_of("robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
+               "      ctr_parameter: [1e12, 0, 90, 2.5, 90]\ngoals:\n  goal: {}\n" + env);
+  EXPECT_NE(m.find("max speed"), std::string::npos) << m;
 }
 
 // Regression: the roadmap's sampling ignored the deadline; a map asking for more samples
@@ -191,6 +200,20 @@ TEST(NavigationRoadmap, ConnectsStartsAndGoalsAndSamplesThePassage) {
   EXPECT_GT(in_passage, 5);
   for (int u = 0; u < static_cast<int>(s.roadmap.adj.size()); ++u)
     for (const auto& [v, w] : s.roadmap.adj[u]) EXPECT_TRUE(s.world.segment_ok(s.roadmap.nodes[u], s.roadmap.nodes[v], 0.3));
+}
+
+// Regression (found by mutating maps): a goal reaching far outside the map had its grid of
+// work points outside the map but for its bottom edge; the point taken lay on the edge, and
+// the validator, interpolating the trajectory, found the robot just outside the goal.
+TEST(NavigationTasks, AGoalReachingOutOfTheMapGetsAWorkPointInsideBoth) {
+  const std::string tall = "    gt:\n      corners: [[6.5, 1], [6.5, 0], [7.5, 0], [7.5, 1], [6.5, 1000000000]]\n      service: bolt\n";
+  const auto p = nav::parse_map_yaml(open_map(robot("w", 1, 2, "weld, bolt", 5, 5) + robot("b", 9, 2, "bolt, weld", 5, 5),
+                                              goal("gw", 3, 2, "weld") + tall),
+                                     "tall.yaml", 1);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  const auto v = nav::validate_navigation_plan(p, r.plan);
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations.front());
 }
 
 TEST(NavigationTasks, OptimalOnTinyProblem) {

@@ -38,6 +38,10 @@ bool inside(const Polygon& poly, Vec2 p);
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);
 double segment_segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 Vec2 centroid(const Polygon& poly);
+/// Inside `poly` and at least `margin` from its edges (so that rounding cannot move it out).
+bool well_inside(const Polygon& poly, Vec2 p, double margin);
+/// Two edges that are not neighbours cross (properly): the region is not well defined.
+bool crosses_itself(const Polygon& poly);
 
 /// Obstacles and bounds of a map; a robot of radius r is valid where its disc is inside the
 /// bounds and touches no obstacle.

@@ -37,6 +37,23 @@ bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
 }
 }  // namespace
 
+bool well_inside(const Polygon& poly, Vec2 p, double margin) {
+  if (!inside(poly, p)) return false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if (point_segment_distance(p, poly[j], poly[i]) < margin) return false;
+  return true;
+}
+
+bool crosses_itself(const Polygon& poly) {
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
+      if (segments_intersect(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n])) return true;
+    }
+  return false;
+}
+
 double segment_segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   if (segments_intersect(a, b, c, d)) return 0;
   return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d), point_segment_distance(c, a, b),

@@ -76,18 +76,22 @@ Setup make_setup(const proto::NavigationProblem& problem, const NavigationOption
     const Polygon poly = polygon_from_proto(goal.region());
     bool dbl = false;
     for (const auto& t : s.tasks) dbl = dbl || (t.goal == g && t.dbl);
+    // The grid covers the region's part inside the map; a point on the region's edge is not
+    // taken (interpolated along the trajectory, it may fall just outside).
     double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
     for (const auto& p : poly) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    x0 = std::max(x0, s.world.xmin), y0 = std::max(y0, s.world.ymin), x1 = std::min(x1, s.world.xmax), y1 = std::min(y1, s.world.ymax);
+    constexpr double kEdgeMargin = 1e-3;
     std::vector<Vec2> cands;
     const int n = 24;
     for (int i = 0; i <= n; ++i)
       for (int j = 0; j <= n; ++j) {
         const Vec2 p{x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * j / n};
-        if (inside(poly, p) && s.world.point_ok(p, s.radius)) cands.push_back(p);
+        if (well_inside(poly, p, kEdgeMargin) && s.world.point_ok(p, s.radius)) cands.push_back(p);
       }
     const Vec2 c = centroid(poly);
     std::vector<Vec2> wps;
-    if (inside(poly, c) && s.world.point_ok(c, s.radius) && !dbl) {
+    if (well_inside(poly, c, kEdgeMargin) && s.world.point_ok(c, s.radius) && !dbl) {
       wps.push_back(c);
     } else if (!dbl) {
       if (cands.empty()) throw InputError(problem.name(), "goals." + goal.name(), "no room for a robot inside the goal region");

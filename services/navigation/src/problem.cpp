@@ -22,6 +22,8 @@ using detail::Vec2;
 
 /// More samples than this is a typo, not a map (the roadmap would take hours).
 constexpr int kMaxSamples = 1000000;
+/// Faster than this is a typo (and leg times would drown in the rounding of plan times).
+constexpr int kMaxSpeed = 100;
 
 struct Ctx {
   std::string source;
@@ -273,7 +275,8 @@ proto::NavigationProblem parse_map_yaml(const std::string& text, const std::stri
                      std::to_string(robot->services_size()) + " services");
       if (r["ctr_parameter"]) {
         const auto c = ctx.numbers(r["ctr_parameter"], path + ".ctr_parameter");
-        if (c.empty() || c[0] <= 0) ctx.fail(r["ctr_parameter"], path + ".ctr_parameter", "max speed must be > 0");
+        if (c.empty() || c[0] <= 0 || c[0] > kMaxSpeed)
+          ctx.fail(r["ctr_parameter"], path + ".ctr_parameter", "max speed must be > 0 and at most " + std::to_string(kMaxSpeed) + " m/s");
         robot->set_speed(c[0]);
       }
     }
@@ -389,7 +392,8 @@ void check_problem(const proto::NavigationProblem& problem, const std::string& s
     const std::string f = "robots." + r.name();
     if (names[r.name()]++) throw InputError(source, f, "duplicate robot name");
     if (!(r.radius() > 0)) throw InputError(source, f + ".radius", "must be > 0");
-    if (r.speed() < 0) throw InputError(source, f + ".speed", "must be >= 0");
+    if (r.speed() < 0 || r.speed() > kMaxSpeed)
+      throw InputError(source, f + ".speed", "must be from 0 (the default) to " + std::to_string(kMaxSpeed) + " m/s");
     if (r.services_size() != r.action_costs_size())
       throw InputError(source, f + ".action_costs", "one cost per service");
     for (double c : r.action_costs())
@@ -402,6 +406,8 @@ void check_problem(const proto::NavigationProblem& problem, const std::string& s
     const std::string f = "goals." + g.name();
     if (names[g.name()]++) throw InputError(source, f, "duplicate name");
     if (detail::polygon_from_proto(g.region()).size() < 3) throw InputError(source, f + ".region", "degenerate polygon");
+    if (detail::crosses_itself(detail::polygon_from_proto(g.region())))
+      throw InputError(source, f + ".region", "the polygon crosses itself (list its corners in order around it)");
     if (g.services().empty()) throw InputError(source, f + ".services", "no services");
     if (g.service_types_size() > g.services_size()) throw InputError(source, f + ".service_types", "more types than services");
     if (g.before_size() != g.after_size()) throw InputError(source, f + ".before", "before and after differ in length");
@@ -414,9 +420,12 @@ void check_problem(const proto::NavigationProblem& problem, const std::string& s
                                                       std::to_string(offer) + " robot(s), needs " + (dbl ? "2" : "1"));
     }
   }
-  for (const auto& o : env.obstacles())
-    if (detail::polygon_from_proto(o).size() < 3)
-      throw InputError(source, "environment.obstacles." + o.name(), "degenerate polygon");
+  for (const auto& o : env.obstacles()) {
+    const detail::Polygon poly = detail::polygon_from_proto(o);
+    if (poly.size() < 3) throw InputError(source, "environment.obstacles." + o.name(), "degenerate polygon");
+    if (detail::crosses_itself(poly))
+      throw InputError(source, "environment.obstacles." + o.name(), "the polygon crosses itself (list its corners in order around it)");
+  }
 }
 
 }  // namespace gtamp::nav
