@@ -172,6 +172,16 @@ TEST_F(SceneFiles, NonPositiveShape) {
   EXPECT_NE(e.find("movable_objects[0].shape.box.size"), std::string::npos) << e;
 }
 
+// Regression (found by mutating problems): a coordinate of 1e308 is finite but overflows to
+// inf in the transforms, and FCL's tree crashed the predicate worker on it.
+TEST_F(SceneFiles, HugeCoordinatesAndSizesAreInputErrors) {
+  std::string e = error_of(variant("\"xyz\": [0.6, 0, 0]", "\"xyz\": [0.6, 0, 1e308]"));
+  EXPECT_NE(e.find("movable_objects[0].pose.xyz"), std::string::npos) << e;
+  EXPECT_NE(e.find("within"), std::string::npos) << e;
+  e = error_of(variant("\"size\": [2, 2, 0.1]", "\"size\": [2, 2e300, 0.1]"));
+  EXPECT_NE(e.find("fixed_objects[0].shape.box.size"), std::string::npos) << e;
+}
+
 TEST_F(SceneFiles, DuplicateObjectName) {
   const std::string e = error_of(variant("\"name\": \"table\"", "\"name\": \"M1\""));
   EXPECT_NE(e.find("duplicate name 'M1'"), std::string::npos) << e;

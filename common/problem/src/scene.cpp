@@ -16,6 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// The largest coordinate, size or angle a problem may hold (metres, radians).
+constexpr double kMaxMagnitude = 10000;
+
 std::string indexed(const std::string& field, int i) { return field + "[" + std::to_string(i) + "]"; }
 
 Eigen::Vector3d vec3(const google::protobuf::RepeatedField<double>& values, const std::string& source,
@@ -24,14 +27,18 @@ Eigen::Vector3d vec3(const google::protobuf::RepeatedField<double>& values, cons
   if (values.size() != 3)
     throw InputError(source, field, "expected 3 numbers, got " + std::to_string(values.size()));
   Eigen::Vector3d v(values[0], values[1], values[2]);
-  if (!v.allFinite()) throw InputError(source, field, "values must be finite numbers");
+  // Beyond this a scene is a typo; near the double range, transforms overflow to inf and NaN
+  // (FCL's trees then crash).
+  if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxMagnitude)
+    throw InputError(source, field, "values must be finite numbers within +-" + std::to_string(static_cast<int>(kMaxMagnitude)));
   return v;
 }
 
 Shape shape_from_proto(const proto::Shape& s, const std::string& source, const std::string& field) {
   auto positive = [&](double v, const std::string& what) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw InputError(source, field + "." + what, "must be a positive number, got " + std::to_string(v));
+    if (!(v > 0.0) || !(v <= kMaxMagnitude))
+      throw InputError(source, field + "." + what, "must be a positive number up to " + std::to_string(static_cast<int>(kMaxMagnitude)) +
+                                                       ", got " + std::to_string(v));
   };
   switch (s.kind_case()) {
     case proto::Shape::kBox: {
