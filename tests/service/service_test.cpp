@@ -202,6 +202,12 @@ TEST_F(EmbeddedService, StatusOfAnUnknownProblemIsEmpty) {
 namespace gtamp::service {
 namespace {
 
+/// Polls `done` every 20 ms for up to `seconds`.
+template <class F>
+void wait_until(F done, double seconds = 30) {
+  for (int i = 0; i < static_cast<int>(seconds * 50) && !done(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
+
 /// A predicate worker that answers every job `answers` times with `status`. With
 /// `restart_on_first_job`, the first job is dropped and the status goes on without a gap but
 /// from another pid, as when a daemon is restarted under the same id.
@@ -319,13 +325,10 @@ TEST(ServiceFailures, AWorkerKeepsARunningProblemWhileManyOthersArePublished) {
   j.attempt(1);
   set_payload(j, job.SerializeAsString());
   jobs.write(j);
-  for (int i = 0; i < 1500; ++i) {
-    {
-      std::lock_guard lock(m);
-      if (!results.empty()) break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_until([&] {
+    std::lock_guard lock(m);
+    return !results.empty();
+  });
   std::lock_guard lock(m);
   ASSERT_EQ(results.size(), 1u);
   EXPECT_EQ(results[0].status(), "ok") << results[0].message();
@@ -415,13 +418,10 @@ TEST(ServiceFailures, AWorkerDropsAJobOfAProblemCancelledBeforeTheJobArrived) {
     set_payload(j, nav_job.SerializeAsString());
     jobs.write(j);
   }
-  for (int i = 0; i < 1500; ++i) {
-    {
-      std::lock_guard lock(m);
-      if (!results.empty()) break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_until([&] {
+    std::lock_guard lock(m);
+    return !results.empty();
+  });
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   std::lock_guard lock(m);
   EXPECT_EQ(results, std::vector<std::string>{"p-live"});

@@ -53,6 +53,15 @@ struct Ctx {
       fail(node, path, "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + node.Scalar());
     return static_cast<int>(v);
   }
+  /// `parent.bounds` (xmin, ymin, xmax, ymax) into `env`.
+  void bounds(const YAML::Node& parent, const std::string& path, proto::NavEnvironment& env) const {
+    const auto b = numbers(need(parent, "bounds", path), path + ".bounds");
+    if (b.size() != 4) fail(parent["bounds"], path + ".bounds", "expected xmin, ymin, xmax, ymax");
+    env.set_xmin(b[0]);
+    env.set_ymin(b[1]);
+    env.set_xmax(b[2]);
+    env.set_ymax(b[3]);
+  }
   // "a, b, c" or a sequence [a, b, c] -> strings
   std::vector<std::string> list(const YAML::Node& node, const std::string& path) const {
     std::vector<std::string> out;
@@ -124,13 +133,8 @@ proto::NavPolygon square(const std::string& name, Vec2 c, double side) {
 // simple polygons, all drawn from `seed`.
 void draw_random(proto::NavigationProblem& problem, const YAML::Node& random, const Ctx& ctx, std::uint64_t seed,
                  bool have_obstacles, bool have_goals) {
-  const auto b = ctx.numbers(ctx.need(random, "bounds", "random"), "random.bounds");
-  if (b.size() != 4) ctx.fail(random["bounds"], "random.bounds", "expected xmin, ymin, xmax, ymax");
   auto* env = problem.mutable_environment();
-  env->set_xmin(b[0]);
-  env->set_ymin(b[1]);
-  env->set_xmax(b[2]);
-  env->set_ymax(b[3]);
+  ctx.bounds(random, "random", *env);
   if (random["number_of_samples"])
     env->set_num_samples(ctx.count(random["number_of_samples"], "random.number_of_samples", 1, kMaxSamples));
   const double diameter = random["diameter"] ? ctx.number(random["diameter"], "random.diameter") : 1.0;
@@ -146,7 +150,7 @@ void draw_random(proto::NavigationProblem& problem, const YAML::Node& random, co
       if (detail::dist(p, q) < r + rq + gap) return false;
     return true;
   };
-  const double lo_x = b[0] + diameter, hi_x = b[2] - diameter, lo_y = b[1] + diameter, hi_y = b[3] - diameter;
+  const double lo_x = env->xmin() + diameter, hi_x = env->xmax() - diameter, lo_y = env->ymin() + diameter, hi_y = env->ymax() - diameter;
   if (lo_x >= hi_x || lo_y >= hi_y) ctx.fail(random["bounds"], "random.bounds", "bounds too small for the diameter");
   for (auto& robot : *problem.mutable_robots()) {
     if (robot.has_start()) {
@@ -324,13 +328,8 @@ proto::NavigationProblem parse_map_yaml(const std::string& text, const std::stri
     bool have_obstacles = false;
     if (root["environment"]) {
       const YAML::Node env = root["environment"];
-      const auto b = ctx.numbers(ctx.need(env, "bounds", "environment"), "environment.bounds");
-      if (b.size() != 4) ctx.fail(env["bounds"], "environment.bounds", "expected xmin, ymin, xmax, ymax");
       auto* e = problem.mutable_environment();
-      e->set_xmin(b[0]);
-      e->set_ymin(b[1]);
-      e->set_xmax(b[2]);
-      e->set_ymax(b[3]);
+      ctx.bounds(env, "environment", *e);
       e->set_num_samples(ctx.count(ctx.need(env, "num_of_samples", "environment"), "environment.num_of_samples", 1, kMaxSamples));
       if (env["obstacles"]) {
         if (!env["obstacles"].IsMap()) ctx.fail(env["obstacles"], "environment.obstacles", "expected a mapping of obstacles");
