@@ -166,17 +166,20 @@ class Dispatcher {
     call(std::move(outcome));
   }
 
+  /// Puts job `id` back at the front of the queue, held by no worker (mutex_ held).
+  void requeue_job(const std::string& id, const std::string& why) {
+    auto j = jobs_.find(id);
+    if (j == jobs_.end()) return;
+    j->second.worker.clear();
+    j->second.last_error = why;
+    queue_.push_front(id);
+    changed_.notify_all();
+  }
+
   /// Puts the jobs held by `w` back at the front of the queue (mutex_ held).
   void requeue(WorkerInfo& w, const std::string& why) {
-    for (const auto& id : w.jobs) {
-      auto j = jobs_.find(id);
-      if (j == jobs_.end()) continue;
-      j->second.worker.clear();
-      j->second.last_error = why;
-      queue_.push_front(id);
-    }
+    for (const auto& id : w.jobs) requeue_job(id, why);
     w.jobs.clear();
-    changed_.notify_all();
   }
 
   /// DDS calls (writes, and making or deleting writers) are made without mutex_ held:
@@ -264,11 +267,9 @@ class Dispatcher {
         spdlog::warn("master: sending job {} to {} failed; it goes back in the queue", e.job_id(), e.target());
         std::lock_guard lock(mutex_);
         auto j = jobs_.find(e.job_id());
-        if (j == jobs_.end() || j->second.worker != e.target()) continue;
+        if (j == jobs_.end() || j->second.worker != e.target()) continue;  // re-sent or done meanwhile
         if (auto wi = workers_.find(e.target()); wi != workers_.end()) wi->second.jobs.erase(e.job_id());
-        j->second.worker.clear();
-        j->second.last_error = "sending it to " + e.target() + " failed";
-        queue_.push_front(e.job_id());
+        requeue_job(e.job_id(), "sending it to " + e.target() + " failed");
       }
       for (auto& [call, outcome] : calls) call(std::move(outcome));
     }

@@ -7,8 +7,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <map>
+#include <memory>
 #include <mutex>
-#include <optional>
 #include <random>
 
 #include "gtamp/core/error.hpp"
@@ -44,26 +44,26 @@ class ProblemCache {
   explicit ProblemCache(Participant& p)
       : reader_(p, topic::kProblems, kState, [this](Envelope&& e) { add(std::move(e)); }) {}
 
-  /// Waits until `until` for the problem (and, when asked, its predicate table).
-  std::optional<Entry> get(const std::string& id, bool need_predicates, const Deadline& until) {
+  /// Waits until `until` for the problem (and, when asked, its predicate table); null when
+  /// it does not come. Shared, not copied: a predicate table may be large.
+  std::shared_ptr<const Entry> get(const std::string& id, bool need_predicates, const Deadline& until) {
     std::unique_lock lock(mutex_);
     for (;;) {
       if (auto it = slots_.find(id); it != slots_.end()) {
         it->second.last_used = ++uses_;
         if (!it->second.parsed) {
           const auto bytes = it->second.bytes;
-          const std::uint64_t version = it->second.version;
           lock.unlock();
-          Entry parsed = parse(id, *bytes);
+          auto parsed = std::make_shared<const Entry>(parse(id, *bytes));
           lock.lock();
           it = slots_.find(id);
-          if (it == slots_.end() || it->second.version != version) continue;  // replaced meanwhile
+          if (it == slots_.end() || it->second.bytes != bytes) continue;  // replaced meanwhile
           it->second.parsed = std::move(parsed);
         }
-        const Entry& e = *it->second.parsed;
-        if (!need_predicates || e.has_predicates || !e.error.empty()) return e;
+        const auto& e = it->second.parsed;
+        if (!need_predicates || e->has_predicates || !e->error.empty()) return e;
       }
-      if (until.expired()) return std::nullopt;
+      if (until.expired()) return nullptr;
       changed_.wait_for(lock, std::chrono::milliseconds(100));
     }
   }
@@ -71,8 +71,8 @@ class ProblemCache {
  private:
   struct Slot {
     std::shared_ptr<const std::string> bytes;
-    std::uint64_t version = 0, last_used = 0;
-    std::optional<Entry> parsed;
+    std::uint64_t last_used = 0;
+    std::shared_ptr<const Entry> parsed;
   };
   static constexpr std::size_t kKept = 64;
 
@@ -98,7 +98,6 @@ class ProblemCache {
     std::lock_guard lock(mutex_);
     Slot& slot = slots_[e.problem_id()];
     slot.bytes = std::move(bytes);
-    slot.version = ++versions_;
     slot.last_used = ++uses_;
     slot.parsed.reset();
     if (slots_.size() > kKept)  // drop the least recently used problem
@@ -111,7 +110,7 @@ class ProblemCache {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::string, Slot> slots_;
-  std::uint64_t versions_ = 0, uses_ = 0;
+  std::uint64_t uses_ = 0;
   Reader<Envelope> reader_;
 };
 
