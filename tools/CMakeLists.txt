@@ -8,6 +8,8 @@ target_link_libraries(foundation_bench PRIVATE gtamp_predicates gtamp_warnings)
 
 add_executable(planner_bench bench/planner_bench.cpp)
 target_link_libraries(planner_bench PRIVATE gtamp_master gtamp_predicates gtamp_warnings)
+add_executable(execution_bench bench/execution_bench.cpp)
+target_link_libraries(execution_bench PRIVATE gtamp_master gtamp_predicates gtamp_warnings)
 
 add_executable(service_bench bench/service_bench.cpp)
 target_link_libraries(service_bench PRIVATE gtamp_service gtamp_validator gtamp_warnings)

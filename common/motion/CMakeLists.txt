@@ -1,4 +1,4 @@
-add_library(gtamp_motion STATIC src/motion_planner.cpp)
+add_library(gtamp_motion STATIC src/motion_planner.cpp src/trajectory_timing.cpp)
 target_include_directories(gtamp_motion PUBLIC include)
 target_include_directories(gtamp_motion SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(gtamp_motion PUBLIC gtamp_collision PRIVATE ${OMPL_LIBRARIES} gtamp_warnings)

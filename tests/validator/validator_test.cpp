@@ -2,6 +2,9 @@
 // one with the first violation named.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "gtamp/core/error.hpp"
 #include "gtamp/problem/scene.hpp"
 #include "gtamp/validator/validator.hpp"
 
@@ -149,6 +152,105 @@ TEST_F(CarryPlan, ReportsEveryViolationWhenAsked) {
   const auto report = gtamp::validate_plan(scene(), plan_, options);
   ASSERT_GE(report.violations.size(), 2u);
   EXPECT_EQ(report.violations.front().kind, "grasp");  // the earliest comes first
+}
+
+// ---- limits and the plan clock -------------------------------------------------------------
+
+/// R1 lowers its lift by `drop` m in `seconds`, at rest at both ends, as a timed trajectory
+/// (one Hermite cubic: peak speed 1.5 drop / T, peak acceleration 6 drop / T^2).
+gtamp::proto::Plan lift_plan(double drop, double seconds) {
+  gtamp::proto::Plan plan;
+  auto* step = plan.add_steps();
+  auto* m = step->add_motions();
+  m->set_robot("R1");
+  auto* t = m->mutable_trajectory();
+  for (const char* j : {"base_planar/x", "base_planar/y", "base_planar/yaw", "lift"}) t->add_joint_names(j);
+  for (double time : {0.0, seconds}) {
+    auto* wp = t->add_waypoints();
+    wp->set_time(time);
+    for (double v : {0.0, 0.0, 0.0, time == 0.0 ? 0.33 : 0.33 - drop}) wp->add_positions(v);
+    for (int k = 0; k < 4; ++k) wp->add_velocities(0.0);
+  }
+  step->set_end_time(seconds);
+  plan.set_duration_s(seconds);
+  return plan;
+}
+
+/// The kinds of violation found, the unreached goal of the carry problem left out.
+std::vector<std::string> kinds(const gtamp::Scene& scene, const gtamp::proto::Plan& plan) {
+  gtamp::ValidatorOptions options;
+  options.stop_at_first = false;
+  std::vector<std::string> out;
+  for (const auto& v : gtamp::validate_plan(scene, plan, options).violations)
+    if (v.kind != "goal") out.push_back(v.kind);
+  return out;
+}
+
+TEST_F(CarryPlan, TimedTrajectoryWithinItsLimitsPasses) {
+  // Lift: 0.013 m/s (URDF), default acceleration 0.026 m/s^2. 1 cm in 2 s: 0.0075 m/s, 0.015 m/s^2.
+  EXPECT_EQ(kinds(scene(), lift_plan(0.01, 2.0)), std::vector<std::string>{});
+  const auto report = gtamp::validate_plan(scene(), lift_plan(0.01, 2.0));
+  EXPECT_TRUE(report.timed);
+  EXPECT_DOUBLE_EQ(report.duration_s, 2.0);
+}
+
+TEST_F(CarryPlan, RejectsJointFasterThanItsVelocityLimit) {
+  EXPECT_EQ(kinds(scene(), lift_plan(0.01, 1.0)), std::vector<std::string>{"velocity"});  // 0.015 m/s
+  // Untimed (linear) too: the hand-written plan's 0.228 m lift in 9 s instead of 18.
+  r1_trajectory().mutable_waypoints(2)->set_time(17.0);
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  EXPECT_EQ(report.violations.front().kind, "velocity") << first(report);
+  EXPECT_NE(first(report).find("lift"), std::string::npos) << first(report);
+}
+
+TEST_F(CarryPlan, RejectsJointBeyondItsAccelerationLimit) {
+  problem_.mutable_robots(0)->mutable_joint_accelerations()->insert({"lift", 0.01});
+  EXPECT_EQ(kinds(scene(), lift_plan(0.01, 2.0)), std::vector<std::string>{"acceleration"});  // 0.015 m/s^2
+  problem_.mutable_robots(0)->set_max_acceleration(0.001);  // the per-joint value wins
+  EXPECT_EQ(kinds(scene(), lift_plan(0.01, 2.0)), std::vector<std::string>{"acceleration"});
+  problem_.mutable_robots(0)->mutable_joint_accelerations()->clear();
+  EXPECT_EQ(kinds(scene(), lift_plan(0.001, 2.0)), std::vector<std::string>{"acceleration"});  // 0.0015 > 0.001
+}
+
+TEST_F(CarryPlan, RejectsTimedTrajectoryThatDoesNotEndAtRest) {
+  auto plan = lift_plan(0.01, 2.0);
+  auto* last = plan.mutable_steps(0)->mutable_motions(0)->mutable_trajectory()->mutable_waypoints(1);
+  last->set_velocities(3, -0.001);
+  EXPECT_EQ(kinds(scene(), plan), std::vector<std::string>{"velocity"});
+  last->mutable_velocities()->RemoveLast();  // 3 velocities for 4 coordinates
+  EXPECT_EQ(kinds(scene(), plan), std::vector<std::string>{"format"});
+}
+
+TEST_F(CarryPlan, RejectsAClockThatDoesNotAddUp) {
+  auto plan = lift_plan(0.01, 2.0);
+  plan.mutable_steps(0)->set_end_time(1.5);  // shorter than its motion
+  EXPECT_EQ(kinds(scene(), plan).front(), "timing");
+  plan = lift_plan(0.01, 2.0);
+  plan.set_duration_s(3.0);
+  EXPECT_EQ(kinds(scene(), plan).front(), "timing");
+  plan = lift_plan(0.01, 2.0);
+  *plan.add_steps() = plan.steps(0);  // the second step must start at 2 s, not 0
+  EXPECT_EQ(kinds(scene(), plan).front(), "timing");
+}
+
+TEST(ProblemLimits, BadAccelerationLimitsAreInputErrors) {
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(kData + "carry_problem.json", problem);
+  auto load = [&] { return gtamp::Scene::from_proto(problem, "carry_problem.json", kData); };
+  problem.mutable_robots(0)->set_max_acceleration(-1);
+  EXPECT_THROW(load(), gtamp::InputError);
+  problem.mutable_robots(0)->set_max_acceleration(0);
+  problem.mutable_robots(0)->mutable_joint_accelerations()->insert({"wheel", 1.0});
+  try {
+    load();
+    ADD_FAILURE() << "unknown joint accepted";
+  } catch (const gtamp::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("wheel"), std::string::npos) << e.what();
+  }
+  problem.mutable_robots(0)->mutable_joint_accelerations()->clear();
+  problem.mutable_robots(0)->mutable_joint_accelerations()->insert({"lift", std::nan("")});
+  EXPECT_THROW(load(), gtamp::InputError);
 }
 
 }  // namespace

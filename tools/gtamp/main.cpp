@@ -52,8 +52,9 @@ int run_validate(const std::string& problem_path, const std::string& plan_path, 
   options.stop_at_first = !all;
   const auto report = gtamp::validate_plan(scene, plan, options);
   if (report.valid) {
-    std::printf("VALID: %d time steps, %d objects moved, %d instants checked\n", report.steps, report.objects_moved,
-                report.samples_checked);
+    std::printf("VALID: %d time steps, %.2f s to execute%s, %d objects moved, %d instants checked\n", report.steps,
+                report.duration_s, report.timed ? "" : " (untimed: no velocities, acceleration limits not checked)",
+                report.objects_moved, report.samples_checked);
     return kOk;
   }
   std::printf("INVALID: %s\n", report.violations.front().to_string().c_str());

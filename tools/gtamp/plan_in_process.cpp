@@ -50,15 +50,17 @@ int run_plan_in_process(const std::string& problem_path, const std::string& plan
   }
   if (!plan_out.empty()) gtamp::write_json_file(plan_out, result.plan);
   const auto& st = result.stats;
-  std::printf("plan for '%s': %d time steps, %d objects moved; first plan after %.2f s, best after %.2f s, total %.2f s\n",
-              scene.problem().name().c_str(), result.time_steps, result.moved_objects, result.seconds_to_first,
+  std::printf("plan for '%s': %d time steps, %.2f s to execute, %d objects moved; first plan after %.2f s, best after "
+              "%.2f s, total %.2f s\n",
+              scene.problem().name().c_str(), result.time_steps, result.plan.duration_s(), result.moved_objects,
+              result.seconds_to_first,
               result.seconds_to_best, seconds);
   std::printf("time: predicates %.2f s, MIP %.2f s, grounding %.2f s, validation %.2f s; %d iterations, %d skeletons, "
               "%d groundings\n",
               predicate_s, st.mip_seconds, st.grounding_seconds, st.validation_seconds, st.iterations,
               st.skeletons_generated, st.groundings);
   for (int i = 0; i < result.plan.steps_size(); ++i) {
-    std::printf("  step %d:", i + 1);
+    std::printf("  step %d [%.2f-%.2f s]:", i + 1, result.plan.steps(i).start_time(), result.plan.steps(i).end_time());
     for (const auto& a : result.plan.steps(i).actions())
       std::printf(" %s %s->%s (%s)", a.object().c_str(), a.pick_robot().c_str(), a.place_robot().c_str(),
                   a.region().c_str());

@@ -103,13 +103,15 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
     return kRejected;
   }
   if (!plan_out.empty()) write_json_file(plan_out, r.plan());
-  std::printf("plan for %s: %d time steps, %d objects moved; first plan after %.2f s, best after %.2f s, total %.2f s\n",
-              id.c_str(), r.time_steps(), r.moved_objects(), r.seconds_to_first(), r.seconds_to_best(), r.elapsed_s());
+  std::printf("plan for %s: %d time steps, %.2f s to execute, %d objects moved; first plan after %.2f s, best after "
+              "%.2f s, total %.2f s\n",
+              id.c_str(), r.time_steps(), r.plan().duration_s(), r.moved_objects(), r.seconds_to_first(), r.seconds_to_best(),
+              r.elapsed_s());
   std::printf("time: predicates %.2f s, MIP %.2f s, grounding %.2f s (summed over workers); %d iterations, %d skeletons, "
               "%d groundings\n",
               r.predicate_seconds(), r.mip_seconds(), r.grounding_seconds(), r.iterations(), r.skeletons(), r.groundings());
   for (int i = 0; i < r.plan().steps_size(); ++i) {
-    std::printf("  step %d:", i + 1);
+    std::printf("  step %d [%.2f-%.2f s]:", i + 1, r.plan().steps(i).start_time(), r.plan().steps(i).end_time());
     for (const auto& a : r.plan().steps(i).actions())
       std::printf(" %s %s->%s (%s)", a.object().c_str(), a.pick_robot().c_str(), a.place_robot().c_str(), a.region().c_str());
     std::printf("\n");

@@ -88,7 +88,34 @@ Settings settings_from_proto(const proto::PlannerSettings& s, const std::string&
   count_or_default(s.ik_seeds(), out.ik_seeds, "ik_seeds");
   positive_or_default(s.collision_margin(), out.collision_margin, "collision_margin");
   count_or_default(s.placement_samples(), out.placement_samples, "placement_samples");
+  if (s.execution() != proto::EXECUTION_UNSPECIFIED) out.execution = s.execution();
   return out;
+}
+
+/// Full speed in this many seconds: the default acceleration limit is velocity / this.
+constexpr double kDefaultRampTime = 0.5;
+
+void set_motion_limits(const proto::Robot& r, const RobotModel& model, const std::string& source, const std::string& f,
+                       RobotInstance& inst) {
+  auto check_limit = [&](double v, const std::string& field) {
+    if (!std::isfinite(v) || v <= 0.0 || v > kMaxMagnitude)
+      throw InputError(source, field, "acceleration limit must be in (0, " + std::to_string(kMaxMagnitude) + "], got " +
+                                          std::to_string(v));
+  };
+  if (r.max_acceleration() != 0.0) check_limit(r.max_acceleration(), f + ".max_acceleration");
+  const int n = model.dof();
+  inst.max_velocity.resize(n);
+  inst.max_acceleration.resize(n);
+  for (int j = 0; j < n; ++j) {
+    inst.max_velocity[j] = model.joints()[j].max_velocity;
+    inst.max_acceleration[j] = r.max_acceleration() > 0 ? r.max_acceleration() : inst.max_velocity[j] / kDefaultRampTime;
+  }
+  for (const auto& [joint, value] : r.joint_accelerations()) {
+    const int j = model.joint_index(joint);
+    if (j < 0) throw InputError(source, f + ".joint_accelerations", "robot '" + r.name() + "' has no joint '" + joint + "'");
+    check_limit(value, f + ".joint_accelerations." + joint);
+    inst.max_acceleration[j] = value;
+  }
 }
 
 }  // namespace
@@ -277,6 +304,7 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
                              ", " + std::to_string(inst.upper[j]) + "]");
       inst.home[j] = std::clamp(inst.home[j], inst.lower[j], inst.upper[j]);
     }
+    set_motion_limits(r, *model, source, f, inst);
     for (int k = 0; k < r.grasp_sets_size(); ++k) {
       const auto& gs = r.grasp_sets(k);
       const std::string gf = indexed(f + ".grasp_sets", k);

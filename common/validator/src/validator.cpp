@@ -20,18 +20,41 @@ struct StepAction {
   int handover_point = -1;
 };
 
+/// One robot's trajectory in a step: linear between waypoints, or the cubic Hermite spline
+/// through positions and velocities when every waypoint gives velocities.
 struct TimedPath {
   std::vector<double> times;
-  std::vector<Eigen::VectorXd> configs;
+  std::vector<Eigen::VectorXd> configs, velocities;
+
+  /// Segment index i (times[i-1] < t <= times[i]) and the fraction s of it.
+  std::size_t segment(double t, double& s) const {
+    const auto it = std::upper_bound(times.begin(), times.end(), t);
+    const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(it - times.begin()), times.size() - 1);
+    const double span = times[i] - times[i - 1];
+    s = span > 0 ? (t - times[i - 1]) / span : 1.0;
+    return i;
+  }
   Eigen::VectorXd at(double t, const Eigen::VectorXd& idle) const {
     if (configs.empty()) return idle;
     if (t <= times.front()) return configs.front();
     if (t >= times.back()) return configs.back();
-    const auto it = std::upper_bound(times.begin(), times.end(), t);
-    const std::size_t i = static_cast<std::size_t>(it - times.begin());
-    const double span = times[i] - times[i - 1];
-    const double s = span > 0 ? (t - times[i - 1]) / span : 1.0;
-    return configs[i - 1] + s * (configs[i] - configs[i - 1]);
+    double s = 0;
+    const std::size_t i = segment(t, s);
+    if (velocities.empty()) return configs[i - 1] + s * (configs[i] - configs[i - 1]);
+    const double h = times[i] - times[i - 1], s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * configs[i - 1] + (s3 - 2 * s2 + s) * h * velocities[i - 1] +
+           (-2 * s3 + 3 * s2) * configs[i] + (s3 - s2) * h * velocities[i];
+  }
+  /// Velocity at t (zero at rest, the segment's slope when linear).
+  Eigen::VectorXd velocity_at(double t, int dof) const {
+    if (configs.size() < 2 || t <= times.front() || t >= times.back()) return Eigen::VectorXd::Zero(dof);
+    double s = 0;
+    const std::size_t i = segment(t, s);
+    const double h = times[i] - times[i - 1];
+    if (h <= 0) return Eigen::VectorXd::Zero(dof);
+    if (velocities.empty()) return (configs[i] - configs[i - 1]) / h;
+    const Eigen::VectorXd d = (configs[i - 1] - configs[i]) / h;
+    return (6 * s * s - 6 * s) * d + (3 * s * s - 4 * s + 1) * velocities[i - 1] + (3 * s * s - 2 * s) * velocities[i];
   }
 };
 
@@ -49,9 +72,12 @@ class Replay {
 
   ValidationReport run() {
     report_.steps = plan_.steps_size();
+    check_clock();
     for (int j = 0; j < plan_.steps_size() && !stop_; ++j) replay_step(j + 1, plan_.steps(j));
     if (!stop_) check_goal();
     report_.valid = report_.violations.empty();
+    report_.timed = !untimed_;
+    report_.duration_s = plan_.duration_s() > 0 ? plan_.duration_s() : untimed_duration_;
     report_.objects_moved = static_cast<int>(std::count(moved_.begin(), moved_.end(), 1));
     return report_;
   }
@@ -187,11 +213,88 @@ class Replay {
         }
         paths[r].times.push_back(wp.time());
         paths[r].configs.push_back(q);
+        if (wp.velocities_size() != 0 && wp.velocities_size() != robot.model->dof())
+          return fail(step, wp.time(), "format", {r}, {}, wf + ": expected " + std::to_string(robot.model->dof()) + " velocities or none"), false;
+        if (wp.velocities_size() != 0) {
+          paths[r].velocities.emplace_back(Eigen::Map<const Eigen::VectorXd>(wp.velocities().data(), wp.velocities_size()));
+          if (!paths[r].velocities.back().allFinite())
+            return fail(step, wp.time(), "format", {r}, {}, wf + ".velocities: must be finite"), false;
+        }
       }
+      if (!paths[r].velocities.empty() && paths[r].velocities.size() != paths[r].configs.size())
+        return fail(step, 0, "format", {r}, {}, where + ": either every waypoint gives velocities or none does"), false;
+      if (paths[r].velocities.empty()) untimed_ = true;
+      if (!check_limits(step, r, paths[r])) return false;
       if (!same_configuration(r, paths[r].configs.front(), q_[r]))
         return fail(step, 0, "continuity", {r}, {}, "trajectory does not start where the robot is (end of the previous step)"), false;
     }
     return true;
+  }
+
+  /// Joint velocity limits on every trajectory, acceleration limits where velocities are given
+  /// (a linear trajectory turns its corners with unbounded acceleration, so none is claimed).
+  /// On a Hermite segment the velocity is quadratic and the acceleration linear in time, so
+  /// their extremes are at the ends or at the velocity's turning point.
+  bool check_limits(int step, int r, const TimedPath& path) {
+    const RobotInstance& robot = scene_.robots()[r];
+    const auto& joints = robot.model->joints();
+    for (std::size_t i = 1; i < path.times.size(); ++i) {
+      const double h = path.times[i] - path.times[i - 1];
+      if (h <= 0) {
+        if (!same_configuration(r, path.configs[i], path.configs[i - 1]))
+          return fail(step, path.times[i], "velocity", {r}, {}, "robot jumps between two waypoints at the same time"), false;
+        continue;
+      }
+      for (int j = 0; j < robot.model->dof(); ++j) {
+        const double dp = path.configs[i][j] - path.configs[i - 1][j];
+        double v_peak = std::abs(dp / h), a_peak = 0.0;
+        if (!path.velocities.empty()) {
+          const double v0 = path.velocities[i - 1][j], v1 = path.velocities[i][j];
+          const double A = -6 * dp / h + 3 * v0 + 3 * v1, B = 6 * dp / h - 4 * v0 - 2 * v1;  // v(s) = A s^2 + B s + v0
+          v_peak = std::max(std::abs(v0), std::abs(v1));
+          if (A != 0 && -B / (2 * A) > 0 && -B / (2 * A) < 1) v_peak = std::max(v_peak, std::abs(v0 - B * B / (4 * A)));
+          a_peak = std::max(std::abs(B), std::abs(2 * A + B)) / h;
+        }
+        const double v_max = robot.max_velocity[j], a_max = robot.max_acceleration[j];
+        if (v_peak > v_max * (1 + options_.limit_tolerance) + 1e-9)
+          return fail(step, path.times[i - 1], "velocity", {r}, {},
+                      "joint " + joints[j].name + " reaches " + std::to_string(v_peak) + " /s, over its limit " + std::to_string(v_max)),
+                 false;
+        if (a_peak > a_max * (1 + options_.limit_tolerance) + 1e-9)
+          return fail(step, path.times[i - 1], "acceleration", {r}, {},
+                      "joint " + joints[j].name + " reaches " + std::to_string(a_peak) + " /s^2, over its limit " +
+                          std::to_string(a_max)),
+                 false;
+      }
+    }
+    if (!path.velocities.empty() && (!path.velocities.front().isZero(1e-9) || !path.velocities.back().isZero(1e-9)))
+      return fail(step, path.times.front(), "velocity", {r}, {}, "a timed trajectory must start and end at rest"), false;
+    return true;
+  }
+
+  /// Steps back to back on the plan clock, each long enough for its motions and events.
+  void check_clock() {
+    if (plan_.duration_s() == 0.0 && std::all_of(plan_.steps().begin(), plan_.steps().end(),
+                                                  [](const proto::TimeStep& ts) { return ts.end_time() == 0.0; }))
+      return;  // an untimed plan: steps back to back by convention
+    double clock = 0.0;
+    for (int j = 0; j < plan_.steps_size() && !stop_; ++j) {
+      const auto& ts = plan_.steps(j);
+      if (!std::isfinite(ts.start_time()) || std::abs(ts.start_time() - clock) > 1e-6)
+        return fail(j + 1, 0, "timing", {}, {}, "start_time " + std::to_string(ts.start_time()) +
+                                                   " is not the previous step's end_time " + std::to_string(clock));
+      double needed = 0.0;
+      for (const auto& m : ts.motions())
+        for (const auto& wp : m.trajectory().waypoints()) needed = std::max(needed, wp.time());
+      for (const auto& a : ts.actions()) needed = std::max({needed, a.pick_time(), a.handover_time(), a.place_time()});
+      if (!std::isfinite(ts.end_time()) || ts.end_time() - ts.start_time() < needed - 1e-6)
+        return fail(j + 1, needed, "timing", {}, {}, "end_time " + std::to_string(ts.end_time()) +
+                                                        " leaves the step less time than its motions take (" + std::to_string(needed) + " s)");
+      clock = ts.end_time();
+    }
+    if (!stop_ && std::abs(plan_.duration_s() - clock) > 1e-6)
+      fail(0, 0, "timing", {}, {}, "duration_s " + std::to_string(plan_.duration_s()) + " is not the last step's end_time " +
+                                     std::to_string(clock));
   }
 
   // ---- replay ---------------------------------------------------------------------------
@@ -209,9 +312,15 @@ class Replay {
     std::vector<double> samples;
     for (std::size_t b = 0; b < breaks.size(); ++b) {
       if (b > 0 && !configurations_only_) {
+        // A Hermite piece may bulge past its ends: bound its travel by its end speeds too.
         double delta = 0.0;
-        for (std::size_t r = 0; r < paths.size(); ++r)
-          delta = std::max(delta, (paths[r].at(breaks[b], q_[r]) - paths[r].at(breaks[b - 1], q_[r])).cwiseAbs().maxCoeff());
+        const double h = breaks[b] - breaks[b - 1];
+        for (std::size_t r = 0; r < paths.size(); ++r) {
+          const int dof = static_cast<int>(q_[r].size());
+          delta = std::max({delta, (paths[r].at(breaks[b], q_[r]) - paths[r].at(breaks[b - 1], q_[r])).cwiseAbs().maxCoeff(),
+                            h * paths[r].velocity_at(breaks[b - 1], dof).cwiseAbs().maxCoeff(),
+                            h * paths[r].velocity_at(breaks[b], dof).cwiseAbs().maxCoeff()});
+        }
         const int n = std::max(1, static_cast<int>(std::ceil(delta / options_.resolution)));
         for (int k = 1; k < n; ++k) samples.push_back(breaks[b - 1] + (breaks[b] - breaks[b - 1]) * k / n);
       }
@@ -219,6 +328,7 @@ class Replay {
     }
     std::sort(samples.begin(), samples.end());
 
+    untimed_duration_ += breaks.back();
     std::vector<char> event_done(actions.size() * 3, 0);
     for (double t : samples) {
       if (stop_) return;
@@ -344,6 +454,8 @@ class Replay {
   std::vector<Pose3> pose_;
   std::vector<char> moved_;
   bool configurations_only_ = false;
+  bool untimed_ = false;            ///< some trajectory gives no velocities
+  double untimed_duration_ = 0.0;   ///< steps back to back, for plans without a clock
   bool stop_ = false;
   ValidationReport report_;
 };

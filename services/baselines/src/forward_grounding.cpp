@@ -56,7 +56,13 @@ class ForwardGrounder {
         return std::nullopt;
       }
     }
-    step.motions = timeline.take();
+    StepTiming timing = timeline.schedule(world_, obstacles);
+    for (std::size_t k = 0; k < step.actions.size(); ++k) {
+      step.actions[k].t_pick = timing.events[k].pick;
+      step.actions[k].t_handover = timing.events[k].handover;
+      step.actions[k].t_place = timing.events[k].place;
+    }
+    step.motions = std::move(timing.motions);
     return step;
   }
 
@@ -69,9 +75,11 @@ class ForwardGrounder {
     if (!g_pick || !g_place) return false;
     const Carried held_pick = Manipulator::carried(m, *g_pick), held_place = Manipulator::carried(m, *g_place);
     g = {m, a.region, a.pick_robot, a.place_robot, a.pick_grasp, a.place_grasp, a.handover_point, place, 0, 0, 0};
+    TimelineAction events{m, a.pick_robot, a.place_robot, held_pick, held_place, start_pose, place};
+    int recorded = -1;  // the timeline index of the phase last recorded
 
     auto phase = [&](int robot, const std::vector<Eigen::VectorXd>& goals, const std::optional<Carried>& carried,
-                     int target) -> bool {
+                     int target, std::vector<int> after = {}) -> bool {
       if (goals.empty()) {
         spdlog::debug("forward grounding {}: {} has no collision-free grasp configuration", scene_.objects()[m].name,
                       scene_.robots()[robot].name);
@@ -84,7 +92,7 @@ class ForwardGrounder {
         return false;
       }
       if (sweep_) volume.append(m_.sweep(robot, r.path, carried));
-      tl.append(robot, r.path);
+      recorded = tl.append(robot, r.path, carried, std::move(after));
       return true;
     };
     const Eigen::VectorXd& home_pick = scene_.robots()[static_cast<std::size_t>(a.pick_robot)].home;
@@ -94,34 +102,39 @@ class ForwardGrounder {
                m_.grasp_configurations(a.pick_robot, m, start_pose, *g_pick, obstacles, tl.others(a.pick_robot)),
                std::nullopt, m))
       return false;
-    g.t_pick = tl.now();
+    events.pick_phase = recorded;
     if (!a.handover()) {
       if (!phase(a.pick_robot, m_.grasp_configurations(a.pick_robot, m, place, *g_pick, obstacles, tl.others(a.pick_robot)),
                  held_pick, -1))
         return false;
-      g.t_place = g.t_handover = tl.now();
+      events.place_phase = recorded;
       world_.set_object_pose(m, place);
-      return phase(a.pick_robot, {home_pick}, std::nullopt, m);
+      if (!phase(a.pick_robot, {home_pick}, std::nullopt, m)) return false;
+      tl.add_action(events);
+      return true;
     }
     const Pose3 at_point = scene_.handover_points().at(static_cast<std::size_t>(a.handover_point)).object_pose;
     if (!phase(a.pick_robot,
                m_.grasp_configurations(a.pick_robot, m, at_point, *g_pick, obstacles, tl.others(a.pick_robot)),
                held_pick, -1))
       return false;
+    const int transfer = recorded;
     world_.set_object_pose(m, at_point);
     if (!phase(a.place_robot,
                m_.grasp_configurations(a.place_robot, m, at_point, *g_place, obstacles, tl.others(a.place_robot)),
-               std::nullopt, m))
+               std::nullopt, m, {transfer}))
       return false;
-    g.t_handover = tl.now();
-    if (!phase(a.pick_robot, {home_pick}, std::nullopt, m)) return false;
+    events.handover_phase = recorded;
+    if (!phase(a.pick_robot, {home_pick}, std::nullopt, m, {events.handover_phase})) return false;
     if (!phase(a.place_robot,
                m_.grasp_configurations(a.place_robot, m, place, *g_place, obstacles, tl.others(a.place_robot)),
                held_place, -1))
       return false;
-    g.t_place = tl.now();
+    events.place_phase = recorded;
     world_.set_object_pose(m, place);
-    return phase(a.place_robot, {home_place}, std::nullopt, m);
+    if (!phase(a.place_robot, {home_place}, std::nullopt, m)) return false;
+    tl.add_action(events);
+    return true;
   }
 
   const Scene& scene_;

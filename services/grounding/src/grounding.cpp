@@ -26,8 +26,6 @@ constexpr int kPlacementAttemptsPerSample = 256;
 /// (2 s with motion planning on box moving), so a skeleton that fails outright is left after
 /// this many.
 constexpr int kFailedPasses = 3;
-/// Shortest duration (s) of a segment between two waypoints.
-constexpr double kMinSegmentTime = 0.02;
 
 class StepGrounder {
  public:
@@ -59,9 +57,17 @@ class StepGrounder {
       }
       placed.push_back(graph.actions[index].object);
     }
+    if (ok) {
+      StepTiming timing = timeline.schedule(world_, obstacles);
+      for (std::size_t k = 0; k < step.actions.size(); ++k) {
+        step.actions[k].t_pick = timing.events[k].pick;
+        step.actions[k].t_handover = timing.events[k].handover;
+        step.actions[k].t_place = timing.events[k].place;
+      }
+      step.motions = std::move(timing.motions);
+    }
     for (int o : placed) world_.set_object_pose(o, scene_.objects()[o].pose);
     if (!ok) return std::nullopt;
-    step.motions = timeline.take();
     return step;
   }
 
@@ -88,8 +94,10 @@ class StepGrounder {
                                                          kFirstPlacementCandidates * scene_.settings().placement_samples);
 
     int phase_index = 0;
+    int recorded = -1;  // the timeline index of the phase last recorded
+    TimelineAction events{m, a.pick_robot, a.place_robot, held_pick, held_place, start_pose};
     auto phase = [&](Timeline& timeline, SweptVolume& swept, int robot, const std::vector<Eigen::VectorXd>& goals,
-                     const std::optional<Carried>& carried, int target) -> bool {
+                     const std::optional<Carried>& carried, int target, std::vector<int> after = {}) -> bool {
       ++phase_index;
       if (goals.empty()) {
         spdlog::debug("grounding {}: phase {} of {}: no collision-free grasp configuration", scene_.objects()[m].name,
@@ -104,7 +112,7 @@ class StepGrounder {
         return false;
       }
       swept.append(m_.sweep(robot, r.path, carried));
-      timeline.append(robot, r.path);
+      recorded = timeline.append(robot, r.path, carried, std::move(after));
       return true;
     };
     auto restore = [&] { world_.set_object_pose(m, start_pose); };
@@ -114,7 +122,7 @@ class StepGrounder {
                m_.grasp_configurations(a.pick_robot, m, start_pose, *g_pick, obstacles, attempt.others(a.pick_robot)),
                std::nullopt, m))
       return false;
-    g.t_pick = attempt.now();
+    events.pick_phase = recorded;
     // Handover: the pick robot brings the object to the handover point, the place robot takes
     // it there and the pick robot leaves; then the place robot places it and goes home.
     Pose3 held_at = start_pose;
@@ -124,15 +132,19 @@ class StepGrounder {
                  m_.grasp_configurations(a.pick_robot, m, held_at, *g_pick, obstacles, attempt.others(a.pick_robot)),
                  held_pick, -1))
         return false;
+      const int transfer = recorded;
       world_.set_object_pose(m, held_at);
+      // The place robot sets off once the object waits at the handover point; the pick robot
+      // lets go once the place robot holds it.
       if (!phase(attempt, volume, a.place_robot,
                  m_.grasp_configurations(a.place_robot, m, held_at, *g_place, obstacles, attempt.others(a.place_robot)),
-                 std::nullopt, m)) {
+                 std::nullopt, m, {transfer})) {
         restore();
         return false;
       }
-      g.t_handover = attempt.now();
-      if (!phase(attempt, volume, a.pick_robot, {scene_.robots()[a.pick_robot].home}, std::nullopt, m)) {
+      events.handover_phase = recorded;
+      if (!phase(attempt, volume, a.pick_robot, {scene_.robots()[a.pick_robot].home}, std::nullopt, m,
+                 {events.handover_phase})) {
         restore();
         return false;
       }
@@ -151,15 +163,16 @@ class StepGrounder {
         SweptVolume v = volume;
         if (!phase(t, v, placer, m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer)), held, -1))
           continue;
-        const double t_place = t.now();
+        const int place_phase = recorded;
         world_.set_object_pose(m, p);
         if (!phase(t, v, placer, {scene_.robots()[placer].home}, std::nullopt, m)) {
           world_.set_object_pose(m, held_at);
           continue;
         }
         g.place_pose = p;
-        g.t_place = t_place;
-        if (!a.handover()) g.t_handover = t_place;
+        events.place_pose = p;
+        events.place_phase = place_phase;
+        t.add_action(events);
         v.add(scene_.objects()[m].shape, p);
         tl = std::move(t);
         step.volume.append(v);
@@ -191,40 +204,6 @@ class StepGrounder {
 };
 
 }  // namespace
-
-Timeline::Timeline(const Scene& scene) : scene_(&scene) {
-  for (const auto& r : scene.robots()) current_.push_back(r.home);
-  paths_.resize(scene.robots().size());
-}
-
-void Timeline::append(int robot, const JointPath& path) {
-  if (path.empty()) return;
-  const auto r = static_cast<std::size_t>(robot);
-  TimedPath& p = paths_.at(r);
-  if (p.times.empty() || p.times.back() < now_) {
-    p.times.push_back(now_);
-    p.configs.push_back(current_[r]);
-  }
-  const auto& joints = scene_->robots()[r].model->joints();
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    double dt = kMinSegmentTime;
-    for (std::size_t j = 0; j < joints.size(); ++j) {
-      const auto k = static_cast<Eigen::Index>(j);
-      dt = std::max(dt, std::abs(path[i][k] - path[i - 1][k]) / joints[j].max_velocity);
-    }
-    now_ += dt;
-    p.times.push_back(now_);
-    p.configs.push_back(path[i]);
-  }
-  current_[r] = path.back();
-}
-
-std::vector<std::pair<int, Eigen::VectorXd>> Timeline::others(int robot) const {
-  std::vector<std::pair<int, Eigen::VectorXd>> out;
-  for (std::size_t r = 0; r < current_.size(); ++r)
-    if (static_cast<int>(r) != robot) out.emplace_back(static_cast<int>(r), current_[r]);
-  return out;
-}
 
 std::vector<int> GroundedStep::moved() const {
   std::vector<int> out;
@@ -390,8 +369,13 @@ proto::Plan to_plan(const Scene& scene, const GroundedSequence& sequence) {
   proto::Plan plan;
   plan.set_problem(scene.problem().name());
   plan.set_motion_mode(scene.settings().motion_mode);
+  plan.set_execution(scene.settings().execution);
+  double clock = 0.0;
   for (const auto& step : sequence) {
     auto* ps = plan.add_steps();
+    ps->set_start_time(clock);
+    clock += step.duration();
+    ps->set_end_time(clock);
     for (const auto& a : step.actions) {
       auto* pa = ps->add_actions();
       pa->set_object(scene.objects()[a.object].name);
@@ -419,9 +403,12 @@ proto::Plan to_plan(const Scene& scene, const GroundedSequence& sequence) {
         auto* wp = traj->add_waypoints();
         wp->set_time(path.times[k]);
         wp->mutable_positions()->Add(path.configs[k].data(), path.configs[k].data() + path.configs[k].size());
+        if (k < path.velocities.size())
+          wp->mutable_velocities()->Add(path.velocities[k].data(), path.velocities[k].data() + path.velocities[k].size());
       }
     }
   }
+  plan.set_duration_s(clock);
   return plan;
 }
 

@@ -58,8 +58,12 @@ GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan,
           throw InputError("plan", "waypoints", "wrong number of coordinates for robot '" + motion.robot() + "'");
         path.times.push_back(wp.time());
         path.configs.emplace_back(Eigen::Map<const Eigen::VectorXd>(wp.positions().data(), wp.positions_size()));
+        if (wp.velocities_size() == wp.positions_size())
+          path.velocities.emplace_back(Eigen::Map<const Eigen::VectorXd>(wp.velocities().data(), wp.velocities_size()));
       }
     }
+    for (auto& path : step.motions)  // velocities for every waypoint or none
+      if (path.velocities.size() != path.configs.size()) path.velocities.clear();
     std::vector<bool> swept(scene.robots().size(), false);
     for (const auto& pa : ps.actions()) {
       GroundedAction a;

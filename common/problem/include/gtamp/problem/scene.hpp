@@ -25,6 +25,8 @@ struct RobotInstance {
   Pose3 base;
   Eigen::VectorXd home;
   Eigen::VectorXd lower, upper;  ///< finite search bounds (planar x/y from the workspace)
+  Eigen::VectorXd max_velocity;      ///< per joint (URDF limit), rad/s or m/s
+  Eigen::VectorXd max_acceleration;  ///< per joint (problem file, or 2/s times max_velocity)
   std::map<std::string, std::vector<GraspInfo>> grasps_by_class;
 };
 
@@ -64,6 +66,7 @@ struct Settings {
   int ik_seeds = 24;
   double collision_margin = 0.005;
   int placement_samples = 50;
+  proto::Execution execution = proto::CONCURRENT;
 };
 
 class Scene {

@@ -1,6 +1,7 @@
 #pragma once
 /// The independent plan validator: replays a plan at fine resolution on exact geometry and
-/// checks the validity conditions of Sec. 3. It shares only the problem model, forward
+/// checks the validity conditions of Sec. 3, with every robot at the same instants, and the
+/// joint velocity and acceleration limits and the plan clock. It shares only the problem model, forward
 /// kinematics and FCL geometry with the planner, none of its planning code.
 #include <string>
 #include <vector>
@@ -27,6 +28,8 @@ struct ValidationReport {
   int steps = 0;
   int objects_moved = 0;
   int samples_checked = 0;
+  bool timed = false;        ///< every trajectory gives velocities (acceleration limits checked)
+  double duration_s = 0.0;   ///< execution time on the plan clock
 };
 
 struct ValidatorOptions {
@@ -34,6 +37,8 @@ struct ValidatorOptions {
   double resolution = 0.0025;
   double position_tolerance = 2e-3;   ///< m, for grasp and placement poses
   double rotation_tolerance = 2e-2;   ///< rad
+  /// Relative slack on joint velocity and acceleration limits (URDF velocity, problem acceleration).
+  double limit_tolerance = 1e-4;
   bool stop_at_first = true;
 };
 

@@ -3,6 +3,7 @@
 /// partially grounded actions of a skeleton, from its last time step to its first, using
 /// the already grounded future as constraints.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,10 +24,13 @@ struct GroundedAction {
   double t_pick = 0, t_handover = 0, t_place = 0;
 };
 
-/// One robot's motion in a step: configurations at times (s from the step start).
+/// One robot's motion in a step: configurations at times (s from the step start), and the
+/// velocities there when the motion is timed under acceleration limits (then the robot
+/// follows the cubic Hermite spline through them).
 struct TimedPath {
   std::vector<double> times;
   JointPath configs;
+  JointPath velocities;  ///< empty, or one per configuration
 };
 
 /// A grounded joint action: every robot starts and ends at home.
@@ -38,26 +42,59 @@ struct GroundedStep {
   double duration() const;
 };
 
-/// The robots' timed paths of one step, built phase after phase: one robot moves while
-/// every other robot holds still, so robots never move at the same time. Both the reverse
+/// A pick-and-place as the timeline sees it: its events end phases (the pick the pick
+/// robot's approach, the handover the place robot's approach, the place the placing
+/// robot's last carrying phase).
+struct TimelineAction {
+  int object = -1, pick_robot = -1, place_robot = -1;
+  Carried by_pick, by_place;
+  Pose3 start_pose = Pose3::Identity(), place_pose = Pose3::Identity();
+  int pick_phase = -1, handover_phase = -1, place_phase = -1;  ///< handover_phase -1: none
+};
+
+/// The timed motions of one step, and the event times of its actions in the order added.
+struct StepTiming {
+  std::vector<TimedPath> motions;  ///< per robot
+  struct Events { double pick = 0, handover = 0, place = 0; };
+  std::vector<Events> events;
+};
+
+/// The robots' motions of one step, recorded phase after phase as the grounding plans them:
+/// one robot moves while every other stands where the earlier phases left it. schedule()
+/// then times them under each robot's velocity and acceleration limits: one after another
+/// (Execution SEQUENTIAL), or each phase as early as its robot, its handover partner and
+/// the other robots' timed motions allow (CONCURRENT), checked in time. Both the reverse
 /// grounding and Ap2's forward grounding build their steps with it.
 class Timeline {
  public:
+  struct Phase {
+    int robot = -1;
+    JointPath path;
+    std::optional<Carried> carried;
+    std::vector<int> after;  ///< phases that must have ended before this one starts
+  };
+
   explicit Timeline(const Scene& scene);
-  /// Appends `robot`'s path from where it stands; each segment takes as long as its slowest
-  /// joint needs at full velocity.
-  void append(int robot, const JointPath& path);
-  double now() const { return now_; }
+  /// Records `robot`'s motion along `path` from where it stands, holding `carried`; returns
+  /// the phase's index (-1 for an empty path).
+  int append(int robot, const JointPath& path, const std::optional<Carried>& carried = std::nullopt,
+             std::vector<int> after = {});
+  void add_action(const TimelineAction& action) { actions_.push_back(action); }
   const Eigen::VectorXd& at(int robot) const { return current_.at(static_cast<std::size_t>(robot)); }
   /// Every other robot and where it stands now.
   std::vector<std::pair<int, Eigen::VectorXd>> others(int robot) const;
-  std::vector<TimedPath> take() { return std::move(paths_); }
+  const std::vector<Phase>& phases() const { return phases_; }
+
+  /// Times the phases. `world` is the planner's (padded) world with every object where it
+  /// stands before the step, `obstacles` the objects that count during the step; object
+  /// poses are restored before returning.
+  StepTiming schedule(CollisionWorld& world, const ObstacleSet& obstacles) const;
 
  private:
   const Scene* scene_;
   std::vector<Eigen::VectorXd> current_;
-  std::vector<TimedPath> paths_;
-  double now_ = 0.0;
+  std::vector<Phase> phases_;
+  std::vector<TimelineAction> actions_;
 };
 
 /// S: grounded joint actions in time order.
