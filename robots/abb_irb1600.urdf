@@ -2,7 +2,7 @@
 <!--
   ABB IRB 1600, 1.45 m reach version (IRB 1600-6/1.45, -10/1.45), the roof-bolting arm.
 
-  Kinematics from shared/notes/robots.md (ROS-Industrial abb_irb1600_support and the ABB
+  Kinematics from robots/README.md, Sources (ROS-Industrial abb_irb1600_support and the ABB
   data sheet): joint 2 is 0.4865 m above and 0.150 m in front of joint 1; upper arm
   (joint 2 to joint 3) 0.700 m; joint 3 to the wrist centre 0.600 m along the forearm with no
   vertical elbow offset; wrist centre to the mounting flange 0.065 m. Frames follow the

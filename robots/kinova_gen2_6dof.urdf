@@ -2,7 +2,7 @@
 <!--
   Kinova Gen2 (JACO2) 6-DOF, j2n6s300, for the gtamp packaging domain.
 
-  Kinematics: exactly the DH table of shared/notes/robots.md (Kinova's own constants,
+  Kinematics: exactly the DH table of robots/README.md, Sources (Kinova's own constants,
   kinova-ros kinova_driver): T_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i),
     i  a      alpha  d         theta
     1  0      pi/2   0.2755    -q1

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   Box-moving mobile manipulator (PR2-sized base, own lift/platform; sizes from
-  shared/notes/robots.md "PR2").
+  robots/README.md, Sources "PR2 base").
 
   Frames: base_link is a world-fixed origin with no geometry, on the floor. The planar
   joint base_planar (axis z) moves the body frame: x, y (m) in the base_link plane, then

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   Roof bolter boom (own model: no public kinematics of the Kentucky testbed exist; sizes
-  from shared/notes/robots.md "Roof bolter and the mine setting").
+  from robots/README.md, Sources "Roof bolter and the mine setting").
 
   Frames: base_link is the floor point under the centre of the machine frame, x forward
   (toward the face), z up. The machine frame is a fixed 1.0 x 0.8 x 0.5 m box on the floor.

@@ -5,10 +5,10 @@ Run from anywhere:  python3 tests/kinematics/fk_reference.py [--no-write]
 
 1. Computes the world pose of tool0 (base_link at identity) for each robot with a model
    that does NOT read the URDF:
-     - Kinova Gen2 j2n6s300: the DH table of shared/notes/robots.md,
+     - Kinova Gen2 j2n6s300: the DH table of robots/README.md (Sources),
        T = Rz(theta) Tz(d) Tx(a) Rx(alpha) per row; tool offset = identity (DH frame 6
        already lies D6 = 0.16 m beyond actuator 6 with z along the approach).
-     - ABB IRB 1600-x/1.45: a standard DH model built from the lengths in robots.md
+     - ABB IRB 1600-x/1.45: a standard DH model built from the lengths in robots/README.md (Sources)
        (0.150 / 0.4865, 0.700, 0.600, 0.065), then the 0.15 m tool.
      - roof bolter and mobile base: closed-form geometric descriptions (see below and
        the comments at the top of robots/roof_bolter.urdf and robots/mobile_base.urdf).

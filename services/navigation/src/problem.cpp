@@ -1,4 +1,4 @@
-// Reading the authors' map YAML (peers/cbtamp/maps) and the project's JSON.
+// Reading the authors' map YAML (examples/navigation/authors) and the project's JSON.
 #include "gtamp/navigation/problem.hpp"
 
 #include <google/protobuf/util/json_util.h>
@@ -129,7 +129,7 @@ proto::NavPolygon square(const std::string& name, Vec2 c, double side) {
   return poly;
 }
 
-// The random: block (see notes/cbtamp-reading.md): robot starts, square goals, random
+// The random: block (see docs/navigation.md): robot starts, square goals, random
 // simple polygons, all drawn from `seed`.
 void draw_random(proto::NavigationProblem& problem, const YAML::Node& random, const Ctx& ctx, std::uint64_t seed,
                  bool have_obstacles, bool have_goals) {
