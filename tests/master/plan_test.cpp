@@ -373,7 +373,10 @@ TEST(RegressionCrowdedStart, SixArmRootSkeletonGroundsCompletelyForEveryGroundin
                                           gtamp::Deadline::in(60));
     if (g.outcome == gtamp::GroundingResult::Outcome::kComplete) {
       ++complete;
-      EXPECT_TRUE(gtamp::validate_plan(scene, gtamp::to_plan(scene, g.sequence)).valid) << "seed " << seed;
+      const auto report = gtamp::validate_plan(scene, gtamp::to_plan(scene, g.sequence));
+      EXPECT_TRUE(report.valid) << "seed " << seed << ": " << report.violations.front().to_string();
+    } else {
+      ADD_FAILURE() << "seed " << seed << " did not ground completely: " << g.reason;
     }
   }
   EXPECT_EQ(complete, 20);

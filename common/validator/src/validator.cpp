@@ -45,6 +45,13 @@ struct TimedPath {
     return (2 * s3 - 3 * s2 + 1) * configs[i - 1] + (s3 - 2 * s2 + s) * h * velocities[i - 1] +
            (-2 * s3 + 3 * s2) * configs[i] + (s3 - s2) * h * velocities[i];
   }
+  /// Strictly inside a segment whose ends differ: between two of the robot's configurations.
+  bool between_waypoints(double t) const {
+    if (configs.size() < 2 || t <= times.front() || t >= times.back()) return false;
+    double s = 0;
+    const std::size_t i = segment(t, s);
+    return std::abs(times[i - 1] - t) > 1e-9 && std::abs(times[i] - t) > 1e-9 && configs[i] != configs[i - 1];
+  }
   /// Velocity at t (zero at rest, the segment's slope when linear).
   Eigen::VectorXd velocity_at(double t, int dof) const {
     if (configs.size() < 2 || t <= times.front() || t >= times.back()) return Eigen::VectorXd::Zero(dof);
@@ -405,21 +412,27 @@ class Replay {
 
     ObstacleSet resting = world_.all_objects();
     for (int o : carried_objects) resting.remove(o);
+    // With configurations only, a robot between two of its listed configurations is on a motion
+    // that is not checked against objects (nor is its load); robots and loads still meet.
+    std::vector<char> unchecked(n_robots, 0);
+    for (int r = 0; r < n_robots && configurations_only_; ++r) unchecked[r] = paths[r].between_waypoints(t);
     for (int r = 0; r < n_robots; ++r) {
       // The object this robot manipulates, while resting, may touch only its gripper.
       const bool target_resting = handled_by[r] >= 0 && resting.contains(handled_by[r]);
-      ObstacleSet obstacles = resting;
-      if (target_resting) obstacles.remove(handled_by[r]);
-      if (world_.robot_collides(r, q[r], obstacles, carried[r], target_resting ? handled_by[r] : -1)) {
-        std::vector<char> hit;
-        world_.mark_objects_hit(r, q[r], obstacles, carried[r], hit);
-        std::vector<int> objects;
-        for (std::size_t o = 0; o < hit.size(); ++o)
-          if (hit[o]) objects.push_back(static_cast<int>(o));
-        if (carried[r]) objects.push_back(carried[r]->object);
-        return fail(step, t, "collision", {r}, objects,
-                    objects.empty() || (objects.size() == 1 && carried[r]) ? "robot collides with itself or its load, or the load hits something"
-                                                                           : "robot or its load collides with an object");
+      if (!unchecked[r]) {
+        ObstacleSet obstacles = resting;
+        if (target_resting) obstacles.remove(handled_by[r]);
+        if (world_.robot_collides(r, q[r], obstacles, carried[r], target_resting ? handled_by[r] : -1)) {
+          std::vector<char> hit;
+          world_.mark_objects_hit(r, q[r], obstacles, carried[r], hit);
+          std::vector<int> objects;
+          for (std::size_t o = 0; o < hit.size(); ++o)
+            if (hit[o]) objects.push_back(static_cast<int>(o));
+          if (carried[r]) objects.push_back(carried[r]->object);
+          return fail(step, t, "collision", {r}, objects,
+                      objects.empty() || (objects.size() == 1 && carried[r]) ? "robot collides with itself or its load, or the load hits something"
+                                                                             : "robot or its load collides with an object");
+        }
       }
       for (int o : carried_objects) {
         if (carried[r] && carried[r]->object == o) continue;
@@ -432,7 +445,14 @@ class Replay {
         if (world_.robots_collide(a, q[a], std::nullopt, b, q[b], std::nullopt))
           return fail(step, t, "collision", {a, b}, {}, "robots collide with each other");
     for (int o : carried_objects) {
+      int holder = -1;
+      for (int r = 0; r < n_robots; ++r)
+        if (carried[r] && carried[r]->object == o) holder = r;
       ObstacleSet others = world_.all_objects();
+      if (holder >= 0 && unchecked[holder]) {
+        others = world_.no_objects();
+        for (int c : carried_objects) others.add(c);
+      }
       others.remove(o);
       if (world_.shape_collides(scene_.objects()[o].shape, world_.object_pose(o), others))
         return fail(step, t, "collision", {}, {o}, "carried object collides with another object");

@@ -56,13 +56,7 @@ class ForwardGrounder {
         return std::nullopt;
       }
     }
-    StepTiming timing = timeline.schedule(world_, obstacles);
-    for (std::size_t k = 0; k < step.actions.size(); ++k) {
-      step.actions[k].t_pick = timing.events[k].pick;
-      step.actions[k].t_handover = timing.events[k].handover;
-      step.actions[k].t_place = timing.events[k].place;
-    }
-    step.motions = std::move(timing.motions);
+    timeline.time_step(step, world_, obstacles);
     return step;
   }
 

@@ -57,15 +57,7 @@ class StepGrounder {
       }
       placed.push_back(graph.actions[index].object);
     }
-    if (ok) {
-      StepTiming timing = timeline.schedule(world_, obstacles);
-      for (std::size_t k = 0; k < step.actions.size(); ++k) {
-        step.actions[k].t_pick = timing.events[k].pick;
-        step.actions[k].t_handover = timing.events[k].handover;
-        step.actions[k].t_place = timing.events[k].place;
-      }
-      step.motions = std::move(timing.motions);
-    }
+    if (ok) timeline.time_step(step, world_, obstacles);
     for (int o : placed) world_.set_object_pose(o, scene_.objects()[o].pose);
     if (!ok) return std::nullopt;
     return step;

@@ -24,6 +24,7 @@ constexpr double kCoarseFactor = 4.0;
 /// Start times tried for a phase before it waits for every earlier phase to end.
 constexpr int kMaxCandidates = 16;
 
+
 class Scheduler {
  public:
   Scheduler(const Scene& scene, CollisionWorld& world, const ObstacleSet& obstacles,
@@ -106,7 +107,7 @@ class Scheduler {
       const State st = state(p, t);
       if (vertices) {
         for (int b = 0; b < n_robots_; ++b)
-          if (!robot_clear(b, st)) return false;
+          if (!robot_clear(b, st, !between_configurations(b, p, t))) return false;
       } else if (!robot_clear(r, st) || !placed_clear(p, r, t, st)) {
         return false;
       }
@@ -186,9 +187,24 @@ class Scheduler {
     return st;
   }
 
-  /// Robot r and its load against the other robots, the resting objects and the loads of
-  /// others; the object it handles may touch its gripper.
-  bool robot_clear(int r, const State& st) {
+  /// Whether robot b, at t, is strictly between two different configurations of its path.
+  bool between_configurations(int b, std::size_t p, double t) const {
+    for (std::size_t q = 0; q <= p; ++q) {
+      if (phases_[q].robot != b || t <= timed_[q].start || t >= end(q)) continue;
+      const auto& tr = timed_[q].trajectory;
+      const double local = t - timed_[q].start;
+      const std::size_t i = static_cast<std::size_t>(std::upper_bound(tr.times.begin(), tr.times.end(), local) - tr.times.begin());
+      if (i == 0 || i >= tr.times.size()) return false;
+      return std::abs(local - tr.times[i - 1]) > 1e-9 && std::abs(tr.times[i] - local) > 1e-9 &&
+             tr.positions[i] != tr.positions[i - 1];
+    }
+    return false;
+  }
+
+  /// Robot r and its load against the other robots and the loads of others, and unless
+  /// `against_objects` is false (a motion between configurations that are the only ones
+  /// checked), against the resting objects; the object it handles may touch its gripper.
+  bool robot_clear(int r, const State& st, bool against_objects = true) {
     const Eigen::VectorXd& q = st.q[r];
     for (int b = 0; b < n_robots_; ++b)
       if (b != r && world_.robots_collide(r, q, std::nullopt, b, st.q[b], std::nullopt)) return false;
@@ -198,7 +214,7 @@ class Scheduler {
     const int handled = handled_[r];
     const int target = resting.contains(handled) ? handled : -1;
     if (target >= 0) resting.remove(target);
-    if (world_.robot_collides(r, q, resting, st.carried[r], target)) return false;
+    if (against_objects && world_.robot_collides(r, q, resting, st.carried[r], target)) return false;
     for (int o : st.in_hand) {
       if (st.carried[r] && st.carried[r]->object == o) continue;
       if (world_.robot_touches(r, q, scene_.objects()[o].shape, world_.object_pose(o), handled == o)) return false;
@@ -288,6 +304,16 @@ std::vector<std::pair<int, Eigen::VectorXd>> Timeline::others(int robot) const {
 
 StepTiming Timeline::schedule(CollisionWorld& world, const ObstacleSet& obstacles) const {
   return Scheduler(*scene_, world, obstacles, phases_, actions_).run();
+}
+
+void Timeline::time_step(GroundedStep& step, CollisionWorld& world, const ObstacleSet& obstacles) const {
+  StepTiming timing = schedule(world, obstacles);
+  for (std::size_t k = 0; k < step.actions.size(); ++k) {
+    step.actions[k].t_pick = timing.events.at(k).pick;
+    step.actions[k].t_handover = timing.events.at(k).handover;
+    step.actions[k].t_place = timing.events.at(k).place;
+  }
+  step.motions = std::move(timing.motions);
 }
 
 }  // namespace gtamp

@@ -89,6 +89,9 @@ class Timeline {
   /// stands before the step, `obstacles` the objects that count during the step; object
   /// poses are restored before returning.
   StepTiming schedule(CollisionWorld& world, const ObstacleSet& obstacles) const;
+  /// schedule(), written into the step: its motions and its actions' event times (the
+  /// actions in the order added).
+  void time_step(GroundedStep& step, CollisionWorld& world, const ObstacleSet& obstacles) const;
 
  private:
   const Scene* scene_;
