@@ -35,6 +35,9 @@ void add_navigation_commands(CLI::App& app, CommandTable& commands);
 void add_generate_commands(CLI::App& app, CommandTable& commands);
 void add_bench_commands(CLI::App& app, CommandTable& commands);
 
+/// `export`: a validated plan as CSV samples, JSON joint trajectories or ABB RAPID modules.
+void add_export_commands(CLI::App& app, CommandTable& commands);
+
 /// The planning service's commands: plan (embedded cluster), submit, status, cancel, workers.
 void add_service_commands(CLI::App& app, CommandTable& commands);
 

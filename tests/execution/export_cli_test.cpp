@@ -1,0 +1,124 @@
+// `gtamp export` through the built binary: error exits and an end-to-end run from planning
+// the tiny example to files in all formats.
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rapid_check.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kExe = GTAMP_EXE;
+const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+fs::path temp_dir(const std::string& tag) {
+  const auto dir = fs::temp_directory_path() / ("gtamp_export_cli_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream b;
+  b << in.rdbuf();
+  return b.str();
+}
+
+Result run(const std::string& args) {
+  const auto log = temp_dir("log") / "out.txt";
+  const std::string cmd = kExe + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  Result r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read(log)};
+  fs::remove_all(log.parent_path());
+  return r;
+}
+
+std::size_t line_count(const std::string& text) {
+  std::size_t n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+}  // namespace
+
+TEST(ExportCli, WrongFormatListsTheFormats) {
+  const auto dir = temp_dir("format");
+  const Result r = run("export " + kExamples + "tiny.json " + kExamples + "tiny_plan.json --format ros -o " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("csv, trajectory-json, rapid"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+TEST(ExportCli, PlanOfAnotherProblem) {
+  const auto dir = temp_dir("other");
+  const Result r = run("export " + kExamples + "roof_bolting_1.json " + kExamples + "tiny_plan.json --format csv -o " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("the plan does not belong to this problem"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+TEST(ExportCli, UnwritableFolderIsNamed) {
+  const Result r = run("export " + kExamples + "tiny.json " + kExamples + "tiny_plan.json --format csv -o /proc/x");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/proc/x"), std::string::npos) << r.output;
+}
+
+TEST(ExportCli, RapidWithoutAnAbbArm) {
+  const auto dir = temp_dir("rapid");
+  const Result r = run("export " + kExamples + "tiny.json " + kExamples + "tiny_plan.json --format rapid -o " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no robot"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+// Plans tiny.json in process, then exports every format that applies.
+TEST(ExportCli, PlanThenExportEndToEnd) {
+  const auto dir = temp_dir("e2e");
+  const std::string plan = (dir / "plan.json").string();
+  const Result p = run("plan " + kExamples + "tiny.json --in-process -q --first --budget 60 -o " + plan);
+  ASSERT_EQ(p.code, 0) << p.output;
+  const std::string io = kExamples + "tiny.json " + plan;
+
+  const Result csv = run("export " + io + " --format csv --rate 20 -o " + (dir / "csv").string());
+  ASSERT_EQ(csv.code, 0) << csv.output;
+  const std::string r1 = read(dir / "csv" / "R1.csv");
+  EXPECT_EQ(r1.substr(0, r1.find('\n')), "time,base_planar/x,base_planar/y,base_planar/yaw,lift");
+  // The clock's duration is the last row's time: rows = floor(duration * 20) + 1.
+  const std::string last = r1.substr(r1.rfind('\n', r1.size() - 2) + 1);
+  const double duration = std::stod(last);
+  EXPECT_GT(duration, 0.0);
+  EXPECT_GE(line_count(r1), 2u);
+  EXPECT_LE(line_count(r1) - 1, static_cast<std::size_t>(std::floor(duration * 20 + 1e-9)) + 2);
+  const std::string events = read(dir / "csv" / "events.csv");
+  EXPECT_EQ(events.substr(0, events.find('\n')), "time,robot,event,object");
+  EXPECT_NE(events.find(",R1,pick,B1"), std::string::npos) << events;
+  EXPECT_NE(events.find(",R1,place,B1"), std::string::npos) << events;
+
+  const Result json = run("export " + io + " --format trajectory-json -o " + (dir / "json").string());
+  ASSERT_EQ(json.code, 0) << json.output;
+  google::protobuf::Struct s;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(read(dir / "json" / "R1.json"), &s).ok());
+  EXPECT_GE(s.fields().at("points").list_value().values_size(), 2);
+  EXPECT_EQ(s.fields().at("events").list_value().values_size(), 2);
+
+  // tiny has no ABB arm; a six-axis arm named explicitly is needed, and R1 is not one.
+  const Result rapid = run("export " + io + " --format rapid --rapid-robots R1 -o " + (dir / "rapid").string());
+  EXPECT_EQ(rapid.code, 2) << rapid.output;
+  fs::remove_all(dir);
+}
