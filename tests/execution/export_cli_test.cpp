@@ -7,10 +7,13 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "gtamp/execution/plan_clock.hpp"
+#include "gtamp/problem/scene.hpp"
 #include "rapid_check.hpp"
 
 namespace fs = std::filesystem;
@@ -52,6 +55,13 @@ std::size_t line_count(const std::string& text) {
   std::size_t n = 0;
   for (char c : text) n += c == '\n';
   return n;
+}
+
+gtamp::execution::PlanClock clock_of(const std::string& problem, const std::string& plan_path) {
+  const auto scene = gtamp::Scene::load(problem);
+  gtamp::proto::Plan plan;
+  gtamp::read_json_file(plan_path, plan);
+  return gtamp::execution::PlanClock(scene, plan);
 }
 
 }  // namespace
@@ -99,12 +109,9 @@ TEST(ExportCli, PlanThenExportEndToEnd) {
   ASSERT_EQ(csv.code, 0) << csv.output;
   const std::string r1 = read(dir / "csv" / "R1.csv");
   EXPECT_EQ(r1.substr(0, r1.find('\n')), "time,base_planar/x,base_planar/y,base_planar/yaw,lift");
-  // The clock's duration is the last row's time: rows = floor(duration * 20) + 1.
-  const std::string last = r1.substr(r1.rfind('\n', r1.size() - 2) + 1);
-  const double duration = std::stod(last);
+  const double duration = clock_of(kExamples + "tiny.json", plan).duration();
   EXPECT_GT(duration, 0.0);
-  EXPECT_GE(line_count(r1), 2u);
-  EXPECT_LE(line_count(r1) - 1, static_cast<std::size_t>(std::floor(duration * 20 + 1e-9)) + 2);
+  EXPECT_EQ(line_count(r1), static_cast<std::size_t>(std::floor(duration * 20 + 1e-9)) + 2);  // + header
   const std::string events = read(dir / "csv" / "events.csv");
   EXPECT_EQ(events.substr(0, events.find('\n')), "time,robot,event,object");
   EXPECT_NE(events.find(",R1,pick,B1"), std::string::npos) << events;
@@ -120,5 +127,36 @@ TEST(ExportCli, PlanThenExportEndToEnd) {
   // tiny has no ABB arm; a six-axis arm named explicitly is needed, and R1 is not one.
   const Result rapid = run("export " + io + " --format rapid --rapid-robots R1 -o " + (dir / "rapid").string());
   EXPECT_EQ(rapid.code, 2) << rapid.output;
+  fs::remove_all(dir);
+}
+
+// Plans roof bolting scenario 2 (the ABB arm hands the bolt to the bolter) and exports the
+// arm's RAPID module; skipped when the planner finds no plan within its budget.
+TEST(ExportCli, PlanThenExportRapidEndToEnd) {
+  const auto dir = temp_dir("rapid_e2e");
+  const std::string problem = kExamples + "roof_bolting_2.json";
+  const std::string plan = (dir / "plan.json").string();
+  const Result p = run("plan " + problem + " --in-process -q --first --budget 120 -o " + plan);
+  if (p.code == 1) GTEST_SKIP() << "no plan within the budget: " << p.output;
+  ASSERT_EQ(p.code, 0) << p.output;
+  const Result r = run("export " + problem + " " + plan + " --format rapid -o " + (dir / "rapid").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(dir / "rapid" / "R1.mod"));
+  EXPECT_FALSE(fs::exists(dir / "rapid" / "R2.mod"));  // the bolter is no ABB arm
+  const auto scene = gtamp::Scene::load(problem);
+  std::vector<double> lo, hi;
+  for (const auto& j : scene.robots()[0].model->joints()) {
+    lo.push_back(j.lower * 180 / std::numbers::pi);
+    hi.push_back(j.upper * 180 / std::numbers::pi);
+  }
+  const std::string mod = read(dir / "rapid" / "R1.mod");
+  EXPECT_EQ(gtamp::test::check_rapid(mod, lo, hi), std::vector<std::string>{}) << mod;
+  for (const char* call : {"GripperClose \"M1\";", "GripperOpen \"M1\";", "MoveAbsJ jt1\\NoEOffs, v1000\\T:="})
+    EXPECT_NE(mod.find(call), std::string::npos) << call << "\n" << mod;
+  const Result csv = run("export " + problem + " " + plan + " --format csv -o " + (dir / "csv").string());
+  ASSERT_EQ(csv.code, 0) << csv.output;
+  const double duration = clock_of(problem, plan).duration();
+  for (const char* robot : {"R1.csv", "R2.csv"})
+    EXPECT_EQ(line_count(read(dir / "csv" / robot)), static_cast<std::size_t>(std::floor(duration * 100 + 1e-9)) + 2) << robot;
   fs::remove_all(dir);
 }

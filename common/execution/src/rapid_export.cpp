@@ -79,7 +79,10 @@ class ModuleWriter {
   std::string target(const Eigen::VectorXd& q) {
     const std::string name = "jt" + std::to_string(targets_++);
     std::string robax;
-    for (Eigen::Index i = 0; i < q.size(); ++i) robax += (i ? "," : "") + text::fixed(q[i] * 180.0 / std::numbers::pi, 4);
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      const double deg = q[i] * 180.0 / std::numbers::pi;
+      robax += (i ? "," : "") + text::fixed(std::abs(deg) < 5e-5 ? 0.0 : deg, 4);  // no "-0.0000"
+    }
     decl += "  CONST jointtarget " + name + " := [[" + robax + "],[9E9,9E9,9E9,9E9,9E9,9E9]];\n";
     return name;
   }
