@@ -91,7 +91,7 @@ std::vector<double> limits_deg(const gtamp::Scene& scene, int r, bool upper) {
 std::string module_of(const std::string& robot) {
   const gx::PlanClock clock(two_arms(), two_arm_plan());
   const int r = two_arms().find_robot(robot);
-  return gx::rapid_module(two_arms(), clock, r, {"T_ROB1", "T_ROB2"}, robot == "R1" ? 0 : 1);
+  return gx::rapid_module(two_arms(), clock, r, {0, 2}, {"T_ROB1", "T_ROB2"});
 }
 
 std::vector<std::string> check(const std::string& module) {
@@ -229,10 +229,45 @@ TEST(RapidExport, ModulesPassTheChecker) {
 
 TEST(RapidExport, OneTaskHasNoSync) {
   const gx::PlanClock clock(two_arms(), two_arm_plan());
-  const std::string m = gx::rapid_module(two_arms(), clock, 0, {"T_ROB1"}, 0);
+  const std::string m = gx::rapid_module(two_arms(), clock, 0, {0}, {"T_ROB1"});
   EXPECT_EQ(check(m), std::vector<std::string>{}) << m;
   EXPECT_EQ(m.find("WaitSyncTask "), std::string::npos);
   EXPECT_EQ(m.find("syncident"), std::string::npos);
+}
+
+// R1 hands M1 to R3 at 1 s; the bolter R2 takes nothing.
+TEST(RapidExport, HandoverBetweenArmsMeetsTwice) {
+  const double h = std::numbers::pi / 2;
+  gtamp::proto::Plan plan;
+  auto* step = plan.add_steps();
+  for (const char* robot : {"R1", "R3"}) {
+    auto& t = add_motion(*step, two_arms(), robot);
+    add_waypoint(t, 0, {0, 0, 0, 0, h, h});
+    add_waypoint(t, 1, {robot[1] == '1' ? 0.4 : -0.4, 0.1, 0, 0, h, h});
+    add_waypoint(t, 2, {0, 0, 0, 0, h, h});
+  }
+  auto* a = step->add_actions();
+  a->set_object("M1");
+  a->set_pick_robot("R1");
+  a->set_place_robot("R3");
+  a->set_handover_time(1);
+  a->set_place_time(2);
+  const gx::PlanClock clock(two_arms(), plan);
+  const auto module = [&](int r) { return gx::rapid_module(two_arms(), clock, r, {0, 2}, {"T_ROB1", "T_ROB2"}); };
+  const std::string give = module(0), take = module(2);
+  const std::string pers = "PERS tasks ho1_1l{2} := [[\"T_ROB1\"],[\"T_ROB2\"]];";
+  for (const auto& m : {give, take}) {
+    EXPECT_EQ(check(m), std::vector<std::string>{}) << m;
+    EXPECT_NE(m.find(pers), std::string::npos) << m;
+  }
+  const auto at = [](const std::string& m, const std::string& what) { return m.find(what); };
+  EXPECT_LT(at(give, "WaitSyncTask ho1_1a, ho1_1l;"), at(give, "WaitSyncTask ho1_1b, ho1_1l;"));
+  EXPECT_LT(at(give, "WaitSyncTask ho1_1b, ho1_1l;"), at(give, "GripperOpen \"M1\";"));
+  EXPECT_LT(at(take, "WaitSyncTask ho1_1a, ho1_1l;"), at(take, "GripperClose \"M1\";"));
+  EXPECT_LT(at(take, "GripperClose \"M1\";"), at(take, "WaitSyncTask ho1_1b, ho1_1l;"));
+  EXPECT_NE(at(take, "WaitSyncTask ho1_1b"), std::string::npos);
+  // Exported alone, R1 has no partner task to meet.
+  EXPECT_EQ(gx::rapid_module(two_arms(), clock, 0, {0}, {"T_ROB1"}).find("ho1_1"), std::string::npos);
 }
 
 TEST(RapidCheck, RejectsBrokenModules) {

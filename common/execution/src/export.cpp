@@ -95,7 +95,7 @@ std::vector<std::string> export_plan(const Scene& scene, const PlanClock& clock,
     const int r = robots[i];
     if (format == Format::kCsv) put(names[i] + ".csv", robot_csv(scene, clock, r, options.rate_hz));
     if (format == Format::kTrajectoryJson) put(names[i] + ".json", trajectory_json(scene, clock, r));
-    if (format == Format::kRapid) put(names[i] + ".mod", rapid_module(scene, clock, r, tasks, static_cast<int>(i)));
+    if (format == Format::kRapid) put(names[i] + ".mod", rapid_module(scene, clock, r, robots, tasks));
   }
   if (format == Format::kCsv) put("events.csv", events_csv(scene, clock));
   return written;

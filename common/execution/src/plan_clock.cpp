@@ -73,12 +73,12 @@ void add_events(const Scene& scene, const proto::TimeStep& ts, int step, double 
     const std::string f = "actions[" + std::to_string(k) + "]";
     const int pick = robot_of(scene, a.pick_robot(), step, f + ".pick_robot");
     const int place = robot_of(scene, a.place_robot(), step, f + ".place_robot");
-    events.push_back({start + a.pick_time(), pick, EventKind::kPick, a.object(), step});
+    events.push_back({start + a.pick_time(), pick, EventKind::kPick, a.object(), step, k});
     if (pick != place) {
-      events.push_back({start + a.handover_time(), pick, EventKind::kHandoverGive, a.object(), step});
-      events.push_back({start + a.handover_time(), place, EventKind::kHandoverTake, a.object(), step});
+      events.push_back({start + a.handover_time(), pick, EventKind::kHandoverGive, a.object(), step, k});
+      events.push_back({start + a.handover_time(), place, EventKind::kHandoverTake, a.object(), step, k});
     }
-    events.push_back({start + a.place_time(), place, EventKind::kPlace, a.object(), step});
+    events.push_back({start + a.place_time(), place, EventKind::kPlace, a.object(), step, k});
   }
 }
 

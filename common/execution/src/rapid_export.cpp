@@ -53,7 +53,9 @@ std::string comment_text(std::string s) {
 /// Builds one robot's module text; statements go into `body`, declarations into `decl`.
 class ModuleWriter {
  public:
-  ModuleWriter(const PlanClock& clock, int robot, bool sync) : clock_(clock), robot_(robot), sync_(sync) {}
+  /// `task_of[r]`: the task of robot r, empty for robots not exported.
+  ModuleWriter(const PlanClock& clock, int robot, std::vector<std::string> task_of, bool sync)
+      : clock_(clock), robot_(robot), task_of_(std::move(task_of)), sync_(sync) {}
 
   std::string decl, body;
 
@@ -67,6 +69,7 @@ class ModuleWriter {
  private:
   const PlanClock& clock_;
   int robot_;
+  std::vector<std::string> task_of_;
   bool sync_;
   int targets_ = 0, syncs_ = 0;
   double cursor_ = 0.0;
@@ -106,8 +109,30 @@ class ModuleWriter {
       pending_.erase(pending_.begin());
       wait_until(e.time);
       const bool close = e.kind == EventKind::kPick || e.kind == EventKind::kHandoverTake;
-      line(std::string(close ? "GripperClose " : "GripperOpen ") + rapid_string(e.object) + ";", event_name(e.kind));
+      const std::string call = std::string(close ? "GripperClose " : "GripperOpen ") + rapid_string(e.object) + ";";
+      const std::string tag = handover_tag(e);
+      if (!tag.empty()) line("WaitSyncTask " + tag + "a, " + tag + "l;", "both arms at the handover");
+      if (e.kind != EventKind::kHandoverGive) line(call, event_name(e.kind));
+      if (!tag.empty()) line("WaitSyncTask " + tag + "b, " + tag + "l;", "the taker holds it");
+      if (e.kind == EventKind::kHandoverGive) line(call, event_name(e.kind));
     }
+  }
+
+  /// For a handover between two exported robots: the name stem of its sync data (declared
+  /// here), else "". The giver opens only after the taker has closed.
+  std::string handover_tag(const Event& e) {
+    if (!sync_ || (e.kind != EventKind::kHandoverGive && e.kind != EventKind::kHandoverTake)) return "";
+    int give = -1, take = -1;
+    for (const auto& x : clock_.events())
+      if (x.step == e.step && x.action == e.action) {
+        if (x.kind == EventKind::kHandoverGive) give = x.robot;
+        if (x.kind == EventKind::kHandoverTake) take = x.robot;
+      }
+    if (give < 0 || take < 0 || task_of_[give].empty() || task_of_[take].empty()) return "";
+    const std::string tag = "ho" + std::to_string(e.step + 1) + "_" + std::to_string(e.action + 1);
+    decl += "  PERS tasks " + tag + "l{2} := [[\"" + task_of_[give] + "\"],[\"" + task_of_[take] + "\"]];\n";
+    decl += "  VAR syncident " + tag + "a;\n  VAR syncident " + tag + "b;\n";
+    return tag;
   }
 
   bool event_in(double from, double to) const {
@@ -165,7 +190,8 @@ std::string header(const Scene& scene, const PlanClock& clock, int robot, const 
   h += "  ! Joint targets are the plan's waypoints (URDF joint order = axes 1..6, degrees).\n";
   h += "  ! Moves take the plan's time (\\T); fine at rest points, z1 where the robot moves on.\n";
   if (tasks.size() < 2) return h + "  ! One RAPID task: no WaitSyncTask; steps follow the plan clock by WaitTime only.\n";
-  h += "  ! WaitSyncTask at the start and at the end of every step, with all tasks below.\n";
+  h += "  ! WaitSyncTask at the start and at the end of every step, with all tasks below, and\n";
+  h += "  ! around each handover between two exported arms, with those two tasks.\n";
   h += "  PERS tasks task_list{" + std::to_string(tasks.size()) + "} := [";
   for (std::size_t i = 0; i < tasks.size(); ++i) h += (i ? "," : "") + std::string("[\"") + tasks[i] + "\"]";
   return h + "];\n";
@@ -202,13 +228,17 @@ std::string rapid_identifier(const std::string& name) {
   return id.substr(0, 32);
 }
 
-std::string rapid_module(const Scene& scene, const PlanClock& clock, int robot, const std::vector<std::string>& tasks,
-                         int own_task) {
-  if (own_task < 0 || own_task >= static_cast<int>(tasks.size()))
+std::string rapid_module(const Scene& scene, const PlanClock& clock, int robot, const std::vector<int>& robots,
+                         const std::vector<std::string>& tasks) {
+  const auto own = std::find(robots.begin(), robots.end(), robot);
+  if (own == robots.end() || robots.size() != tasks.size())
     throw InputError(scene.source(), "--rapid-tasks", "no task name for robot '" + scene.robots()[robot].name + "'");
-  ModuleWriter w(clock, robot, tasks.size() >= 2);
+  std::vector<std::string> task_of(scene.robots().size());
+  for (std::size_t i = 0; i < robots.size(); ++i) task_of[robots[i]] = tasks[i];
+  ModuleWriter w(clock, robot, task_of, tasks.size() >= 2);
   w.run();
-  return header(scene, clock, robot, tasks, own_task) + w.decl + "\n  PROC main()\n" + w.body + "  ENDPROC\nENDMODULE\n";
+  return header(scene, clock, robot, tasks, static_cast<int>(own - robots.begin())) + w.decl + "\n  PROC main()\n" + w.body +
+         "  ENDPROC\nENDMODULE\n";
 }
 
 }  // namespace gtamp::execution

@@ -41,10 +41,11 @@ bool is_six_axis_arm(const RobotInstance& robot);
 std::vector<int> rapid_robots(const Scene& scene, const std::vector<std::string>& names);
 /// A legal RAPID identifier: letters, digits and '_', starting with a letter, <= 32 chars.
 std::string rapid_identifier(const std::string& name);
-/// One module for `robot`, which runs as task `tasks[own_task]`; `tasks` names the task of
-/// every exported robot (the WaitSyncTask list; no synchronisation with fewer than two).
-std::string rapid_module(const Scene& scene, const PlanClock& clock, int robot, const std::vector<std::string>& tasks,
-                         int own_task);
+/// One module for `robot`. Exported robot `robots[i]` runs as task `tasks[i]`; `robot` must
+/// be one of them. All tasks meet at the step boundaries, and the two arms of a handover
+/// between exported robots meet around it; with one task there is no synchronisation.
+std::string rapid_module(const Scene& scene, const PlanClock& clock, int robot, const std::vector<int>& robots,
+                         const std::vector<std::string>& tasks);
 
 // ---- files ------------------------------------------------------------------------------
 /// Writes the files of `format` into `folder` (created when missing) and returns their paths.

@@ -20,6 +20,7 @@ struct Event {
   EventKind kind = EventKind::kPick;
   std::string object;
   int step = 0;       ///< 0-based
+  int action = 0;     ///< index in the step's actions
 };
 
 struct StepTime {
