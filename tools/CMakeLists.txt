@@ -1,4 +1,5 @@
-add_executable(gtamp gtamp/main.cpp gtamp/service_commands.cpp gtamp/plan_in_process.cpp gtamp/navigation_commands.cpp)
+add_executable(gtamp gtamp/main.cpp gtamp/service_commands.cpp gtamp/plan_in_process.cpp gtamp/navigation_commands.cpp
+                     gtamp/view_commands.cpp)
 target_link_libraries(gtamp PRIVATE gtamp_predicates gtamp_master gtamp_baselines gtamp_validator gtamp_service gtamp_navigation
                       CLI11::CLI11 spdlog::spdlog gtamp_warnings)
 
@@ -24,3 +25,10 @@ target_link_libraries(gtamp PRIVATE gtamp_instances)
 add_subdirectory(bench)
 target_sources(gtamp PRIVATE gtamp/bench_commands.cpp)
 target_link_libraries(gtamp PRIVATE gtamp_bench_harness)
+
+# `gtamp view` inlines the viewer bundle (tools/viewer) that is built next to the binary.
+add_subdirectory(viewer)
+if(TARGET gtamp_viewer)
+  add_dependencies(gtamp gtamp_viewer)
+  target_compile_definitions(gtamp PRIVATE GTAMP_VIEWER_JS="${bundle}")
+endif()

@@ -35,6 +35,9 @@ void add_navigation_commands(CLI::App& app, CommandTable& commands);
 void add_generate_commands(CLI::App& app, CommandTable& commands);
 void add_bench_commands(CLI::App& app, CommandTable& commands);
 
+/// `view`: a self-contained HTML page of a problem or navigation map and its plan.
+void add_view_commands(CLI::App& app, CommandTable& commands);
+
 /// The planning service's commands: plan (embedded cluster), submit, status, cancel, workers.
 void add_service_commands(CLI::App& app, CommandTable& commands);
 

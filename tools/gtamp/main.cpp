@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
   gtamp::cli::add_navigation_commands(app, commands);
   gtamp::cli::add_generate_commands(app, commands);
   gtamp::cli::add_bench_commands(app, commands);
+  gtamp::cli::add_view_commands(app, commands);
 
   CLI11_PARSE(app, argc, argv);
   try {

@@ -1,0 +1,226 @@
+// `gtamp view`: one self-contained HTML page of a problem (and plan) for a browser. The page
+// is the viewer bundle (tools/viewer, built by CMake next to this binary) plus the data as JSON.
+#include <google/protobuf/util/json_util.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "commands.hpp"
+#include "gtamp/core/error.hpp"
+#include "gtamp/navigation/problem.hpp"
+#include "gtamp/predicates/predicates.hpp"
+#include "gtamp/problem/scene.hpp"
+#include "navigation.pb.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw gtamp::InputError(path.string(), "file", "cannot open");
+  std::stringstream b;
+  b << in.rdbuf();
+  return b.str();
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += {k[v >> 18], k[(v >> 12) & 63], k[(v >> 6) & 63], k[v & 63]};
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += {k[v >> 18], k[(v >> 12) & 63], i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=', '='};
+  }
+  return out;
+}
+
+// JSON string literal.
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string proto_json(const google::protobuf::Message& m) {
+  std::string s;
+  google::protobuf::util::JsonPrintOptions o;
+  o.preserve_proto_field_names = true;
+  const auto status = google::protobuf::util::MessageToJsonString(m, &s, o);
+  if (!status.ok()) throw std::runtime_error("JSON conversion failed: " + std::string(status.message()));
+  return s;
+}
+
+// Where a mesh filename of a URDF lives: relative to the URDF, or package://PKG/REL searched
+// as REL and PKG/REL in the URDF's folder and its parent.
+fs::path find_mesh(const std::string& name, const fs::path& urdf_dir) {
+  std::vector<fs::path> tries;
+  if (name.rfind("file://", 0) == 0) {
+    tries.push_back(name.substr(7));
+  } else if (name.rfind("package://", 0) == 0) {
+    const std::string rest = name.substr(10);
+    const auto slash = rest.find('/');
+    const std::string rel = slash == std::string::npos ? rest : rest.substr(slash + 1);
+    for (const auto& dir : {urdf_dir, urdf_dir.parent_path()}) {
+      tries.push_back(dir / rel);
+      tries.push_back(dir / rest);
+    }
+  } else {
+    tries.push_back(fs::path(name).is_absolute() ? fs::path(name) : urdf_dir / name);
+  }
+  for (const auto& p : tries)
+    if (fs::is_regular_file(p)) return p;
+  return {};
+}
+
+// The viewer bundle: --viewer-js, $GTAMP_VIEWER_JS, next to this executable, or the build tree.
+std::string find_bundle(const std::string& given) {
+  std::vector<fs::path> tries;
+  if (!given.empty()) tries.push_back(given);
+  if (const char* env = std::getenv("GTAMP_VIEWER_JS")) tries.push_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    tries.push_back(exe.parent_path() / "gtamp-viewer.js");
+    tries.push_back(exe.parent_path().parent_path() / "share" / "gtamp" / "gtamp-viewer.js");
+  }
+#ifdef GTAMP_VIEWER_JS
+  tries.push_back(GTAMP_VIEWER_JS);
+#endif
+  for (const auto& p : tries)
+    if (fs::is_regular_file(p)) return read_file(p);
+  throw gtamp::InputError("gtamp-viewer.js", "file",
+                          "viewer bundle not found (build the gtamp_viewer target, or set GTAMP_VIEWER_JS)");
+}
+
+// Manipulation data: problem with every URDF inlined, its meshes, coordinates, plan, predicates.
+std::string manipulation_data(const std::string& path, const std::string& plan_path, bool predicates, double budget) {
+  const gtamp::Scene scene = gtamp::Scene::load(path);  // validates the problem and the URDFs
+  gtamp::proto::Problem problem = scene.problem();
+  const fs::path base = fs::path(path).parent_path();
+  std::string meshes, coordinates;
+  static const std::regex mesh_re(R"re(<mesh[^>]*filename\s*=\s*"([^"]+)")re");
+  for (int i = 0; i < problem.robots_size(); ++i) {
+    auto& r = *problem.mutable_robots(i);
+    fs::path urdf = r.urdf();
+    if (urdf.is_relative()) urdf = base / urdf;
+    if (r.urdf_xml().empty()) r.set_urdf_xml(read_file(urdf));
+    const std::string& xml = r.urdf_xml();
+    for (std::sregex_iterator m(xml.begin(), xml.end(), mesh_re), end; m != end; ++m) {
+      const std::string name = (*m)[1];
+      if (meshes.find(quote(name) + ":") != std::string::npos) continue;
+      const fs::path file = find_mesh(name, urdf.parent_path());
+      if (file.empty()) {
+        std::fprintf(stderr, "warning: robot %s: mesh %s not found; it is left out\n", r.name().c_str(), name.c_str());
+        continue;
+      }
+      meshes += (meshes.empty() ? "" : ",") + quote(name) + ":" + quote(base64(read_file(file)));
+    }
+  }
+  for (const auto& r : scene.robots()) {
+    coordinates += (coordinates.empty() ? "" : ",") + quote(r.name) + ":[";
+    for (std::size_t j = 0; j < r.model->joints().size(); ++j)
+      coordinates += (j ? "," : "") + quote(r.model->joints()[j].name);
+    coordinates += "]";
+  }
+  std::string out = "{\"kind\":\"manipulation\",\"title\":" + quote(problem.name()) + ",\"problem\":" + proto_json(problem) +
+                    ",\"meshes\":{" + meshes + "},\"coordinates\":{" + coordinates + "}";
+  if (!plan_path.empty()) {
+    gtamp::proto::Plan plan;
+    gtamp::read_json_file(plan_path, plan);
+    out += ",\"plan\":" + proto_json(plan);
+  }
+  if (predicates) {
+    const double b = budget > 0 ? budget : scene.settings().time_budget_s;
+    out += ",\"predicates\":" + proto_json(gtamp::compute_predicates(scene, gtamp::Deadline::in(b)));
+  }
+  return out + "}";
+}
+
+std::string navigation_data(const std::string& path, const std::string& plan_path, std::uint64_t seed) {
+  const auto problem = gtamp::nav::load_navigation_problem(path, seed);
+  std::string out = "{\"kind\":\"navigation\",\"title\":" + quote(problem.name()) + ",\"problem\":" + proto_json(problem);
+  if (!plan_path.empty()) {
+    gtamp::proto::NavigationPlan plan;
+    const auto status = google::protobuf::util::JsonStringToMessage(read_file(plan_path), &plan);
+    if (!status.ok()) throw gtamp::InputError(plan_path, "json", std::string(status.message()));
+    out += ",\"plan\":" + proto_json(plan);
+  }
+  return out + "}";
+}
+
+// A map is YAML, or JSON that reads as a NavigationProblem with an environment.
+bool is_navigation(const std::string& path) {
+  const auto ext = fs::path(path).extension().string();
+  if (ext == ".yaml" || ext == ".yml") return true;
+  gtamp::proto::NavigationProblem p;
+  return google::protobuf::util::JsonStringToMessage(read_file(path), &p).ok() && p.has_environment();
+}
+
+// "</" would end the inline script early: "<\/" means the same in JSON strings and JS code.
+std::string script_safe(std::string s) {
+  for (std::size_t at = 0; (at = s.find("</", at)) != std::string::npos; at += 3) s.replace(at, 2, "<\\/");
+  return s;
+}
+
+struct ViewArgs {
+  std::string problem, plan, output, viewer_js;
+  bool predicates = false;
+  double budget = 0;
+  std::uint64_t seed = 1;
+};
+
+}  // namespace
+
+void gtamp::cli::add_view_commands(CLI::App& app, CommandTable& commands) {
+  auto args = std::make_shared<ViewArgs>();
+  auto* view = app.add_subcommand("view", "Write one self-contained HTML page that shows a problem or map and animates its plan");
+  view->add_option("problem", args->problem, "problem JSON, or a navigation map (YAML or NavigationProblem JSON)")->required();
+  view->add_option("plan", args->plan, "plan JSON (manipulation or navigation)");
+  view->add_option("-o,--output", args->output, "HTML file")->required();
+  view->add_flag("--predicates", args->predicates, "colour objects by the predicate table and list it (manipulation)");
+  view->add_option("--budget", args->budget, "time budget of the predicate table in s (default: the problem's)");
+  view->add_option("--seed", args->seed, "seed of a random: map");
+  view->add_option("--viewer-js", args->viewer_js, "viewer bundle to inline (default: gtamp-viewer.js next to gtamp)");
+  commands.add(view, [args] {
+    const std::string bundle = find_bundle(args->viewer_js);
+    const bool nav = is_navigation(args->problem);
+    const std::string data =
+        nav ? navigation_data(args->problem, args->plan, args->seed)
+            : manipulation_data(args->problem, args->plan, args->predicates, args->budget);
+    std::ofstream out(args->output, std::ios::binary);
+    if (!out) throw gtamp::InputError(args->output, "file", "cannot write");
+    out << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>gtamp view</title></head><body>\n"
+        << "<script id=\"gtamp-data\" type=\"application/json\">" << script_safe(data) << "</script>\n"
+        << "<script>" << script_safe(bundle) << "</script>\n</body></html>\n";
+    if (!out) throw gtamp::InputError(args->output, "file", "write failed");
+    std::printf("wrote %s (%s, %.0f kB)\n", args->output.c_str(), nav ? "navigation" : "manipulation",
+                static_cast<double>(out.tellp()) / 1024.0);
+    return static_cast<int>(kOk);
+  });
+}
