@@ -1,9 +1,14 @@
 // `gtamp nav ...` (CBTAMP navigation) and `gtamp render` (SVG of a navigation map / plan).
 #include <google/protobuf/util/json_util.h>
 
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "commands.hpp"
 #include "gtamp/core/error.hpp"
@@ -12,6 +17,8 @@
 #include "gtamp/navigation/problem.hpp"
 #include "gtamp/navigation/render.hpp"
 #include "gtamp/navigation/validator.hpp"
+
+extern char** environ;
 
 namespace {
 
@@ -42,6 +49,23 @@ std::string to_json(const google::protobuf::Message& m) {
   return s;
 }
 
+// SVG -> PNG through rsvg-convert (Debian's librsvg2-bin), run as a child process.
+void write_png(const std::string& path, const std::string& svg) {
+  const std::string tmp = path + ".tmp.svg";
+  write_text(tmp, svg);
+  std::vector<std::string> argv_s = {"rsvg-convert", "--format=png", "--output=" + path, tmp};
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  int status = 0;
+  const int spawned = posix_spawnp(&pid, "rsvg-convert", nullptr, nullptr, argv.data(), environ);
+  if (spawned == 0) waitpid(pid, &status, 0);
+  std::remove(tmp.c_str());
+  if (spawned != 0) throw std::runtime_error("cannot run rsvg-convert (install librsvg2-bin): " + std::string(std::strerror(spawned)));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("rsvg-convert failed writing " + path);
+}
+
 gtamp::proto::NavigationPlan read_plan(const std::string& path) {
   gtamp::proto::NavigationPlan plan;
   const auto status = google::protobuf::util::JsonStringToMessage(read_text(path), &plan);
@@ -55,7 +79,7 @@ struct NavArgs {
   double budget = 0;
   int iterations = 15;
   int lanes = 2;
-  bool quiet = false, late = false;
+  bool quiet = false, late = false, no_roadmap = false;
   std::string variant = "both";
 };
 
@@ -169,16 +193,25 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
     return static_cast<int>(gtamp::cli::kRejected);
   });
 
-  auto* render = app.add_subcommand("render", "Top-down SVG of a navigation map and optionally its plan");
+  auto* render = app.add_subcommand("render", "Top-down SVG (or PNG: -o X.png) of a navigation map and optionally its plan");
   render->add_option("problem", args->problem, "map YAML or problem JSON")->required();
   render->add_option("plan", args->plan, "plan JSON (roadmap, regions, trajectories)");
-  render->add_option("-o,--output", args->output, "SVG file (default stdout)");
+  render->add_option("-o,--output", args->output, "SVG file, or PNG when it ends in .png (default: SVG on stdout)");
   render->add_option("--seed", args->seed, "seed of a random: map");
+  render->add_flag("--no-roadmap", args->no_roadmap, "leave the roadmap out");
   commands.add(render, [args] {
     const auto problem = gtamp::nav::load_navigation_problem(args->problem, args->seed);
     gtamp::proto::NavigationPlan plan;
     if (!args->plan.empty()) plan = read_plan(args->plan);
-    write_text(args->output, gtamp::nav::render_svg(problem, args->plan.empty() ? nullptr : &plan));
+    gtamp::nav::RenderOptions options;
+    options.roadmap = !args->no_roadmap;
+    const std::string svg = gtamp::nav::render_svg(problem, args->plan.empty() ? nullptr : &plan, options);
+    const auto& out = args->output;
+    if (out.size() > 4 && out.compare(out.size() - 4, 4, ".png") == 0) {
+      write_png(out, svg);
+      return static_cast<int>(gtamp::cli::kOk);
+    }
+    write_text(out, svg);
     return static_cast<int>(gtamp::cli::kOk);
   });
 }
