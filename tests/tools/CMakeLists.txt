@@ -2,3 +2,6 @@ gtamp_add_test(generator_test SOURCES generator_test.cpp LIBS gtamp_instances gt
 gtamp_add_test(harness_test SOURCES harness_test.cpp LIBS gtamp_bench_harness)
 target_compile_definitions(harness_test PRIVATE GTAMP_EXE="$<TARGET_FILE:gtamp>")
 add_dependencies(harness_test gtamp)
+gtamp_add_test(render_test SOURCES render_test.cpp LIBS gtamp_navigation TIMEOUT 120)
+target_compile_definitions(render_test PRIVATE GTAMP_EXE="$<TARGET_FILE:gtamp>")
+add_dependencies(render_test gtamp)
