@@ -10,7 +10,7 @@ function(gtamp_add_test name)
   gtest_discover_tests(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir core kinematics collision motion problem validator predicates solver master baselines navigation service tools)
+foreach(dir core kinematics collision motion problem validator predicates solver master baselines navigation service tools viewer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

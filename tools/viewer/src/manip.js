@@ -59,6 +59,7 @@ function applyConfig(urdf, config) {
   for (const [name, p] of Object.entries(planar)) {
     const j = urdf.joints[name];
     if (!j) continue;
+    if (!j.origPosition) [j.origPosition, j.origQuaternion] = [j.position.clone(), j.quaternion.clone()];
     const m = new THREE.Matrix4().compose(j.origPosition, j.origQuaternion, new THREE.Vector3(1, 1, 1));
     m.multiply(new THREE.Matrix4().makeTranslation(p.x || 0, p.y || 0, 0)).multiply(new THREE.Matrix4().makeRotationZ(p.yaw || 0));
     setMatrix(j, m);

@@ -1,0 +1,26 @@
+# `gtamp view` in a real browser (headless Chromium; tools/install-deps.sh installs it): the
+# page comes up without errors and two screenshots of a plan differ where a robot moved.
+if(NOT TARGET gtamp_viewer)
+  return()
+endif()
+find_program(GTAMP_CHROMIUM NAMES chromium chromium-browser)
+if(NOT GTAMP_CHROMIUM)
+  set(GTAMP_CHROMIUM chromium)  # the tests then fail and say so
+endif()
+set(script ${CMAKE_CURRENT_SOURCE_DIR}/view_test.js)
+set(examples ${PROJECT_SOURCE_DIR}/examples)
+function(viewer_test name)
+  add_test(NAME viewer.${name}
+           COMMAND ${GTAMP_NODE} ${script} --gtamp $<TARGET_FILE:gtamp> --chromium ${GTAMP_CHROMIUM}
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
+  set_tests_properties(viewer.${name} PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "NODE_PATH=${PROJECT_BINARY_DIR}/tools/viewer/node_modules")
+endfunction()
+viewer_test(roof_bolting --problem ${examples}/roof_bolting_1.json --plan-cmd manip --budget 60
+            --expect "R1-&gt;R2 (H1, hole)" --expect "label robot")
+viewer_test(packaging --problem ${examples}/packaging.json --plan-cmd manip --budget 60 --predicates
+            --expect "blocked by" --expect "step 2: M1 R1-&gt;R2")
+viewer_test(navigation --problem ${examples}/navigation/scalability_6.yaml --plan-cmd nav --expect robot0005 --expect "Tokens")
+viewer_test(problem_only --problem ${examples}/tiny.json --expect "target")
+add_test(NAME viewer.plan_clock COMMAND ${GTAMP_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/plan_test.mjs)
+set_tests_properties(viewer.plan_clock PROPERTIES TIMEOUT 60)
