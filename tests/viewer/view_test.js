@@ -3,7 +3,7 @@
 // came up without errors (its DOM flags), and takes two screenshots at plan times that must be
 // non-blank and differ inside the 3D view / map (something moved).
 //   node view_test.js --gtamp BIN --work DIR --problem P [--plan PLAN | --plan-cmd manip|nav]
-//                     [--budget S] [--times 0.3,0.6] [--expect TEXT]... [--predicates]
+//                     [--budget S] [--times 0.3,0.6] [--expect TEXT]... [--predicates] [--check-fk]
 'use strict';
 const { spawnSync } = require('child_process');
 const fs = require('fs');
@@ -13,7 +13,7 @@ const { PNG } = require('pngjs');
 const args = { expect: [], times: '0.3,0.6', budget: '20', chromium: 'chromium' };
 for (let i = 2; i < process.argv.length; i++) {
   const k = process.argv[i].replace(/^--/, '');
-  if (k === 'predicates') args.predicates = true;
+  if (k === 'predicates' || k === 'check-fk') args[k] = true;
   else if (k === 'expect') args.expect.push(process.argv[++i]);
   else args[k] = process.argv[++i];
 }
@@ -57,7 +57,38 @@ const duration = Number((dom.match(/data-duration="([0-9.e+-]+)"/) || [])[1]);
 if (plan && !(duration > 0)) fail(`plan duration is ${duration}`);
 console.log(`page ${(fs.statSync(page).size / 1024).toFixed(0)} kB, ready, plan duration ${duration} s`);
 
-// 4. Two screenshots; compare the view (left of the side panel, above the timeline).
+// 4. Forward kinematics against the plan: just after pick_time the pick robot's tool holds the
+// object where it rested, around a handover it is at the handover point in either robot's tool,
+// and just before place_time the place robot's tool holds it at place_pose.
+if (args['check-fk']) {
+  const problem = JSON.parse(fs.readFileSync(args.problem, 'utf8'));
+  const planJson = JSON.parse(fs.readFileSync(plan, 'utf8'));
+  const unquote = (s) => JSON.parse(s.replace(/&quot;/g, '"'));
+  const starts = unquote(dom.match(/data-step-starts="([^"]*)"/)[1]);
+  const checks = [];
+  planJson.steps.forEach((s, k) => (s.actions || []).forEach((a) => {
+    const t0 = starts[k], eps = 1e-3;
+    const start = problem.movable_objects.find((o) => o.name === a.object).pose.xyz;
+    checks.push({ t: t0 + (a.pick_time || 0) + eps, o: a.object, xyz: start, what: `picked by ${a.pick_robot}` });
+    if (a.handover_point) {
+      const h = problem.handover_points.find((p) => p.name === a.handover_point).object_pose.xyz;
+      checks.push({ t: t0 + (a.handover_time || 0) - eps, o: a.object, xyz: h, what: `${a.pick_robot} at ${a.handover_point}` });
+      checks.push({ t: t0 + (a.handover_time || 0) + eps, o: a.object, xyz: h, what: `${a.place_robot} at ${a.handover_point}` });
+    }
+    checks.push({ t: t0 + (a.place_time || 0) - eps, o: a.object, xyz: a.place_pose.xyz, what: `placed by ${a.place_robot}` });
+  }));
+  const d = chromium(['--dump-dom'], `${url}#probe=${checks.map((c) => c.t.toFixed(4)).join(',')}`);
+  const got = unquote(d.match(/data-probe="([^"]*)"/)[1]);
+  checks.forEach((c, i) => {
+    const p = got[i][c.o];
+    const err = Math.hypot(p[0] - c.xyz[0], p[1] - c.xyz[1], p[2] - c.xyz[2]);
+    console.log(`t=${c.t.toFixed(3)} s ${c.o} ${c.what}: ${(err * 1000).toFixed(1)} mm off`);
+    if (err > 0.01) fail(`${c.o} ${c.what} at t=${c.t.toFixed(3)} s is ${(err * 1000).toFixed(1)} mm off`);
+  });
+  if (!checks.length) fail('--check-fk: the plan has no actions');
+}
+
+// 5. Two screenshots; compare the view (left of the side panel, above the timeline).
 const shots = args.times.split(',').map(Number).map((f, i) => {
   const file = path.join(args.work, `shot${i + 1}.png`);
   const t = (f * (duration || 0)).toFixed(3);

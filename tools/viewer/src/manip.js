@@ -186,6 +186,10 @@ export function showManipulation(data, ui) {
       }
     });
     for (const o of Object.values(objects)) setMatrix(o.mesh, o.pose);
+    // Object positions for tests and scripts: body[data-objects] = {"M1": [x, y, z], ...}.
+    const where = {};
+    for (const [name, o] of Object.entries(objects)) where[name] = o.mesh.position.toArray().map((v) => Math.round(v * 1e5) / 1e5);
+    document.body.dataset.objects = JSON.stringify(where);
     // Robot names above each robot.
     for (const r of Object.values(robots)) {
       box.setFromObject(r.urdf);
@@ -194,6 +198,7 @@ export function showManipulation(data, ui) {
     view.render();
   }
 
+  document.body.dataset.stepStarts = JSON.stringify(spans.map((s) => s.start));
   const timeline = new Timeline(ui.timeline, duration, markers, setTime);
   ui.steps(markers, (t) => timeline.seek(t, true));
   ui.toggle('walls', walls.length > 0, (on) => { walls.forEach((w) => (w.visible = on)); view.render(); });
@@ -205,6 +210,12 @@ export function showManipulation(data, ui) {
     for (const r of problem.regions || []) b.expandByPoint(new THREE.Vector3(...((r.pose && r.pose.xyz) || [0, 0, 0])));
     return b;
   };
+  // #probe=T1,T2,..: body[data-probe] = [{"M1": [x, y, z], ..}, ..], the objects at those times.
+  const probe = location.hash.match(/probe=([-0-9.,e]+)/);
+  if (probe) {
+    const out = probe[1].split(',').map((t) => { setTime(Number(t)); return JSON.parse(document.body.dataset.objects); });
+    document.body.dataset.probe = JSON.stringify(out);
+  }
   setTime(0);
   view.frame(frameBox());
   ui.onReset(() => view.frame(frameBox()));
