@@ -25,3 +25,4 @@ viewer_test(planar_base --problem ${examples}/tiny.json --plan ${examples}/tiny_
 viewer_test(problem_only --problem ${examples}/tiny.json --expect "target")
 add_test(NAME viewer.plan_clock COMMAND ${GTAMP_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/plan_test.mjs)
 set_tests_properties(viewer.plan_clock PROPERTIES TIMEOUT 60)
+viewer_test(meshes --problem ${CMAKE_CURRENT_SOURCE_DIR}/data/mesh_problem.json --expect "data-meshes=\"2\"")

@@ -22,8 +22,13 @@ function meshLoader(meshes) {
     const b64 = meshes[path];
     if (!b64) { console.warn(`mesh not embedded: ${path}`); done(null); return; }
     const bytes = decode(b64), ext = path.split('.').pop().toLowerCase();
+    document.body.dataset.meshes = String(Number(document.body.dataset.meshes || 0) + 1); // for tests
     try {
-      if (ext === 'stl') done(new THREE.Mesh(new STLLoader().parse(bytes.buffer), material));
+      if (ext === 'stl') {
+        const geometry = new STLLoader().parse(bytes.buffer);
+        geometry.computeVertexNormals(); // many STL files carry zero facet normals
+        done(new THREE.Mesh(geometry, material));
+      }
       else if (ext === 'dae') done(new ColladaLoader().parse(new TextDecoder().decode(bytes), '').scene);
       else if (ext === 'obj') {
         const obj = new OBJLoader().parse(new TextDecoder().decode(bytes));
