@@ -41,8 +41,9 @@ function layout(title) {
       document.getElementById('panels').appendChild(sec);
       return sec;
     },
-    steps(markers, seek) {
+    steps(markers, seek, heading) {
       const list = document.getElementById('steps');
+      if (heading) list.previousElementSibling.textContent = heading;
       for (const m of markers) {
         const li = document.createElement('li');
         li.textContent = `${m.label.replace(/^step \d+: /, '')}  (${m.t.toFixed(1)} s)`;
@@ -74,6 +75,7 @@ function start() {
   const loop = (now) => { view.tick(now); requestAnimationFrame(loop); };
   requestAnimationFrame(loop);
   document.body.dataset.duration = String(view.duration);
+  document.body.dataset.loadMs = String(Math.round(performance.now())); // navigation start to drawn
   document.body.dataset.ready = '1';
 }
 

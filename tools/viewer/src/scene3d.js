@@ -76,7 +76,7 @@ export class View3D {
     const r = Math.max(size.length() / 2, 0.1);
     const dist = r / Math.sin((this.camera.fov * Math.PI) / 360);
     const dir = this.topDown ? new THREE.Vector3(0, -0.001, 1) : new THREE.Vector3(0.55, -1, 0.75);
-    this.camera.position.copy(centre).addScaledVector(dir.normalize(), dist * (this.topDown ? 0.8 : 1));
+    this.camera.position.copy(centre).addScaledVector(dir.normalize(), dist * 0.85); // the sphere bound is loose
     this.camera.near = dist / 100;
     this.camera.far = dist * 10;
     this.camera.updateProjectionMatrix();
