@@ -3,7 +3,7 @@
 // came up without errors (its DOM flags), and takes two screenshots at plan times that must be
 // non-blank and differ inside the 3D view / map (something moved).
 //   node view_test.js --gtamp BIN --work DIR --problem P [--plan PLAN | --plan-cmd manip|nav]
-//                     [--budget S] [--times 0.3,0.6] [--expect TEXT]... [--predicates] [--check-fk]
+//                     [--budget S] [--times 0.3,0.6] [--expect TEXT]... [--predicates] [--check-fk] [--check-fragments]
 'use strict';
 const { spawnSync } = require('child_process');
 const fs = require('fs');
@@ -13,7 +13,7 @@ const { PNG } = require('pngjs');
 const args = { expect: [], times: '0.3,0.6', budget: '20', chromium: 'chromium' };
 for (let i = 2; i < process.argv.length; i++) {
   const k = process.argv[i].replace(/^--/, '');
-  if (k === 'predicates' || k === 'check-fk') args[k] = true;
+  if (['predicates', 'check-fk', 'check-fragments'].includes(k)) args[k] = true;
   else if (k === 'expect') args.expect.push(process.argv[++i]);
   else args[k] = process.argv[++i];
 }
@@ -57,7 +57,18 @@ const duration = Number((dom.match(/data-duration="([0-9.e+-]+)"/) || [])[1]);
 if (plan && !(duration > 0)) fail(`plan duration is ${duration}`);
 console.log(`page ${(fs.statSync(page).size / 1024).toFixed(0)} kB, ready, plan duration ${duration} s`);
 
-// 4. Forward kinematics against the plan: just after pick_time the pick robot's tool holds the
+// 4. URL fragments: a time past the end shows the end; #step=K opens at the start of step K (the last).
+if (args['check-fragments']) {
+  const shown = (frag) => Number(chromium(['--dump-dom'], `${url}#${frag}`).match(/data-time="([^"]*)"/)[1]);
+  const starts = JSON.parse(dom.match(/data-step-starts="([^"]*)"/)[1].replace(/&quot;/g, '"'));
+  const end = shown('t=1e6');
+  if (Math.abs(end - duration) > 1e-9) fail(`#t=1e6 shows ${end} s, not the end ${duration} s`);
+  const k = starts.length, at = shown(`step=${k}`);
+  if (!k || Math.abs(at - starts[k - 1]) > 1e-9) fail(`#step=${k} shows ${at} s, step ${k} starts at ${starts[k - 1]} s`);
+  console.log(`#t=1e6 shows ${end} s (the end), #step=${k} shows ${at} s`);
+}
+
+// 5. Forward kinematics against the plan: just after pick_time the pick robot's tool holds the
 // object where it rested, around a handover it is at the handover point in either robot's tool,
 // and just before place_time the place robot's tool holds it at place_pose.
 if (args['check-fk']) {
@@ -88,7 +99,7 @@ if (args['check-fk']) {
   if (!checks.length) fail('--check-fk: the plan has no actions');
 }
 
-// 5. Two screenshots; compare the view (left of the side panel, above the timeline).
+// 6. Two screenshots; compare the view (left of the side panel, above the timeline).
 const shots = args.times.split(',').map(Number).map((f, i) => {
   const file = path.join(args.work, `shot${i + 1}.png`);
   const t = (f * (duration || 0)).toFixed(3);

@@ -90,7 +90,9 @@ export class Timeline {
     this.showClock();
   }
 
+  // The clock text; the shown time also goes to body[data-time] for scripts and tests.
   showClock() {
+    document.body.dataset.time = String(this.t);
     const k = this.markers.filter((m) => m.t <= this.t + 1e-9).length;
     this.clock.textContent = `${this.t.toFixed(2)} / ${this.duration.toFixed(2)} s` + (k ? `  step ${k}` : '');
   }
