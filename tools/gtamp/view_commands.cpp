@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "commands.hpp"
@@ -124,6 +125,7 @@ std::string manipulation_data(const std::string& path, const std::string& plan_p
   gtamp::proto::Problem problem = scene.problem();
   const fs::path base = fs::path(path).parent_path();
   std::string meshes, coordinates;
+  std::set<std::string> embedded;
   static const std::regex mesh_re(R"re(<mesh[^>]*filename\s*=\s*"([^"]+)")re");
   for (int i = 0; i < problem.robots_size(); ++i) {
     auto& r = *problem.mutable_robots(i);
@@ -133,7 +135,7 @@ std::string manipulation_data(const std::string& path, const std::string& plan_p
     const std::string& xml = r.urdf_xml();
     for (std::sregex_iterator m(xml.begin(), xml.end(), mesh_re), end; m != end; ++m) {
       const std::string name = (*m)[1];
-      if (meshes.find(quote(name) + ":") != std::string::npos) continue;
+      if (!embedded.insert(name).second) continue;  // robots of one model share their meshes
       const fs::path file = find_mesh(name, urdf.parent_path());
       if (file.empty()) {
         std::fprintf(stderr, "warning: robot %s: mesh %s not found; it is left out\n", r.name().c_str(), name.c_str());
