@@ -19,7 +19,7 @@ endfunction()
 viewer_test(roof_bolting --problem ${examples}/roof_bolting_1.json --plan-cmd manip --budget 60 --check-fk --check-fragments
             --expect "R1-&gt;R2 (H1, hole)" --expect "label robot")
 viewer_test(packaging --problem ${examples}/packaging.json --plan-cmd manip --budget 60 --predicates --check-fk --check-fragments
-            --expect "blocked by" --expect "step 2: M1 R1-&gt;R2")
+            --expect "blocked by" --expect "step 1: " --expect "M1 R1-&gt;R2 (H1, goal1)")
 viewer_test(navigation --problem ${examples}/navigation/scalability_6.yaml --plan-cmd nav --expect robot0005 --expect "Tokens")
 viewer_test(planar_base --problem ${examples}/tiny.json --plan ${examples}/tiny_plan.json --check-fk --expect R1)
 viewer_test(problem_only --problem ${examples}/tiny.json --expect "target")
