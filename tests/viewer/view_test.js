@@ -66,6 +66,10 @@ if (args['check-fragments']) {
   const k = starts.length, at = shown(`step=${k}`);
   if (!k || Math.abs(at - starts[k - 1]) > 1e-9) fail(`#step=${k} shows ${at} s, step ${k} starts at ${starts[k - 1]} s`);
   console.log(`#t=1e6 shows ${end} s (the end), #step=${k} shows ${at} s`);
+  // Playing at 4x from t=0 for the 8 s of virtual time the page gets: the clock moves on.
+  const played = shown('t=0&play=1&speed=4');
+  if (!(played > 0.5)) fail(`#play=1&speed=4 did not advance the clock (${played} s)`);
+  console.log(`#t=0&play=1&speed=4 reached ${played.toFixed(2)} s`);
 }
 
 // 5. Forward kinematics against the plan: just after pick_time the pick robot's tool holds the

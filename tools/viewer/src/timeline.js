@@ -62,17 +62,24 @@ export class Timeline {
     window.addEventListener('hashchange', () => this.applyFragment());
   }
 
-  // #t=SECONDS (clamped to the plan) or #step=K (1-based): paused there. Returns true if one was given.
+  // #t=SECONDS (clamped to the plan) or #step=K (1-based): paused there; &speed=X sets the
+  // speed, &play=1 starts playing. Returns true if a time was given.
   applyFragment() {
     const f = parseFragment(location.hash);
+    if (f.speed > 0) {
+      this.speed = f.speed;
+      const menu = document.getElementById('speed');
+      if (![...menu.options].some((o) => Number(o.value) === f.speed)) menu.add(new Option(`${f.speed}x`, f.speed));
+      menu.value = String(f.speed);
+    }
     let t = null;
     if (f.t !== undefined) t = f.t;
     else if (f.step !== undefined && this.markers.length) {
       t = this.markers[Math.min(Math.max(Math.round(f.step), 1), this.markers.length) - 1].t;
     }
-    if (t === null) return false;
-    this.seek(t, true);
-    return true;
+    if (t !== null) this.seek(t, true);
+    if (f.play) { if (t === null) this.seek(0, true); this.toggle(); }
+    return t !== null || Boolean(f.play);
   }
 
   toggle() {
