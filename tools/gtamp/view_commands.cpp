@@ -101,8 +101,8 @@ fs::path find_mesh(const std::string& name, const fs::path& urdf_dir) {
 
 // The viewer bundle: --viewer-js, $GTAMP_VIEWER_JS, next to this executable, or the build tree.
 std::string find_bundle(const std::string& given) {
+  if (!given.empty()) return read_file(given);  // named explicitly: no fallback
   std::vector<fs::path> tries;
-  if (!given.empty()) tries.push_back(given);
   if (const char* env = std::getenv("GTAMP_VIEWER_JS")) tries.push_back(env);
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
