@@ -51,6 +51,8 @@ function layout(title) {
         list.appendChild(li);
       }
       if (!markers.length) list.previousElementSibling.hidden = true;
+      // Returns the function that highlights step k (1-based).
+      return (k) => [...list.children].forEach((li, i) => li.classList.toggle('current', i === k - 1));
     },
     toggle(name, show, onChange) {
       if (!show) return;

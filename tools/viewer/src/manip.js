@@ -205,7 +205,7 @@ export function showManipulation(data, ui) {
 
   document.body.dataset.stepStarts = JSON.stringify(spans.map((s) => s.start));
   const timeline = new Timeline(ui.timeline, duration, markers, setTime);
-  ui.steps(markers, (t) => timeline.seek(t, true));
+  timeline.onStep = ui.steps(markers, (t) => timeline.seek(t, true));
   ui.toggle('walls', walls.length > 0, (on) => { walls.forEach((w) => (w.visible = on)); view.render(); });
   // Frame the robots, objects and regions; walls and floors would only push the camera back.
   const frameBox = () => {

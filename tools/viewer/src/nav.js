@@ -155,7 +155,7 @@ export function showNavigation(data, ui) {
   }, { passive: false });
 
   const timeline = new Timeline(ui.timeline, duration, tasks, setTime);
-  ui.steps(tasks, (t) => timeline.seek(t, true), 'Tasks');
+  timeline.onStep = ui.steps(tasks, (t) => timeline.seek(t, true), 'Tasks');
   ui.onReset(() => { vb = homeBox.slice(); setView(); });
   if (!timeline.applyFragment()) timeline.seek(0, true);
   return { tick: (now) => timeline.tick(now), duration };

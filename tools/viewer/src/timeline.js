@@ -18,6 +18,7 @@ export class Timeline {
     this.playing = false;
     this.speed = 1;
     this.last = null;
+    this.onStep = null; // called with the current marker's number (1-based; 0 before the first)
     root.innerHTML = `
       <div class="controls">
         <button id="play" title="play / pause (space)">play</button>
@@ -101,6 +102,8 @@ export class Timeline {
   showClock() {
     document.body.dataset.time = String(this.t);
     const k = this.markers.filter((m) => m.t <= this.t + 1e-9).length;
+    if (this.onStep && k !== this.step) this.onStep(k);
+    this.step = k;
     this.clock.textContent = `${this.t.toFixed(2)} / ${this.duration.toFixed(2)} s` + (k ? `  step ${k}` : '');
   }
 
