@@ -109,6 +109,17 @@ export function showNavigation(data, ui) {
     const colour = ROBOT_COLOURS[i % ROBOT_COLOURS.length];
     const pts = trajectories[r.name] || [];
     if (pts.length) el(svg, 'polyline', { points: pts.map((p) => P(p).join(',')).join(' '), fill: 'none', stroke: colour, 'stroke-width': unit * 0.35, 'stroke-opacity': 0.7 });
+    // Direction arrows every 1.2 m along the path.
+    let next = 0.6, run = 0;
+    for (let k = 0; k + 1 < pts.length; k++) {
+      const [ax, ay] = P(pts[k]), [bx, by] = P(pts[k + 1]), len = Math.hypot(bx - ax, by - ay);
+      for (; len > 1e-9 && next <= run + len; next += 1.2) {
+        const s = (next - run) / len, x = ax + s * (bx - ax), y = ay + s * (by - ay);
+        const ux = (bx - ax) / len, uy = (by - ay) / len, a = unit * 1.2;
+        el(svg, 'polygon', { points: `${x + a * ux},${y + a * uy} ${x - a * ux - a * uy},${y - a * uy + a * ux} ${x - a * ux + a * uy},${y - a * uy - a * ux}`, fill: colour });
+      }
+      run += len;
+    }
     const s = P(r.start || {});
     el(svg, 'circle', { cx: s[0], cy: s[1], r: r.radius || 0.3, fill: 'none', stroke: colour, 'stroke-dasharray': `${unit} ${unit}`, 'stroke-width': unit * 0.3 });
     const g = el(svg, 'g', {});
@@ -155,6 +166,7 @@ export function showNavigation(data, ui) {
   }, { passive: false });
 
   const timeline = new Timeline(ui.timeline, duration, tasks, setTime);
+  timeline.markerName = 'task';
   timeline.onStep = ui.steps(tasks, (t) => timeline.seek(t, true), 'Tasks');
   ui.onReset(() => { vb = homeBox.slice(); setView(); });
   if (!timeline.applyFragment()) timeline.seek(0, true);

@@ -18,6 +18,7 @@ export class Timeline {
     this.playing = false;
     this.speed = 1;
     this.last = null;
+    this.markerName = 'step'; // what the clock calls a marker
     this.onStep = null; // called with the current marker's number (1-based; 0 before the first)
     root.innerHTML = `
       <div class="controls">
@@ -104,7 +105,7 @@ export class Timeline {
     const k = this.markers.filter((m) => m.t <= this.t + 1e-9).length;
     if (this.onStep && k !== this.step) this.onStep(k);
     this.step = k;
-    this.clock.textContent = `${this.t.toFixed(2)} / ${this.duration.toFixed(2)} s` + (k ? `  step ${k}` : '');
+    this.clock.textContent = `${this.t.toFixed(2)} / ${this.duration.toFixed(2)} s` + (k ? `  ${this.markerName} ${k}` : '');
   }
 
   // Called every animation frame with a wall-clock time in ms.
