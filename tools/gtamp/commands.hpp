@@ -37,6 +37,8 @@ void add_bench_commands(CLI::App& app, CommandTable& commands);
 
 /// `export`: a validated plan as CSV samples, JSON joint trajectories or ABB RAPID modules.
 void add_export_commands(CLI::App& app, CommandTable& commands);
+/// `view`: a self-contained HTML page of a problem or navigation map and its plan.
+void add_view_commands(CLI::App& app, CommandTable& commands);
 
 /// The planning service's commands: plan (embedded cluster), submit, status, cancel, workers.
 void add_service_commands(CLI::App& app, CommandTable& commands);
