@@ -169,25 +169,30 @@ TEST(ExportCli, TimedPlanWithVelocities) {
   gtamp::read_json_file(kExamples + "tiny_plan.json", plan);
   auto* step = plan.mutable_steps(0);
   step->set_start_time(0);
-  step->set_end_time(80);
-  plan.set_duration_s(80);
-  for (auto& wp : *step->mutable_motions(0)->mutable_trajectory()->mutable_waypoints())
+  step->set_end_time(160);
+  plan.set_duration_s(160);
+  // Twice as slow: a Hermite ease peaks at 1.5 times the straight line's speed, which the
+  // hand-written plan already takes to the lift's limit.
+  for (auto& wp : *step->mutable_motions(0)->mutable_trajectory()->mutable_waypoints()) {
+    wp.set_time(2 * wp.time());
     for (int i = 0; i < wp.positions_size(); ++i) wp.add_velocities(0);
+  }
+  for (auto& a : *step->mutable_actions()) a.set_pick_time(2 * a.pick_time()), a.set_place_time(2 * a.place_time());
   const std::string path = (dir / "timed.json").string();
   gtamp::write_json_file(path, plan);
   const std::string io = kExamples + "tiny.json " + path;
   const Result csv = run("export " + io + " --format csv --rate 4 -o " + (dir / "csv").string());
   ASSERT_EQ(csv.code, 0) << csv.output;
   const std::string rows = read(dir / "csv" / "R1.csv");
-  EXPECT_EQ(line_count(rows), 80u * 4 + 1 + 1);
-  // x goes 0 -> 0.985 in 3 s; at 0.75 s (u = 1/4) Hermite gives 0.985 * (3u^2 - 2u^3) = 0.1539.
-  EXPECT_NE(rows.find("\n0.750000,0.153906,0.000000,0.000000,0.330000\n"), std::string::npos) << rows.substr(0, 200);
+  EXPECT_EQ(line_count(rows), 160u * 4 + 1 + 1);
+  // x goes 0 -> 0.985 in 6 s; at 1.5 s (u = 1/4) Hermite gives 0.985 * (3u^2 - 2u^3) = 0.1539.
+  EXPECT_NE(rows.find("\n1.500000,0.153906,0.000000,0.000000,0.330000\n"), std::string::npos) << rows.substr(0, 200);
   const Result json = run("export " + io + " --format trajectory-json -o " + (dir / "json").string());
   ASSERT_EQ(json.code, 0) << json.output;
   google::protobuf::Struct s;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(read(dir / "json" / "R1.json"), &s).ok());
   const auto& points = s.fields().at("points").list_value();
   ASSERT_EQ(points.values_size(), 8);
-  EXPECT_DOUBLE_EQ(points.values(7).struct_value().fields().at("time_from_start").number_value(), 80.0);
+  EXPECT_DOUBLE_EQ(points.values(7).struct_value().fields().at("time_from_start").number_value(), 160.0);
   fs::remove_all(dir);
 }

@@ -73,9 +73,17 @@ Trial run(gtamp::proto::Problem problem, const std::string& file, std::uint64_t 
   const auto result = gtamp::search_plan(scene, table, options);
   Trial t;
   t.planning_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (!result.found) return t;
+  const char* mode = execution == gtamp::proto::SEQUENTIAL ? "sequential" : "concurrent";
+  if (!result.found) {
+    std::fprintf(stderr, "%s seed %llu %s: no plan: %s\n", file.c_str(), static_cast<unsigned long long>(seed), mode,
+                 result.message.c_str());
+    return t;
+  }
   const auto report = gtamp::validate_plan(scene, result.plan);
   t.valid = report.valid && report.timed;
+  if (!t.valid)
+    std::fprintf(stderr, "%s seed %llu %s: %s\n", file.c_str(), static_cast<unsigned long long>(seed), mode,
+                 report.valid ? "untimed plan" : report.violations.front().to_string().c_str());
   t.execution_s = result.plan.duration_s();
   t.overlap_s = overlap_seconds(result.plan);
   t.steps = result.plan.steps_size();

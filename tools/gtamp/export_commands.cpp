@@ -1,6 +1,8 @@
 // `gtamp export`: a validated plan as CSV samples, ROS-style JSON trajectories or ABB RAPID.
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "commands.hpp"
 #include "gtamp/core/error.hpp"
@@ -32,6 +34,42 @@ void require_valid(const gtamp::Scene& scene, const gtamp::proto::Plan& plan, co
   throw gtamp::InputError(plan_path, "plan", what + v.to_string());
 }
 
+/// What the exported samples show of each robot: its fastest joint and its hardest
+/// acceleration against their limits, and how long robots move at the same time.
+void print_motion_summary(const gtamp::Scene& scene, const gtamp::execution::PlanClock& clock, double rate) {
+  const int n = clock.robot_count();
+  const double dt = 1.0 / rate;
+  std::vector<double> moving_s(static_cast<std::size_t>(n), 0.0);
+  double together_s = 0.0;
+  for (int r = 0; r < n; ++r) {
+    const auto& robot = scene.robots()[static_cast<std::size_t>(r)];
+    double v_ratio = 0, a_ratio = 0;
+    int v_joint = 0, a_joint = 0;
+    Eigen::VectorXd previous = clock.velocity(r, 0.0);
+    for (double t = dt; t <= clock.duration() + 1e-9; t += dt) {
+      const Eigen::VectorXd v = clock.velocity(r, t);
+      for (int j = 0; j < v.size(); ++j) {
+        const double vr = std::abs(v[j]) / robot.max_velocity[j], ar = std::abs(v[j] - previous[j]) / dt / robot.max_acceleration[j];
+        if (vr > v_ratio) v_ratio = vr, v_joint = j;
+        if (ar > a_ratio) a_ratio = ar, a_joint = j;
+      }
+      if (v.cwiseAbs().maxCoeff() > 1e-9) moving_s[static_cast<std::size_t>(r)] += dt;
+      previous = v;
+    }
+    const auto& joints = robot.model->joints();
+    std::printf("  %s: fastest joint %s at %.0f%% of its velocity limit, hardest acceleration %s at %.0f%% of its "
+                "limit, moving %.2f s\n",
+                robot.name.c_str(), joints[static_cast<std::size_t>(v_joint)].name.c_str(), 100 * v_ratio,
+                joints[static_cast<std::size_t>(a_joint)].name.c_str(), 100 * a_ratio, moving_s[static_cast<std::size_t>(r)]);
+  }
+  for (double t = dt; t <= clock.duration() + 1e-9; t += dt) {
+    int moving = 0;
+    for (int r = 0; r < n; ++r) moving += clock.velocity(r, t).cwiseAbs().maxCoeff() > 1e-9;
+    if (moving >= 2) together_s += dt;
+  }
+  std::printf("  two or more robots moving at once: %.2f s of %.2f s\n", together_s, clock.duration());
+}
+
 int run_export(const ExportArgs& a) {
   const auto format = gtamp::execution::parse_format(a.format);
   if (!format) throw gtamp::InputError("command line", "--format", "unknown format '" + a.format + "'; formats: " + format_list());
@@ -44,6 +82,7 @@ int run_export(const ExportArgs& a) {
   const auto files = gtamp::execution::export_plan(scene, clock, *format, a.output, a.options);
   std::printf("%s: %zu files in %s (plan of %zu steps, %.3f s)\n", a.format.c_str(), files.size(), a.output.c_str(),
               clock.steps().size(), clock.duration());
+  print_motion_summary(scene, clock, a.options.rate_hz);
   return gtamp::cli::kOk;
 }
 

@@ -73,7 +73,7 @@ class ForwardGrounder {
     int recorded = -1;  // the timeline index of the phase last recorded
 
     auto phase = [&](int robot, const std::vector<Eigen::VectorXd>& goals, const std::optional<Carried>& carried,
-                     int target, std::vector<int> after = {}) -> bool {
+                     int target, std::vector<int> after = {}, std::vector<int> finish_after = {}) -> bool {
       if (goals.empty()) {
         spdlog::debug("forward grounding {}: {} has no collision-free grasp configuration", scene_.objects()[m].name,
                       scene_.robots()[robot].name);
@@ -86,7 +86,7 @@ class ForwardGrounder {
         return false;
       }
       if (sweep_) volume.append(m_.sweep(robot, r.path, carried));
-      recorded = tl.append(robot, r.path, carried, std::move(after));
+      recorded = tl.append(robot, r.path, carried, std::move(after), std::move(finish_after));
       return true;
     };
     const Eigen::VectorXd& home_pick = scene_.robots()[static_cast<std::size_t>(a.pick_robot)].home;
@@ -116,7 +116,7 @@ class ForwardGrounder {
     world_.set_object_pose(m, at_point);
     if (!phase(a.place_robot,
                m_.grasp_configurations(a.place_robot, m, at_point, *g_place, obstacles, tl.others(a.place_robot)),
-               std::nullopt, m, {transfer}))
+               std::nullopt, m, {}, {transfer}))
       return false;
     events.handover_phase = recorded;
     if (!phase(a.pick_robot, {home_pick}, std::nullopt, m, {events.handover_phase})) return false;

@@ -89,7 +89,8 @@ class StepGrounder {
     int recorded = -1;  // the timeline index of the phase last recorded
     TimelineAction events{m, a.pick_robot, a.place_robot, held_pick, held_place, start_pose};
     auto phase = [&](Timeline& timeline, SweptVolume& swept, int robot, const std::vector<Eigen::VectorXd>& goals,
-                     const std::optional<Carried>& carried, int target, std::vector<int> after = {}) -> bool {
+                     const std::optional<Carried>& carried, int target, std::vector<int> after = {},
+                     std::vector<int> finish_after = {}) -> bool {
       ++phase_index;
       if (goals.empty()) {
         spdlog::debug("grounding {}: phase {} of {}: no collision-free grasp configuration", scene_.objects()[m].name,
@@ -104,7 +105,7 @@ class StepGrounder {
         return false;
       }
       swept.append(m_.sweep(robot, r.path, carried));
-      recorded = timeline.append(robot, r.path, carried, std::move(after));
+      recorded = timeline.append(robot, r.path, carried, std::move(after), std::move(finish_after));
       return true;
     };
     auto restore = [&] { world_.set_object_pose(m, start_pose); };
@@ -126,11 +127,11 @@ class StepGrounder {
         return false;
       const int transfer = recorded;
       world_.set_object_pose(m, held_at);
-      // The place robot sets off once the object waits at the handover point; the pick robot
+      // The place robot arrives once the object waits at the handover point; the pick robot
       // lets go once the place robot holds it.
       if (!phase(attempt, volume, a.place_robot,
                  m_.grasp_configurations(a.place_robot, m, held_at, *g_place, obstacles, attempt.others(a.place_robot)),
-                 std::nullopt, m, {transfer})) {
+                 std::nullopt, m, {}, {transfer})) {
         restore();
         return false;
       }

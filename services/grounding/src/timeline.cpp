@@ -58,6 +58,8 @@ class Scheduler {
         else others_end = std::max(others_end, end(q));
       }
       for (int q : phases_[p].after) earliest = std::max(earliest, end(static_cast<std::size_t>(q)));
+      for (int q : phases_[p].finish_after)
+        earliest = std::max(earliest, end(static_cast<std::size_t>(q)) - timed_[p].trajectory.duration());
       timed_[p].start = sequential ? std::max(earliest, all_end) : choose_start(p, earliest, others_end);
     }
     return result();
@@ -288,9 +290,10 @@ Timeline::Timeline(const Scene& scene) : scene_(&scene) {
   for (const auto& r : scene.robots()) current_.push_back(r.home);
 }
 
-int Timeline::append(int robot, const JointPath& path, const std::optional<Carried>& carried, std::vector<int> after) {
+int Timeline::append(int robot, const JointPath& path, const std::optional<Carried>& carried, std::vector<int> after,
+                     std::vector<int> finish_after) {
   if (path.empty()) return -1;
-  phases_.push_back({robot, path, carried, std::move(after)});
+  phases_.push_back({robot, path, carried, std::move(after), std::move(finish_after)});
   current_.at(static_cast<std::size_t>(robot)) = path.back();
   return static_cast<int>(phases_.size()) - 1;
 }

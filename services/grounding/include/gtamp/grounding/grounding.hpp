@@ -72,13 +72,14 @@ class Timeline {
     JointPath path;
     std::optional<Carried> carried;
     std::vector<int> after;  ///< phases that must have ended before this one starts
+    std::vector<int> finish_after;  ///< phases that must have ended before this one ends
   };
 
   explicit Timeline(const Scene& scene);
   /// Records `robot`'s motion along `path` from where it stands, holding `carried`; returns
   /// the phase's index (-1 for an empty path).
   int append(int robot, const JointPath& path, const std::optional<Carried>& carried = std::nullopt,
-             std::vector<int> after = {});
+             std::vector<int> after = {}, std::vector<int> finish_after = {});
   void add_action(const TimelineAction& action) { actions_.push_back(action); }
   const Eigen::VectorXd& at(int robot) const { return current_.at(static_cast<std::size_t>(robot)); }
   /// Every other robot and where it stands now.
