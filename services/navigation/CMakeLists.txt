@@ -3,7 +3,10 @@
 find_package(yaml-cpp REQUIRED)
 
 add_library(gtamp_navigation STATIC
-  src/geometry.cpp src/roadmap.cpp src/problem.cpp src/planner.cpp src/validator.cpp src/pddl.cpp src/render.cpp)
+  src/geometry.cpp src/roadmap.cpp src/problem.cpp src/validator.cpp src/pddl.cpp src/render.cpp
+  # the planner, one file per part
+  src/setup.cpp src/abstraction.cpp src/simulator.cpp src/task_search.cpp src/motion.cpp src/conflicts.cpp
+  src/planner.cpp)
 target_include_directories(gtamp_navigation PUBLIC include PRIVATE src)
 target_include_directories(gtamp_navigation SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(gtamp_navigation PUBLIC gtamp_core gtamp_proto

@@ -1,7 +1,9 @@
 #pragma once
-// Internal planner structures (waypoint abstraction, timed simulation, search), shared by
-// planner.cpp and pddl.cpp.
+// Internal planner structures (waypoint abstraction, timed simulation, search), shared by the
+// planner's parts (setup, abstraction, simulator, task_search, motion, conflicts, planner) and
+// pddl.cpp.
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -10,7 +12,14 @@
 #include "gtamp/core/deadline.hpp"
 #include "gtamp/navigation/planner.hpp"
 
+namespace spdlog {
+class logger;
+}
+
 namespace gtamp::nav::detail {
+
+/// The "navigation" logger (the registered one, else a clone of the default).
+std::shared_ptr<spdlog::logger> logger();
 
 struct Task {
   int goal = 0;

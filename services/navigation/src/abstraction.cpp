@@ -1,0 +1,362 @@
+// The waypoint abstraction of Alg. 3: region tokens, gates, waypoints and legs over the
+// roadmap, the candidate routes between waypoints, and their export into a plan.
+#include <algorithm>
+#include <map>
+#include <queue>
+
+#include "detail.hpp"
+#include "planner_detail.hpp"
+
+namespace gtamp::nav::detail {
+
+Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions) {
+  Abstraction a;
+  const int n = static_cast<int>(s.roadmap.nodes.size());
+  a.node_region.assign(n, -1);
+  // Tokens (the semaphores of the domain): one per region without lanes, one per lane of a
+  // laned region, whose other nodes are closed.
+  struct Token {
+    const std::vector<int>* nodes;
+    bool narrow, lane;
+  };
+  std::vector<Token> tokens;
+  for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
+    if (regions[r].lanes.size() >= 2) {
+      for (int v : regions[r].nodes) a.node_region[v] = kClosedNode;
+      for (const auto& lane : regions[r].lanes) {
+        for (int v : lane) a.node_region[v] = static_cast<int>(tokens.size());
+        tokens.push_back({&lane, false, true});
+        a.token_region.push_back(r);
+      }
+    } else {
+      for (int v : regions[r].nodes) a.node_region[v] = static_cast<int>(tokens.size());
+      tokens.push_back({&regions[r].nodes, regions[r].narrow, false});
+      a.token_region.push_back(r);
+    }
+  }
+  a.num_regions = static_cast<int>(tokens.size());
+  std::map<int, int> wp_of_node;
+  auto add_wp = [&](int node, const std::string& prefix, WaypointKind kind) {
+    auto it = wp_of_node.find(node);
+    if (it != wp_of_node.end()) return it->second;
+    Waypoint w;
+    w.node = node;
+    w.region = std::max(a.node_region[node], -1);  // starts and goals are never closed (add_lanes)
+    w.kind = w.region >= 0 ? kCol : kind;
+    w.name = prefix + std::to_string(a.wps.size());
+    a.wps.push_back(w);
+    const int id = static_cast<int>(a.wps.size()) - 1;
+    wp_of_node[node] = id;
+    return id;
+  };
+  for (int r = 0; r < s.problem.robots_size(); ++r) a.robot_wp.push_back(add_wp(s.anchor_nodes[r], "wp", kNormal));
+  int k = s.problem.robots_size();
+  for (std::size_t g = 0; g < s.goal_points.size(); ++g) {
+    std::vector<int> w;
+    for (std::size_t i = 0; i < s.goal_points[g].size(); ++i) w.push_back(add_wp(s.anchor_nodes[k++], "wp", kNormal));
+    a.goal_wps.push_back(w);
+  }
+  // Free components (the roadmap minus every collision sample).
+  std::vector<int> comp(n, -1);
+  int ncomp = 0;
+  for (int v = 0; v < n; ++v) {
+    if (a.node_region[v] != -1 || comp[v] >= 0) continue;
+    std::vector<int> stack{v};
+    comp[v] = ncomp;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      for (const auto& [w, len] : s.roadmap.adj[u])
+        if (a.node_region[w] == -1 && comp[w] < 0) comp[w] = ncomp, stack.push_back(w);
+    }
+    ++ncomp;
+  }
+  // Gates: per region and adjacent free component, the boundary edge whose outside node has
+  // the largest clearance (a place to wait); plus, for non-narrow regions, the two samples
+  // farthest apart (COL_WAY_SIMPLE_EXTRACT). A lane has a gate at each end: the free
+  // neighbour straightest ahead.
+  for (int r = 0; r < a.num_regions; ++r) {
+    const std::vector<int>& tnodes = *tokens[r].nodes;
+    std::vector<std::pair<int, int>> gates;
+    if (tokens[r].lane) {
+      const std::size_t L = tnodes.size();
+      for (const auto& [c, inner] : {std::pair{tnodes[0], tnodes[1]}, std::pair{tnodes[L - 1], tnodes[L - 2]}}) {
+        const Vec2 pc = s.roadmap.nodes[c];
+        const Vec2 ahead = pc - s.roadmap.nodes[inner];
+        int e = -1;
+        double best_cos = -kInf;
+        for (const auto& [o, len] : s.roadmap.adj[c]) {
+          if (a.node_region[o] != -1) continue;
+          const double cs = dot(s.roadmap.nodes[o] - pc, ahead) / std::max(1e-12, len * norm(ahead));
+          if (cs > best_cos) best_cos = cs, e = o;
+        }
+        if (e >= 0) gates.emplace_back(c, e);
+      }
+    } else {
+      std::map<int, std::pair<int, int>> best;  // component -> (col node, entry node)
+      for (int c : tnodes)
+        for (const auto& [o, len] : s.roadmap.adj[c]) {
+          if (a.node_region[o] != -1) continue;
+          auto it = best.find(comp[o]);
+          if (it == best.end() || s.clearance[o] > s.clearance[it->second.second]) best[comp[o]] = {c, o};
+        }
+      for (const auto& [cc, g] : best) gates.push_back(g);
+    }
+    if (!tokens[r].lane && !tokens[r].narrow && tnodes.size() >= 2) {
+      double far = -1;
+      int fa = -1, fb = -1;
+      for (int x : tnodes)
+        for (int y : tnodes) {
+          const double d = dist(s.roadmap.nodes[x], s.roadmap.nodes[y]);
+          if (d > far) far = d, fa = x, fb = y;
+        }
+      for (int c : {fa, fb}) {
+        int e = -1;
+        for (const auto& [o, len] : s.roadmap.adj[c])
+          if (a.node_region[o] == -1 && (e < 0 || s.clearance[o] > s.clearance[e])) e = o;
+        if (e >= 0) gates.emplace_back(c, e);
+      }
+    }
+    for (const auto& [c, e] : gates) {
+      const int cw = add_wp(c, "wp", kCol);
+      const int ew = add_wp(e, "wp", kEntry);
+      // The holding waypoint: a free sample of the entry's component near the entry and as far
+      // to the side of the gate's axis as possible, so that a robot leaving the region through
+      // the entry does not run into the one waiting to go in.
+      const Vec2 pc = s.roadmap.nodes[c], pe = s.roadmap.nodes[e];
+      Vec2 axis = pe - pc;
+      const double al = norm(axis);
+      if (al > 0) axis = (1.0 / al) * axis;
+      int hold = -1;
+      double best_score = -kInf;
+      for (int v = 0; v < n; ++v) {
+        if (a.node_region[v] != -1 || comp[v] != comp[e] || v == e) continue;
+        const Vec2 d = s.roadmap.nodes[v] - pe;
+        const double de = norm(d);
+        if (de < 2.5 * s.radius || de > 8.0 * s.radius) continue;
+        const double side = std::abs(d.x * axis.y - d.y * axis.x);
+        const double score = side + 0.5 * std::min(s.clearance[v], 3.0 * s.radius) - 0.2 * de;
+        if (score > best_score) best_score = score, hold = v;
+      }
+      Gate gate{ew, cw, r, -1};
+      if (hold >= 0) gate.hold = add_wp(hold, "wp", kEntry);
+      a.gates.push_back(gate);
+    }
+  }
+  // Parking waypoints: a robot done at a goal moves aside when another robot needs the goal.
+  for (std::size_t g = 0; g < a.goal_wps.size(); ++g) {
+    const int gn = a.wps[a.goal_wps[g][0]].node;
+    int best = -1;
+    double best_score = -kInf;
+    for (int v = 0; v < n; ++v) {
+      if (a.node_region[v] != -1 || wp_of_node.count(v)) continue;
+      const double d = dist(s.roadmap.nodes[v], s.roadmap.nodes[gn]);
+      if (d < 3.0 * s.radius || d > 8.0 * s.radius) continue;
+      const double score = std::min(s.clearance[v], 3.0 * s.radius) - 0.3 * d;
+      if (score > best_score) best_score = score, best = v;
+    }
+    a.park_wps.push_back(best >= 0 ? add_wp(best, "wp", kNormal) : -1);
+  }
+  const int W = static_cast<int>(a.wps.size());
+  a.legs.assign(W, {});
+  auto add_leg = [&](int from, int to, std::vector<int> path, double len) {
+    for (const auto& l : a.legs[from])
+      if (l.to == to) return;
+    a.legs[from].push_back({to, len, path});
+    std::reverse(path.begin(), path.end());
+    a.legs[to].push_back({from, len, path});
+  };
+  // Free-class waypoints: Dijkstra on the collision-free roadmap.
+  std::vector<char> free_mask(n);
+  for (int v = 0; v < n; ++v) free_mask[v] = a.node_region[v] == -1;
+  for (int i = 0; i < W; ++i) {
+    if (a.wps[i].kind == kCol) continue;
+    std::vector<int> prev;
+    const auto d = dijkstra_all(s.roadmap, a.wps[i].node, free_mask, &prev);
+    for (int j = i + 1; j < W; ++j) {
+      if (a.wps[j].kind == kCol || d[a.wps[j].node] == kInf) continue;
+      std::vector<int> path;
+      for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
+      std::reverse(path.begin(), path.end());
+      add_leg(i, j, path, d[a.wps[j].node]);
+    }
+  }
+  // Gates: entry <-> col is one roadmap edge.
+  for (const auto& g : a.gates) {
+    const int e = a.wps[g.entry].node, c = a.wps[g.col].node;
+    for (const auto& [v, len] : s.roadmap.adj[e])
+      if (v == c) add_leg(g.entry, g.col, {e, c}, len);
+  }
+  // Col waypoints of one token: Dijkstra inside its samples (a lane: along the lane).
+  for (int i = 0; i < W; ++i) {
+    if (a.wps[i].kind != kCol) continue;
+    std::vector<char> mask(n, 0);
+    for (int v : *tokens[a.wps[i].region].nodes) mask[v] = 1;
+    std::vector<int> prev;
+    const auto d = dijkstra_all(s.roadmap, a.wps[i].node, mask, &prev);
+    for (int j = i + 1; j < W; ++j) {
+      if (a.wps[j].kind != kCol || a.wps[j].region != a.wps[i].region || d[a.wps[j].node] == kInf) continue;
+      std::vector<int> path;
+      for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
+      std::reverse(path.begin(), path.end());
+      add_leg(i, j, path, d[a.wps[j].node]);
+    }
+  }
+  return a;
+}
+
+namespace {
+
+// Dijkstra on the waypoint graph, skipping col waypoints of `banned` regions and waypoints in
+// `banned_wps`; `via` forces a stop at that waypoint when >= 0.
+std::vector<int> wp_route(const Abstraction& a, int from, int to, const std::vector<char>& banned_region) {
+  const int W = static_cast<int>(a.wps.size());
+  std::vector<double> d(W, kInf);
+  std::vector<int> prev(W, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  d[from] = 0;
+  q.emplace(0.0, from);
+  while (!q.empty()) {
+    const auto [du, u] = q.top();
+    q.pop();
+    if (du > d[u]) continue;
+    if (u == to) break;
+    for (const auto& l : a.legs[u]) {
+      const auto& w = a.wps[l.to];
+      if (w.kind == kCol && w.region >= 0 && banned_region[w.region] && l.to != to) continue;
+      if (du + l.length < d[l.to]) d[l.to] = du + l.length, prev[l.to] = u, q.emplace(d[l.to], l.to);
+    }
+  }
+  if (d[to] == kInf) return {};
+  std::vector<int> r;
+  for (int v = to; v != -1; v = prev[v]) r.push_back(v);
+  std::reverse(r.begin(), r.end());
+  return r;
+}
+
+}  // namespace
+
+const std::vector<Route>& Abstraction::routes(int from, int to) const {
+  const auto key = std::make_pair(from, to);
+  auto it = route_cache.find(key);
+  if (it != route_cache.end()) return it->second;
+  std::vector<Route> out;
+  auto push = [&](const std::vector<int>& seq) {
+    if (seq.empty()) return;
+    for (const auto& r : out)
+      if (r.wps == seq) return;
+    Route r;
+    r.wps = seq;
+    for (std::size_t i = 0; i + 1 < seq.size(); ++i)
+      for (const auto& l : legs[seq[i]])
+        if (l.to == seq[i + 1]) {
+          r.legs.push_back(&l);
+          r.length += l.length;
+          break;
+        }
+    out.push_back(std::move(r));
+  };
+  std::vector<char> none(num_regions, 0);
+  const auto best = wp_route(*this, from, to, none);
+  push(best);
+  // Alternatives: avoid each region the shortest route crosses, and all of them.
+  std::vector<char> crossed(num_regions, 0);
+  for (int w : best)
+    if (wps[w].region >= 0) crossed[wps[w].region] = 1;
+  for (int r = 0; r < num_regions; ++r) {
+    if (!crossed[r] || wps[from].region == r || wps[to].region == r) continue;
+    std::vector<char> ban(num_regions, 0);
+    ban[r] = 1;
+    push(wp_route(*this, from, to, ban));
+  }
+  {
+    std::vector<char> ban = crossed;
+    if (wps[from].region >= 0) ban[wps[from].region] = 0;
+    if (wps[to].region >= 0) ban[wps[to].region] = 0;
+    push(wp_route(*this, from, to, ban));
+  }
+  // Detours through a gate's entry waypoint (a place to wait off the way, then continue).
+  if (!best.empty()) {
+    std::vector<std::pair<double, int>> entries;
+    for (const auto& g : gates)
+      if (crossed[g.region] && g.entry != from && g.entry != to)
+        entries.emplace_back(dist(wp_pos_cache[from], wp_pos_cache[g.entry]), g.entry);
+    std::sort(entries.begin(), entries.end());
+    for (std::size_t i = 0; i < entries.size() && i < 3; ++i) {
+      auto first = wp_route(*this, from, entries[i].second, none);
+      auto second = wp_route(*this, entries[i].second, to, none);
+      if (first.empty() || second.empty()) continue;
+      first.insert(first.end(), second.begin() + 1, second.end());
+      push(first);
+    }
+  }
+  return route_cache.emplace(key, std::move(out)).first->second;
+}
+
+void fill_plan_extras(const Setup& s, const Abstraction& a, const std::vector<RegionNodes>& regions,
+                      proto::NavigationPlan& plan) {
+  for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
+    auto* reg = plan.add_regions();
+    reg->set_narrow(regions[r].narrow);
+    for (int v : regions[r].nodes) *reg->add_samples() = to_proto(s.roadmap.nodes[v]);
+    for (const auto& g : a.gates)
+      if (a.token_region[g.region] == r) {
+        *reg->add_col_waypoints() = to_proto(s.roadmap.nodes[a.wps[g.col].node]);
+        *reg->add_entry_waypoints() = to_proto(s.roadmap.nodes[a.wps[g.entry].node]);
+      }
+    if (regions[r].lanes.size() >= 2)
+      for (int t = 0; t < a.num_regions; ++t)
+        if (a.token_region[t] == r) {
+          auto* lane = reg->add_lanes();
+          lane->set_token(t);
+          const auto& nodes = regions[r].lanes[reg->lanes_size() - 1];  // tokens follow the lane order
+          for (int v : nodes) *lane->add_samples() = to_proto(s.roadmap.nodes[v]);
+        }
+  }
+  auto* rm = plan.mutable_roadmap();
+  for (const auto& p : s.roadmap.nodes) *rm->add_nodes() = to_proto(p);
+  for (int u = 0; u < static_cast<int>(s.roadmap.adj.size()); ++u)
+    for (const auto& [v, w] : s.roadmap.adj[u])
+      if (u < v) rm->add_edges(u), rm->add_edges(v);
+  auto* ab = plan.mutable_abstraction();
+  static const char* kinds[] = {"normal_way", "col_way", "entry_way"};
+  for (const auto& w : a.wps) {
+    auto* pw = ab->add_waypoints();
+    pw->set_name(w.name);
+    pw->set_kind(kinds[w.kind]);
+    *pw->mutable_position() = to_proto(s.roadmap.nodes[w.node]);
+    pw->set_node(w.node);
+    pw->set_region(w.kind == kCol ? w.region : -1);
+  }
+  for (int i = 0; i < static_cast<int>(a.legs.size()); ++i)
+    for (const auto& l : a.legs[i]) {
+      auto* c = ab->add_connections();
+      c->set_from(a.wps[i].name);
+      c->set_to(a.wps[l.to].name);
+      c->set_distance(l.length);
+      for (int v : l.path) c->add_path(v);
+    }
+  for (std::size_t g = 0; g < a.gates.size(); ++g) {
+    auto* pg = ab->add_gates();
+    pg->set_entry(a.wps[a.gates[g].entry].name);
+    pg->set_col(a.wps[a.gates[g].col].name);
+    pg->set_region(a.gates[g].region);
+  }
+  for (int r = 0; r < s.problem.robots_size(); ++r)
+    (*ab->mutable_robot_at())[s.problem.robots(r).name()] = a.wps[a.robot_wp[r]].name;
+  for (int g = 0; g < s.problem.goals_size(); ++g) {
+    std::string names;
+    for (int w : a.goal_wps[g]) names += (names.empty() ? "" : ",") + a.wps[w].name;
+    (*ab->mutable_goal_at())[s.problem.goals(g).name()] = names;
+  }
+  ab->set_num_regions(a.num_regions);
+  for (int r : a.token_region) ab->add_token_region(r);
+}
+
+Abstraction finish_abstraction(const Setup& s, Abstraction a) {
+  for (const auto& w : a.wps) a.wp_pos_cache.push_back(s.roadmap.nodes[w.node]);
+  return a;
+}
+
+}  // namespace gtamp::nav::detail
