@@ -9,16 +9,18 @@
 
 namespace gtamp::nav::detail {
 
-Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions) {
-  Abstraction a;
-  const int n = static_cast<int>(s.roadmap.nodes.size());
-  a.node_region.assign(n, -1);
-  // Tokens (the semaphores of the domain): one per region without lanes, one per lane of a
-  // laned region, whose other nodes are closed.
-  struct Token {
-    const std::vector<int>* nodes;
-    bool narrow, lane;
-  };
+namespace {
+
+// A token's samples: a region without lanes, or one lane of a laned region.
+struct Token {
+  const std::vector<int>* nodes;
+  bool narrow, lane;
+};
+
+// Tokens (the semaphores of the domain): one per region without lanes, one per lane of a
+// laned region, whose other nodes are closed. Fills node_region, token_region, num_regions.
+std::vector<Token> make_tokens(const Setup& s, const std::vector<RegionNodes>& regions, Abstraction& a) {
+  a.node_region.assign(s.roadmap.nodes.size(), -1);
   std::vector<Token> tokens;
   for (int r = 0; r < static_cast<int>(regions.size()); ++r) {
     if (regions[r].lanes.size() >= 2) {
@@ -35,28 +37,46 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
     }
   }
   a.num_regions = static_cast<int>(tokens.size());
-  std::map<int, int> wp_of_node;
-  auto add_wp = [&](int node, const std::string& prefix, WaypointKind kind) {
-    auto it = wp_of_node.find(node);
-    if (it != wp_of_node.end()) return it->second;
+  return tokens;
+}
+
+// At most one waypoint per roadmap node; waypoints are numbered in the order they are added.
+class WaypointTable {
+ public:
+  explicit WaypointTable(Abstraction& a) : a_(a) {}
+  int add(int node, const std::string& prefix, WaypointKind kind) {
+    auto it = wp_of_node_.find(node);
+    if (it != wp_of_node_.end()) return it->second;
     Waypoint w;
     w.node = node;
-    w.region = std::max(a.node_region[node], -1);  // starts and goals are never closed (add_lanes)
+    w.region = std::max(a_.node_region[node], -1);  // starts and goals are never closed (add_lanes)
     w.kind = w.region >= 0 ? kCol : kind;
-    w.name = prefix + std::to_string(a.wps.size());
-    a.wps.push_back(w);
-    const int id = static_cast<int>(a.wps.size()) - 1;
-    wp_of_node[node] = id;
+    w.name = prefix + std::to_string(a_.wps.size());
+    a_.wps.push_back(w);
+    const int id = static_cast<int>(a_.wps.size()) - 1;
+    wp_of_node_[node] = id;
     return id;
-  };
-  for (int r = 0; r < s.problem.robots_size(); ++r) a.robot_wp.push_back(add_wp(s.anchor_nodes[r], "wp", kNormal));
+  }
+  bool has(int node) const { return wp_of_node_.count(node) > 0; }
+
+ private:
+  Abstraction& a_;
+  std::map<int, int> wp_of_node_;
+};
+
+void add_anchor_waypoints(const Setup& s, WaypointTable& table, Abstraction& a) {
+  for (int r = 0; r < s.problem.robots_size(); ++r) a.robot_wp.push_back(table.add(s.anchor_nodes[r], "wp", kNormal));
   int k = s.problem.robots_size();
   for (std::size_t g = 0; g < s.goal_points.size(); ++g) {
     std::vector<int> w;
-    for (std::size_t i = 0; i < s.goal_points[g].size(); ++i) w.push_back(add_wp(s.anchor_nodes[k++], "wp", kNormal));
+    for (std::size_t i = 0; i < s.goal_points[g].size(); ++i) w.push_back(table.add(s.anchor_nodes[k++], "wp", kNormal));
     a.goal_wps.push_back(w);
   }
-  // Free components (the roadmap minus every collision sample).
+}
+
+// Free components (the roadmap minus every collision sample): a component id per free node.
+std::vector<int> free_components(const Setup& s, const Abstraction& a) {
+  const int n = static_cast<int>(s.roadmap.nodes.size());
   std::vector<int> comp(n, -1);
   int ncomp = 0;
   for (int v = 0; v < n; ++v) {
@@ -71,137 +91,183 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
     }
     ++ncomp;
   }
-  // Gates: per region and adjacent free component, the boundary edge whose outside node has
-  // the largest clearance (a place to wait); plus, for non-narrow regions, the two samples
-  // farthest apart (COL_WAY_SIMPLE_EXTRACT). A lane has a gate at each end: the free
-  // neighbour straightest ahead.
+  return comp;
+}
+
+using NodeGates = std::vector<std::pair<int, int>>;  // (col node, entry node)
+
+// A lane's gates: at each end, the free neighbour straightest ahead.
+void add_lane_gates(const Setup& s, const Abstraction& a, const std::vector<int>& tnodes, NodeGates& gates) {
+  const std::size_t L = tnodes.size();
+  for (const auto& [c, inner] : {std::pair{tnodes[0], tnodes[1]}, std::pair{tnodes[L - 1], tnodes[L - 2]}}) {
+    const Vec2 pc = s.roadmap.nodes[c];
+    const Vec2 ahead = pc - s.roadmap.nodes[inner];
+    int e = -1;
+    double best_cos = -kInf;
+    for (const auto& [o, len] : s.roadmap.adj[c]) {
+      if (a.node_region[o] != -1) continue;
+      const double cs = dot(s.roadmap.nodes[o] - pc, ahead) / std::max(1e-12, len * norm(ahead));
+      if (cs > best_cos) best_cos = cs, e = o;
+    }
+    if (e >= 0) gates.emplace_back(c, e);
+  }
+}
+
+// Per adjacent free component, the boundary edge whose outside node has the largest clearance
+// (a place to wait).
+void add_boundary_gates(const Setup& s, const Abstraction& a, const std::vector<int>& comp,
+                        const std::vector<int>& tnodes, NodeGates& gates) {
+  std::map<int, std::pair<int, int>> best;  // component -> (col node, entry node)
+  for (int c : tnodes)
+    for (const auto& [o, len] : s.roadmap.adj[c]) {
+      if (a.node_region[o] != -1) continue;
+      auto it = best.find(comp[o]);
+      if (it == best.end() || s.clearance[o] > s.clearance[it->second.second]) best[comp[o]] = {c, o};
+    }
+  for (const auto& [cc, g] : best) gates.push_back(g);
+}
+
+// The two samples farthest apart (COL_WAY_SIMPLE_EXTRACT), each with its clearest free neighbour.
+void add_farthest_gates(const Setup& s, const Abstraction& a, const std::vector<int>& tnodes, NodeGates& gates) {
+  double far = -1;
+  int fa = -1, fb = -1;
+  for (int x : tnodes)
+    for (int y : tnodes) {
+      const double d = dist(s.roadmap.nodes[x], s.roadmap.nodes[y]);
+      if (d > far) far = d, fa = x, fb = y;
+    }
+  for (int c : {fa, fb}) {
+    int e = -1;
+    for (const auto& [o, len] : s.roadmap.adj[c])
+      if (a.node_region[o] == -1 && (e < 0 || s.clearance[o] > s.clearance[e])) e = o;
+    if (e >= 0) gates.emplace_back(c, e);
+  }
+}
+
+// The holding node of gate (c, e): a free sample of the entry's component near the entry and
+// as far to the side of the gate's axis as possible, so that a robot leaving the region through
+// the entry does not run into the one waiting to go in. -1 when there is none.
+int holding_node(const Setup& s, const Abstraction& a, const std::vector<int>& comp, int c, int e) {
+  const int n = static_cast<int>(s.roadmap.nodes.size());
+  const Vec2 pc = s.roadmap.nodes[c], pe = s.roadmap.nodes[e];
+  Vec2 axis = pe - pc;
+  const double al = norm(axis);
+  if (al > 0) axis = (1.0 / al) * axis;
+  int hold = -1;
+  double best_score = -kInf;
+  for (int v = 0; v < n; ++v) {
+    if (a.node_region[v] != -1 || comp[v] != comp[e] || v == e) continue;
+    const Vec2 d = s.roadmap.nodes[v] - pe;
+    const double de = norm(d);
+    if (de < 2.5 * s.radius || de > 8.0 * s.radius) continue;
+    const double side = std::abs(d.x * axis.y - d.y * axis.x);
+    const double score = side + 0.5 * std::min(s.clearance[v], 3.0 * s.radius) - 0.2 * de;
+    if (score > best_score) best_score = score, hold = v;
+  }
+  return hold;
+}
+
+// Gates: per token its boundary gates (a lane: one at each end), plus the farthest pair for
+// wide regions; each with its col, entry and holding waypoints.
+void add_gates(const Setup& s, const std::vector<Token>& tokens, const std::vector<int>& comp, WaypointTable& table,
+               Abstraction& a) {
   for (int r = 0; r < a.num_regions; ++r) {
     const std::vector<int>& tnodes = *tokens[r].nodes;
-    std::vector<std::pair<int, int>> gates;
-    if (tokens[r].lane) {
-      const std::size_t L = tnodes.size();
-      for (const auto& [c, inner] : {std::pair{tnodes[0], tnodes[1]}, std::pair{tnodes[L - 1], tnodes[L - 2]}}) {
-        const Vec2 pc = s.roadmap.nodes[c];
-        const Vec2 ahead = pc - s.roadmap.nodes[inner];
-        int e = -1;
-        double best_cos = -kInf;
-        for (const auto& [o, len] : s.roadmap.adj[c]) {
-          if (a.node_region[o] != -1) continue;
-          const double cs = dot(s.roadmap.nodes[o] - pc, ahead) / std::max(1e-12, len * norm(ahead));
-          if (cs > best_cos) best_cos = cs, e = o;
-        }
-        if (e >= 0) gates.emplace_back(c, e);
-      }
-    } else {
-      std::map<int, std::pair<int, int>> best;  // component -> (col node, entry node)
-      for (int c : tnodes)
-        for (const auto& [o, len] : s.roadmap.adj[c]) {
-          if (a.node_region[o] != -1) continue;
-          auto it = best.find(comp[o]);
-          if (it == best.end() || s.clearance[o] > s.clearance[it->second.second]) best[comp[o]] = {c, o};
-        }
-      for (const auto& [cc, g] : best) gates.push_back(g);
-    }
-    if (!tokens[r].lane && !tokens[r].narrow && tnodes.size() >= 2) {
-      double far = -1;
-      int fa = -1, fb = -1;
-      for (int x : tnodes)
-        for (int y : tnodes) {
-          const double d = dist(s.roadmap.nodes[x], s.roadmap.nodes[y]);
-          if (d > far) far = d, fa = x, fb = y;
-        }
-      for (int c : {fa, fb}) {
-        int e = -1;
-        for (const auto& [o, len] : s.roadmap.adj[c])
-          if (a.node_region[o] == -1 && (e < 0 || s.clearance[o] > s.clearance[e])) e = o;
-        if (e >= 0) gates.emplace_back(c, e);
-      }
-    }
+    NodeGates gates;
+    if (tokens[r].lane)
+      add_lane_gates(s, a, tnodes, gates);
+    else
+      add_boundary_gates(s, a, comp, tnodes, gates);
+    if (!tokens[r].lane && !tokens[r].narrow && tnodes.size() >= 2) add_farthest_gates(s, a, tnodes, gates);
     for (const auto& [c, e] : gates) {
-      const int cw = add_wp(c, "wp", kCol);
-      const int ew = add_wp(e, "wp", kEntry);
-      // The holding waypoint: a free sample of the entry's component near the entry and as far
-      // to the side of the gate's axis as possible, so that a robot leaving the region through
-      // the entry does not run into the one waiting to go in.
-      const Vec2 pc = s.roadmap.nodes[c], pe = s.roadmap.nodes[e];
-      Vec2 axis = pe - pc;
-      const double al = norm(axis);
-      if (al > 0) axis = (1.0 / al) * axis;
-      int hold = -1;
-      double best_score = -kInf;
-      for (int v = 0; v < n; ++v) {
-        if (a.node_region[v] != -1 || comp[v] != comp[e] || v == e) continue;
-        const Vec2 d = s.roadmap.nodes[v] - pe;
-        const double de = norm(d);
-        if (de < 2.5 * s.radius || de > 8.0 * s.radius) continue;
-        const double side = std::abs(d.x * axis.y - d.y * axis.x);
-        const double score = side + 0.5 * std::min(s.clearance[v], 3.0 * s.radius) - 0.2 * de;
-        if (score > best_score) best_score = score, hold = v;
-      }
+      const int cw = table.add(c, "wp", kCol);
+      const int ew = table.add(e, "wp", kEntry);
+      const int hold = holding_node(s, a, comp, c, e);
       Gate gate{ew, cw, r, -1};
-      if (hold >= 0) gate.hold = add_wp(hold, "wp", kEntry);
+      if (hold >= 0) gate.hold = table.add(hold, "wp", kEntry);
       a.gates.push_back(gate);
     }
   }
-  // Parking waypoints: a robot done at a goal moves aside when another robot needs the goal.
+}
+
+// Parking waypoints: a robot done at a goal moves aside when another robot needs the goal.
+void add_parking(const Setup& s, WaypointTable& table, Abstraction& a) {
+  const int n = static_cast<int>(s.roadmap.nodes.size());
   for (std::size_t g = 0; g < a.goal_wps.size(); ++g) {
     const int gn = a.wps[a.goal_wps[g][0]].node;
     int best = -1;
     double best_score = -kInf;
     for (int v = 0; v < n; ++v) {
-      if (a.node_region[v] != -1 || wp_of_node.count(v)) continue;
+      if (a.node_region[v] != -1 || table.has(v)) continue;
       const double d = dist(s.roadmap.nodes[v], s.roadmap.nodes[gn]);
       if (d < 3.0 * s.radius || d > 8.0 * s.radius) continue;
       const double score = std::min(s.clearance[v], 3.0 * s.radius) - 0.3 * d;
       if (score > best_score) best_score = score, best = v;
     }
-    a.park_wps.push_back(best >= 0 ? add_wp(best, "wp", kNormal) : -1);
+    a.park_wps.push_back(best >= 0 ? table.add(best, "wp", kNormal) : -1);
   }
+}
+
+// A leg both ways (the first one between two waypoints is kept).
+void add_leg(Abstraction& a, int from, int to, std::vector<int> path, double len) {
+  for (const auto& l : a.legs[from])
+    if (l.to == to) return;
+  a.legs[from].push_back({to, len, path});
+  std::reverse(path.begin(), path.end());
+  a.legs[to].push_back({from, len, path});
+}
+
+// Legs from waypoint i to every later waypoint `joins` accepts, along shortest paths inside
+// `mask`.
+template <class Joins>
+void add_legs_from(const Setup& s, Abstraction& a, int i, const std::vector<char>& mask, Joins joins) {
+  const int W = static_cast<int>(a.wps.size());
+  std::vector<int> prev;
+  const auto d = dijkstra_all(s.roadmap, a.wps[i].node, mask, &prev);
+  for (int j = i + 1; j < W; ++j) {
+    if (!joins(j) || d[a.wps[j].node] == kInf) continue;
+    std::vector<int> path;
+    for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
+    std::reverse(path.begin(), path.end());
+    add_leg(a, i, j, path, d[a.wps[j].node]);
+  }
+}
+
+void add_legs(const Setup& s, const std::vector<Token>& tokens, Abstraction& a) {
+  const int n = static_cast<int>(s.roadmap.nodes.size());
   const int W = static_cast<int>(a.wps.size());
   a.legs.assign(W, {});
-  auto add_leg = [&](int from, int to, std::vector<int> path, double len) {
-    for (const auto& l : a.legs[from])
-      if (l.to == to) return;
-    a.legs[from].push_back({to, len, path});
-    std::reverse(path.begin(), path.end());
-    a.legs[to].push_back({from, len, path});
-  };
   // Free-class waypoints: Dijkstra on the collision-free roadmap.
   std::vector<char> free_mask(n);
   for (int v = 0; v < n; ++v) free_mask[v] = a.node_region[v] == -1;
-  for (int i = 0; i < W; ++i) {
-    if (a.wps[i].kind == kCol) continue;
-    std::vector<int> prev;
-    const auto d = dijkstra_all(s.roadmap, a.wps[i].node, free_mask, &prev);
-    for (int j = i + 1; j < W; ++j) {
-      if (a.wps[j].kind == kCol || d[a.wps[j].node] == kInf) continue;
-      std::vector<int> path;
-      for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
-      std::reverse(path.begin(), path.end());
-      add_leg(i, j, path, d[a.wps[j].node]);
-    }
-  }
+  for (int i = 0; i < W; ++i)
+    if (a.wps[i].kind != kCol) add_legs_from(s, a, i, free_mask, [&](int j) { return a.wps[j].kind != kCol; });
   // Gates: entry <-> col is one roadmap edge.
   for (const auto& g : a.gates) {
     const int e = a.wps[g.entry].node, c = a.wps[g.col].node;
     for (const auto& [v, len] : s.roadmap.adj[e])
-      if (v == c) add_leg(g.entry, g.col, {e, c}, len);
+      if (v == c) add_leg(a, g.entry, g.col, {e, c}, len);
   }
   // Col waypoints of one token: Dijkstra inside its samples (a lane: along the lane).
   for (int i = 0; i < W; ++i) {
     if (a.wps[i].kind != kCol) continue;
     std::vector<char> mask(n, 0);
     for (int v : *tokens[a.wps[i].region].nodes) mask[v] = 1;
-    std::vector<int> prev;
-    const auto d = dijkstra_all(s.roadmap, a.wps[i].node, mask, &prev);
-    for (int j = i + 1; j < W; ++j) {
-      if (a.wps[j].kind != kCol || a.wps[j].region != a.wps[i].region || d[a.wps[j].node] == kInf) continue;
-      std::vector<int> path;
-      for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
-      std::reverse(path.begin(), path.end());
-      add_leg(i, j, path, d[a.wps[j].node]);
-    }
+    add_legs_from(s, a, i, mask, [&](int j) { return a.wps[j].kind == kCol && a.wps[j].region == a.wps[i].region; });
   }
+}
+
+}  // namespace
+
+Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions) {
+  Abstraction a;
+  const std::vector<Token> tokens = make_tokens(s, regions, a);
+  WaypointTable table(a);
+  add_anchor_waypoints(s, table, a);
+  const std::vector<int> comp = free_components(s, a);
+  add_gates(s, tokens, comp, table, a);
+  add_parking(s, table, a);
+  add_legs(s, tokens, a);
   return a;
 }
 
