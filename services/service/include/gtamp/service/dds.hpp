@@ -85,7 +85,8 @@ class Writer {
 };
 
 /// A data reader of T whose valid samples go to `on_sample` (on a Fast DDS thread: keep
-/// it short). Samples of an instance whose writers are gone arrive as `on_gone(key)`.
+/// it short). Only valid samples are passed on: an instance's writers going away is not
+/// reported (the master tells a gone worker by its status samples stopping).
 template <class T>
 class Reader : private fdds::DataReaderListener {
  public:
