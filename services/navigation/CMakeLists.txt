@@ -1,4 +1,4 @@
-# CBTAMP (seed 001): conflict-based multi-robot multi-goal navigation, as a library with no
+# CBTAMP (Lee and Long): conflict-based multi-robot multi-goal navigation, as a library with no
 # DDS. The navigation daemon (built elsewhere) calls gtamp::nav::plan_navigation().
 find_package(yaml-cpp REQUIRED)
 

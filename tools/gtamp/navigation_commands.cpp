@@ -63,7 +63,7 @@ struct NavArgs {
 
 void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable& commands) {
   auto args = std::make_shared<NavArgs>();
-  auto* nav = app.add_subcommand("nav", "CBTAMP multi-robot multi-goal navigation (seed 001)");
+  auto* nav = app.add_subcommand("nav", "CBTAMP (Lee and Long): conflict-based multi-robot multi-goal navigation");
   nav->require_subcommand(1);
 
   auto* plan_cmd = nav->add_subcommand("plan", "Plan a map (authors' YAML) or NavigationProblem JSON; writes a validated plan");

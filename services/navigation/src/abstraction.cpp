@@ -273,8 +273,8 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
 
 namespace {
 
-// Dijkstra on the waypoint graph, skipping col waypoints of `banned` regions and waypoints in
-// `banned_wps`; `via` forces a stop at that waypoint when >= 0.
+// Dijkstra on the waypoint graph from `from` to `to`, not passing col waypoints of regions
+// marked in `banned_region` (`to` itself may be one). Empty when `to` cannot be reached.
 std::vector<int> wp_route(const Abstraction& a, int from, int to, const std::vector<char>& banned_region) {
   const int W = static_cast<int>(a.wps.size());
   std::vector<double> d(W, kInf);

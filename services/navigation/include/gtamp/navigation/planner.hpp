@@ -1,5 +1,5 @@
 #pragma once
-/// CBTAMP (seed 001): conflict-based multi-robot multi-goal navigation planning.
+/// CBTAMP (Lee and Long): conflict-based multi-robot multi-goal navigation planning.
 /// Alg. 1 roadmap, a built-in optimising temporal task planner with semaphores on collision
 /// regions (early- and late-release variants), Dijkstra motion on the roadmap, Alg. 2
 /// collision detection and the Alg. 3 loop. No DDS: a daemon calls plan_navigation().
