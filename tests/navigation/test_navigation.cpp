@@ -284,9 +284,30 @@ TEST(NavigationLoop, HeadOnConflictInCorridorIsFoundAndResolved) {
   EXPECT_TRUE(narrow);
   const auto v = nav::validate_navigation_plan(p, r.plan);
   EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
-  EXPECT_GE(v.min_separation, 0);
-  // The conflict itself: the detector reports the two robots meeting inside the corridor.
+  // Resolved: the corridor (x in [-3, 3], y in [-0.5, 0.5]) is one token, so the robots are
+  // never inside it at the same time.
+  auto in_corridor = [](nav::detail::Vec2 q) { return std::abs(q.x) < 3 && std::abs(q.y) < 0.5; };
+  double both_inside = -1;
+  for (double t = 0; t <= r.plan.makespan() && both_inside < 0; t += 0.01)
+    if (in_corridor(nav::detail::position_at(r.plan.trajectories(0), t)) &&
+        in_corridor(nav::detail::position_at(r.plan.trajectories(1), t)))
+      both_inside = t;
+  EXPECT_LT(both_inside, 0) << "both robots in the corridor at t = " << both_inside;
   EXPECT_GT(calls, 1);
+  // The conflict itself: in the first plan (no collision regions yet) the detector reports the
+  // two robots meeting inside the corridor.
+  auto s = nav::detail::make_setup(p, o);
+  ASSERT_TRUE(nav::detail::build_roadmap(s, o));
+  const auto abs = nav::detail::finish_abstraction(s, nav::detail::build_abstraction(s, {}));
+  const nav::detail::Simulator sim{s, abs, false};
+  const auto first = nav::detail::build_motion(sim, nav::detail::solve_tasks(sim, o.task_node_limit, o.deadline));
+  const auto conflicts = nav::detail::detect_conflicts(p, first.plan, o.safety_margin);
+  ASSERT_EQ(static_cast<int>(conflicts.size()), first_conflicts) << "not the loop's first plan";
+  bool meet = false;
+  for (const auto& c : conflicts)
+    meet = meet || (in_corridor(nav::detail::position_at(first.plan.trajectories(c.a), c.t_min)) &&
+                    in_corridor(nav::detail::position_at(first.plan.trajectories(c.b), c.t_min)));
+  EXPECT_TRUE(meet);
 }
 
 TEST(NavigationValidator, RejectsBrokenPlans) {
