@@ -135,15 +135,24 @@ TEST(Harness, OverrunningAndCrashingWorkersAreFailures) {
   o.worker_exe = write_script("sleepy.sh", "exec sleep 30");
   const auto start = std::chrono::steady_clock::now();
   auto results = gb::run_trials({{"a", kTiny, "ours", 0, 1}, {"a", kTiny, "ours", 1, 2}}, o);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
-  for (const auto& r : results) {
-    EXPECT_FALSE(r.success);
-    EXPECT_TRUE(r.timed_out) << r.message;
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(elapsed, o.timeout_s + o.grace_s);
+  EXPECT_LT(elapsed, 10.0);
+  ASSERT_EQ(results.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(results[i].spec.trial, i);
+    EXPECT_FALSE(results[i].success);
+    EXPECT_TRUE(results[i].timed_out) << results[i].message;
+    EXPECT_FALSE(results[i].crashed);
   }
+  EXPECT_EQ(gb::summarize(results)[0].timeouts, 2);
   o.worker_exe = write_script("crash.sh", "exit 3");
   results = gb::run_trials({{"a", kTiny, "ours", 0, 1}}, o);
+  ASSERT_EQ(results.size(), 1u);
   EXPECT_FALSE(results[0].success);
   EXPECT_TRUE(results[0].crashed);
+  EXPECT_FALSE(results[0].timed_out);
+  EXPECT_EQ(gb::summarize(results)[0].timeouts, 0);
   EXPECT_EQ(gb::summarize(results)[0].other_failures, 1);
   fs::remove_all(dir);
 }
