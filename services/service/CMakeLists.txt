@@ -9,7 +9,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/profiles_embedded.cpp.in
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/profiles_embedded.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/profiles_embedded.cpp @ONLY)
 
 add_library(gtamp_service STATIC
-  src/dds.cpp src/codec.cpp src/worker.cpp src/master.cpp src/client.cpp src/cluster.cpp src/daemon.cpp
+  src/dds.cpp src/codec.cpp src/worker.cpp src/job_scheduler.cpp src/master.cpp src/client.cpp src/cluster.cpp src/daemon.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/profiles_embedded.cpp)
 target_include_directories(gtamp_service PUBLIC include)
 target_link_libraries(gtamp_service PUBLIC gtamp_dds_types gtamp_master gtamp_predicates gtamp_navigation spdlog::spdlog CLI11::CLI11 Threads::Threads

@@ -20,6 +20,7 @@
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/service/client.hpp"
 #include "gtamp/service/codec.hpp"
+#include "gtamp/service/job_scheduler.hpp"
 #include "gtamp/service/protocol.hpp"
 
 namespace gtamp::service {
@@ -28,15 +29,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// What a job came to: `ok` with the result payload, or the error of its last attempt.
-struct JobOutcome {
-  bool ok = false;
-  std::string payload, error;
-};
-using JobCallback = std::function<void(JobOutcome)>;
-
-/// Sends jobs to idle workers of the right kind, re-sends the jobs of a worker that went
-/// silent, retries failed jobs up to kMaxAttempts, and counts each result once.
+/// The DDS side of job dispatch: worker status and results in, jobs and cancels out, one
+/// writer per worker; the scheduling itself is the JobScheduler's.
 class Dispatcher {
  public:
   explicit Dispatcher(Participant& p)
@@ -47,44 +41,18 @@ class Dispatcher {
         thread_([this] { loop(); }) {}
 
   ~Dispatcher() {
-    {
-      std::lock_guard lock(mutex_);
-      stopping_ = true;
-    }
-    changed_.notify_all();
+    scheduler_.stop();
     thread_.join();
   }
 
   /// Queues a job; `done` is called once, on another thread.
   std::string add(const std::string& kind, const std::string& problem, std::string payload, JobCallback done) {
-    const std::string id = kind + "-" + random_id(12);
-    std::lock_guard lock(mutex_);
-    Job& j = jobs_[id];
-    j.kind = kind;
-    j.problem = problem;
-    j.payload = std::move(payload);
-    j.done = std::move(done);
-    queue_.push_back(id);
-    changed_.notify_all();
-    return id;
+    return scheduler_.add(kind, problem, std::move(payload), std::move(done));
   }
 
   /// Drops the jobs of a problem (or one job); their callbacks get "cancelled".
   void cancel(const std::string& problem, const std::string& job = "") {
-    std::vector<JobCallback> calls;
-    {
-      std::lock_guard lock(mutex_);
-      for (auto it = jobs_.begin(); it != jobs_.end();) {
-        if ((job.empty() && it->second.problem == problem) || it->first == job) {
-          if (!it->second.worker.empty()) workers_[it->second.worker].jobs.erase(it->first);
-          calls.push_back(std::move(it->second.done));
-          std::erase(queue_, it->first);
-          it = jobs_.erase(it);
-        } else {
-          ++it;
-        }
-      }
-    }
+    auto calls = scheduler_.cancel(problem, job);
     Envelope e;
     e.problem_id(job.empty() ? problem : "");
     e.job_id(job);
@@ -94,194 +62,85 @@ class Dispatcher {
   }
 
   int live_workers(const std::string& kind) {
-    std::lock_guard lock(mutex_);
-    int n = 0;
-    for (const auto& [id, w] : workers_)
-      if (w.kind == kind && w.writer) ++n;
-    return n;
+    std::set<std::string> with_writer;
+    {
+      std::lock_guard lock(writers_mutex_);
+      for (const auto& [id, w] : writers_) with_writer.insert(id);
+    }
+    return scheduler_.count(kind, with_writer);
   }
 
  private:
-  struct Job {
-    std::string kind, problem, payload, worker;
-    int attempts = 0;
-    std::string last_error;
-    JobCallback done;
-  };
-  struct WorkerInfo {
-    std::string kind, incarnation;  ///< incarnation: host and pid of the process behind the id
-    Clock::time_point last_seen;
-    int capacity = 1;
-    std::set<std::string> jobs;
-    std::shared_ptr<Writer<Envelope>> writer;  ///< made on the dispatcher's thread
-  };
-
   void on_status(WorkerStatus&& s) {
-    std::lock_guard lock(mutex_);
-    WorkerInfo& w = workers_[s.worker_id()];
-    const std::string incarnation = s.host() + ":" + std::to_string(s.pid());
-    if (w.kind.empty()) {
-      spdlog::info("master: worker {} ({}) on {} pid {} joined", s.worker_id(), s.kind(), s.host(), s.pid());
-    } else if (w.incarnation != incarnation) {
-      // Restarted under the same id before it counted as gone: the old process's jobs died with it.
-      spdlog::warn("master: worker {} restarted (now {}); re-sending its {} jobs", s.worker_id(), incarnation, w.jobs.size());
-      requeue(w, "worker " + s.worker_id() + " restarted");
-    }
-    w.incarnation = incarnation;
-    w.kind = s.kind();
-    w.capacity = std::max(1, static_cast<int>(s.capacity()));
-    w.last_seen = Clock::now();
-    changed_.notify_all();
+    scheduler_.on_status(s.worker_id(), s.kind(), s.host(), s.pid(), static_cast<int>(s.capacity()));
   }
 
   void on_result(Envelope&& e) {
-    JobCallback call;
-    JobOutcome outcome;
-    {
-      std::lock_guard lock(mutex_);
-      auto it = jobs_.find(e.job_id());
-      if (it == jobs_.end()) return;                   // a duplicate, or a cancelled job
-      // An earlier attempt's late result, or a second copy of one already counted.
-      if (it->second.worker != e.sender() || e.attempt() != it->second.attempts) return;
-      Job& j = it->second;
-      workers_[j.worker].jobs.erase(e.job_id());
-      if (e.status() != "ok") {
-        j.last_error = e.message();
-        j.worker.clear();
-        if (j.attempts < kMaxAttempts) {
-          spdlog::warn("master: job {} failed on {} (attempt {}): {}; retrying", e.job_id(), e.sender(), j.attempts,
-                       e.message());
-          queue_.push_front(e.job_id());
-          changed_.notify_all();
-          return;
-        }
-        outcome = {false, "", "failed " + std::to_string(j.attempts) + " times, last on " + e.sender() + ": " + e.message()};
-      } else {
-        outcome = {true, payload(e), ""};
-      }
-      call = std::move(j.done);
-      jobs_.erase(it);
-      changed_.notify_all();
-    }
-    call(std::move(outcome));
+    const bool ok = e.status() == "ok";
+    auto done = scheduler_.on_result(e.job_id(), e.sender(), e.attempt(), ok, e.message(), ok ? payload(e) : "");
+    if (done) done->first(std::move(done->second));
   }
 
-  /// Puts job `id` back at the front of the queue, held by no worker (mutex_ held).
-  void requeue_job(const std::string& id, const std::string& why) {
-    auto j = jobs_.find(id);
-    if (j == jobs_.end()) return;
-    j->second.worker.clear();
-    j->second.last_error = why;
-    queue_.push_front(id);
-    changed_.notify_all();
-  }
-
-  /// Puts the jobs held by `w` back at the front of the queue (mutex_ held).
-  void requeue(WorkerInfo& w, const std::string& why) {
-    for (const auto& id : w.jobs) requeue_job(id, why);
-    w.jobs.clear();
-  }
-
-  /// DDS calls (writes, and making or deleting writers) are made without mutex_ held:
-  /// listeners take mutex_ on DDS threads (the writing thread, for intra-process delivery).
+  /// DDS calls (writes, and making or deleting writers) are made without a lock held:
+  /// listeners take the scheduler's lock on DDS threads (the writing thread, for intra-process
+  /// delivery).
   void loop() {
-    for (;;) {
-      std::vector<std::string> need_writer;
+    while (scheduler_.wait(std::chrono::milliseconds(50))) {
       std::map<std::string, std::shared_ptr<Writer<Envelope>>> writers;
-      // Writers of gone workers are deleted after mutex_ is released: deleting one waits for
-      // the DDS receive thread, which may be waiting for mutex_ in on_status (a deadlock).
+      // Writers of gone workers are deleted after the locks are released: deleting one waits
+      // for the DDS receive thread, which may be waiting for the scheduler's lock in on_status
+      // (a deadlock).
       std::vector<std::shared_ptr<Writer<Envelope>>> retired;
+      std::vector<std::string> need_writer;
+      const auto gone = scheduler_.expire();  // only this thread removes workers
+      const auto live = scheduler_.workers();
       {
-        std::unique_lock lock(mutex_);
-        changed_.wait_for(lock, std::chrono::milliseconds(50));
-        if (stopping_) return;
-        // Workers that went silent: their jobs go back to the front of the queue.
-        for (auto it = workers_.begin(); it != workers_.end();) {
-          if (since(it->second.last_seen) <= kWorkerTimeoutS) {
-            if (!it->second.writer) need_writer.push_back(it->first);
-            else writers[it->first] = it->second.writer;
-            ++it;
-            continue;
+        std::lock_guard lock(writers_mutex_);
+        for (const auto& id : gone)
+          if (auto it = writers_.find(id); it != writers_.end()) {
+            retired.push_back(std::move(it->second));
+            writers_.erase(it);
           }
-          spdlog::warn("master: worker {} gone (no status for {:.1f} s); re-sending its {} jobs", it->first,
-                       since(it->second.last_seen), it->second.jobs.size());
-          requeue(it->second, "worker " + it->first + " went away");
-          retired.push_back(std::move(it->second.writer));
-          it = workers_.erase(it);
+        for (const auto& id : live) {
+          if (auto it = writers_.find(id); it != writers_.end())
+            writers[id] = it->second;
+          else
+            need_writer.push_back(id);
         }
       }
       for (const auto& id : need_writer) {
         auto w = std::make_shared<Writer<Envelope>>(participant_, topic::jobs(id), kStream);
-        std::lock_guard lock(mutex_);
-        if (auto it = workers_.find(id); it != workers_.end()) it->second.writer = w;
+        if (!scheduler_.has_worker(id)) continue;
+        std::lock_guard lock(writers_mutex_);
+        writers_[id] = std::move(w);
       }
       std::set<std::string> matched;
       for (const auto& [id, w] : writers)
         if (w->matched() > 0) matched.insert(id);
 
-      std::vector<std::pair<JobCallback, JobOutcome>> calls;
-      std::vector<std::pair<std::shared_ptr<Writer<Envelope>>, Envelope>> sends;
-      {
-        std::lock_guard lock(mutex_);
-        // Idle, matched workers take queued jobs.
-        for (auto q = queue_.begin(); q != queue_.end();) {
-          auto j = jobs_.find(*q);
-          if (j == jobs_.end()) {
-            q = queue_.erase(q);
-            continue;
-          }
-          Job& job = j->second;
-          if (job.attempts >= kMaxAttempts) {
-            calls.push_back({std::move(job.done), {false, "", "gave up after " + std::to_string(job.attempts) +
-                                                                 " attempts: " + job.last_error}});
-            jobs_.erase(j);
-            q = queue_.erase(q);
-            continue;
-          }
-          WorkerInfo* best = nullptr;
-          std::string best_id;
-          for (auto& [id, w] : workers_)
-            if (serves(w.kind, job.kind) && w.writer && matched.count(id) &&
-                static_cast<int>(w.jobs.size()) < w.capacity && (!best || w.jobs.size() < best->jobs.size()))
-              best = &w, best_id = id;
-          if (!best) {
-            ++q;
-            continue;
-          }
-          ++job.attempts;
-          job.worker = best_id;
-          best->jobs.insert(*q);
-          Envelope e;
-          e.problem_id(job.problem);
-          e.job_id(*q);
-          e.kind(job.kind);
-          e.target(best_id);
-          e.attempt(job.attempts);
-          set_payload(e, job.payload);
-          sends.emplace_back(best->writer, std::move(e));
-          q = queue_.erase(q);
-        }
-      }
-      for (auto& [w, e] : sends) {
-        if (w->write(e)) continue;
-        spdlog::warn("master: sending job {} to {} failed; it goes back in the queue", e.job_id(), e.target());
-        std::lock_guard lock(mutex_);
-        auto j = jobs_.find(e.job_id());
-        if (j == jobs_.end() || j->second.worker != e.target()) continue;  // re-sent or done meanwhile
-        if (auto wi = workers_.find(e.target()); wi != workers_.end()) wi->second.jobs.erase(e.job_id());
-        requeue_job(e.job_id(), "sending it to " + e.target() + " failed");
+      Completions calls;
+      // Idle, matched workers take queued jobs.
+      const auto sends = scheduler_.assign(matched, calls);
+      for (const auto& s : sends) {
+        Envelope e;
+        e.problem_id(s.problem);
+        e.job_id(s.job);
+        e.kind(s.kind);
+        e.target(s.worker);
+        e.attempt(s.attempt);
+        set_payload(e, s.payload);
+        if (writers.at(s.worker)->write(e)) continue;
+        spdlog::warn("master: sending job {} to {} failed; it goes back in the queue", s.job, s.worker);
+        scheduler_.send_failed(s.job, s.worker);
       }
       for (auto& [call, outcome] : calls) call(std::move(outcome));
     }
   }
 
   Participant& participant_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::map<std::string, Job> jobs_;
-  std::deque<std::string> queue_;
-  std::map<std::string, WorkerInfo> workers_;
-  bool stopping_ = false;
+  JobScheduler scheduler_;
+  std::mutex writers_mutex_;
+  std::map<std::string, std::shared_ptr<Writer<Envelope>>> writers_;  ///< per worker, made on the dispatcher's thread
   Writer<Envelope> cancel_;
   Reader<Envelope> results_;
   Reader<WorkerStatus> status_;
