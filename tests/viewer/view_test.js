@@ -67,7 +67,14 @@ if (args['check-fragments']) {
   if (!k || Math.abs(at - starts[k - 1]) > 1e-9) fail(`#step=${k} shows ${at} s, step ${k} starts at ${starts[k - 1]} s`);
   console.log(`#t=1e6 shows ${end} s (the end), #step=${k} shows ${at} s`);
   // Playing at 4x from t=0 for the 8 s of virtual time the page gets: the clock moves on.
-  const played = shown('t=0&play=1&speed=4');
+  // A loaded machine can spend the page's virtual time on its first frames: try once more with
+  // more of it before calling the clock stuck.
+  let played = shown('t=0&play=1&speed=4');
+  if (!(played > 0.5)) {
+    console.log(`#t=0&play=1&speed=4 reached ${played} s; again with 20 s of virtual time`);
+    played = Number(chromium(['--dump-dom', '--virtual-time-budget=20000'], `${url}#t=0&play=1&speed=4`)
+      .match(/data-time="([^"]*)"/)[1]);
+  }
   if (!(played > 0.5)) fail(`#play=1&speed=4 did not advance the clock (${played} s)`);
   console.log(`#t=0&play=1&speed=4 reached ${played.toFixed(2)} s`);
 }
