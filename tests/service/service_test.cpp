@@ -259,6 +259,28 @@ class FakePredicateWorker {
   std::thread beat_;
 };
 
+// The master serves a bounded number of problems at a time (each on one of its threads; every
+// submission started a thread of its own): the next one waits, queued, and is served once a
+// slot frees.
+TEST(ServiceFailures, AProblemBeyondTheMastersCapWaitsQueuedUntilASlotFrees) {
+  EmbeddedCluster cluster(test_config(), 1, 1, 1, /*max_running=*/1);
+  Client client(cluster.participant());
+  ASSERT_TRUE(client.wait_for_master(10));
+  const std::string slow = client.submit(submission("box_moving.json", 120, false));  // anytime: runs on
+  const std::string next = client.submit(submission("tiny.json", 60, true));
+  std::string state;
+  for (int i = 0; i < 50 && state != "queued"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto st = client.status(next, 5);
+    if (st && st->problems_size() == 1) state = st->problems(0).state();
+  }
+  EXPECT_EQ(state, "queued");
+  ASSERT_TRUE(client.cancel(slow, 10));
+  const auto r = client.wait(next, 90);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->kind(), "plan") << r->message();
+}
+
 TEST(ServiceFailures, AJobThatKeepsFailingIsRetriedThreeTimesThenFailsTheProblemWithTheMessage) {
   EmbeddedCluster cluster(test_config(), 0, 1, 1);  // no real predicate worker
   FakePredicateWorker fake(cluster.participant(), "failed", 2);  // each failure arrives twice

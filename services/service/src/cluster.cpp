@@ -10,9 +10,9 @@ EmbeddedCluster::EmbeddedCluster(const DdsConfig& config, int workers)
     : EmbeddedCluster(config, workers, workers, workers) {}
 
 EmbeddedCluster::EmbeddedCluster(const DdsConfig& config, int predicate_workers, int solver_workers,
-                                 int grounding_workers)
+                                 int grounding_workers, int max_running)
     : participant_(std::make_unique<Participant>(config, "embedded")) {
-  master_ = std::make_unique<Master>(*participant_);
+  master_ = std::make_unique<Master>(*participant_, max_running);
   const std::string tag = random_id(4);
   const std::pair<const char*, int> kinds[] = {
       {kPredicates, predicate_workers}, {kSolver, solver_workers}, {kGrounder, grounding_workers}};

@@ -34,12 +34,16 @@ int run_daemon(const std::string& role, int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   }
-  int instances = 1;
+  int instances = 1, max_running = kMaxRunningProblems;
   std::string id, level = "info";
   app.add_option("--domain", config.domain, "DDS domain id (default: $GTAMP_DOMAIN or 0)")->check(CLI::Range(0, 232));
   app.add_option("--profile", config.profile, "DDS participant profile: loopback or lan (default: $GTAMP_DDS_PROFILE or loopback)")
       ->check(CLI::IsMember({"loopback", "lan"}));
   app.add_option("--cluster", config.cluster, "cluster name, a topic prefix (default: $GTAMP_CLUSTER or default)");
+  if (role == "master")
+    app.add_option("--max-running", max_running, "problems served at the same time; later ones wait in the order they came")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 1024));
   if (role != "master") {
     app.add_option("--instances", instances, "workers in this process (each takes one job at a time)")->check(CLI::PositiveNumber);
     app.add_option("--id", id, "worker id prefix (default: <kind>-<host>-<pid>)");
@@ -54,7 +58,7 @@ int run_daemon(const std::string& role, int argc, char** argv) {
     std::unique_ptr<Master> master;
     std::vector<std::unique_ptr<Worker>> workers;
     if (role == "master") {
-      master = std::make_unique<Master>(participant);
+      master = std::make_unique<Master>(participant, max_running);
     } else {
       if (id.empty()) {
         char host[128] = {};

@@ -302,13 +302,67 @@ void fill_report(proto::SearchReport& r, const SearchResult& s, double elapsed, 
 
 }  // namespace
 
+namespace {
+
+/// A fixed number of threads that serve problems in the order they came; the others wait
+/// ("queued"). stop() drops what still waits and joins the threads.
+class RunPool {
+ public:
+  explicit RunPool(int threads) {
+    for (int i = 0; i < std::max(1, threads); ++i) threads_.emplace_back([this] { loop(); });
+  }
+  ~RunPool() { stop(); }
+  void post(std::function<void()> task) {
+    {
+      std::lock_guard lock(mutex_);
+      if (stopping_) return;
+      queue_.push_back(std::move(task));
+    }
+    wake_.notify_one();
+  }
+  void stop() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+      queue_.clear();
+    }
+    wake_.notify_all();
+    for (auto& t : threads_)
+      if (t.joinable()) t.join();
+  }
+
+ private:
+  void loop() {
+    for (;;) {
+      std::function<void()> task;
+      {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+        if (stopping_) return;
+        task = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      task();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> queue_;
+  std::vector<std::thread> threads_;
+  bool stopping_ = false;
+};
+
+}  // namespace
+
 class Master::Impl {
  public:
-  explicit Impl(Participant& p)
+  Impl(Participant& p, int max_running)
       : participant_(p),
         dispatcher_(p),
         replies_(p, topic::kReplies, kStream),
         problems_(p, topic::kProblems, kState),
+        pool_(max_running),
         submit_(p, topic::kSubmit, kStream, [this](Envelope&& e) { on_submit(std::move(e)); }),
         control_(p, topic::kControl, kStream, [this](Envelope&& e) { on_control(std::move(e)); }) {}
 
@@ -320,8 +374,7 @@ class Master::Impl {
       runs = runs_;
     }
     for (auto& [id, run] : runs) run->cancel.cancel();
-    for (auto& [id, run] : runs)
-      if (run->thread.joinable()) run->thread.join();
+    pool_.stop();
   }
 
  private:
@@ -333,7 +386,6 @@ class Master::Impl {
     int best_steps = 0;
     double finished_after = -1;
     std::optional<Envelope> final_reply;
-    std::thread thread;
   };
 
   void reply(const std::string& problem, const std::string& client, const std::string& kind,
@@ -354,7 +406,6 @@ class Master::Impl {
   }
 
   void on_submit(Envelope&& e) {
-    std::vector<std::shared_ptr<Run>> dropped;  // joined after mutex_ is released
     bool again = false;
     std::optional<Envelope> final_reply;
     {
@@ -382,18 +433,13 @@ class Master::Impl {
         if (r->finished_after >= 0) finished.push_back(id);
       if (finished.size() > 100) {
         std::sort(finished.begin(), finished.end(), [&](const auto& a, const auto& b) { return runs_[a]->start < runs_[b]->start; });
-        for (std::size_t i = 0; i + 100 < finished.size(); ++i) {
-          dropped.push_back(runs_[finished[i]]);
-          runs_.erase(finished[i]);
-        }
+        for (std::size_t i = 0; i + 100 < finished.size(); ++i) runs_.erase(finished[i]);
       }
       if (e.kind() == "submit_nav")
-        run->thread = std::thread([this, run, bytes = payload(e)] { serve_navigation(*run, bytes); });
+        pool_.post([this, run, bytes = payload(e)] { serve_navigation(*run, bytes); });
       else
-        run->thread = std::thread([this, run, bytes = payload(e)] { serve(*run, bytes); });
+        pool_.post([this, run, bytes = payload(e)] { serve(*run, bytes); });
     }
-    for (auto& r : dropped)
-      if (r->thread.joinable()) r->thread.join();
   }
 
   void on_control(Envelope&& e) {
@@ -621,11 +667,14 @@ class Master::Impl {
   std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Run>> runs_;
   bool stopping_ = false;
+  RunPool pool_;
   Reader<Envelope> submit_, control_;
 };
 
-Master::Master(Participant& participant) : impl_(std::make_unique<Impl>(participant)) {
-  spdlog::info("master up on domain {} cluster {}", participant.config().domain, participant.config().cluster);
+Master::Master(Participant& participant, int max_running)
+    : impl_(std::make_unique<Impl>(participant, max_running)) {
+  spdlog::info("master up on domain {} cluster {}, serving {} problems at a time", participant.config().domain,
+               participant.config().cluster, max_running);
 }
 
 Master::~Master() = default;

@@ -15,8 +15,10 @@ class EmbeddedCluster {
   /// `config.cluster` should be unique (e.g. "embedded-<random>") so that other clusters on
   /// the domain stay apart. `workers` per kind, at least 1.
   EmbeddedCluster(const DdsConfig& config, int workers);
-  /// With a given number of workers of each kind (0 leaves that kind to other processes).
-  EmbeddedCluster(const DdsConfig& config, int predicate_workers, int solver_workers, int grounding_workers);
+  /// With a given number of workers of each kind (0 leaves that kind to other processes), and
+  /// a master that serves at most `max_running` problems at a time.
+  EmbeddedCluster(const DdsConfig& config, int predicate_workers, int solver_workers, int grounding_workers,
+                  int max_running = kMaxRunningProblems);
   ~EmbeddedCluster();
   Participant& participant() { return *participant_; }
 

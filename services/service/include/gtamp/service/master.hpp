@@ -10,10 +10,13 @@
 
 namespace gtamp::service {
 
+/// Problems served at the same time by default; later ones wait in the order they came.
+inline constexpr int kMaxRunningProblems = 8;
+
 class Master {
  public:
-  explicit Master(Participant& participant);
-  ~Master();  ///< cancels every running problem and waits for their threads
+  explicit Master(Participant& participant, int max_running = kMaxRunningProblems);
+  ~Master();  ///< cancels every running problem, drops the waiting ones, waits for their threads
   Master(const Master&) = delete;
   Master& operator=(const Master&) = delete;
 
