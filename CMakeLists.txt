@@ -32,3 +32,5 @@ add_subdirectory(common)
 add_subdirectory(services)
 add_subdirectory(tools)
 add_subdirectory(tests)
+
+include(cmake/install.cmake)

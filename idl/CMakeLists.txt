@@ -5,7 +5,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/navigation.proto)
 endif()
 protobuf_generate_cpp(GTAMP_PROTO_SRCS GTAMP_PROTO_HDRS ${GTAMP_PROTO_FILES})
 add_library(gtamp_proto STATIC ${GTAMP_PROTO_SRCS} ${GTAMP_PROTO_HDRS})
-target_include_directories(gtamp_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(gtamp_proto SYSTEM PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 target_link_libraries(gtamp_proto PUBLIC protobuf::libprotobuf)
 set_target_properties(gtamp_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -24,6 +24,6 @@ add_custom_command(
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gtamp_dds.idl
   COMMENT "fastddsgen gtamp_dds.idl")
 add_library(gtamp_dds_types STATIC ${GTAMP_DDS_GEN_FILES})
-target_include_directories(gtamp_dds_types SYSTEM PUBLIC ${GTAMP_DDS_GEN_DIR})
+target_include_directories(gtamp_dds_types SYSTEM PUBLIC $<BUILD_INTERFACE:${GTAMP_DDS_GEN_DIR}>)
 target_link_libraries(gtamp_dds_types PUBLIC fastrtps fastcdr)
 set_target_properties(gtamp_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)

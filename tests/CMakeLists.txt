@@ -10,7 +10,7 @@ function(gtamp_add_test name)
   gtest_discover_tests(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir core kinematics collision motion problem validator execution predicates solver grounding master baselines navigation service tools viewer)
+foreach(dir core kinematics collision motion problem validator execution predicates solver grounding master baselines navigation service tools viewer install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -5,5 +5,5 @@ add_library(gtamp_core STATIC
   src/rng.cpp
   src/shape.cpp
 )
-target_include_directories(gtamp_core PUBLIC include)
-target_link_libraries(gtamp_core PUBLIC Eigen3::Eigen PRIVATE gtamp_warnings)
+target_include_directories(gtamp_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(gtamp_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:gtamp_warnings>)

@@ -7,7 +7,7 @@ add_library(gtamp_navigation STATIC
   # the planner, one file per part
   src/setup.cpp src/abstraction.cpp src/simulator.cpp src/task_search.cpp src/motion.cpp src/conflicts.cpp
   src/planner.cpp)
-target_include_directories(gtamp_navigation PUBLIC include PRIVATE src)
+target_include_directories(gtamp_navigation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE src)
 target_include_directories(gtamp_navigation SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(gtamp_navigation PUBLIC gtamp_core gtamp_proto
-  PRIVATE ${OMPL_LIBRARIES} yaml-cpp spdlog::spdlog gtamp_warnings)
+  PRIVATE ${OMPL_LIBRARIES} yaml-cpp spdlog::spdlog $<BUILD_INTERFACE:gtamp_warnings>)
