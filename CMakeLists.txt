@@ -12,6 +12,18 @@ endif()
 # Warnings for the project's own targets only (third-party headers are SYSTEM includes).
 add_library(gtamp_warnings INTERFACE)
 target_compile_options(gtamp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+option(GTAMP_WERROR "Treat warnings of the project's own targets as errors" OFF)
+if(GTAMP_WERROR)
+  target_compile_options(gtamp_warnings INTERFACE -Werror)
+endif()
+
+# Sanitizers for every target of the project, e.g. -DGTAMP_SANITIZE=address,undefined
+# (tools/run-sanitized-tests.sh) or thread. Third-party libraries stay uninstrumented.
+set(GTAMP_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for all targets (empty: none)")
+if(GTAMP_SANITIZE)
+  add_compile_options(-fsanitize=${GTAMP_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${GTAMP_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)

@@ -7,7 +7,8 @@ function(gtamp_add_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 60)
+  # Each test carries its executable's name as a label (ctest -L test_core).
+  gtest_discover_tests(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS ${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 foreach(dir core kinematics collision motion problem validator execution predicates solver grounding master baselines navigation service tools viewer)
