@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the unit tests and the in-process service tests with AddressSanitizer and
 # UndefinedBehaviorSanitizer into ./build-asan and runs them with CTest. The multi-process
-# cluster tests, the command-line and viewer tests are left to tools/run-tests.sh.
+# cluster tests, the command-line and viewer tests, and the master's long planning scenarios
+# (plan_test, about ten times slower under ASan) are left to tools/run-tests.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -9,7 +10,7 @@ root=$PWD
 # Test executables (tests/*/CMakeLists.txt); each one's tests carry its name as a CTest label.
 tests=(test_core test_kinematics test_fk_reference test_collision test_motion test_trajectory_timing
        problem_test validator_test execution_test timeline_test solver_test predicates_test
-       roof_bolting_test plan_test baselines_test test_navigation generator_test service_test scheduler_test)
+       roof_bolting_test baselines_test test_navigation generator_test service_test scheduler_test)
 
 launcher=()
 if command -v ccache > /dev/null; then
