@@ -131,13 +131,12 @@ TEST(ExportCli, PlanThenExportEndToEnd) {
 }
 
 // Plans roof bolting scenario 2 (the ABB arm hands the bolt to the bolter) and exports the
-// arm's RAPID module; skipped when the planner finds no plan within its budget.
+// arm's RAPID module.
 TEST(ExportCli, PlanThenExportRapidEndToEnd) {
   const auto dir = temp_dir("rapid_e2e");
   const std::string problem = kExamples + "roof_bolting_2.json";
   const std::string plan = (dir / "plan.json").string();
   const Result p = run("plan " + problem + " --in-process -q --first --budget 120 -o " + plan);
-  if (p.code == 1) GTEST_SKIP() << "no plan within the budget: " << p.output;
   ASSERT_EQ(p.code, 0) << p.output;
   const Result r = run("export " + problem + " " + plan + " --format rapid -o " + (dir / "rapid").string());
   ASSERT_EQ(r.code, 0) << r.output;

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "gtamp/core/error.hpp"
+#include "gtamp/execution/text.hpp"
 #include "gtamp/navigation/problem.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/problem/scene.hpp"
@@ -45,28 +46,7 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
-// JSON string literal.
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
+using gtamp::execution::text::json_string;
 
 std::string proto_json(const google::protobuf::Message& m) {
   std::string s;
@@ -141,16 +121,16 @@ std::string manipulation_data(const std::string& path, const std::string& plan_p
         std::fprintf(stderr, "warning: robot %s: mesh %s not found; it is left out\n", r.name().c_str(), name.c_str());
         continue;
       }
-      meshes += (meshes.empty() ? "" : ",") + quote(name) + ":" + quote(base64(read_file(file)));
+      meshes += (meshes.empty() ? "" : ",") + json_string(name) + ":" + json_string(base64(read_file(file)));
     }
   }
   for (const auto& r : scene.robots()) {
-    coordinates += (coordinates.empty() ? "" : ",") + quote(r.name) + ":[";
+    coordinates += (coordinates.empty() ? "" : ",") + json_string(r.name) + ":[";
     for (std::size_t j = 0; j < r.model->joints().size(); ++j)
-      coordinates += (j ? "," : "") + quote(r.model->joints()[j].name);
+      coordinates += (j ? "," : "") + json_string(r.model->joints()[j].name);
     coordinates += "]";
   }
-  std::string out = "{\"kind\":\"manipulation\",\"title\":" + quote(problem.name()) + ",\"problem\":" + proto_json(problem) +
+  std::string out = "{\"kind\":\"manipulation\",\"title\":" + json_string(problem.name()) + ",\"problem\":" + proto_json(problem) +
                     ",\"meshes\":{" + meshes + "},\"coordinates\":{" + coordinates + "}";
   if (!plan_path.empty()) {
     gtamp::proto::Plan plan;
@@ -166,7 +146,7 @@ std::string manipulation_data(const std::string& path, const std::string& plan_p
 
 std::string navigation_data(const std::string& path, const std::string& plan_path, std::uint64_t seed) {
   const auto problem = gtamp::nav::load_navigation_problem(path, seed);
-  std::string out = "{\"kind\":\"navigation\",\"title\":" + quote(problem.name()) + ",\"problem\":" + proto_json(problem);
+  std::string out = "{\"kind\":\"navigation\",\"title\":" + json_string(problem.name()) + ",\"problem\":" + proto_json(problem);
   if (!plan_path.empty()) {
     gtamp::proto::NavigationPlan plan;
     const auto status = google::protobuf::util::JsonStringToMessage(read_file(plan_path), &plan);

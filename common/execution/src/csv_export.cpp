@@ -2,7 +2,7 @@
 
 #include "gtamp/core/error.hpp"
 #include "gtamp/execution/export.hpp"
-#include "text.hpp"
+#include "gtamp/execution/text.hpp"
 
 namespace gtamp::execution {
 

@@ -1,5 +1,5 @@
 #include "gtamp/execution/export.hpp"
-#include "text.hpp"
+#include "gtamp/execution/text.hpp"
 
 namespace gtamp::execution {
 namespace {

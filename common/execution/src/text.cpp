@@ -1,4 +1,4 @@
-#include "text.hpp"
+#include "gtamp/execution/text.hpp"
 
 #include <charconv>
 #include <cmath>
