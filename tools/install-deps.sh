@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config ninja-build git
   libeigen3-dev libfcl-dev libccd-dev libompl-dev
   libboost-filesystem-dev libboost-serialization-dev libboost-system-dev libboost-program-options-dev
-  liburdfdom-dev liborocos-kdl-dev
+  liburdfdom-dev libassimp-dev libqhull-dev libtinyxml2-dev
   coinor-libcbc-dev coinor-libclp-dev coinor-libosi-dev coinor-libcoinutils-dev
   libprotobuf-dev protobuf-compiler
   libspdlog-dev libfmt-dev libcli11-dev libyaml-cpp-dev

@@ -463,15 +463,25 @@ TEST(RobotModelErrors, MeshGeometryNamesTheLink) {
   EXPECT_NE(what.find("mesh.urdf"), std::string::npos) << what;
 }
 
-TEST(RobotModelErrors, MovableJointOffTheToolChainNamesTheJoint) {
+TEST(RobotModel, MovableJointOffTheToolChainIsFrozen) {
+  // finger_joint branches off the chain base -> tool: it stays at 0 (clamped into its
+  // limits) and the finger moves rigidly with l1.
   const std::string xml = "<robot name='m'><link name='base'/><link name='l1'/><link name='tool'/><link name='finger'/>" +
                           revolute("j1", "base", "l1", "0 0 0") + fixed("tf", "l1", "tool", "1 0 0") +
-                          revolute("finger_joint", "l1", "finger", "0 0.1 0") + "</robot>";
-  const std::string what = input_error_of(xml, "branch.urdf", "tool");
-  EXPECT_NE(what.find("finger_joint"), std::string::npos) << what;
-  // The same tree with the finger as tool is fine: j1 and finger_joint are then on the chain
-  // and only the fixed joint 'tf' branches off.
-  EXPECT_NO_THROW(RobotModel::from_xml(xml, "branch.urdf", "finger"));
+                          revolute("finger_joint", "l1", "finger", "0 0.1 0", "0 0 1", 0.2, 0.5) + "</robot>";
+  const auto m = RobotModel::from_xml(xml, "branch.urdf", "tool");
+  ASSERT_EQ(m->dof(), 1);
+  EXPECT_EQ(m->joints()[0].name, "j1");
+  std::vector<Pose3> poses;
+  m->link_poses(test::vec({0.7}), poses);
+  const int finger = static_cast<int>(std::find(m->link_names().begin(), m->link_names().end(), "finger") - m->link_names().begin());
+  const int l1 = static_cast<int>(std::find(m->link_names().begin(), m->link_names().end(), "l1") - m->link_names().begin());
+  // Frozen at 0.2 (its lower limit), relative to l1 whatever j1 does.
+  expect_pose_near(poses[l1].inverse() * poses[finger], make_pose({0, 0.1, 0}, {0, 0, 0.2}), 1e-12, "finger in l1");
+  EXPECT_TRUE(adjacent(*m, "l1", "finger"));  // rigidly joined
+  // The same tree with the finger as tool: j1 and finger_joint are the chain.
+  const auto f = RobotModel::from_xml(xml, "branch.urdf", "finger");
+  EXPECT_EQ(f->dof(), 2);
 }
 
 TEST(RobotModelErrors, MissingToolLinkIsNamed) {

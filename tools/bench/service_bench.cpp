@@ -73,7 +73,7 @@ double run_service(svc::Client& client, const gtamp::Scene& scene, const gtamp::
                    const std::string& dir, double timeout) {
   gtamp::proto::SubmitRequest request;
   *request.mutable_problem() = problem;
-  svc::inline_urdfs(*request.mutable_problem(), dir);
+  gtamp::inline_files(*request.mutable_problem(), dir);
   request.set_budget_s(timeout);
   request.set_first(true);
   const auto t0 = Clock::now();
@@ -113,7 +113,7 @@ double run_throughput(svc::DdsConfig config, int workers, const gtamp::proto::Pr
     gtamp::proto::SubmitRequest request;
     *request.mutable_problem() = problem;
     request.mutable_problem()->mutable_settings()->set_seed(1000 + s);
-    svc::inline_urdfs(*request.mutable_problem(), dir);
+    gtamp::inline_files(*request.mutable_problem(), dir);
     request.set_budget_s(timeout);
     request.set_first(true);
     runs.emplace_back(client.submit(request), gtamp::Scene::from_proto(request.problem(), file, dir));

@@ -1,7 +1,9 @@
 #include "gtamp/collision/collision_world.hpp"
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
@@ -9,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -21,11 +25,38 @@ using FclObject = fcl::CollisionObjectd;
 using FclGeometry = std::shared_ptr<fcl::CollisionGeometryd>;
 using Manager = fcl::DynamicAABBTreeCollisionManagerd;
 
-FclGeometry make_geometry(const Shape& s) {
+std::shared_ptr<const void> make_convex(const Mesh& mesh) {
+  auto vertices = std::make_shared<const std::vector<fcl::Vector3d>>(mesh.hull_vertices.begin(), mesh.hull_vertices.end());
+  auto faces = std::make_shared<std::vector<int>>();
+  for (const auto& t : mesh.hull_triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(mesh.hull_triangles.size()), faces);
+}
+
+std::shared_ptr<const void> make_bvh(const Mesh& mesh) {
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> points(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(points.size()));
+  model->addSubModel(points, triangles);
+  model->endModel();
+  model->computeLocalAABB();
+  return model;
+}
+
+/// FCL geometry of a shape; a mesh's is built once and shared (FCL only reads it).
+FclGeometry make_geometry(const Shape& s, MeshGeometry meshes = MeshGeometry::kConvexHull) {
   switch (s.kind) {
     case Shape::Kind::kBox: return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
     case Shape::Kind::kCylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
     case Shape::Kind::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
+    case Shape::Kind::kMesh: {
+      const bool hull = meshes == MeshGeometry::kConvexHull;
+      const Mesh& mesh = *s.mesh;
+      auto shared = mesh.derived(hull ? 0 : 1, [&] { return hull ? make_convex(mesh) : make_bvh(mesh); });
+      return std::static_pointer_cast<fcl::CollisionGeometryd>(std::const_pointer_cast<void>(shared));
+    }
   }
   return nullptr;
 }
@@ -46,6 +77,11 @@ Aabb aabb_of(const Shape& s, const Pose3& pose) {
       for (int i = 0; i < 3; ++i)
         half[i] = s.radius * std::sqrt(std::max(0.0, 1.0 - abs_r(i, 2) * abs_r(i, 2))) + 0.5 * s.length * abs_r(i, 2);
       break;
+    case Shape::Kind::kMesh: {
+      const Eigen::Vector3d centre = pose * (0.5 * (s.mesh->min + s.mesh->max));
+      half = abs_r * (0.5 * (s.mesh->max - s.mesh->min)) + Eigen::Vector3d::Constant(1e-9);
+      return {centre - half, centre + half};
+    }
     default: half = Eigen::Vector3d::Constant(s.radius);
   }
   half.array() += 1e-9;
@@ -106,14 +142,16 @@ struct CollisionWorld::Body {
   std::vector<const FclObject*> scratch_a, scratch_b;  ///< robots_collide's shape lists
 };
 
-CollisionWorld::CollisionWorld(double link_padding) : link_padding_(link_padding), fcl_(std::make_unique<Body>()) {}
+CollisionWorld::CollisionWorld(double link_padding, MeshGeometry meshes)
+    : link_padding_(link_padding), meshes_(meshes), fcl_(std::make_unique<Body>()) {}
 CollisionWorld::CollisionWorld(const CollisionWorld& other)
-    : link_padding_(other.link_padding_), objects_(other.objects_), robots_(other.robots_) {
+    : link_padding_(other.link_padding_), meshes_(other.meshes_), objects_(other.objects_), robots_(other.robots_) {
   rebuild_fcl();
 }
 CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
   if (this != &other) {
     link_padding_ = other.link_padding_;
+    meshes_ = other.meshes_;
     objects_ = other.objects_;
     robots_ = other.robots_;
     rebuild_fcl();
@@ -127,7 +165,7 @@ CollisionWorld::~CollisionWorld() = default;
 void CollisionWorld::rebuild_fcl() {
   fcl_ = std::make_unique<Body>();
   for (std::size_t i = 0; i < objects_.size(); ++i) {
-    fcl_->object_geometry.push_back(make_geometry(objects_[i].shape));
+    fcl_->object_geometry.push_back(make_geometry(objects_[i].shape, meshes_));
     auto obj = std::make_unique<FclObject>(fcl_->object_geometry.back(), objects_[i].pose);
     obj->setUserData(tag_of(static_cast<int>(i)));
     obj->computeAABB();
@@ -141,7 +179,7 @@ void CollisionWorld::rebuild_fcl() {
 int CollisionWorld::add_object(const std::string& name, const Shape& shape, const Pose3& pose, bool movable) {
   objects_.push_back({name, shape, pose, movable});
   const int index = static_cast<int>(objects_.size()) - 1;
-  fcl_->object_geometry.push_back(make_geometry(shape));
+  fcl_->object_geometry.push_back(make_geometry(shape, meshes_));
   auto obj = std::make_unique<FclObject>(fcl_->object_geometry.back(), pose);
   obj->setUserData(tag_of(index));
   obj->computeAABB();
@@ -171,6 +209,73 @@ int CollisionWorld::find_robot(const std::string& name) const {
   return -1;
 }
 
+std::shared_ptr<const std::vector<std::pair<int, int>>> self_collision_link_pairs(const RobotModel& model) {
+  static std::mutex mutex;
+  static std::map<std::uint64_t, std::shared_ptr<const std::vector<std::pair<int, int>>>> cache;
+  {
+    std::lock_guard lock(mutex);
+    if (auto it = cache.find(model.content_hash()); it != cache.end()) return it->second;
+  }
+  const auto& shapes = model.shapes();
+  const int links = static_cast<int>(model.link_names().size());
+  std::vector<std::vector<char>> excluded(links, std::vector<char>(links, 0));
+  for (int l = 0; l < links; ++l) excluded[l][l] = 1;
+  auto exclude = [&](int a, int b) { excluded[a][b] = excluded[b][a] = 1; };
+  for (const auto& [a, b] : model.adjacent_links()) exclude(a, b);
+  std::vector<char> has_shape(links, 0);
+  for (const LinkShape& ls : shapes) has_shape[ls.link] = 1;
+  std::vector<std::pair<int, int>> candidates;
+  for (int a = 0; a < links; ++a)
+    for (int b = a + 1; b < links; ++b)
+      if (has_shape[a] && has_shape[b] && !excluded[a][b]) candidates.emplace_back(a, b);
+
+  std::vector<std::pair<int, int>> checked;
+  if (model.srdf_disabled_pairs()) {
+    for (const auto& [a, b] : *model.srdf_disabled_pairs()) exclude(a, b);
+    for (const auto& [a, b] : candidates)
+      if (!excluded[a][b]) checked.emplace_back(a, b);
+  } else {
+    std::vector<std::unique_ptr<FclObject>> objs;
+    for (const LinkShape& ls : shapes) objs.push_back(std::make_unique<FclObject>(make_geometry(ls.shape)));
+    std::vector<Pose3> poses;
+    auto pose_at = [&](const Eigen::VectorXd& q) {
+      model.link_poses(q, poses);
+      for (std::size_t k = 0; k < shapes.size(); ++k) {
+        objs[k]->setTransform(poses[shapes[k].link] * shapes[k].origin);
+        objs[k]->computeAABB();
+      }
+    };
+    auto links_touch = [&](int la, int lb) {
+      for (std::size_t i = 0; i < shapes.size(); ++i)
+        for (std::size_t j = 0; j < shapes.size(); ++j)
+          if (shapes[i].link == la && shapes[j].link == lb && objs[i]->getAABB().overlap(objs[j]->getAABB()) &&
+              narrow_collide(objs[i].get(), objs[j].get()))
+            return true;
+      return false;
+    };
+    constexpr int kSamples = 2000;
+    constexpr int kAlwaysFree = kSamples / 20;  // free in fewer samples than this: "always" colliding
+    std::vector<int> hits(candidates.size(), 0), free(candidates.size(), 0);
+    Eigen::VectorXd lo, hi;
+    model.finite_bounds(lo, hi, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+    Rng rng(0x5e1fULL);
+    Eigen::VectorXd q(model.dof());
+    for (int s = 0; s < kSamples; ++s) {
+      for (int i = 0; i < q.size(); ++i) q[i] = rng.uniform(lo[i], hi[i]);
+      pose_at(q);
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        if (hits[c] > 0 && free[c] >= kAlwaysFree) continue;  // decided: checked
+        (links_touch(candidates[c].first, candidates[c].second) ? hits[c] : free[c])++;
+      }
+    }
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+      if (hits[c] > 0 && free[c] >= kAlwaysFree) checked.push_back(candidates[c]);
+  }
+  auto result = std::make_shared<const std::vector<std::pair<int, int>>>(std::move(checked));
+  std::lock_guard lock(mutex);
+  return cache.emplace(model.content_hash(), result).first->second;
+}
+
 int CollisionWorld::add_robot(const std::string& name, std::shared_ptr<const RobotModel> model, const Pose3& base) {
   Robot r;
   r.name = name;
@@ -186,33 +291,11 @@ int CollisionWorld::add_robot(const std::string& name, std::shared_ptr<const Rob
   };
   const int tool = r.model->tool_link();
   for (const LinkShape& ls : shapes) r.holds_carried.push_back(is_adjacent(ls.link, tool) ? 1 : 0);
-  std::vector<std::pair<int, int>> candidates;
-  for (std::size_t a = 0; a < shapes.size(); ++a)
-    for (std::size_t b = a + 1; b < shapes.size(); ++b)
-      if (!is_adjacent(shapes[a].link, shapes[b].link)) candidates.emplace_back(a, b);
-
-  // Pairs that touch in every sampled configuration are modelling overlaps, not collisions.
-  std::vector<std::unique_ptr<FclObject>> objs;
-  for (const LinkShape& ls : shapes) objs.push_back(std::make_unique<FclObject>(make_geometry(ls.shape)));
-  Eigen::VectorXd lo, hi;
-  r.model->finite_bounds(lo, hi, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
-  Rng rng(0x5e1fULL);
-  std::vector<int> touching(candidates.size(), 0);
-  constexpr int kSamples = 100;
-  std::vector<Pose3> poses;
-  for (int s = 0; s < kSamples; ++s) {
-    Eigen::VectorXd q(r.model->dof());
-    for (int i = 0; i < q.size(); ++i) q[i] = rng.uniform(lo[i], hi[i]);
-    r.model->link_poses(q, poses);
-    for (std::size_t k = 0; k < shapes.size(); ++k) {
-      objs[k]->setTransform(poses[shapes[k].link] * shapes[k].origin);
-      objs[k]->computeAABB();
-    }
-    for (std::size_t c = 0; c < candidates.size(); ++c)
-      touching[c] += narrow_collide(objs[candidates[c].first].get(), objs[candidates[c].second].get());
-  }
-  for (std::size_t c = 0; c < candidates.size(); ++c)
-    if (touching[c] < kSamples) r.self_pairs.push_back(candidates[c]);
+  const auto link_pairs = self_collision_link_pairs(*r.model);
+  for (const auto& [la, lb] : *link_pairs)
+    for (std::size_t a = 0; a < shapes.size(); ++a)
+      for (std::size_t b = 0; b < shapes.size(); ++b)
+        if (shapes[a].link == la && shapes[b].link == lb) r.self_pairs.emplace_back(a, b);
 
   robots_.push_back(std::move(r));
   add_fcl_robot(*robots_.back().model);
@@ -222,8 +305,8 @@ int CollisionWorld::add_robot(const std::string& name, std::shared_ptr<const Rob
 void CollisionWorld::add_fcl_robot(const RobotModel& model) {
   std::vector<std::unique_ptr<FclObject>> padded, exact;
   for (const LinkShape& ls : model.shapes()) {
-    padded.push_back(std::make_unique<FclObject>(make_geometry(ls.shape.inflated(link_padding_))));
-    exact.push_back(std::make_unique<FclObject>(make_geometry(ls.shape)));
+    padded.push_back(std::make_unique<FclObject>(make_geometry(ls.shape.inflated(link_padding_), meshes_)));
+    exact.push_back(std::make_unique<FclObject>(make_geometry(ls.shape, meshes_)));
   }
   fcl_->robot_shapes.push_back(std::move(padded));
   fcl_->self_shapes.push_back(std::move(exact));
@@ -307,7 +390,7 @@ bool CollisionWorld::collides_filtered(int robot, const Eigen::VectorXd& /*q*/, 
 bool CollisionWorld::robot_touches(int robot, const Eigen::VectorXd& q, const Shape& shape, const Pose3& pose,
                                    bool gripper_may_touch) {
   pose_robot(robot, q);
-  FclObject other(make_geometry(shape), pose);
+  FclObject other(make_geometry(shape, meshes_), pose);
   other.computeAABB();
   const Robot& r = robots_[robot];
   auto& objs = fcl_->robot_shapes[robot];
@@ -370,7 +453,7 @@ bool CollisionWorld::robots_collide(int a, const Eigen::VectorXd& qa, const std:
 }
 
 bool CollisionWorld::shape_collides(const Shape& shape, const Pose3& pose, const ObstacleSet& obstacles) {
-  FclObject query_obj(make_geometry(shape), pose);
+  FclObject query_obj(make_geometry(shape, meshes_), pose);
   query_obj.computeAABB();
   Query query{&obstacles, -1, nullptr, 0};
   fcl_->manager.collide(&query_obj, &query, query_callback);
@@ -390,7 +473,7 @@ SweptVolume CollisionWorld::sweep(int robot, const std::vector<Eigen::VectorXd>&
                                   const std::optional<Carried>& carried) {
   // Shapes are padded like the robot's links: the padding covers the motion between the
   // sampled configurations, so what avoids the volume also avoids the continuous motion.
-  SweptVolume volume;
+  SweptVolume volume(meshes_);
   for (const auto& q : path) {
     for (const auto& [shape, pose] : robot_shapes(robot, q)) volume.add(shape.inflated(link_padding_), pose);
     if (carried)
@@ -406,10 +489,11 @@ struct SweptVolume::Index {
   Manager manager;
 };
 
-SweptVolume::SweptVolume() = default;
-SweptVolume::SweptVolume(const SweptVolume& other) : shapes_(other.shapes_) {}
+SweptVolume::SweptVolume(MeshGeometry meshes) : meshes_(meshes) {}
+SweptVolume::SweptVolume(const SweptVolume& other) : meshes_(other.meshes_), shapes_(other.shapes_) {}
 SweptVolume& SweptVolume::operator=(const SweptVolume& other) {
   if (this != &other) {
+    meshes_ = other.meshes_;
     shapes_ = other.shapes_;
     index_.reset();
   }
@@ -434,7 +518,7 @@ void SweptVolume::ensure_index() const {
   index_ = std::make_unique<Index>();
   std::vector<FclObject*> raw;
   for (const auto& [shape, pose] : shapes_) {
-    auto obj = std::make_unique<FclObject>(make_geometry(shape), pose);
+    auto obj = std::make_unique<FclObject>(make_geometry(shape, meshes_), pose);
     obj->computeAABB();
     raw.push_back(obj.get());
     index_->objects.push_back(std::move(obj));
@@ -455,7 +539,7 @@ bool any_callback(FclObject* a, FclObject* b, void* data) {
 bool SweptVolume::overlaps(const Shape& shape, const Pose3& pose) const {
   if (shapes_.empty()) return false;
   ensure_index();
-  FclObject query(make_geometry(shape), pose);
+  FclObject query(make_geometry(shape, meshes_), pose);
   query.computeAABB();
   bool found = false;
   index_->manager.collide(&query, &found, any_callback);
@@ -477,8 +561,9 @@ std::vector<int> SweptVolume::objects_overlapping(const CollisionWorld& world, c
     std::unique_ptr<FclObject> object;
     for (std::size_t k = 0; k < shapes_.size(); ++k) {
       if (!box.overlaps(boxes[k])) continue;
-      if (!object) object = std::make_unique<FclObject>(make_geometry(world.object_shape(i)), world.object_pose(i));
-      if (!fcl_shapes[k]) fcl_shapes[k] = std::make_unique<FclObject>(make_geometry(shapes_[k].first), shapes_[k].second);
+      if (!object) object = std::make_unique<FclObject>(make_geometry(world.object_shape(i), meshes_), world.object_pose(i));
+      if (!fcl_shapes[k])
+        fcl_shapes[k] = std::make_unique<FclObject>(make_geometry(shapes_[k].first, meshes_), shapes_[k].second);
       if (narrow_collide(object.get(), fcl_shapes[k].get())) {
         out.push_back(i);
         break;

@@ -27,8 +27,19 @@ Shape Shape::sphere(double r) {
   return s;
 }
 
+Shape Shape::from_mesh(std::shared_ptr<const Mesh> mesh) {
+  Shape s;
+  s.kind = Kind::kMesh;
+  s.mesh = std::move(mesh);
+  return s;
+}
+
 Shape Shape::inflated(double margin) const {
   Shape s = *this;
+  if (kind == Kind::kMesh) {
+    if (margin > 0.0) s.mesh = mesh->inflated(margin);
+    return s;
+  }
   s.size += Eigen::Vector3d::Constant(2.0 * margin);
   if (kind != Kind::kBox) s.radius += margin;
   if (kind == Kind::kCylinder) s.length += 2.0 * margin;
@@ -40,6 +51,7 @@ double Shape::half_height() const {
     case Kind::kBox: return 0.5 * size.z();
     case Kind::kCylinder: return 0.5 * length;
     case Kind::kSphere: return radius;
+    case Kind::kMesh: return -mesh->min.z();
   }
   return 0.0;
 }
@@ -68,6 +80,7 @@ std::vector<Eigen::Vector3d> Shape::hull_points() const {
         points.emplace_back((i & 1 ? 1 : -1) * radius, (i & 2 ? 1 : -1) * radius, (i & 4 ? 1 : -1) * radius);
       break;
     }
+    case Kind::kMesh: points = mesh->hull_vertices; break;
   }
   return points;
 }

@@ -1,13 +1,14 @@
 #include "gtamp/kinematics/robot_model.hpp"
 
 #include <console_bridge/console.h>
-#include <kdl/chain.hpp>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include <Eigen/Geometry>
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -18,32 +19,33 @@
 #include <sstream>
 
 #include "gtamp/core/error.hpp"
+#include "gtamp/kinematics/resources.hpp"
 
 namespace gtamp {
 
-// One KDL segment, plus its motion in Eigen form: KDL::Joint::pose() caches its last
-// result in mutable members, so it must not be shared between threads; link_poses() uses
-// these copies instead and IK works on a private copy of the chain.
+// One joint's motion from its parent link's frame: a rotation about `axis` through `origin`
+// (or a translation along it) by value(q), then `tip`. The value is multiplier * q[coordinate]
+// + offset; coordinate -1 means a constant (a fixed joint, or a movable one that is frozen).
 struct RobotModel::Step {
-  KDL::Segment segment;
   int coordinate = -1;
+  double multiplier = 1.0, offset = 0.0;
   enum class Motion { kFixed, kRotate, kTranslate } motion = Motion::kFixed;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< a point on the axis (parent frame)
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   Pose3 tip = Pose3::Identity();
 
-  /// Pose of the segment's tip in its parent frame at coordinate value q (KDL semantics:
-  /// rotation about the axis through `origin`, or translation along it, then the tip).
-  Pose3 pose(double q) const {
+  double value(const Eigen::VectorXd& q) const { return coordinate >= 0 ? multiplier * q[coordinate] + offset : offset; }
+  Pose3 pose(double v) const {
     Pose3 joint = Pose3::Identity();
     if (motion == Motion::kRotate) {
-      joint.linear() = Eigen::AngleAxisd(q, axis).toRotationMatrix();
+      joint.linear() = Eigen::AngleAxisd(v, axis).toRotationMatrix();
       joint.translation() = origin - joint.linear() * origin;
     } else if (motion == Motion::kTranslate) {
-      joint.translation() = axis * q;
+      joint.translation() = axis * v;
     }
     return joint * tip;
   }
+  Pose3 pose(const Eigen::VectorXd& q) const { return pose(value(q)); }
 };
 
 namespace {
@@ -59,29 +61,29 @@ class CapturingHandler : public console_bridge::OutputHandler {
   std::string messages;
 };
 
-std::mutex& parse_mutex() {
-  static std::mutex m;
-  return m;
+urdf::ModelInterfaceSharedPtr parse_urdf(const UrdfSource& source) {
+  static std::mutex mutex;  // console_bridge's handler is global
+  std::lock_guard lock(mutex);
+  CapturingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(source.xml);
+  console_bridge::restorePreviousOutputHandler();
+  if (!model)
+    throw InputError(source.name, "", "URDF does not parse" + (handler.messages.empty() ? "" : ": " + handler.messages));
+  if (!model->getRoot()) throw InputError(source.name, "robot", "URDF has no root link");
+  return model;
 }
 
-KDL::Frame to_kdl(const urdf::Pose& p) {
+Pose3 to_eigen(const urdf::Pose& p) {
   double x, y, z, w;
   p.rotation.getQuaternion(x, y, z, w);
-  return KDL::Frame(KDL::Rotation::Quaternion(x, y, z, w), KDL::Vector(p.position.x, p.position.y, p.position.z));
-}
-
-Pose3 to_eigen(const KDL::Frame& f) {
   Pose3 pose = Pose3::Identity();
-  for (int r = 0; r < 3; ++r) {
-    pose.translation()[r] = f.p[r];
-    for (int c = 0; c < 3; ++c) pose.linear()(r, c) = f.M(r, c);
-  }
+  pose.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
   return pose;
 }
 
-Pose3 to_eigen(const urdf::Pose& p) { return to_eigen(to_kdl(p)); }
-
-std::string read_file(const std::string& path) {
+std::string read_text_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open URDF file");
   std::stringstream buffer;
@@ -91,131 +93,214 @@ std::string read_file(const std::string& path) {
 
 double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
-}  // namespace
-
-RobotModel::~RobotModel() = default;
-
-std::shared_ptr<const RobotModel> RobotModel::load(const std::string& urdf_path, const std::string& tool_link) {
-  return from_xml(read_file(urdf_path), urdf_path, tool_link);
+std::uint64_t fnv1a(std::uint64_t h, const std::string& data) {
+  for (unsigned char c : data) h = (h ^ c) * 1099511628211ULL;
+  return (h ^ 0xff) * 1099511628211ULL;  // a separator, so "ab"+"c" differs from "a"+"bc"
 }
 
-std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, const std::string& source,
-                                                       const std::string& tool_link) {
-  urdf::ModelInterfaceSharedPtr urdf_model;
-  {
-    std::lock_guard lock(parse_mutex());
-    CapturingHandler handler;
-    console_bridge::useOutputHandler(&handler);
-    urdf_model = urdf::parseURDF(xml);
-    console_bridge::restorePreviousOutputHandler();
-    if (!urdf_model)
-      throw InputError(source, "", "URDF does not parse" + (handler.messages.empty() ? "" : ": " + handler.messages));
-  }
-  auto model = std::shared_ptr<RobotModel>(new RobotModel());
-  model->name_ = urdf_model->getName();
-  model->source_ = source;
+/// A link of the model with where it came from.
+struct Entry {
+  urdf::LinkConstSharedPtr link;
+  int parent = -1;
+  const UrdfSource* source = nullptr;
+  bool tool_root = false;  ///< the tool's root: fixed to its parent at the mount pose
+};
 
-  const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
-  if (!root) throw InputError(source, "robot", "URDF has no root link");
-  if (!urdf_model->getLink(tool_link))
-    throw InputError(source, "tool_link", "no link named '" + tool_link + "' in the URDF");
+}  // namespace
 
-  // Links in breadth-first order so that parents precede children.
+/// Builds one model from a spec: links in breadth-first order (parents first), the tool's
+/// links after the link it is mounted on.
+struct RobotModel::Builder {
+  const RobotSpec& spec;
+  RobotModel& model;
+  urdf::ModelInterfaceSharedPtr arm, tool;
+  std::vector<Entry> entries;
   std::map<std::string, int> link_index;
-  std::vector<urdf::LinkConstSharedPtr> order{root};
-  for (std::size_t i = 0; i < order.size(); ++i)
-    for (const auto& child : order[i]->child_links) order.push_back(child);
+  std::set<int> chain;           ///< links whose parent joint lies on the chain base -> tip
+  std::vector<int> rigid_group;  ///< links joined by fixed or frozen joints share a group
 
-  // Links on the chain root -> tool: the only place movable joints may be.
-  std::set<std::string> chain_links;
-  for (auto l = urdf_model->getLink(tool_link); l; l = l->getParent()) chain_links.insert(l->name);
+  std::string where_joint(const urdf::Joint& j, const Entry& e) const { return e.source->name + ": joint '" + j.name + "'"; }
 
-  model->link_steps_.resize(order.size());
-  model->link_parent_.assign(order.size(), -1);
-  std::vector<int> rigid_group(order.size());
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const auto& link = order[i];
-    link_index[link->name] = static_cast<int>(i);
-    model->link_names_.push_back(link->name);
-    rigid_group[i] = static_cast<int>(i);
-    if (i > 0) {
-      const urdf::JointConstSharedPtr joint = link->parent_joint;
-      const int parent = link_index.at(joint->parent_link_name);
-      model->link_parent_[i] = parent;
-      const KDL::Frame origin = to_kdl(joint->parent_to_joint_origin_transform);
-      const KDL::Vector axis(joint->axis.x, joint->axis.y, joint->axis.z);
-      const std::string where = "joint '" + joint->name + "'";
-      const bool movable = joint->type != urdf::Joint::FIXED;
-      if (movable && !chain_links.count(link->name))
-        throw InputError(source, where,
-                         "movable joint is not on the chain from '" + root->name + "' to '" + tool_link +
-                             "'; only fixed joints may branch off it");
-      auto add_coordinate = [&](const std::string& name, Joint::Kind kind, double lo, double hi) {
-        Joint j;
-        j.name = name;
-        j.kind = kind;
-        j.lower = lo;
-        j.upper = hi;
-        if (joint->limits && joint->limits->velocity > 0) j.max_velocity = joint->limits->velocity;
-        model->joints_.push_back(j);
-        return static_cast<int>(model->joints_.size()) - 1;
-      };
-      auto& steps = model->link_steps_[i];
-      switch (joint->type) {
-        case urdf::Joint::FIXED:
-          steps.push_back({KDL::Segment(link->name, KDL::Joint(joint->name, KDL::Joint::None), origin), -1});
-          rigid_group[i] = rigid_group[parent];
-          break;
-        case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS:
-        case urdf::Joint::PRISMATIC: {
-          if (axis.Norm() < 1e-9) throw InputError(source, where, "joint axis is zero");
-          const bool prismatic = joint->type == urdf::Joint::PRISMATIC;
-          Joint::Kind kind = prismatic ? Joint::Kind::kPrismatic
-                                       : (joint->type == urdf::Joint::CONTINUOUS ? Joint::Kind::kContinuous
-                                                                                 : Joint::Kind::kRevolute);
-          double lo = -kInf, hi = kInf;
-          if (kind != Joint::Kind::kContinuous) {
-            if (!joint->limits) throw InputError(source, where, "revolute and prismatic joints need <limit>");
-            lo = joint->limits->lower;
-            hi = joint->limits->upper;
-            if (!(lo <= hi))
-              throw InputError(source, where, "limit lower " + std::to_string(lo) + " > upper " + std::to_string(hi));
-          }
-          const int c = add_coordinate(joint->name, kind, lo, hi);
-          KDL::Joint kdl_joint(joint->name, origin.p, origin.M * (axis / axis.Norm()),
-                               prismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
-          steps.push_back({KDL::Segment(link->name, kdl_joint, origin), c});
-          break;
-        }
-        case urdf::Joint::PLANAR: {
-          if (axis.Norm() < 1e-9 || axis.z() < (1.0 - 1e-9) * axis.Norm())  // urdfdom does not normalise
-            throw InputError(source, where, "planar joints must have axis 0 0 1 (motion in the joint frame's xy plane)");
-          if (!model->joints_.empty())
-            throw InputError(source, where, "a planar joint must be the first movable joint of the chain");
-          const int cx = add_coordinate(joint->name + "/x", Joint::Kind::kPlanarX, -kInf, kInf);
-          const int cy = add_coordinate(joint->name + "/y", Joint::Kind::kPlanarY, -kInf, kInf);
-          const int cyaw = add_coordinate(joint->name + "/yaw", Joint::Kind::kPlanarYaw, -kInf, kInf);
-          steps.push_back({KDL::Segment(link->name + "/x",
-                                        KDL::Joint(joint->name + "/x", origin.p, origin.M * KDL::Vector(1, 0, 0),
-                                                   KDL::Joint::TransAxis),
-                                        origin),
-                           cx});
-          steps.push_back({KDL::Segment(link->name + "/y", KDL::Joint(joint->name + "/y", KDL::Joint::TransY)), cy});
-          steps.push_back({KDL::Segment(link->name, KDL::Joint(joint->name + "/yaw", KDL::Joint::RotZ)), cyaw});
-          model->planar_base_ = true;
-          break;
-        }
-        default:
-          throw InputError(source, where, "joint type is not supported (use fixed, revolute, continuous, prismatic or planar)");
-      }
+  void collect_links() {
+    arm = parse_urdf(spec.urdf);
+    if (spec.tool) {
+      tool = parse_urdf(spec.tool->urdf);
+      if (!arm->getLink(spec.tool->mount_link))
+        throw InputError(spec.urdf.name, "tool.mount_link", "no link named '" + spec.tool->mount_link + "' to mount the tool on");
     }
-    for (std::size_t k = 0; k < link->collision_array.size(); ++k) {
-      const auto& collision = link->collision_array[k];
+    entries.push_back({arm->getRoot(), -1, &spec.urdf, false});
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const Entry e = entries[i];
+      if (link_index.count(e.link->name))
+        throw InputError(spec.tool ? spec.tool->urdf.name : e.source->name, "link '" + e.link->name + "'",
+                         "the tool and the arm both have a link of this name");
+      link_index[e.link->name] = static_cast<int>(i);
+      for (const auto& child : e.link->child_links) entries.push_back({child, static_cast<int>(i), e.source, false});
+      if (tool && e.source == &spec.urdf && e.link->name == spec.tool->mount_link)
+        entries.push_back({tool->getRoot(), static_cast<int>(i), &spec.tool->urdf, true});
+    }
+  }
+
+  int find_link(const std::string& name, const std::string& field) const {
+    const auto it = link_index.find(name);
+    if (it == link_index.end()) throw InputError(spec.urdf.name, field, "no link named '" + name + "'");
+    return it->second;
+  }
+
+  const urdf::Joint* joint_of(int i) const {
+    return entries[i].tool_root || entries[i].parent < 0 ? nullptr : entries[i].link->parent_joint.get();
+  }
+
+  /// The chain base -> tip; the base must be reached from the tip, and nothing above the base moves.
+  void find_chain(int base, int tip) {
+    int l = tip;
+    for (; l >= 0 && l != base; l = entries[l].parent) chain.insert(l);
+    if (l != base)
+      throw InputError(spec.urdf.name, "tip_link",
+                       "tip link '" + spec.tip_link + "' is not below base link '" + model.base_link_name_ + "'");
+  }
+
+  int add_coordinate(const urdf::Joint& joint, const std::string& name, Joint::Kind kind, double lo, double hi) {
+    Joint j;
+    j.name = name;
+    j.kind = kind;
+    j.lower = lo;
+    j.upper = hi;
+    if (joint.limits && joint.limits->velocity > 0) j.max_velocity = joint.limits->velocity;
+    model.joints_.push_back(j);
+    return static_cast<int>(model.joints_.size()) - 1;
+  }
+
+  /// The steps of link i's parent joint; coordinates for chain joints (mimic ones later).
+  void add_steps(int i) {
+    auto& steps = model.link_steps_[i];
+    const Entry& e = entries[i];
+    if (e.tool_root) {
+      Step fixed;
+      fixed.tip = spec.tool->pose;
+      steps.push_back(fixed);
+      return;
+    }
+    const urdf::Joint& joint = *e.link->parent_joint;
+    const std::string where = where_joint(joint, e);
+    const Pose3 origin = to_eigen(joint.parent_to_joint_origin_transform);
+    const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+    const bool on_chain = chain.count(i) > 0;
+    const bool driven = on_chain && !joint.mimic;
+    Step step;
+    step.tip = origin;
+    step.origin = origin.translation();
+    switch (joint.type) {
+      case urdf::Joint::FIXED: break;
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+      case urdf::Joint::PRISMATIC: {
+        if (axis.norm() < 1e-9) throw InputError(where, "axis", "joint axis is zero");
+        const bool prismatic = joint.type == urdf::Joint::PRISMATIC;
+        const Joint::Kind kind = prismatic ? Joint::Kind::kPrismatic
+                                           : (joint.type == urdf::Joint::CONTINUOUS ? Joint::Kind::kContinuous
+                                                                                     : Joint::Kind::kRevolute);
+        double lo = -kInf, hi = kInf;
+        if (kind != Joint::Kind::kContinuous) {
+          if (!joint.limits) throw InputError(where, "limit", "revolute and prismatic joints need <limit>");
+          lo = joint.limits->lower;
+          hi = joint.limits->upper;
+          if (!(lo <= hi)) throw InputError(where, "limit", "lower " + std::to_string(lo) + " > upper " + std::to_string(hi));
+        }
+        step.motion = prismatic ? Step::Motion::kTranslate : Step::Motion::kRotate;
+        step.axis = origin.linear() * axis.normalized();
+        if (driven) step.coordinate = add_coordinate(joint, joint.name, kind, lo, hi);
+        else step.offset = std::isfinite(lo) ? std::clamp(0.0, lo, hi) : 0.0;  // frozen (or mimic, resolved later)
+        break;
+      }
+      case urdf::Joint::PLANAR: {
+        if (!driven) throw InputError(where, "type", "a planar joint must be on the chain from base to tip");
+        if (axis.norm() < 1e-9 || axis.z() < (1.0 - 1e-9) * axis.norm())  // urdfdom does not normalise
+          throw InputError(where, "axis", "planar joints must have axis 0 0 1 (motion in the joint frame's xy plane)");
+        if (!model.joints_.empty()) throw InputError(where, "type", "a planar joint must be the first movable joint of the chain");
+        Step x, y, yaw;
+        x.motion = y.motion = Step::Motion::kTranslate;
+        yaw.motion = Step::Motion::kRotate;
+        x.coordinate = add_coordinate(joint, joint.name + "/x", Joint::Kind::kPlanarX, -kInf, kInf);
+        y.coordinate = add_coordinate(joint, joint.name + "/y", Joint::Kind::kPlanarY, -kInf, kInf);
+        yaw.coordinate = add_coordinate(joint, joint.name + "/yaw", Joint::Kind::kPlanarYaw, -kInf, kInf);
+        x.axis = origin.linear() * Eigen::Vector3d::UnitX();
+        x.tip = origin;
+        y.axis = Eigen::Vector3d::UnitY();
+        yaw.axis = Eigen::Vector3d::UnitZ();
+        steps = {x, y, yaw};
+        model.planar_base_ = true;
+        return;
+      }
+      default:
+        throw InputError(where, "type", "joint type is not supported (use fixed, revolute, continuous, prismatic or planar)");
+    }
+    steps.push_back(step);
+  }
+
+  /// Mimic joints follow their joint: a chain coordinate, or a frozen value.
+  void resolve_mimics() {
+    std::map<std::string, int> joint_link;
+    for (std::size_t i = 1; i < entries.size(); ++i)
+      if (const urdf::Joint* j = joint_of(static_cast<int>(i))) joint_link[j->name] = static_cast<int>(i);
+    std::function<Step(int, int)> source_of = [&](int link, int depth) -> Step {
+      const urdf::Joint& joint = *joint_of(link);
+      if (!joint.mimic) return model.link_steps_[link].front();
+      const std::string where = where_joint(joint, entries[link]);
+      if (depth > 16) throw InputError(where, "mimic", "mimic joints form a cycle");
+      const auto it = joint_link.find(joint.mimic->joint_name);
+      if (it == joint_link.end()) throw InputError(where, "mimic", "mimics joint '" + joint.mimic->joint_name + "', which does not exist");
+      if (joint_of(it->second)->type == urdf::Joint::PLANAR || joint_of(it->second)->type == urdf::Joint::FIXED)
+        throw InputError(where, "mimic", "mimics '" + joint.mimic->joint_name + "', which is not a revolute, continuous or prismatic joint");
+      const Step leader = source_of(it->second, depth + 1);
+      Step out = leader;
+      out.multiplier = joint.mimic->multiplier * leader.multiplier;
+      out.offset = joint.mimic->multiplier * leader.offset + joint.mimic->offset;
+      return out;
+    };
+    for (std::size_t i = 1; i < entries.size(); ++i) {
+      const urdf::Joint* j = joint_of(static_cast<int>(i));
+      if (!j || !j->mimic || j->type == urdf::Joint::FIXED) continue;
+      const Step leader = source_of(static_cast<int>(i), 0);
+      Step& step = model.link_steps_[i].front();
+      step.coordinate = leader.coordinate;
+      step.multiplier = leader.multiplier;
+      step.offset = leader.offset;
+    }
+  }
+
+  std::shared_ptr<const Mesh> load_mesh(const urdf::Mesh& m, const Entry& e, const std::string& where,
+                                        std::map<std::string, std::shared_ptr<const Mesh>>& cache) {
+    if (!e.source->read)
+      throw InputError(e.source->name, where, "mesh '" + m.filename + "' cannot be read here (no file access for this URDF)");
+    const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+    const std::string key = e.source->name + "|" + m.filename + "|" + std::to_string(scale.x()) + "," +
+                            std::to_string(scale.y()) + "," + std::to_string(scale.z());
+    auto& mesh = cache[key];
+    if (mesh) return mesh;
+    std::string data;
+    try {
+      data = e.source->read(m.filename);
+    } catch (const InputError& error) {
+      throw InputError(e.source->name, where, std::string("mesh ") + error.what());
+    }
+    model.content_hash_ = fnv1a(model.content_hash_, data);
+    try {
+      mesh = Mesh::parse(data, m.filename, scale);
+    } catch (const InputError& error) {
+      throw InputError(e.source->name, where, std::string("mesh ") + error.what());
+    }
+    return mesh;
+  }
+
+  void add_shapes(int i, std::map<std::string, std::shared_ptr<const Mesh>>& cache) {
+    const Entry& e = entries[i];
+    for (std::size_t k = 0; k < e.link->collision_array.size(); ++k) {
+      const auto& collision = e.link->collision_array[k];
       if (!collision || !collision->geometry) continue;
-      const std::string where = "link '" + link->name + "' collision " + std::to_string(k);
+      const std::string where = "link '" + e.link->name + "' collision " + std::to_string(k);
       LinkShape ls;
-      ls.link = static_cast<int>(i);
+      ls.link = i;
       ls.origin = to_eigen(collision->origin);
       switch (collision->geometry->type) {
         case urdf::Geometry::BOX: {
@@ -231,86 +316,160 @@ std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, c
         case urdf::Geometry::SPHERE:
           ls.shape = Shape::sphere(static_cast<const urdf::Sphere&>(*collision->geometry).radius);
           break;
-        default:
-          throw InputError(source, where, "only box, cylinder and sphere collision geometry is supported");
+        case urdf::Geometry::MESH:
+          ls.shape = Shape::from_mesh(load_mesh(static_cast<const urdf::Mesh&>(*collision->geometry), e, where, cache));
+          break;
       }
-      model->shapes_.push_back(ls);
+      model.shapes_.push_back(ls);
     }
   }
-  model->tool_link_ = link_index.at(tool_link);
-  for (auto& steps : model->link_steps_)
-    for (auto& step : steps) {
-      const KDL::Joint& j = step.segment.getJoint();
-      switch (j.getType()) {
-        case KDL::Joint::None: step.motion = Step::Motion::kFixed; break;
-        case KDL::Joint::RotAxis: case KDL::Joint::RotX: case KDL::Joint::RotY: case KDL::Joint::RotZ:
-          step.motion = Step::Motion::kRotate; break;
-        default: step.motion = Step::Motion::kTranslate;
+
+  void find_adjacent() {
+    const auto n = entries.size();
+    rigid_group.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool moves = !model.link_steps_[i].empty() &&
+                         std::any_of(model.link_steps_[i].begin(), model.link_steps_[i].end(),
+                                     [](const Step& s) { return s.coordinate >= 0; });
+      rigid_group[i] = i == 0 || moves ? static_cast<int>(i) : rigid_group[entries[i].parent];
+    }
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b) {
+        const int ga = rigid_group[a], gb = rigid_group[b];
+        const int pa = entries[ga].parent, pb = entries[gb].parent;
+        const bool joined = ga == gb || (pb >= 0 && rigid_group[pb] == ga) || (pa >= 0 && rigid_group[pa] == gb);
+        if (joined) model.adjacent_.emplace_back(static_cast<int>(a), static_cast<int>(b));
       }
-      const KDL::Vector o = j.JointOrigin(), a = j.JointAxis();
-      step.origin = Eigen::Vector3d(o.x(), o.y(), o.z());
-      step.axis = Eigen::Vector3d(a.x(), a.y(), a.z());
-      step.tip = to_eigen(step.segment.getFrameToTip());
-    }
-
-  // Adjacent: same rigid group, or rigid groups joined by one movable joint.
-  for (std::size_t a = 0; a < order.size(); ++a)
-    for (std::size_t b = a + 1; b < order.size(); ++b) {
-      const int ga = rigid_group[a], gb = rigid_group[b];
-      const int pa = model->link_parent_[ga], pb = model->link_parent_[gb];
-      const bool joined = ga == gb || (pb >= 0 && rigid_group[pb] == ga) || (pa >= 0 && rigid_group[pa] == gb);
-      if (joined) model->adjacent_.emplace_back(static_cast<int>(a), static_cast<int>(b));
-    }
-
-  // The IK chain root -> tool, in coordinate order.
-  model->chain_ = std::make_unique<KDL::Chain>();
-  std::vector<int> path;
-  for (int l = model->tool_link_; l > 0; l = model->link_parent_[l]) path.push_back(l);
-  int expected = 0;
-  for (auto it = path.rbegin(); it != path.rend(); ++it)
-    for (const auto& step : model->link_steps_[*it]) {
-      if (step.coordinate >= 0 && step.coordinate != expected++)
-        throw InputError(source, "joints", "internal: chain coordinates out of order");
-      model->chain_->addSegment(step.segment);
-      // For IK: fixed steps folded into the movable step before them (or the prefix).
-      if (step.coordinate >= 0) model->chain_steps_.push_back(step);
-      else if (model->chain_steps_.empty()) model->chain_prefix_ = model->chain_prefix_ * step.tip;
-      else model->chain_steps_.back().tip = model->chain_steps_.back().tip * step.tip;
-    }
-
-  // A sphere the tool cannot leave, centred where the first movable joint's axis passes:
-  // IK skips targets outside it at once.
-  KDL::Frame before = KDL::Frame::Identity();
-  bool moving = false;
-  double radius = 0.0;
-  for (unsigned s = 0; s < model->chain_->getNrOfSegments(); ++s) {
-    const KDL::Segment& seg = model->chain_->getSegment(s);
-    const KDL::Joint& j = seg.getJoint();
-    if (!moving && j.getType() == KDL::Joint::None) {
-      before = before * seg.getFrameToTip();
-      continue;
-    }
-    if (!moving) {
-      moving = true;
-      const KDL::Vector c = before * j.JointOrigin();
-      model->reach_center_ = Eigen::Vector3d(c.x(), c.y(), c.z());
-      radius = (seg.getFrameToTip().p - j.JointOrigin()).Norm();
-    } else {
-      radius += j.JointOrigin().Norm() + (seg.getFrameToTip().p - j.JointOrigin()).Norm();
-    }
-    if (j.getType() != KDL::Joint::None && j.getType() != KDL::Joint::RotAxis && j.getType() != KDL::Joint::RotX &&
-        j.getType() != KDL::Joint::RotY && j.getType() != KDL::Joint::RotZ) {
-      const int c = [&] {  // the coordinate of this prismatic segment
-        int n = 0;
-        for (unsigned k = 0; k < s; ++k) n += model->chain_->getSegment(k).getJoint().getType() != KDL::Joint::None;
-        return n;
-      }();
-      const Joint& coordinate = model->joints_[c];
-      radius += std::max(std::abs(coordinate.lower), std::abs(coordinate.upper));
-    }
   }
-  model->reach_radius_ = radius + 1e-6;  // infinite for planar bases (unbounded x, y)
+
+  void read_srdf() {
+    if (spec.srdf_xml.empty()) return;
+    const std::string& name = spec.srdf_name.empty() ? std::string("SRDF") : spec.srdf_name;
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(spec.srdf_xml.c_str(), spec.srdf_xml.size()) != tinyxml2::XML_SUCCESS)
+      throw InputError(name, "", std::string("SRDF does not parse: ") + (doc.ErrorStr() ? doc.ErrorStr() : ""));
+    const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+    if (!robot) throw InputError(name, "robot", "SRDF has no <robot> element");
+    std::vector<std::pair<int, int>> pairs;
+    for (auto* d = robot->FirstChildElement("disable_collisions"); d; d = d->NextSiblingElement("disable_collisions")) {
+      const char* a = d->Attribute("link1");
+      const char* b = d->Attribute("link2");
+      if (!a || !b) throw InputError(name, "disable_collisions", "needs the attributes link1 and link2");
+      for (const char* l : {a, b})
+        if (!link_index.count(l)) throw InputError(name, "disable_collisions", "names link '" + std::string(l) + "', which the URDF does not have");
+      pairs.emplace_back(link_index.at(a), link_index.at(b));
+    }
+    model.srdf_disabled_ = std::move(pairs);
+    model.content_hash_ = fnv1a(model.content_hash_, spec.srdf_xml);
+  }
+
+  /// The chain's steps for IK: movable steps with the fixed ones after them folded in.
+  void build_ik_chain(int base, int tip) {
+    std::vector<int> path;
+    for (int l = tip; l != base; l = entries[l].parent) path.push_back(l);
+    for (auto it = path.rbegin(); it != path.rend(); ++it)
+      for (const Step& step : model.link_steps_[*it]) {
+        if (step.coordinate >= 0) model.chain_steps_.push_back(step);
+        else if (model.chain_steps_.empty()) model.chain_prefix_ = model.chain_prefix_ * step.pose(step.offset);
+        else model.chain_steps_.back().tip = model.chain_steps_.back().tip * step.pose(step.offset);
+      }
+    // A sphere the tool cannot leave, centred on the first movable joint's axis: IK skips
+    // targets outside it at once (infinite for planar bases: unbounded x, y).
+    Pose3 frame = model.chain_prefix_;
+    double radius = 0.0;
+    for (std::size_t k = 0; k < model.chain_steps_.size(); ++k) {
+      const Step& step = model.chain_steps_[k];
+      if (k == 0) model.reach_center_ = frame * step.origin;
+      else radius += step.origin.norm();
+      radius += (step.tip.translation() - step.origin).norm();
+      if (step.motion == Step::Motion::kTranslate) {
+        const Joint& j = model.joints_[step.coordinate];
+        radius += std::abs(step.multiplier) * std::max(std::abs(j.lower), std::abs(j.upper)) + std::abs(step.offset);
+      }
+    }
+    model.reach_radius_ = radius + 1e-6;
+    detect_opw();
+  }
+
+  /// Six independent revolute joints may form an OPW arm (closed-form IK).
+  void detect_opw() {
+    const auto& steps = model.chain_steps_;
+    if (steps.size() != 6 || model.dof() != 6 || model.planar_base_) return;
+    std::array<JointAxis, 6> axes;
+    Pose3 frame = model.chain_prefix_;
+    for (std::size_t k = 0; k < 6; ++k) {
+      const Step& step = steps[k];
+      if (step.motion != Step::Motion::kRotate || step.coordinate != static_cast<int>(k) || step.multiplier != 1.0 ||
+          step.offset != 0.0)
+        return;
+      axes[k] = {frame * step.origin, (frame.linear() * step.axis).normalized()};
+      frame = frame * step.pose(0.0);
+    }
+    model.opw_ = OpwSolver::detect(axes, frame);
+  }
+
+  void run() {
+    collect_links();
+    model.name_ = arm->getName();
+    model.source_ = spec.urdf.name;
+    for (const auto& e : entries) model.link_names_.push_back(e.link->name);
+    model.base_link_name_ = !spec.base_link.empty() ? spec.base_link
+                            : link_index.count("base_link") ? "base_link" : arm->getRoot()->name;
+    const int base = find_link(model.base_link_name_, "base_link");
+    const int tip = find_link(spec.tip_link, "tool_link");
+    model.tool_link_ = tip;
+    find_chain(base, tip);
+    model.link_steps_.resize(entries.size());
+    model.link_parent_.assign(entries.size(), -1);
+    for (std::size_t i = 1; i < entries.size(); ++i) {
+      model.link_parent_[i] = entries[i].parent;
+      add_steps(static_cast<int>(i));
+    }
+    resolve_mimics();
+    std::map<std::string, std::shared_ptr<const Mesh>> meshes;
+    for (std::size_t i = 0; i < entries.size(); ++i) add_shapes(static_cast<int>(i), meshes);
+    find_adjacent();
+    read_srdf();
+    // The base link's frame is the model's frame; what lies above it does not move.
+    Pose3 root_to_base = Pose3::Identity();
+    for (int l = base; l > 0; l = entries[l].parent) {
+      Pose3 f = Pose3::Identity();
+      for (const Step& step : model.link_steps_[l]) f = f * step.pose(step.offset);
+      root_to_base = f * root_to_base;
+    }
+    model.base_from_root_ = root_to_base.inverse();
+    build_ik_chain(base, tip);
+    std::ostringstream mount;
+    if (spec.tool) mount << spec.tool->mount_link << spec.tool->pose.matrix();
+    for (const std::string* text : {&spec.urdf.xml, &spec.base_link, &spec.tip_link})
+      model.content_hash_ = fnv1a(model.content_hash_, *text);
+    if (spec.tool) model.content_hash_ = fnv1a(fnv1a(model.content_hash_, spec.tool->urdf.xml), mount.str());
+  }
+};
+
+RobotModel::~RobotModel() = default;
+
+std::shared_ptr<const RobotModel> RobotModel::build(const RobotSpec& spec) {
+  auto model = std::shared_ptr<RobotModel>(new RobotModel());
+  model->content_hash_ = 1469598103934665603ULL;
+  Builder{spec, *model, {}, {}, {}, {}, {}, {}}.run();
   return model;
+}
+
+std::shared_ptr<const RobotModel> RobotModel::load(const std::string& urdf_path, const std::string& tool_link) {
+  RobotSpec spec;
+  spec.urdf = {read_text_file(urdf_path), urdf_path,
+               file_reader(std::filesystem::path(urdf_path).parent_path().string(), package_path_from_env())};
+  spec.tip_link = tool_link;
+  return build(spec);
+}
+
+std::shared_ptr<const RobotModel> RobotModel::from_xml(const std::string& xml, const std::string& source,
+                                                       const std::string& tool_link) {
+  RobotSpec spec;
+  spec.urdf = {xml, source, nullptr};
+  spec.tip_link = tool_link;
+  return build(spec);
 }
 
 int RobotModel::joint_index(const std::string& name) const {
@@ -321,10 +480,10 @@ int RobotModel::joint_index(const std::string& name) const {
 
 void RobotModel::link_poses(const Eigen::VectorXd& q, std::vector<Pose3>& out) const {
   out.resize(link_names_.size());
-  out[0] = Pose3::Identity();
+  out[0] = base_from_root_;
   for (std::size_t i = 1; i < link_names_.size(); ++i) {
     Pose3 f = out[link_parent_[i]];
-    for (const auto& step : link_steps_[i]) f = f * step.pose(step.coordinate >= 0 ? q[step.coordinate] : 0.0);
+    for (const auto& step : link_steps_[i]) f = f * step.pose(q);
     out[i] = f;
   }
 }
@@ -361,11 +520,55 @@ Eigen::VectorXd RobotModel::normalized(const Eigen::VectorXd& q) const {
   return out;
 }
 
+std::vector<Eigen::VectorXd> RobotModel::analytic_ik(const Pose3& tool_in_root, const IkOptions& options,
+                                                     const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  std::vector<Eigen::VectorXd> candidates;
+  for (const auto& solution : opw_->solve(tool_in_root)) {
+    // Each angle at every whole-turn shift inside the bounds (joint 6 of +-400 deg has three).
+    std::vector<std::vector<double>> values(6);
+    for (int i = 0; i < 6; ++i)
+      for (double v = solution[i] - kTwoPi * std::ceil((solution[i] - lower[i]) / kTwoPi - 1e-12); v <= upper[i] + 1e-9; v += kTwoPi)
+        if (v >= lower[i] - 1e-9) values[i].push_back(std::clamp(v, lower[i], upper[i]));
+    std::vector<Eigen::VectorXd> partial{Eigen::VectorXd(6)};
+    for (int i = 0; i < 6; ++i) {
+      std::vector<Eigen::VectorXd> next;
+      for (const auto& q : partial)
+        for (double v : values[i]) {
+          next.push_back(q);
+          next.back()[i] = v;
+        }
+      partial.swap(next);
+    }
+    candidates.insert(candidates.end(), partial.begin(), partial.end());
+  }
+  if (!options.seeds.empty() && options.seeds[0].size() == 6) {
+    const Eigen::VectorXd& seed = options.seeds[0];
+    std::stable_sort(candidates.begin(), candidates.end(), [&](const auto& a, const auto& b) {
+      return (a - seed).squaredNorm() < (b - seed).squaredNorm();
+    });
+  }
+  std::vector<Eigen::VectorXd> solutions;
+  for (const auto& q : candidates) {
+    if (static_cast<int>(solutions.size()) >= options.max_solutions) break;
+    const Pose3 reached = tool_pose(q);
+    if (!(translation_error(reached, tool_in_root) <= options.position_tolerance &&
+          rotation_error(reached, tool_in_root) <= options.rotation_tolerance))
+      continue;
+    bool distinct = true;
+    for (const auto& s : solutions)
+      if ((s - q).cwiseAbs().maxCoeff() < options.distinct_tolerance) distinct = false;
+    if (distinct) solutions.push_back(q);
+  }
+  return solutions;
+}
+
 std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in_root, const IkOptions& options,
                                                             Rng& rng) const {
   Eigen::VectorXd lower = options.lower, upper = options.upper;
   if (lower.size() != dof() || upper.size() != dof())
     finite_bounds(lower, upper, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
+  if (opw_ && options.analytic) return analytic_ik(tool_in_root, options, lower, upper);
 
   // Damped Newton iteration within the joint bounds (unbounded angles get two turns of room
   // and are wrapped afterwards), in Eigen on the chain's own steps. It replaces KDL's
@@ -394,25 +597,27 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
   Eigen::Matrix<double, 6, Eigen::Dynamic> trial_jacobian(6, n);
   // The error twist (root frame: position, then rotation vector) of the tool at q, and the
   // Jacobian there (reference point at the tool).
+  // A coordinate that drives several steps (mimic joints) sums their columns.
+  std::vector<Eigen::Vector3d> axis_points(chain_steps_.size()), axis_directions(chain_steps_.size());
   auto evaluate = [&](const Eigen::VectorXd& q, Eigen::Matrix<double, 6, Eigen::Dynamic>& jac) {
     Pose3 frame = chain_prefix_;
-    for (const Step& step : chain_steps_) {
-      const Eigen::Vector3d axis = frame.linear() * step.axis;
-      if (step.motion == Step::Motion::kRotate) {
-        jac.col(step.coordinate).head<3>() = frame * step.origin;  // a point on the axis, crossed below
-        jac.col(step.coordinate).tail<3>() = axis;
-      } else {
-        jac.col(step.coordinate).head<3>() = axis;
-        jac.col(step.coordinate).tail<3>().setZero();
-      }
-      frame = frame * step.pose(q[step.coordinate]);
+    for (std::size_t k = 0; k < chain_steps_.size(); ++k) {
+      const Step& step = chain_steps_[k];
+      axis_directions[k] = frame.linear() * step.axis;
+      axis_points[k] = frame * step.origin;
+      frame = frame * step.pose(q);
     }
     const Eigen::Vector3d tool = frame.translation();
-    for (const Step& step : chain_steps_)
+    jac.setZero();
+    for (std::size_t k = 0; k < chain_steps_.size(); ++k) {
+      const Step& step = chain_steps_[k];
       if (step.motion == Step::Motion::kRotate) {
-        const Eigen::Vector3d point = jac.col(step.coordinate).head<3>();
-        jac.col(step.coordinate).head<3>() = jac.col(step.coordinate).tail<3>().cross(tool - point);
+        jac.col(step.coordinate).head<3>() += step.multiplier * axis_directions[k].cross(tool - axis_points[k]);
+        jac.col(step.coordinate).tail<3>() += step.multiplier * axis_directions[k];
+      } else {
+        jac.col(step.coordinate).head<3>() += step.multiplier * axis_directions[k];
       }
+    }
     Eigen::Matrix<double, 6, 1> twist;
     twist.head<3>() = tool_in_root.translation() - tool;
     const Eigen::AngleAxisd error(frame.linear().transpose() * tool_in_root.linear());

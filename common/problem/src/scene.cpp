@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gtamp/core/error.hpp"
+#include "gtamp/kinematics/resources.hpp"
 
 namespace gtamp {
 namespace {
@@ -34,7 +35,50 @@ Eigen::Vector3d vec3(const google::protobuf::RepeatedField<double>& values, cons
   return v;
 }
 
-Shape shape_from_proto(const proto::Shape& s, const std::string& source, const std::string& field) {
+std::string read_file_bytes(const std::string& path, const std::string& source, const std::string& field) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > Mesh::kMaxFileBytes)
+    throw InputError(source, field, "file '" + path + "' has " + std::to_string(size >> 20) + " MB; at most " +
+                                        std::to_string(Mesh::kMaxFileBytes >> 20) + " MB are accepted");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(source, field, "cannot open file '" + path + "'");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+/// Where files are looked up for one problem: its folder and its package path.
+struct FileContext {
+  std::string base_dir;
+  std::vector<std::string> package_path;
+};
+
+Shape mesh_from_proto(const proto::MeshShape& m, const FileContext& files, const std::string& source,
+                      const std::string& field) {
+  if (m.path().empty()) throw InputError(source, field + ".path", "a mesh needs a path");
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  if (!m.scale().empty()) scale = vec3(m.scale(), source, field + ".scale", false);
+  if ((scale.array() == 0.0).any()) throw InputError(source, field + ".scale", "scale factors must be non-zero");
+  std::string data = m.data();
+  if (data.empty()) {
+    std::string path;
+    try {
+      path = resolve_resource(m.path(), files.base_dir, files.package_path);
+    } catch (const InputError& e) {
+      throw InputError(source, field + ".path", e.what());
+    }
+    data = read_file_bytes(path, source, field + ".path");
+  }
+  try {
+    return Shape::from_mesh(Mesh::parse(data, m.path(), scale));
+  } catch (const InputError& e) {
+    throw InputError(source, field, e.what());
+  }
+}
+
+Shape shape_from_proto(const proto::Shape& s, const FileContext& files, const std::string& source,
+                       const std::string& field) {
   auto positive = [&](double v, const std::string& what) {
     if (!(v > 0.0) || !(v <= kMaxMagnitude))
       throw InputError(source, field + "." + what, "must be a positive number up to " + std::to_string(static_cast<int>(kMaxMagnitude)) +
@@ -53,8 +97,9 @@ Shape shape_from_proto(const proto::Shape& s, const std::string& source, const s
     case proto::Shape::kSphere:
       positive(s.sphere().radius(), "sphere.radius");
       return Shape::sphere(s.sphere().radius());
+    case proto::Shape::kMesh: return mesh_from_proto(s.mesh(), files, source, field + ".mesh");
     default:
-      throw InputError(source, field, "shape needs one of box, cylinder or sphere");
+      throw InputError(source, field, "shape needs one of box, cylinder, sphere or mesh");
   }
 }
 
@@ -177,6 +222,136 @@ Scene Scene::load(const std::string& path) {
   return from_proto(problem, path, dir.string());
 }
 
+namespace {
+
+/// A URDF as a problem names it: inlined by a client (its files with it), or a file.
+UrdfSource urdf_source(const std::string& path, const std::string& xml, const google::protobuf::Map<std::string, std::string>& inlined,
+                       const FileContext& files, const std::string& source, const std::string& field) {
+  if (!xml.empty()) {
+    std::map<std::string, std::string> contents(inlined.begin(), inlined.end());
+    return {xml, path.empty() ? field : path, inline_reader(std::move(contents))};
+  }
+  if (path.empty()) throw InputError(source, field + ".urdf", "missing URDF path");
+  fs::path urdf = path;
+  if (urdf.is_relative()) urdf = fs::path(files.base_dir) / urdf;
+  if (!fs::exists(urdf)) throw InputError(source, field + ".urdf", "URDF file '" + urdf.string() + "' does not exist");
+  return {read_file_bytes(urdf.string(), source, field + ".urdf"), urdf.string(),
+          file_reader(urdf.parent_path().string(), files.package_path)};
+}
+
+RobotSpec robot_spec(const proto::Robot& r, const FileContext& files, const std::string& source, const std::string& field) {
+  RobotSpec spec;
+  spec.urdf = urdf_source(r.urdf(), r.urdf_xml(), r.files(), files, source, field);
+  spec.base_link = r.base_link();
+  spec.tip_link = r.tool_link().empty() ? "tool0" : r.tool_link();
+  if (r.has_tool()) {
+    const auto& t = r.tool();
+    if (t.mount_link().empty()) throw InputError(source, field + ".tool.mount_link", "a tool needs the link it is mounted on");
+    ToolMount mount;
+    mount.urdf = urdf_source(t.urdf(), t.urdf_xml(), t.files(), files, source, field + ".tool");
+    mount.mount_link = t.mount_link();
+    mount.pose = pose_from_proto(t.pose(), source, field + ".tool.pose");
+    spec.tool = std::move(mount);
+  }
+  if (!r.srdf_xml().empty()) {
+    spec.srdf_xml = r.srdf_xml();
+    spec.srdf_name = r.srdf().empty() ? "SRDF" : r.srdf();
+  } else if (!r.srdf().empty()) {
+    fs::path srdf = r.srdf();
+    if (srdf.is_relative()) srdf = fs::path(files.base_dir) / srdf;
+    spec.srdf_xml = read_file_bytes(srdf.string(), source, field + ".srdf");
+    spec.srdf_name = srdf.string();
+  }
+  return spec;
+}
+
+/// Two robots built from the same texts, chain and tool share one model.
+std::string model_key(const RobotSpec& spec) {
+  std::ostringstream key;
+  key << spec.urdf.name << '\0' << spec.urdf.xml << '\0' << spec.base_link << '\0' << spec.tip_link << '\0'
+      << spec.srdf_xml << '\0';
+  if (spec.tool) key << spec.tool->urdf.name << '\0' << spec.tool->urdf.xml << '\0' << spec.tool->mount_link << '\0'
+                     << spec.tool->pose.matrix();
+  return key.str();
+}
+
+}  // namespace
+
+namespace {
+
+FileContext file_context(const proto::Problem& problem, const std::string& base_dir) {
+  FileContext files{base_dir, {}};
+  for (const auto& folder : problem.package_path()) {
+    fs::path p = folder;
+    files.package_path.push_back((p.is_relative() && !base_dir.empty() ? fs::path(base_dir) / p : p).string());
+  }
+  for (const auto& folder : package_path_from_env()) files.package_path.push_back(folder);
+  return files;
+}
+
+/// Inlines one URDF (path field, xml field, files map) and the meshes it names.
+void inline_urdf(std::string* path, std::string* xml, google::protobuf::Map<std::string, std::string>* inlined,
+                 const FileContext& files) {
+  if (!xml->empty() || path->empty()) return;
+  fs::path urdf = *path;
+  if (urdf.is_relative()) urdf = fs::path(files.base_dir) / urdf;
+  std::ifstream in(urdf, std::ios::binary);
+  if (!in) {
+    *path = urdf.string();  // the receiver reports it, naming the path
+    return;
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  *xml = text.str();
+  *path = urdf.filename().string();
+  const ResourceReader read = file_reader(urdf.parent_path().string(), files.package_path);
+  try {
+    for (const auto& uri : collision_mesh_uris(*xml, urdf.string())) {
+      try {
+        (*inlined)[uri] = read(uri);
+      } catch (const InputError&) {
+        // Not sent: the receiver names the URI as missing.
+      }
+    }
+  } catch (const InputError&) {
+    // A URDF that does not parse goes as it is; the receiver reports it.
+  }
+}
+
+}  // namespace
+
+void inline_files(proto::Problem& problem, const std::string& base_dir) {
+  const FileContext files = file_context(problem, base_dir);
+  for (auto& r : *problem.mutable_robots()) {
+    inline_urdf(r.mutable_urdf(), r.mutable_urdf_xml(), r.mutable_files(), files);
+    if (r.has_tool()) {
+      auto* t = r.mutable_tool();
+      inline_urdf(t->mutable_urdf(), t->mutable_urdf_xml(), t->mutable_files(), files);
+    }
+    if (!r.srdf().empty() && r.srdf_xml().empty()) {
+      fs::path srdf = r.srdf();
+      if (srdf.is_relative()) srdf = fs::path(base_dir) / srdf;
+      std::ifstream in(srdf);
+      if (!in) continue;
+      std::stringstream text;
+      text << in.rdbuf();
+      r.set_srdf_xml(text.str());
+      r.set_srdf(srdf.filename().string());
+    }
+  }
+  for (auto* list : {problem.mutable_fixed_objects(), problem.mutable_movable_objects()})
+    for (auto& o : *list) {
+      if (!o.shape().has_mesh() || !o.shape().mesh().data().empty()) continue;
+      try {
+        const std::string path = resolve_resource(o.shape().mesh().path(), base_dir, files.package_path);
+        o.mutable_shape()->mutable_mesh()->set_data(read_file_bytes(path, "", "mesh"));
+      } catch (const InputError&) {
+        // The receiver reports the missing file.
+      }
+    }
+  problem.clear_package_path();  // everything it served is inlined
+}
+
 Scene Scene::from_proto(const proto::Problem& problem, const std::string& source, const std::string& base_dir) {
   Scene scene;
   scene.problem_ = problem;
@@ -190,6 +365,8 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
     if ((ws_max - ws_min).minCoeff() <= 0.0) throw InputError(source, "workspace", "max must exceed min on every axis");
   }
 
+  const FileContext files = file_context(problem, base_dir);
+
   // Objects: fixed first, then movable.
   std::set<std::string> names;
   auto add_objects = [&](const auto& list, const std::string& field, bool movable) {
@@ -201,7 +378,7 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
       ObjectInfo info;
       info.name = o.name();
       info.object_class = o.object_class().empty() ? o.name() : o.object_class();
-      info.shape = shape_from_proto(o.shape(), source, f + ".shape");
+      info.shape = shape_from_proto(o.shape(), files, source, f + ".shape");
       info.pose = pose_from_proto(o.pose(), source, f + ".pose");
       info.movable = movable;
       if (movable) scene.movable_.push_back(static_cast<int>(scene.objects_.size()));
@@ -251,35 +428,19 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
   }
 
   std::set<std::string> robot_names;
-  std::map<std::pair<std::string, std::string>, std::shared_ptr<const RobotModel>> models;
+  std::map<std::string, std::shared_ptr<const RobotModel>> models;  // by everything they are built from
   if (problem.robots().empty()) throw InputError(source, "robots", "a problem needs at least one robot");
   for (int i = 0; i < problem.robots_size(); ++i) {
     const auto& r = problem.robots(i);
     const std::string f = indexed("robots", i);
     check_unique(robot_names, r.name(), source, f, "a robot");
     robot_names.insert(r.name());
-    const std::string tool = r.tool_link().empty() ? "tool0" : r.tool_link();
-    std::shared_ptr<const RobotModel> model;
-    if (!r.urdf_xml().empty()) {  // inlined by a client: `urdf` only names it
-      auto& cached = models[{"xml:" + r.urdf_xml(), tool}];
-      try {
-        if (!cached) cached = RobotModel::from_xml(r.urdf_xml(), r.urdf().empty() ? r.name() + ".urdf" : r.urdf(), tool);
-      } catch (const InputError& e) {
-        throw InputError(source, f + ".urdf_xml", e.what());
-      }
-      model = cached;
-    } else {
-      if (r.urdf().empty()) throw InputError(source, f + ".urdf", "missing URDF path");
-      fs::path urdf = r.urdf();
-      if (urdf.is_relative()) urdf = fs::path(base_dir) / urdf;
-      if (!fs::exists(urdf)) throw InputError(source, f + ".urdf", "URDF file '" + urdf.string() + "' does not exist");
-      auto& cached = models[{fs::weakly_canonical(urdf).string(), tool}];
-      try {
-        if (!cached) cached = RobotModel::load(urdf.string(), tool);
-      } catch (const InputError& e) {
-        throw InputError(source, f + ".urdf", e.what());
-      }
-      model = cached;
+    const RobotSpec spec = robot_spec(r, files, source, f);
+    auto& model = models[model_key(spec)];
+    try {
+      if (!model) model = RobotModel::build(spec);
+    } catch (const InputError& e) {
+      throw InputError(source, f + (r.urdf_xml().empty() ? ".urdf" : ".urdf_xml"), "robot '" + r.name() + "': " + e.what());
     }
     RobotInstance inst;
     inst.name = r.name();
@@ -389,8 +550,8 @@ std::vector<int> Scene::handovers_for(int object) const {
   return out;
 }
 
-CollisionWorld Scene::make_world(double link_padding) const {
-  CollisionWorld world(link_padding);
+CollisionWorld Scene::make_world(double link_padding, MeshGeometry meshes) const {
+  CollisionWorld world(link_padding, meshes);
   for (const auto& o : objects_) world.add_object(o.name, o.shape, o.pose, o.movable);
   for (const auto& r : robots_) world.add_robot(r.name, r.model, r.base);
   return world;

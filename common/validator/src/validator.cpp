@@ -68,7 +68,7 @@ struct TimedPath {
 class Replay {
  public:
   Replay(const Scene& scene, const proto::Plan& plan, const ValidatorOptions& options)
-      : scene_(scene), plan_(plan), options_(options), world_(scene.make_world(0.0)) {
+      : scene_(scene), plan_(plan), options_(options), world_(scene.make_world(0.0, MeshGeometry::kTriangles)) {
     for (const auto& r : scene.robots()) q_.push_back(r.home);
     for (const auto& o : scene.objects()) pose_.push_back(o.pose);
     moved_.assign(scene.objects().size(), 0);

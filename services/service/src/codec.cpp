@@ -105,29 +105,11 @@ GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan,
   return seq;
 }
 
-void inline_urdfs(proto::Problem& problem, const std::string& base_dir) {
-  namespace fs = std::filesystem;
-  for (auto& r : *problem.mutable_robots()) {
-    if (!r.urdf_xml().empty() || r.urdf().empty()) continue;
-    fs::path path = r.urdf();
-    if (path.is_relative()) path = fs::path(base_dir) / path;
-    std::ifstream in(path);
-    if (!in) {
-      r.set_urdf(path.string());  // the master reports it, naming the path
-      continue;
-    }
-    std::stringstream ss;
-    ss << in.rdbuf();
-    r.set_urdf_xml(ss.str());
-    r.set_urdf(path.filename().string());
-  }
-}
-
 proto::SubmitRequest read_submission(const std::string& problem_path, double budget_s, bool first) {
   const Scene scene = Scene::load(problem_path);
   proto::SubmitRequest request;
   *request.mutable_problem() = scene.problem();
-  inline_urdfs(*request.mutable_problem(), std::filesystem::path(problem_path).parent_path().string());
+  inline_files(*request.mutable_problem(), std::filesystem::path(problem_path).parent_path().string());
   request.set_budget_s(budget_s);
   request.set_first(first);
   return request;

@@ -37,6 +37,17 @@ struct Carried {
 
 class SweptVolume;
 
+/// How meshes are checked: as their convex hulls (conservative and fast, the planner's
+/// choice) or as their triangles (exact surfaces, the validator's).
+enum class MeshGeometry { kConvexHull, kTriangles };
+
+/// Link pairs of `model` whose shapes are tested for self-collision: all pairs but adjacent
+/// ones and, without an SRDF, those that never collide or always collide (in 95% of 2000
+/// random configurations; the MoveIt Setup Assistant's rules); with an SRDF, all but
+/// adjacent ones and its disable_collisions.
+/// Computed once per model content (convex hulls for meshes), then shared.
+std::shared_ptr<const std::vector<std::pair<int, int>>> self_collision_link_pairs(const RobotModel& model);
+
 /// Not thread-safe: queries pose internal FCL objects. Copy the world for each thread
 /// (copies share the immutable geometry).
 class CollisionWorld {
@@ -44,7 +55,7 @@ class CollisionWorld {
   /// `link_padding` (m) inflates every robot link shape against objects and other robots: a
   /// planner's safety margin (self-collision is checked on the exact shapes). The validator
   /// uses 0.
-  explicit CollisionWorld(double link_padding = 0.0);
+  explicit CollisionWorld(double link_padding = 0.0, MeshGeometry meshes = MeshGeometry::kConvexHull);
   CollisionWorld(const CollisionWorld& other);
   CollisionWorld& operator=(const CollisionWorld& other);
   CollisionWorld(CollisionWorld&&) noexcept;
@@ -133,6 +144,7 @@ class CollisionWorld {
   void add_fcl_robot(const RobotModel& model);
 
   double link_padding_ = 0.0;
+  MeshGeometry meshes_ = MeshGeometry::kConvexHull;
   std::vector<Object> objects_;
   std::vector<Robot> robots_;
   std::unique_ptr<Body> fcl_;
@@ -141,7 +153,7 @@ class CollisionWorld {
 /// A union of posed shapes that objects can be tested against (V_pick, V_place, V_fut).
 class SweptVolume {
  public:
-  SweptVolume();
+  explicit SweptVolume(MeshGeometry meshes = MeshGeometry::kConvexHull);
   SweptVolume(const SweptVolume& other);
   SweptVolume& operator=(const SweptVolume& other);
   SweptVolume(SweptVolume&&) noexcept;
@@ -160,6 +172,7 @@ class SweptVolume {
  private:
   struct Index;
   void ensure_index() const;
+  MeshGeometry meshes_ = MeshGeometry::kConvexHull;
   std::vector<std::pair<Shape, Pose3>> shapes_;
   mutable std::unique_ptr<Index> index_;
 };

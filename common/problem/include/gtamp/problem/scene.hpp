@@ -106,7 +106,7 @@ class Scene {
 
   /// A collision world with every object at its initial pose and every robot placed; robot
   /// links inflated by `link_padding`. Robot i of the world is robot i of the scene.
-  CollisionWorld make_world(double link_padding) const;
+  CollisionWorld make_world(double link_padding, MeshGeometry meshes = MeshGeometry::kConvexHull) const;
 
  private:
   proto::Problem problem_;
@@ -122,6 +122,11 @@ class Scene {
 
 /// Protobuf pose to transform; throws InputError (naming `source` and `field`) when xyz
 /// or rpy has neither 0 nor 3 values or holds a non-finite number.
+/// Puts into `problem` the contents of every file it names (URDFs, their collision meshes,
+/// tool URDFs, SRDFs, object meshes), paths relative to `base_dir`, so that a daemon on another
+/// host needs no copy of them. Files that cannot be read are left for the receiver to report.
+void inline_files(proto::Problem& problem, const std::string& base_dir);
+
 Pose3 pose_from_proto(const proto::Pose& pose, const std::string& source, const std::string& field);
 proto::Pose pose_to_proto(const Pose3& pose);
 

@@ -17,9 +17,6 @@ Skeleton skeleton_from_proto(const proto::SkeletonMsg& m, const Cmtg& graph);
 /// region or grasp.
 GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan, Manipulator* m);
 
-/// Robot URDFs of a problem read from disk into `urdf_xml` (paths relative to
-/// `base_dir`); a file that cannot be read is left as a path for the master to report.
-void inline_urdfs(proto::Problem& problem, const std::string& base_dir);
 
 /// A problem file as a submission, checked locally first (throws InputError naming file,
 /// field and value) and with its URDFs inlined.

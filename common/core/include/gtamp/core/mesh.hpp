@@ -1,0 +1,60 @@
+#pragma once
+/// Triangle meshes (robot links and objects from STL, OBJ, DAE, PLY files) with their convex
+/// hulls. Immutable once loaded; shapes share them by pointer.
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gtamp {
+
+struct Mesh {
+  std::string source;                          ///< where it came from (file or URI), for messages
+  std::vector<Eigen::Vector3d> vertices;       ///< scaled, in the mesh frame (m)
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<Eigen::Vector3d> hull_vertices;  ///< the convex hull of `vertices`
+  std::vector<std::array<int, 3>> hull_triangles;  ///< outward-facing, indices into hull_vertices
+  Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();  ///< bounding box
+
+  /// Files larger than this are refused before they are read.
+  static constexpr std::size_t kMaxFileBytes = 64u << 20;
+  /// Meshes with more triangles than this are refused.
+  static constexpr std::size_t kMaxTriangles = 2'000'000;
+
+  /// Parses a mesh file's contents with assimp. `name` (a file name or URI) gives the format
+  /// by its extension and names the mesh in errors; `scale` multiplies the coordinates.
+  /// Throws InputError (file `name`) when the data is empty, too large, not a mesh this
+  /// build reads, has no triangles or has non-finite vertices.
+  static std::shared_ptr<const Mesh> parse(const std::string& data, const std::string& name,
+                                           const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+  /// Builds a mesh from vertices and triangles (hull and bounds computed); throws InputError
+  /// like parse().
+  static std::shared_ptr<const Mesh> from_triangles(std::vector<Eigen::Vector3d> vertices,
+                                                    std::vector<std::array<int, 3>> triangles, const std::string& name);
+
+  /// A convex mesh containing this one grown by `margin` (m) on every side: the hull of the
+  /// hull's vertices each moved to the corners of a cube of half-size `margin` (so it contains
+  /// the Minkowski sum with a ball of that radius). Its triangles are the hull's.
+  std::shared_ptr<const Mesh> inflated_hull(double margin) const;
+  /// inflated_hull(margin), computed once per margin (> 0). Padding a mesh makes it convex:
+  /// the planner checks padded robot links as convex hulls in any case.
+  std::shared_ptr<const Mesh> inflated(double margin) const;
+
+  /// Something derived from this mesh (say, a collision library's geometry), made once per
+  /// key by `make` and then shared. Thread-safe.
+  std::shared_ptr<const void> derived(int key, const std::function<std::shared_ptr<const void>()>& make) const;
+
+  struct Cache;
+  std::shared_ptr<Cache> cache;  ///< what inflated() and derived() made; not shared by copies
+};
+
+/// The convex hull of a point set by qhull: outward triangles over the returned vertices.
+/// Flat or collinear sets get a hull of slight thickness (qhull's joggle). Throws
+/// std::invalid_argument for fewer than four points or non-finite ones.
+void convex_hull(const std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& hull_vertices,
+                 std::vector<std::array<int, 3>>& hull_triangles);
+
+}  // namespace gtamp

@@ -1,0 +1,210 @@
+#include "gtamp/core/mesh.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include "gtamp/core/error.hpp"
+
+namespace gtamp {
+
+struct Mesh::Cache {
+  std::mutex mutex;
+  std::vector<std::pair<double, std::shared_ptr<const Mesh>>> inflated;
+  std::map<int, std::shared_ptr<const void>> derived;
+};
+
+namespace {
+
+std::string extension_of(const std::string& name) {
+  const auto dot = name.find_last_of('.');
+  const auto slash = name.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = name.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+/// Runs qhull once with `options`; false when it fails (flat input, say).
+bool run_qhull(const std::vector<double>& coordinates, int count, const char* options,
+               std::vector<Eigen::Vector3d>& hull_vertices, std::vector<std::array<int, 3>>& hull_triangles) {
+  static FILE* sink = std::fopen("/dev/null", "w");  // qhull prints its errors there
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, sink);
+  std::vector<double> points = coordinates;  // qhull may write into them
+  const int code = qh_new_qhull(qh, 3, count, points.data(), False, const_cast<char*>(options), nullptr, sink);
+  bool ok = code == 0;
+  if (ok) {
+    std::map<int, int> index;  // input point id -> hull vertex index
+    hull_vertices.clear();
+    hull_triangles.clear();
+    facetT* facet;
+    FORALLfacets {
+      std::array<int, 3> t{};
+      int k = 0;
+      vertexT *vertex, **vertexp;
+      FOREACHvertex_(facet->vertices) {
+        if (k == 3) break;
+        const int id = qh_pointid(qh, vertex->point);
+        auto [it, added] = index.emplace(id, static_cast<int>(hull_vertices.size()));
+        if (added) hull_vertices.emplace_back(coordinates[3 * id], coordinates[3 * id + 1], coordinates[3 * id + 2]);
+        t[k++] = it->second;
+      }
+      if (k != 3) continue;
+      const Eigen::Vector3d normal(facet->normal[0], facet->normal[1], facet->normal[2]);
+      const Eigen::Vector3d& a = hull_vertices[t[0]];
+      if ((hull_vertices[t[1]] - a).cross(hull_vertices[t[2]] - a).dot(normal) < 0) std::swap(t[1], t[2]);
+      hull_triangles.push_back(t);
+    }
+    ok = hull_triangles.size() >= 4;
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int still_long = 0, total_long = 0;
+  qh_memfreeshort(qh, &still_long, &total_long);
+  return ok;
+}
+
+void compute_bounds(Mesh& m) {
+  m.min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  m.max = -m.min;
+  for (const auto& v : m.vertices) {
+    m.min = m.min.cwiseMin(v);
+    m.max = m.max.cwiseMax(v);
+  }
+}
+
+}  // namespace
+
+void convex_hull(const std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& hull_vertices,
+                 std::vector<std::array<int, 3>>& hull_triangles) {
+  if (points.size() < 4) throw std::invalid_argument("a convex hull needs at least four points");
+  std::vector<double> coordinates;
+  coordinates.reserve(3 * points.size());
+  for (const auto& p : points) {
+    if (!p.allFinite()) throw std::invalid_argument("a convex hull needs finite points");
+    coordinates.insert(coordinates.end(), {p.x(), p.y(), p.z()});
+  }
+  const int count = static_cast<int>(points.size());
+  // Triangulated output; flat input (a plate of zero thickness) needs the joggle instead.
+  if (run_qhull(coordinates, count, "qhull Qt", hull_vertices, hull_triangles)) return;
+  if (run_qhull(coordinates, count, "qhull QJ", hull_vertices, hull_triangles)) return;
+  throw std::invalid_argument("qhull found no hull (all points coincide or lie on a line)");
+}
+
+std::shared_ptr<const Mesh> Mesh::from_triangles(std::vector<Eigen::Vector3d> vertices,
+                                                 std::vector<std::array<int, 3>> triangles, const std::string& name) {
+  if (triangles.empty()) throw InputError(name, "", "the mesh has no triangles");
+  if (triangles.size() > kMaxTriangles)
+    throw InputError(name, "", "the mesh has " + std::to_string(triangles.size()) + " triangles; at most " +
+                                   std::to_string(kMaxTriangles) + " are accepted (decimate it)");
+  for (const auto& v : vertices)
+    if (!v.allFinite()) throw InputError(name, "", "the mesh has a vertex that is not a finite number");
+  for (const auto& t : triangles)
+    for (int i : t)
+      if (i < 0 || i >= static_cast<int>(vertices.size())) throw InputError(name, "", "a triangle names a missing vertex");
+  auto mesh = std::make_shared<Mesh>();
+  mesh->cache = std::make_shared<Cache>();
+  mesh->source = name;
+  mesh->vertices = std::move(vertices);
+  mesh->triangles = std::move(triangles);
+  compute_bounds(*mesh);
+  try {
+    convex_hull(mesh->vertices, mesh->hull_vertices, mesh->hull_triangles);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(name, "", std::string("the mesh is degenerate: ") + e.what());
+  }
+  return mesh;
+}
+
+std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::string& name, const Eigen::Vector3d& scale) {
+  if (data.empty()) throw InputError(name, "", "the mesh file is empty");
+  if (data.size() > kMaxFileBytes)
+    throw InputError(name, "", "the mesh file has " + std::to_string(data.size() >> 20) + " MB; at most " +
+                                   std::to_string(kMaxFileBytes >> 20) + " MB are accepted (decimate it)");
+  if (!scale.allFinite() || (scale.array() == 0.0).any()) throw InputError(name, "scale", "scale must be finite and non-zero");
+  Assimp::Importer importer;
+  // Points and lines are dropped; a file with only those has no triangles (error below).
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFileFromMemory(
+      data.data(), data.size(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType,
+      extension_of(name).c_str());
+  if (!scene || !scene->mRootNode)
+    throw InputError(name, "", std::string("not a mesh that can be read: ") + importer.GetErrorString());
+  // Assimp turns Z-up files (COLLADA) to Y-up through the root node; ROS keeps z up, so
+  // only the root's scale (COLLADA's <unit>) is kept.
+  aiVector3D root_scale, root_position;
+  aiQuaternion root_rotation;
+  scene->mRootNode->mTransformation.Decompose(root_scale, root_rotation, root_position);
+  scene->mRootNode->mTransformation = aiMatrix4x4(root_scale, aiQuaternion(), aiVector3D());
+  scene = importer.ApplyPostProcessing(aiProcess_PreTransformVertices);
+  if (!scene) throw InputError(name, "", std::string("not a mesh that can be read: ") + importer.GetErrorString());
+
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    const int offset = static_cast<int>(vertices.size());
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D& p = mesh->mVertices[v];
+      vertices.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      triangles.push_back({offset + static_cast<int>(face.mIndices[0]), offset + static_cast<int>(face.mIndices[1]),
+                           offset + static_cast<int>(face.mIndices[2])});
+    }
+  }
+  // Negative scales mirror the mesh; keep its faces outward.
+  if (scale.prod() < 0)
+    for (auto& t : triangles) std::swap(t[1], t[2]);
+  return from_triangles(std::move(vertices), std::move(triangles), name);
+}
+
+std::shared_ptr<const Mesh> Mesh::inflated_hull(double margin) const {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(8 * hull_vertices.size());
+  for (const auto& v : hull_vertices)
+    for (int i = 0; i < 8; ++i)
+      points.push_back(v + margin * Eigen::Vector3d(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
+  auto grown = std::make_shared<Mesh>();
+  grown->cache = std::make_shared<Cache>();
+  grown->source = source;
+  convex_hull(points, grown->hull_vertices, grown->hull_triangles);
+  grown->vertices = grown->hull_vertices;
+  grown->triangles = grown->hull_triangles;
+  compute_bounds(*grown);
+  return grown;
+}
+
+std::shared_ptr<const Mesh> Mesh::inflated(double margin) const {
+  if (!(margin > 0.0)) throw std::invalid_argument("Mesh::inflated needs a positive margin");
+  std::lock_guard lock(cache->mutex);
+  for (const auto& [m, mesh] : cache->inflated)
+    if (m == margin) return mesh;
+  cache->inflated.emplace_back(margin, inflated_hull(margin));
+  return cache->inflated.back().second;
+}
+
+std::shared_ptr<const void> Mesh::derived(int key, const std::function<std::shared_ptr<const void>()>& make) const {
+  std::lock_guard lock(cache->mutex);
+  auto& slot = cache->derived[key];
+  if (!slot) slot = make();
+  return slot;
+}
+
+}  // namespace gtamp
