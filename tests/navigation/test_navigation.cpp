@@ -156,14 +156,99 @@ TEST(NavigationYaml, WrongShapesAndAbsurdCountsAreInputErrors) {
   EXPECT_NE(m.find("environment.num_of_samples"), std::string::npos) << m;
   m = error_of(robot + "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 2.5\n  bounds: -1, -1, 1, 1\n");
   EXPECT_NE(m.find("whole number"), std::string::npos) << m;
-  // A bow-tie goal (its centroid outside it): the work point could fall outside the region.
-  m = error_of(robot + "goals:\n  goal:\n    g0:\n      corners: [[0, 0], [0, 0.8], [0.8, -0.8], [0.8, 0]]\n      service: weld\n" + env);
-  EXPECT_NE(m.find("goals.g0.region"), std::string::npos) << m;
-  EXPECT_NE(m.find("crosses itself"), std::string::npos) << m;
+  // Corners on one line: no order of them makes a polygon.
+  m = error_of(robot + "goals:\n  goal:\n    g0:\n      corners: [[0, 0], [0.4, 0.4], [0.8, 0.8], [0.2, 0.2]]\n      service: weld\n" + env);
+  EXPECT_NE(m.find("goals.goal.g0.corners"), std::string::npos) << m;
+  EXPECT_NE(m.find("no order of the corners"), std::string::npos) << m;
+  // Fewer costs than services (the authors' loader fails on it too).
+  m = error_of("robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld, bolt\n"
+               "      action_cost: [5]\ngoals:\n  goal: {}\n" + env);
+  EXPECT_NE(m.find("robots.robot.r0.action_cost"), std::string::npos) << m;
+  EXPECT_NE(m.find("has 1 costs for 2 services"), std::string::npos) << m;
+  m = error_of(robot + "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 10\n  bounds: -1, -1, 1, 1\n  obstacles:\n"
+               "    o0:\n      shape: circle\n      corners: [[0, 0], [1, 0], [1, 1]]\n");
+  EXPECT_NE(m.find("environment.obstacles.o0.shape"), std::string::npos) << m;
+  // Two robots on the same start: an input error naming both, not a planner stall.
+  m = error_of(robot + "    r1:\n      state: [0.1, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
+               "goals:\n  goal: {}\n" + env);
+  EXPECT_NE(m.find("'r0' and 'r1'"), std::string::npos) << m;
+  EXPECT_NE(m.find("overlap"), std::string::npos) << m;
   // A speed of 1e12 m/s: leg times below the rounding of plan times, plans that fail validation.
   m = error_of("robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
                "      ctr_parameter: [1e12, 0, 90, 2.5, 90]\ngoals:\n  goal: {}\n" + env);
   EXPECT_NE(m.find("max speed"), std::string::npos) << m;
+}
+
+namespace {
+const std::string kFixtures = GTAMP_SOURCE_DIR "/tests/navigation/maps/";
+
+bool has_warning(const nav::MapReport& report, const std::string& a, const std::string& b = "") {
+  for (const auto& w : report.warnings)
+    if (w.find(a) != std::string::npos && w.find(b) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+// Regression: maps the authors' loader runs were refused (extra action costs as in their
+// 4r_16t, an empty obstacle list as in Trolley, corners out of order).
+TEST(NavigationYaml, ReadsWhatTheAuthorsLoaderReadsWithWarnings) {
+  nav::MapReport report;
+  auto p = nav::load_map_yaml(kFixtures + "extra_costs.yaml", 1, &report);
+  ASSERT_EQ(p.robots(0).action_costs_size(), 2);
+  EXPECT_DOUBLE_EQ(p.robots(1).action_costs(1), 1.0);
+  EXPECT_TRUE(has_warning(report, "robots.robot.robot0000.action_cost", "has 4 costs for 2 services"));
+  EXPECT_NE(report.drawn.find("2 goal(s)"), std::string::npos) << report.drawn;
+
+  report = {};
+  p = nav::load_map_yaml(kFixtures + "empty_obstacles.yaml", 1, &report);
+  EXPECT_EQ(p.environment().obstacles_size(), 0);
+  EXPECT_TRUE(has_warning(report, "environment.obstacles", "empty"));
+  EXPECT_TRUE(has_warning(report, "goals.goal.goal0000.based"));
+  EXPECT_TRUE(plan(p).found);
+
+  report = {};
+  p = nav::load_map_yaml(kFixtures + "unordered_corners.yaml", 1, &report);
+  EXPECT_TRUE(has_warning(report, "goals.goal.goal0000.corners", "not in order"));
+  EXPECT_TRUE(has_warning(report, "environment.obstacles.obstacle0000.corners", "not in order"));
+  ASSERT_EQ(p.environment().obstacles_size(), 2);
+  const auto& rect = p.environment().obstacles(1);  // 2 m long, turned by 90 degrees: along y
+  ASSERT_EQ(rect.corners_size(), 5);
+  EXPECT_NEAR(rect.corners(0).x(), -2.75, 1e-9);
+  EXPECT_NEAR(rect.corners(0).y(), 1.0, 1e-9);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_TRUE(nav::validate_navigation_plan(p, r.plan).valid);
+}
+
+// Regression: misspelt optional keys were silently ignored (speed fell back to 1 m/s, the
+// order constraint was dropped).
+TEST(NavigationYaml, MisspeltKeysWarnWithTheNearestKnownOne) {
+  nav::MapReport report;
+  const auto p = nav::load_map_yaml(kFixtures + "misspelt_keys.yaml", 1, &report);
+  EXPECT_TRUE(has_warning(report, "robots.robot.robot0000.ctr_paramter", "did you mean 'ctr_parameter'"));
+  EXPECT_TRUE(has_warning(report, "goals.goal.goal0000.service_typ", "did you mean 'service_type'"));
+  EXPECT_TRUE(has_warning(report, "goals.goal.goal0000.oder", "did you mean 'order'"));
+  EXPECT_TRUE(has_warning(report, "line 10"));
+  EXPECT_EQ(report.warnings.size(), 3u);
+  report = {};
+  nav::load_map_yaml(kMaps + "Sample.yaml", 1, &report);
+  EXPECT_TRUE(report.warnings.empty()) << report.warnings[0];
+}
+
+// Regression: the random: block drew self-crossing obstacles (an angular gap of more than half
+// a turn) and then refused them naming a key that is not in the file.
+TEST(NavigationYaml, RandomObstaclesNeverCrossThemselves) {
+  const std::string map =
+      "random:\n  bounds: -5, -5, 5, 5\n  number_of_samples: 300\n  max_num_goals: 3\n  max_num_obstacles: 8\n"
+      "  max_polygon: 7\n  diameter: 1.0\nrobots:\n  robot:\n"
+      "    a:\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
+      "    b:\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n";
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    nav::MapReport report;
+    const auto p = nav::parse_map_yaml(map, "random.yaml", seed, &report);  // throws on a crossing polygon
+    EXPECT_GT(p.environment().obstacles_size(), 0) << seed;
+    EXPECT_NE(report.drawn.find("obstacle(s)"), std::string::npos);
+  }
 }
 
 // Regression: the roadmap's sampling ignored the deadline; a map asking for more samples

@@ -41,6 +41,16 @@ void behaviour(const gtamp::proto::NavigationProblem& p, const gtamp::proto::Nav
   }
 }
 
+constexpr const char* kUsage =
+    "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--per-seed] MAP.yaml|problem.json ...\n"
+    "Plans every map for seeds 1 to N, validates each plan and prints one line per map.\n"
+    "  --seeds N     seeds per map (default 10)\n"
+    "  --budget S    time budget per run in s (default none)\n"
+    "  --nodes N     task search decisions per call (default 20000)\n"
+    "  --lanes N     lanes per wide collision region (default 2; 0: one token per region)\n"
+    "  --per-seed    also one line per run\n"
+    "  -h, --help    this text\n";
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -67,13 +77,17 @@ int main(int argc, char** argv) {
       per_seed = true;
     else if (!std::strcmp(argv[i], "--budget") && i + 1 < argc)
       budget = std::atof(argv[++i]);
-    else
+    else if (!std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help")) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (argv[i][0] == '-') {
+      std::fprintf(stderr, "navigation_bench: unknown option '%s' (or its value is missing)\n%s", argv[i], kUsage);
+      return 2;
+    } else
       maps.emplace_back(argv[i]);
   }
   if (maps.empty()) {
-    std::fprintf(stderr,
-                 "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--per-seed] MAP.yaml|problem.json ...\n"
-                 "  --lanes N: lanes per wide collision region (default 2; 0: one token per region)\n");
+    std::fputs(kUsage, stderr);
     return 2;
   }
   std::printf("%-28s %7s %8s %8s %8s %8s %8s %9s %9s %6s %5s %8s %7s\n", "map", "success", "median_s", "roadmap", "task",
@@ -84,7 +98,10 @@ int main(int argc, char** argv) {
     std::string last_error;
     for (int s = 1; s <= seeds; ++s) {
       try {
-        const auto problem = gtamp::nav::load_navigation_problem(path, static_cast<std::uint64_t>(s));
+        gtamp::nav::MapReport report;
+        const auto problem = gtamp::nav::load_navigation_problem(path, static_cast<std::uint64_t>(s), &report);
+        if (s == 1)
+          for (const auto& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
         gtamp::nav::NavigationOptions o;
         o.seed = static_cast<std::uint64_t>(s);
         if (nodes > 0) o.task_node_limit = nodes;

@@ -73,6 +73,16 @@ gtamp::proto::NavigationPlan read_plan(const std::string& path) {
   return plan;
 }
 
+/// The problem of `path`; the loader's warnings (and, with `say_drawn`, what a random: block
+/// drew) go to stderr.
+gtamp::proto::NavigationProblem load_problem(const std::string& path, std::uint64_t seed, bool say_drawn = false) {
+  gtamp::nav::MapReport report;
+  auto problem = gtamp::nav::load_navigation_problem(path, seed, &report);
+  for (const auto& w : report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (say_drawn && !report.drawn.empty()) std::fprintf(stderr, "%s: %s\n", path.c_str(), report.drawn.c_str());
+  return problem;
+}
+
 struct NavArgs {
   std::string problem, plan, output, optic, reference;
   std::uint64_t seed = 1;
@@ -101,7 +111,7 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
       ->check(CLI::NonNegativeNumber);
   plan_cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   commands.add(plan_cmd, [args] {
-    const auto problem = gtamp::nav::load_navigation_problem(args->problem, args->seed);
+    const auto problem = load_problem(args->problem, args->seed);
     gtamp::nav::NavigationOptions o;
     o.seed = args->seed;
     o.max_iterations = args->iterations;
@@ -139,7 +149,7 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   convert->add_option("-o,--output", args->output, "problem JSON (default stdout)");
   convert->add_option("--seed", args->seed, "seed of a random: map");
   commands.add(convert, [args] {
-    write_text(args->output, to_json(gtamp::nav::load_navigation_problem(args->problem, args->seed)));
+    write_text(args->output, to_json(load_problem(args->problem, args->seed, true)));
     return static_cast<int>(gtamp::cli::kOk);
   });
 
@@ -148,7 +158,7 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   validate->add_option("plan", args->plan, "plan JSON")->required();
   validate->add_option("--seed", args->seed, "seed of a random: map");
   commands.add(validate, [args] {
-    const auto problem = gtamp::nav::load_navigation_problem(args->problem, args->seed);
+    const auto problem = load_problem(args->problem, args->seed);
     const auto v = gtamp::nav::validate_navigation_plan(problem, read_plan(args->plan));
     if (v.valid) {
       std::printf("VALID: makespan %.3f s, smallest clearance between robots %.3f m\n", v.makespan, v.min_separation);
@@ -165,7 +175,7 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   pddl->add_option("--seed", args->seed, "seed of a random: map");
   pddl->add_flag("--late", args->late, "the late-release domain (default early)");
   commands.add(pddl, [args] {
-    const auto problem = gtamp::nav::load_navigation_problem(args->problem, args->seed);
+    const auto problem = load_problem(args->problem, args->seed);
     const auto plan = read_plan(args->plan);
     write_text(args->output + "-domain.pddl", gtamp::nav::pddl_domain(args->late));
     write_text(args->output + "-problem.pddl", gtamp::nav::pddl_problem(problem, plan.abstraction()));
@@ -181,7 +191,7 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   import->add_option("-o,--output", args->output, "plan JSON");
   import->add_option("--seed", args->seed, "seed of a random: map");
   commands.add(import, [args] {
-    const auto problem = gtamp::nav::load_navigation_problem(args->problem, args->seed);
+    const auto problem = load_problem(args->problem, args->seed);
     const auto plan = gtamp::nav::import_optic_plan(problem, read_plan(args->reference), read_text(args->optic), args->optic);
     const auto v = gtamp::nav::validate_navigation_plan(problem, plan, 5e-3);  // plan times have 3 decimals
     if (!args->output.empty()) write_text(args->output, to_json(plan));
@@ -200,7 +210,7 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   render->add_option("--seed", args->seed, "seed of a random: map");
   render->add_flag("--no-roadmap", args->no_roadmap, "leave the roadmap out");
   commands.add(render, [args] {
-    const auto problem = gtamp::nav::load_navigation_problem(args->problem, args->seed);
+    const auto problem = load_problem(args->problem, args->seed);
     gtamp::proto::NavigationPlan plan;
     if (!args->plan.empty()) plan = read_plan(args->plan);
     gtamp::nav::RenderOptions options;
