@@ -5,6 +5,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <set>
+#include <sstream>
 #include <string>
 
 #include "gtamp/core/error.hpp"
@@ -470,6 +472,94 @@ TEST(NavigationPddl, DomainProblemAndPlanRoundTrip) {
   EXPECT_NEAR(imported.makespan(), r.plan.makespan(), 2e-2);
   EXPECT_THROW(nav::import_optic_plan(p, r.plan, "0.000: (normal_navigate robot0000 nowhere wp1) [1.0]\n", "x"),
                gtamp::InputError);
+}
+
+namespace {
+std::string import_error(const gtamp::proto::NavigationProblem& p, const gtamp::proto::NavigationPlan& reference,
+                         const std::string& text) {
+  try {
+    nav::import_optic_plan(p, reference, text, "optic.plan");
+  } catch (const gtamp::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+// Regression: a move out of a region onto a start or goal waypoint that is a gate's entry was
+// listed as a five-argument normal_navigate, which the domain has not, and import-plan took it.
+TEST(NavigationPddl, ListingsUseOnlyTheActionsOfTheDomain) {
+  NEED_AUTHORS_MAPS();
+  const auto p = nav::load_map_yaml(kMaps + "Scenario1_High.yaml", 1);
+  for (std::uint64_t seed : {1, 2, 4, 6}) {
+    const auto r = plan(p, seed);
+    ASSERT_TRUE(r.found) << r.message;
+    for (const auto& a : r.plan.actions())
+      if (a.name() == "normal_navigate" || a.name() == "col_navigate") {
+        EXPECT_EQ(a.args_size(), 3) << seed;
+      }
+    std::string m = import_error(p, r.plan, r.plan.listing());
+    EXPECT_EQ(m, "no error") << "seed " << seed;
+    const auto imported = nav::import_optic_plan(p, r.plan, r.plan.listing(), "listing");
+    EXPECT_TRUE(nav::validate_navigation_plan(p, imported, 5e-3).valid) << seed;
+  }
+  const auto r = plan(p, 1);
+  const auto& gate = r.plan.abstraction().gates(0);
+  const std::string g = "e0 c" + std::to_string(gate.region());
+  std::string m = import_error(p, r.plan, "; header\n0.000: (normal_navigate robot0000 " + gate.col() + " " + gate.entry() + " " + g + ") [1.0]\n");
+  EXPECT_NE(m.find("line 2"), std::string::npos) << m;
+  EXPECT_NE(m.find("normal_navigate takes 3 arguments"), std::string::npos) << m;
+  m = import_error(p, r.plan, "0.000: (fly robot0000 wp0 wp1) [1.0]\n");
+  EXPECT_NE(m.find("not an action of the domain"), std::string::npos) << m;
+  m = import_error(p, r.plan, "0.000: (col_to_entry_navigate robot0000 " + gate.entry() + " " + gate.col() + " " + g + ") [1.0]\n");
+  EXPECT_NE(m.find("is not a col_way"), std::string::npos) << m;
+  m = import_error(p, r.plan, "0.000: (do_task_single robot0000 " + r.plan.abstraction().robot_at().at("robot0000") + " " +
+                                  p.goals(0).name() + " " + p.goals(0).services(0) + ") [1.0]\n");
+  EXPECT_NE(m.find("located"), std::string::npos) << m;
+}
+
+// Regression: names starting with a digit (the map '6r') were written into the PDDL problem
+// as they are, which VAL rejects ("Illegal symbol").
+TEST(NavigationPddl, EveryNameIsALegalSymbolAndMapsBackOnImport) {
+  const std::string map = "robots:\n  robot:\n" + robot("1a", 1, 2, "weld, bolt", 5, 20) + robot("wp0", 9, 2, "bolt, weld", 5, 20) +
+                          robot("r 2", 5, 3, "weld, bolt", 9, 9) + "goals:\n  goal:\n" + goal("c0", 3, 1, "weld") +
+                          goal("8.g", 7, 1, "bolt") + "environment:\n  num_of_samples: 600\n  bounds: 0, 0, 10, 4\n";
+  const auto p = nav::parse_map_yaml(map, "6r.yaml", 1);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  const auto text = nav::pddl_problem(p, r.plan.abstraction());
+  EXPECT_NE(text.find("(define (problem p_6r)"), std::string::npos) << text.substr(0, 200);
+  const nav::PddlSymbols sym(p, r.plan.abstraction());
+  std::set<std::string> seen;
+  for (const std::string name : {"1a", "wp0", "r 2"}) seen.insert(sym.robot(name));
+  for (const std::string name : {"c0", "8.g"}) seen.insert(sym.goal(name));
+  EXPECT_EQ(seen.size(), 5u);
+  for (const auto& s : seen) {
+    EXPECT_TRUE(nav::legal_pddl_symbol(s)) << s;
+    EXPECT_NE(s, "wp0");
+    EXPECT_NE(s, "c0");
+    EXPECT_NE(text.find(" " + s + " "), std::string::npos) << s;
+  }
+  // Objects and facts: every word of the problem outside comments is a legal symbol or a number.
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(';') != std::string::npos) line = line.substr(0, line.find(';'));
+    for (char& c : line)
+      if (c == '(' || c == ')') c = ' ';
+    std::istringstream words(line);
+    for (std::string w; words >> w;)
+      EXPECT_TRUE(nav::legal_pddl_symbol(w) || w == "-" || w == "=" || w[0] == ':' || std::isdigit(w[0])) << w;
+  }
+  // A listing written in the symbols (upper case, as some planners print) imports to the names.
+  std::string upper = r.plan.listing();
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  const auto imported = nav::import_optic_plan(p, r.plan, upper, "optic.plan");
+  for (const auto& t : imported.tasks()) {
+    EXPECT_TRUE(t.goal() == "c0" || t.goal() == "8.g") << t.goal();
+    EXPECT_TRUE(t.robots(0) == "1a" || t.robots(0) == "wp0" || t.robots(0) == "r 2") << t.robots(0);
+  }
+  const auto v = nav::validate_navigation_plan(p, imported, 5e-3);
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
 }
 
 class AuthorsMap : public ::testing::TestWithParam<std::string> {};

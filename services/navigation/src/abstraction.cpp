@@ -182,6 +182,9 @@ void add_gates(const Setup& s, const std::vector<Token>& tokens, const std::vect
     for (const auto& [c, e] : gates) {
       const int cw = table.add(c, "wp", kCol);
       const int ew = table.add(e, "wp", kEntry);
+      // A start or goal waypoint that is also a gate's entry is an entry_way (a free_way still)
+      // for the domain: the move out of the region onto it is a col_to_entry_navigate.
+      if (a.wps[ew].kind == kNormal) a.wps[ew].kind = kEntry;
       const int hold = holding_node(s, a, comp, c, e);
       Gate gate{ew, cw, r, -1};
       if (hold >= 0) gate.hold = table.add(hold, "wp", kEntry);

@@ -245,6 +245,7 @@ class Driver {
       fill_plan_extras(v.vs, abs, v.regions, plan);
       plan.set_domain_variant(v.late ? "late" : "early");
       plan.set_iterations(it + 1);
+      use_pddl_symbols(problem_, plan);
       plan.set_listing(listing(plan));
       result_.plan = std::move(plan);
       result_.found = true;

@@ -181,6 +181,9 @@ struct Motion {
 };
 Motion build_motion(const Simulator& sim, const TaskPlan& plan);
 std::string listing(const proto::NavigationPlan& plan);
+/// Writes the plan's action arguments as the PDDL problem of its abstraction names them
+/// (PddlSymbols: robots, goals, job types), so that the listing is a plan of that problem.
+void use_pddl_symbols(const proto::NavigationProblem& problem, proto::NavigationPlan& plan);
 std::string action_name(WaypointKind a, WaypointKind b);
 
 struct Conflict {
