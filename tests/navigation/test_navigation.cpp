@@ -270,6 +270,43 @@ TEST(NavigationRoadmap, ASaturatedRoadmapStopsAtTheDeadlineWithAMessage) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
 }
 
+namespace {
+// Two rooms with a wall between them that nothing can pass.
+std::string closed_rooms_map(const std::string& robots, const std::string& goals) {
+  return "robots:\n  robot:\n" + robots + "goals:\n  goal:\n" + goals +
+         "environment:\n  num_of_samples: 400\n  bounds: 0, 0, 10, 4\n  obstacles:\n"
+         "    wall:\n      corners: [[4.9, -0.1], [5.1, -0.1], [5.1, 4.1], [4.9, 4.1]]\n";
+}
+}  // namespace
+
+// Regression: a goal closed off from every robot able to do it took 24-57 s of resampling to
+// fail, without naming it.
+TEST(NavigationRoadmap, AGoalClosedOffFromItsRobotsIsReportedAtOnceByName) {
+  const auto p = nav::parse_map_yaml(closed_rooms_map(robot("a", 1, 2, "weld, bolt", 5, 5) + robot("b", 3, 2, "bolt, weld", 5, 5),
+                                                      goal("g_left", 2, 1, "weld") + goal("g_right", 8, 2, "bolt")),
+                                     "closed.yaml", 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = plan(p);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(r.found);
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_NE(r.message.find("goal 'g_right'"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("'a', 'b'"), std::string::npos) << r.message;
+}
+
+// Regression: closed rooms that each hold a robot with the skills for their goals were
+// refused (the roadmap had to join every start and goal).
+TEST(NavigationRoadmap, ClosedRoomsThatServeTheirOwnGoalsPlan) {
+  const auto p = nav::parse_map_yaml(closed_rooms_map(robot("a", 1, 2, "weld, paint", 5, 5) + robot("b", 9, 2, "bolt, paint", 5, 5),
+                                                      goal("g_left", 3, 2, "weld") + goal("g_right", 7, 2, "bolt")),
+                                     "rooms.yaml", 1);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  const auto v = nav::validate_navigation_plan(p, r.plan);
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
+  ASSERT_EQ(r.plan.tasks_size(), 2);
+}
+
 TEST(NavigationRoadmap, ConnectsStartsAndGoalsAndSamplesThePassage) {
   NEED_AUTHORS_MAPS();
   const auto p = nav::load_map_yaml(kMaps + "Scenario3_Passage.yaml", 1);

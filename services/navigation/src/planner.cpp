@@ -125,6 +125,11 @@ class Driver {
   NavigationResult plan() {
     const auto t_start = Clock::now();
     check_problem(problem_, problem_.name());
+    result_.message = unreachable_tasks(make_setup(problem_, options_));
+    if (!result_.message.empty()) {
+      result_.timings.total = since(t_start);
+      return result_;
+    }
     // When both variants stall (the same conflict comes back with no new region), the loop is
     // restarted on a fresh roadmap (another draw of Alg. 1), at most `restarts` times.
     for (int attempt = 0; attempt <= options_.restarts && !result_.found; ++attempt) {
@@ -180,7 +185,9 @@ class Driver {
       result_.message = options_.deadline.expired()
                             ? "the time budget ran out (or the problem was cancelled) while building the roadmap of " +
                                   std::to_string(problem_.environment().num_samples()) + " samples"
-                            : "the roadmap does not connect every start and goal (resampled up to 6 times)";
+                            : "the roadmap leaves " + setup.roadmap_gap +
+                                  " apart (resampled up to 6 times with more samples): the free space between them is "
+                                  "narrower than a robot or the samples miss it";
     return ok;
   }
 

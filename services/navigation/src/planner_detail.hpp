@@ -42,7 +42,20 @@ struct Setup {
   std::vector<double> width;                   // per roadmap node, World::free_width
   std::vector<char> retired;                   // per roadmap node: a lane node cut out again
   std::vector<char> lane_failed;               // per roadmap node: closed by lanes that failed (no lanes here again)
+  std::vector<int> anchor_component;           // per anchor: its part of the free space (anchor_components)
+  std::string roadmap_gap;                     // after build_roadmap fails: the anchors it left apart
 };
+
+/// Per anchor, the part of the free space (for a disc of `radius`) it lies in, from a grid
+/// that contains all of the free space: anchors with different ids cannot be joined by any
+/// path, whatever roadmap is drawn.
+std::vector<int> anchor_components(const World& world, double radius, const std::vector<Vec2>& anchors);
+/// "the start of robot 'r'" or "goal 'g'".
+std::string anchor_name(const Setup& s, int anchor);
+/// Empty when every task can be done by robots (two for a double task) that start in its
+/// goal's part of the free space; else why not, naming the goal, the service and the robots
+/// that offer it.
+std::string unreachable_tasks(const Setup& s);
 
 Setup make_setup(const proto::NavigationProblem& problem, const NavigationOptions& options);
 /// Alg. 1 with resampling until every anchor is connected; false when it never is.

@@ -621,7 +621,7 @@ void check_starts_apart(const proto::NavigationProblem& problem, const std::stri
       const double d = detail::dist(detail::from_proto(a.start()), detail::from_proto(b.start()));
       if (d >= a.radius() + b.radius()) continue;
       char buf[160];
-      std::snprintf(buf, sizeof buf, "robots '%s' and '%s' start %.3f m apart, closer than their radii (%.3f m): they overlap",
+      std::snprintf(buf, sizeof buf, "robots '%s' and '%s' start %.3f m apart, closer than the sum of their radii (%.3f m): they overlap",
                     a.name().c_str(), b.name().c_str(), d, a.radius() + b.radius());
       throw InputError(source, "robots." + b.name() + ".start", buf);
     }

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <map>
 
 #include "detail.hpp"
 #include "gtamp/core/error.hpp"
@@ -13,7 +14,7 @@
 namespace gtamp::nav::detail {
 
 Setup make_setup(const proto::NavigationProblem& problem, const NavigationOptions& options) {
-  Setup s{problem, World(problem), 0, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Setup s{problem, World(problem), 0, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   s.radius = 0;
   for (const auto& r : problem.robots()) s.radius = std::max(s.radius, r.radius());
   // Task list: one task per (goal, service).
@@ -84,9 +85,35 @@ Setup make_setup(const proto::NavigationProblem& problem, const NavigationOption
     for (const auto& w : wps) anchors.push_back(w);
   }
   s.anchors = anchors;
+  s.anchor_component = anchor_components(s.world, s.radius, anchors);
   (void)options;
   return s;
 }
+
+namespace {
+
+// The roadmap joins every two anchors of one part of the free space (anchors of different
+// parts cannot be joined); otherwise s.roadmap_gap names two it leaves apart.
+bool joins_each_part(Setup& s) {
+  std::vector<char> all(s.roadmap.nodes.size(), 1);
+  std::map<int, int> first_of_part;  // part -> its first anchor
+  std::map<int, std::vector<double>> reach;  // part -> distances from that anchor
+  for (int k = 0; k < static_cast<int>(s.anchor_nodes.size()); ++k) {
+    const int part = s.anchor_component[k];
+    auto [it, fresh] = first_of_part.emplace(part, k);
+    if (fresh) {
+      reach[part] = dijkstra_all(s.roadmap, s.anchor_nodes[k], all, nullptr);
+      continue;
+    }
+    if (reach[part][s.anchor_nodes[k]] < kInf) continue;
+    s.roadmap_gap = anchor_name(s, it->second) + " and " + anchor_name(s, k);
+    return false;
+  }
+  s.roadmap_gap.clear();
+  return true;
+}
+
+}  // namespace
 
 bool build_roadmap(Setup& s, const NavigationOptions& options) {
   RoadmapParams p;
@@ -102,11 +129,7 @@ bool build_roadmap(Setup& s, const NavigationOptions& options) {
     p.seed = rng.fork();
     s.roadmap = build_prm(s.world, p, s.anchors, s.anchor_nodes);
     if (options.deadline.expired()) return false;  // cut short: the caller says why
-    std::vector<char> all(s.roadmap.nodes.size(), 1);
-    const auto d = dijkstra_all(s.roadmap, s.anchor_nodes[0], all, nullptr);
-    bool connected = true;
-    for (int a : s.anchor_nodes) connected = connected && d[a] < kInf;
-    if (connected) {
+    if (joins_each_part(s)) {
       s.clearance.resize(s.roadmap.nodes.size());
       s.width.resize(s.roadmap.nodes.size());
       s.retired.assign(s.roadmap.nodes.size(), 0);
