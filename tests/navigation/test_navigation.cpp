@@ -673,6 +673,25 @@ TEST(NavigationPlanner, CancelTokenStopsTheRun) {
   EXPECT_LT(r.timings.total, 1.0);
 }
 
+// Regression: one roadmap draw left Scenario1_High seed 4 at a makespan of 59.1 s, both robots
+// doing the work they are slow at, against 24.0 s on the other seeds.
+TEST(NavigationPlanner, SeveralRoadmapsKeepTheSkilledRobotsAtTheirWork) {
+  NEED_AUTHORS_MAPS();
+  const auto p = nav::load_map_yaml(kMaps + "Scenario1_High.yaml", 4);
+  const auto r = plan(p, 4);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_LT(r.plan.makespan(), 1.15 * 24.0);
+  for (const auto& t : r.plan.tasks()) {
+    double fastest = 1e300, mine = 0;
+    for (const auto& robot : p.robots()) {
+      const double c = nav::service_cost(robot, t.service());
+      if (c >= 0) fastest = std::min(fastest, c);
+      if (robot.name() == t.robots(0)) mine = c;
+    }
+    EXPECT_LE(mine, fastest) << t.goal() << " " << t.service() << " by " << t.robots(0);
+  }
+}
+
 TEST(NavigationPlanner, SameSeedSamePlan) {
   NEED_AUTHORS_MAPS();
   const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 5);

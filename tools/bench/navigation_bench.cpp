@@ -1,7 +1,8 @@
 // CBTAMP benchmark: per map, success over N seeds (validated plans only), median runtime and
 // its split, makespan and sum of costs. Not a timed test: run it by hand.
-//   navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--per-seed] MAP.yaml|problem.json ...
-// --per-seed also prints one line per run (seed, time, makespan or the failure).
+//   navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--per-seed] MAP.yaml|problem.json ...
+// --per-seed also prints one line per run (seed, time, makespan or the failure); max/med is the
+// largest makespan over the seeds divided by the median.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -42,12 +43,13 @@ void behaviour(const gtamp::proto::NavigationProblem& p, const gtamp::proto::Nav
 }
 
 constexpr const char* kUsage =
-    "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--per-seed] MAP.yaml|problem.json ...\n"
+    "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--per-seed] MAP.yaml|problem.json ...\n"
     "Plans every map for seeds 1 to N, validates each plan and prints one line per map.\n"
     "  --seeds N     seeds per map (default 10)\n"
     "  --budget S    time budget per run in s (default none)\n"
     "  --nodes N     task search decisions per call (default 20000)\n"
     "  --lanes N     lanes per wide collision region (default 2; 0: one token per region)\n"
+    "  --roadmaps N  roadmaps drawn per run, the best plan wins (default 3)\n"
     "  --per-seed    also one line per run\n"
     "  -h, --help    this text\n";
 
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
   double budget = 0;
   long nodes = 0;
   int lanes = -1;
+  int roadmaps = 0;
   bool per_seed = false;
   std::vector<std::string> maps;
   for (int i = 1; i < argc; ++i) {
@@ -73,6 +76,8 @@ int main(int argc, char** argv) {
       nodes = std::atol(argv[++i]);
     else if (!std::strcmp(argv[i], "--lanes") && i + 1 < argc)
       lanes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--roadmaps") && i + 1 < argc)
+      roadmaps = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--per-seed"))
       per_seed = true;
     else if (!std::strcmp(argv[i], "--budget") && i + 1 < argc)
@@ -90,8 +95,8 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stderr);
     return 2;
   }
-  std::printf("%-28s %7s %8s %8s %8s %8s %8s %9s %9s %6s %5s %8s %7s\n", "map", "success", "median_s", "roadmap", "task",
-              "motion", "collis.", "makespan", "soc", "iters", "regs", "unskill", "cross");
+  std::printf("%-28s %7s %8s %8s %8s %8s %8s %9s %7s %9s %6s %5s %8s %7s\n", "map", "success", "median_s", "roadmap", "task",
+              "motion", "collis.", "makespan", "max/med", "soc", "iters", "regs", "unskill", "cross");
   for (const auto& path : maps) {
     std::vector<double> total, roadmap, task, motion, collision, makespan, soc, iters, regions, unskilled, crossings;
     int ok = 0;
@@ -106,6 +111,7 @@ int main(int argc, char** argv) {
         o.seed = static_cast<std::uint64_t>(s);
         if (nodes > 0) o.task_node_limit = nodes;
         if (lanes >= 0) o.max_lanes = lanes;
+        if (roadmaps > 0) o.min_roadmaps = roadmaps;
         if (budget > 0) o.deadline = gtamp::Deadline::in(budget);
         const auto r = gtamp::nav::plan_navigation(problem, o);
         total.push_back(r.timings.total);
@@ -142,9 +148,10 @@ int main(int argc, char** argv) {
       }
     }
     std::string name = path.substr(path.find_last_of('/') + 1);
-    std::printf("%-28s %3d/%-3d %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %9.3f %6.1f %5.1f %8.1f %7.1f\n", name.c_str(), ok,
+    const double spread = makespan.empty() ? 0 : *std::max_element(makespan.begin(), makespan.end()) / median(makespan);
+    std::printf("%-28s %3d/%-3d %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %7.3f %9.3f %6.1f %5.1f %8.1f %7.1f\n", name.c_str(), ok,
                 seeds, median(total), median(roadmap), median(task), median(motion), median(collision), median(makespan),
-                median(soc), median(iters), median(regions), median(unskilled), median(crossings));
+                spread, median(soc), median(iters), median(regions), median(unskilled), median(crossings));
     if (ok < seeds) std::printf("  last failure: %s\n", last_error.c_str());
     std::fflush(stdout);
   }

@@ -89,6 +89,7 @@ struct NavArgs {
   double budget = 0;
   int iterations = 15;
   int lanes = 2;
+  int roadmaps = 3;
   bool quiet = false, late = false, no_roadmap = false;
   std::string variant = "both";
 };
@@ -109,6 +110,7 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   plan_cmd->add_option("--variant", args->variant, "early, late or both")->check(CLI::IsMember({"early", "late", "both"}));
   plan_cmd->add_option("--lanes", args->lanes, "lanes per wide collision region (its capacity); 0 or 1: one token per region")
       ->check(CLI::NonNegativeNumber);
+  plan_cmd->add_option("--roadmaps", args->roadmaps, "roadmaps drawn, the best plan wins (default 3)")->check(CLI::PositiveNumber);
   plan_cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   commands.add(plan_cmd, [args] {
     const auto problem = load_problem(args->problem, args->seed);
@@ -116,6 +118,7 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
     o.seed = args->seed;
     o.max_iterations = args->iterations;
     o.max_lanes = args->lanes;
+    o.min_roadmaps = args->roadmaps;
     o.early_release = args->variant != "late";
     o.late_release = args->variant != "early";
     if (args->budget > 0) o.deadline = gtamp::Deadline::in(args->budget);

@@ -130,15 +130,19 @@ class Driver {
       result_.timings.total = since(t_start);
       return result_;
     }
-    // When both variants stall (the same conflict comes back with no new region), the loop is
-    // restarted on a fresh roadmap (another draw of Alg. 1), at most `restarts` times.
-    for (int attempt = 0; attempt <= options_.restarts && !result_.found; ++attempt) {
+    // At least `min_roadmaps` roadmaps (draws of Alg. 1), the best plan wins; when both
+    // variants stall (the same conflict comes back with no new region) on every one so far,
+    // further fresh roadmaps, up to `restarts` after the first.
+    const int most = std::max(options_.min_roadmaps, options_.restarts + 1);
+    for (int attempt = 0; attempt < most && (attempt < options_.min_roadmaps || !result_.found); ++attempt) {
       if (options_.deadline.expired()) {
-        notes_.push_back(attempt == 0 ? std::string("deadline or cancelled")
-                                      : "deadline before restart " + std::to_string(attempt));
+        if (!result_.found)
+          notes_.push_back(attempt == 0 ? std::string("deadline or cancelled")
+                                        : "deadline before restart " + std::to_string(attempt));
         break;
       }
       if (!run_attempt(attempt)) {
+        if (result_.found) break;  // a later draw failed: the plan of an earlier one stands
         result_.timings.total = since(t_start);
         return result_;
       }
@@ -181,7 +185,7 @@ class Driver {
     const bool ok = build_roadmap(setup, attempt_options);
     result_.timings.roadmap += since(t0);
     result_.roadmap_nodes = static_cast<int>(setup.roadmap.nodes.size());
-    if (!ok)
+    if (!ok && !result_.found)
       result_.message = options_.deadline.expired()
                             ? "the time budget ran out (or the problem was cancelled) while building the roadmap of " +
                                   std::to_string(problem_.environment().num_samples()) + " samples"

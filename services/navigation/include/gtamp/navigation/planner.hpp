@@ -29,6 +29,11 @@ struct NavigationOptions {
   /// Fresh roadmaps tried when no variant ends conflict-free (stalled: a conflict that adds no
   /// new collision region, or the iteration limit).
   int restarts = 2;
+  /// Roadmaps drawn (each an Alg. 1 draw of its own with both variants on it) even when the
+  /// first already gives a conflict-free plan; the plan with the smallest makespan wins. One
+  /// draw can leave a region or a detour that pushes the skilled robot off its work; the best of
+  /// several evens out the makespan over seeds (docs/navigation.md, Measured).
+  int min_roadmaps = 3;
   /// Conflicts turned into regions per iteration; 0: max(1, robots / 2). The paper takes one.
   int regions_per_iteration = 0;
   double safety_margin = 0.02;   ///< m added to the sum of radii in conflict detection
