@@ -1,6 +1,6 @@
 // CBTAMP benchmark: per map, success over N seeds (validated plans only), median runtime and
 // its split, makespan and sum of costs. Not a timed test: run it by hand.
-//   navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--per-seed] MAP.yaml|problem.json ...
+//   navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--regions-per-iteration N] [--per-seed] MAP.yaml|problem.json ...
 // --per-seed also prints one line per run (seed, time, makespan or the failure); max/med is the
 // largest makespan over the seeds divided by the median.
 #include <algorithm>
@@ -43,13 +43,14 @@ void behaviour(const gtamp::proto::NavigationProblem& p, const gtamp::proto::Nav
 }
 
 constexpr const char* kUsage =
-    "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--per-seed] MAP.yaml|problem.json ...\n"
+    "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--regions-per-iteration N] [--per-seed] MAP.yaml|problem.json ...\n"
     "Plans every map for seeds 1 to N, validates each plan and prints one line per map.\n"
     "  --seeds N     seeds per map (default 10)\n"
     "  --budget S    time budget per run in s (default none)\n"
     "  --nodes N     task search decisions per call (default 20000)\n"
     "  --lanes N     lanes per wide collision region (default 2; 0: one token per region)\n"
     "  --roadmaps N  roadmaps drawn per run, the best plan wins (default 3)\n"
+    "  --regions-per-iteration N  conflicts made regions per iteration (default 0: robots / 2)\n"
     "  --per-seed    also one line per run\n"
     "  -h, --help    this text\n";
 
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
   long nodes = 0;
   int lanes = -1;
   int roadmaps = 0;
+  int per_iteration = -1;
   bool per_seed = false;
   std::vector<std::string> maps;
   for (int i = 1; i < argc; ++i) {
@@ -76,6 +78,8 @@ int main(int argc, char** argv) {
       nodes = std::atol(argv[++i]);
     else if (!std::strcmp(argv[i], "--lanes") && i + 1 < argc)
       lanes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--regions-per-iteration") && i + 1 < argc)
+      per_iteration = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--roadmaps") && i + 1 < argc)
       roadmaps = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--per-seed"))
@@ -112,6 +116,7 @@ int main(int argc, char** argv) {
         if (nodes > 0) o.task_node_limit = nodes;
         if (lanes >= 0) o.max_lanes = lanes;
         if (roadmaps > 0) o.min_roadmaps = roadmaps;
+        if (per_iteration >= 0) o.regions_per_iteration = per_iteration;
         if (budget > 0) o.deadline = gtamp::Deadline::in(budget);
         const auto r = gtamp::nav::plan_navigation(problem, o);
         total.push_back(r.timings.total);
