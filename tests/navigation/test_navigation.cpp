@@ -204,7 +204,7 @@ TEST(NavigationYaml, ReadsWhatTheAuthorsLoaderReadsWithWarnings) {
   report = {};
   p = nav::load_map_yaml(kFixtures + "empty_obstacles.yaml", 1, &report);
   EXPECT_EQ(p.environment().obstacles_size(), 0);
-  EXPECT_TRUE(has_warning(report, "environment.obstacles", "empty"));
+  EXPECT_TRUE(has_warning(report, "environment.obstacles: line 41", "empty"));
   EXPECT_TRUE(has_warning(report, "goals.goal.goal0000.based"));
   EXPECT_TRUE(plan(p).found);
 

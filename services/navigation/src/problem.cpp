@@ -495,11 +495,13 @@ void parse_goals(const Ctx& ctx, const YAML::Node& goals, proto::NavigationProbl
                  " goals are listed; the listed ones are read");
 }
 
-/// An `obstacles` mapping (`path` is its key); empty (`obstacles:` with nothing under it) is a
-/// map without obstacles, as the authors' loader reads it.
-void parse_obstacles(const Ctx& ctx, const YAML::Node& obstacles, const std::string& path, proto::NavEnvironment& env) {
+/// The `obstacles` mapping of `parent` (`path` names it); empty (`obstacles:` with nothing
+/// under it) is a map without obstacles, as the authors' loader reads it.
+void parse_obstacles(const Ctx& ctx, const YAML::Node& parent, const std::string& path, proto::NavEnvironment& env) {
+  const YAML::Node obstacles = parent["obstacles"];
   if (obstacles.IsNull()) {
-    ctx.warn(obstacles, path, "empty: the map has no obstacles");
+    for (const auto& entry : parent)  // the line of the key: an empty value has none of its own
+      if (entry.first.IsScalar() && entry.first.Scalar() == "obstacles") ctx.warn(entry.first, path, "empty: the map has no obstacles");
     return;
   }
   if (!obstacles.IsMap()) ctx.fail(obstacles, path, "expected a mapping of obstacles");
@@ -518,7 +520,7 @@ bool parse_environment(const Ctx& ctx, const YAML::Node& env, proto::NavEnvironm
   ctx.bounds(env, "environment", e);
   e.set_num_samples(ctx.count(ctx.need(env, "num_of_samples", "environment"), "environment.num_of_samples", 1, kMaxSamples));
   if (!env["obstacles"]) return false;
-  parse_obstacles(ctx, env["obstacles"], "environment.obstacles", e);
+  parse_obstacles(ctx, env, "environment.obstacles", e);
   return true;
 }
 
@@ -539,7 +541,7 @@ void parse_map(const Ctx& ctx, const YAML::Node& root, std::uint64_t seed, proto
   else if (!random)
     ctx.need(root, "environment", "map");
   if (random && root["obstacles"]) {  // the fixed obstacles of a random map, as the authors place them
-    parse_obstacles(ctx, root["obstacles"], "obstacles", *problem.mutable_environment());
+    parse_obstacles(ctx, root, "obstacles", *problem.mutable_environment());
     have_obstacles = true;
   }
   if (!random) return;
