@@ -5,6 +5,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <set>
+#include <sstream>
 #include <string>
 
 #include "gtamp/core/error.hpp"
@@ -156,14 +158,99 @@ TEST(NavigationYaml, WrongShapesAndAbsurdCountsAreInputErrors) {
   EXPECT_NE(m.find("environment.num_of_samples"), std::string::npos) << m;
   m = error_of(robot + "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 2.5\n  bounds: -1, -1, 1, 1\n");
   EXPECT_NE(m.find("whole number"), std::string::npos) << m;
-  // A bow-tie goal (its centroid outside it): the work point could fall outside the region.
-  m = error_of(robot + "goals:\n  goal:\n    g0:\n      corners: [[0, 0], [0, 0.8], [0.8, -0.8], [0.8, 0]]\n      service: weld\n" + env);
-  EXPECT_NE(m.find("goals.g0.region"), std::string::npos) << m;
-  EXPECT_NE(m.find("crosses itself"), std::string::npos) << m;
+  // Corners on one line: no order of them makes a polygon.
+  m = error_of(robot + "goals:\n  goal:\n    g0:\n      corners: [[0, 0], [0.4, 0.4], [0.8, 0.8], [0.2, 0.2]]\n      service: weld\n" + env);
+  EXPECT_NE(m.find("goals.goal.g0.corners"), std::string::npos) << m;
+  EXPECT_NE(m.find("no order of the corners"), std::string::npos) << m;
+  // Fewer costs than services (the authors' loader fails on it too).
+  m = error_of("robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld, bolt\n"
+               "      action_cost: [5]\ngoals:\n  goal: {}\n" + env);
+  EXPECT_NE(m.find("robots.robot.r0.action_cost"), std::string::npos) << m;
+  EXPECT_NE(m.find("has 1 costs for 2 services"), std::string::npos) << m;
+  m = error_of(robot + "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 10\n  bounds: -1, -1, 1, 1\n  obstacles:\n"
+               "    o0:\n      shape: circle\n      corners: [[0, 0], [1, 0], [1, 1]]\n");
+  EXPECT_NE(m.find("environment.obstacles.o0.shape"), std::string::npos) << m;
+  // Two robots on the same start: an input error naming both, not a planner stall.
+  m = error_of(robot + "    r1:\n      state: [0.1, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
+               "goals:\n  goal: {}\n" + env);
+  EXPECT_NE(m.find("'r0' and 'r1'"), std::string::npos) << m;
+  EXPECT_NE(m.find("overlap"), std::string::npos) << m;
   // A speed of 1e12 m/s: leg times below the rounding of plan times, plans that fail validation.
   m = error_of("robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
                "      ctr_parameter: [1e12, 0, 90, 2.5, 90]\ngoals:\n  goal: {}\n" + env);
   EXPECT_NE(m.find("max speed"), std::string::npos) << m;
+}
+
+namespace {
+const std::string kFixtures = GTAMP_SOURCE_DIR "/tests/navigation/maps/";
+
+bool has_warning(const nav::MapReport& report, const std::string& a, const std::string& b = "") {
+  for (const auto& w : report.warnings)
+    if (w.find(a) != std::string::npos && w.find(b) != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+// Regression: maps the authors' loader runs were refused (extra action costs as in their
+// 4r_16t, an empty obstacle list as in Trolley, corners out of order).
+TEST(NavigationYaml, ReadsWhatTheAuthorsLoaderReadsWithWarnings) {
+  nav::MapReport report;
+  auto p = nav::load_map_yaml(kFixtures + "extra_costs.yaml", 1, &report);
+  ASSERT_EQ(p.robots(0).action_costs_size(), 2);
+  EXPECT_DOUBLE_EQ(p.robots(1).action_costs(1), 1.0);
+  EXPECT_TRUE(has_warning(report, "robots.robot.robot0000.action_cost", "has 4 costs for 2 services"));
+  EXPECT_NE(report.drawn.find("2 goal(s)"), std::string::npos) << report.drawn;
+
+  report = {};
+  p = nav::load_map_yaml(kFixtures + "empty_obstacles.yaml", 1, &report);
+  EXPECT_EQ(p.environment().obstacles_size(), 0);
+  EXPECT_TRUE(has_warning(report, "environment.obstacles: line 41", "empty"));
+  EXPECT_TRUE(has_warning(report, "goals.goal.goal0000.based"));
+  EXPECT_TRUE(plan(p).found);
+
+  report = {};
+  p = nav::load_map_yaml(kFixtures + "unordered_corners.yaml", 1, &report);
+  EXPECT_TRUE(has_warning(report, "goals.goal.goal0000.corners", "not in order"));
+  EXPECT_TRUE(has_warning(report, "environment.obstacles.obstacle0000.corners", "not in order"));
+  ASSERT_EQ(p.environment().obstacles_size(), 2);
+  const auto& rect = p.environment().obstacles(1);  // 2 m long, turned by 90 degrees: along y
+  ASSERT_EQ(rect.corners_size(), 5);
+  EXPECT_NEAR(rect.corners(0).x(), -2.75, 1e-9);
+  EXPECT_NEAR(rect.corners(0).y(), 1.0, 1e-9);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_TRUE(nav::validate_navigation_plan(p, r.plan).valid);
+}
+
+// Regression: misspelt optional keys were silently ignored (speed fell back to 1 m/s, the
+// order constraint was dropped).
+TEST(NavigationYaml, MisspeltKeysWarnWithTheNearestKnownOne) {
+  nav::MapReport report;
+  const auto p = nav::load_map_yaml(kFixtures + "misspelt_keys.yaml", 1, &report);
+  EXPECT_TRUE(has_warning(report, "robots.robot.robot0000.ctr_paramter", "did you mean 'ctr_parameter'"));
+  EXPECT_TRUE(has_warning(report, "goals.goal.goal0000.service_typ", "did you mean 'service_type'"));
+  EXPECT_TRUE(has_warning(report, "goals.goal.goal0000.oder", "did you mean 'order'"));
+  EXPECT_TRUE(has_warning(report, "line 10"));
+  EXPECT_EQ(report.warnings.size(), 3u);
+  report = {};
+  nav::load_map_yaml(kMaps + "Sample.yaml", 1, &report);
+  EXPECT_TRUE(report.warnings.empty()) << report.warnings[0];
+}
+
+// Regression: the random: block drew self-crossing obstacles (an angular gap of more than half
+// a turn) and then refused them naming a key that is not in the file.
+TEST(NavigationYaml, RandomObstaclesNeverCrossThemselves) {
+  const std::string map =
+      "random:\n  bounds: -5, -5, 5, 5\n  number_of_samples: 300\n  max_num_goals: 3\n  max_num_obstacles: 8\n"
+      "  max_polygon: 7\n  diameter: 1.0\nrobots:\n  robot:\n"
+      "    a:\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
+      "    b:\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n";
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    nav::MapReport report;
+    const auto p = nav::parse_map_yaml(map, "random.yaml", seed, &report);  // throws on a crossing polygon
+    EXPECT_GT(p.environment().obstacles_size(), 0) << seed;
+    EXPECT_NE(report.drawn.find("obstacle(s)"), std::string::npos);
+  }
 }
 
 // Regression: the roadmap's sampling ignored the deadline; a map asking for more samples
@@ -181,6 +268,43 @@ TEST(NavigationRoadmap, ASaturatedRoadmapStopsAtTheDeadlineWithAMessage) {
   EXPECT_FALSE(r.found);
   EXPECT_NE(r.message.find("while building the roadmap"), std::string::npos) << r.message;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+}
+
+namespace {
+// Two rooms with a wall between them that nothing can pass.
+std::string closed_rooms_map(const std::string& robots, const std::string& goals) {
+  return "robots:\n  robot:\n" + robots + "goals:\n  goal:\n" + goals +
+         "environment:\n  num_of_samples: 400\n  bounds: 0, 0, 10, 4\n  obstacles:\n"
+         "    wall:\n      corners: [[4.9, -0.1], [5.1, -0.1], [5.1, 4.1], [4.9, 4.1]]\n";
+}
+}  // namespace
+
+// Regression: a goal closed off from every robot able to do it took 24-57 s of resampling to
+// fail, without naming it.
+TEST(NavigationRoadmap, AGoalClosedOffFromItsRobotsIsReportedAtOnceByName) {
+  const auto p = nav::parse_map_yaml(closed_rooms_map(robot("a", 1, 2, "weld, bolt", 5, 5) + robot("b", 3, 2, "bolt, weld", 5, 5),
+                                                      goal("g_left", 2, 1, "weld") + goal("g_right", 8, 2, "bolt")),
+                                     "closed.yaml", 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = plan(p);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(r.found);
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_NE(r.message.find("goal 'g_right'"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("'a', 'b'"), std::string::npos) << r.message;
+}
+
+// Regression: closed rooms that each hold a robot with the skills for their goals were
+// refused (the roadmap had to join every start and goal).
+TEST(NavigationRoadmap, ClosedRoomsThatServeTheirOwnGoalsPlan) {
+  const auto p = nav::parse_map_yaml(closed_rooms_map(robot("a", 1, 2, "weld, paint", 5, 5) + robot("b", 9, 2, "bolt, paint", 5, 5),
+                                                      goal("g_left", 3, 2, "weld") + goal("g_right", 7, 2, "bolt")),
+                                     "rooms.yaml", 1);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  const auto v = nav::validate_navigation_plan(p, r.plan);
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
+  ASSERT_EQ(r.plan.tasks_size(), 2);
 }
 
 TEST(NavigationRoadmap, ConnectsStartsAndGoalsAndSamplesThePassage) {
@@ -387,6 +511,94 @@ TEST(NavigationPddl, DomainProblemAndPlanRoundTrip) {
                gtamp::InputError);
 }
 
+namespace {
+std::string import_error(const gtamp::proto::NavigationProblem& p, const gtamp::proto::NavigationPlan& reference,
+                         const std::string& text) {
+  try {
+    nav::import_optic_plan(p, reference, text, "optic.plan");
+  } catch (const gtamp::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+// Regression: a move out of a region onto a start or goal waypoint that is a gate's entry was
+// listed as a five-argument normal_navigate, which the domain has not, and import-plan took it.
+TEST(NavigationPddl, ListingsUseOnlyTheActionsOfTheDomain) {
+  NEED_AUTHORS_MAPS();
+  const auto p = nav::load_map_yaml(kMaps + "Scenario1_High.yaml", 1);
+  for (std::uint64_t seed : {1, 2, 4, 6}) {
+    const auto r = plan(p, seed);
+    ASSERT_TRUE(r.found) << r.message;
+    for (const auto& a : r.plan.actions())
+      if (a.name() == "normal_navigate" || a.name() == "col_navigate") {
+        EXPECT_EQ(a.args_size(), 3) << seed;
+      }
+    std::string m = import_error(p, r.plan, r.plan.listing());
+    EXPECT_EQ(m, "no error") << "seed " << seed;
+    const auto imported = nav::import_optic_plan(p, r.plan, r.plan.listing(), "listing");
+    EXPECT_TRUE(nav::validate_navigation_plan(p, imported, 5e-3).valid) << seed;
+  }
+  const auto r = plan(p, 1);
+  const auto& gate = r.plan.abstraction().gates(0);
+  const std::string g = "e0 c" + std::to_string(gate.region());
+  std::string m = import_error(p, r.plan, "; header\n0.000: (normal_navigate robot0000 " + gate.col() + " " + gate.entry() + " " + g + ") [1.0]\n");
+  EXPECT_NE(m.find("line 2"), std::string::npos) << m;
+  EXPECT_NE(m.find("normal_navigate takes 3 arguments"), std::string::npos) << m;
+  m = import_error(p, r.plan, "0.000: (fly robot0000 wp0 wp1) [1.0]\n");
+  EXPECT_NE(m.find("not an action of the domain"), std::string::npos) << m;
+  m = import_error(p, r.plan, "0.000: (col_to_entry_navigate robot0000 " + gate.entry() + " " + gate.col() + " " + g + ") [1.0]\n");
+  EXPECT_NE(m.find("is not a col_way"), std::string::npos) << m;
+  m = import_error(p, r.plan, "0.000: (do_task_single robot0000 " + r.plan.abstraction().robot_at().at("robot0000") + " " +
+                                  p.goals(0).name() + " " + p.goals(0).services(0) + ") [1.0]\n");
+  EXPECT_NE(m.find("located"), std::string::npos) << m;
+}
+
+// Regression: names starting with a digit (the map '6r') were written into the PDDL problem
+// as they are, which VAL rejects ("Illegal symbol").
+TEST(NavigationPddl, EveryNameIsALegalSymbolAndMapsBackOnImport) {
+  const std::string map = "robots:\n  robot:\n" + robot("1a", 1, 2, "weld, bolt", 5, 20) + robot("wp0", 9, 2, "bolt, weld", 5, 20) +
+                          robot("r 2", 5, 3, "weld, bolt", 9, 9) + "goals:\n  goal:\n" + goal("c0", 3, 1, "weld") +
+                          goal("8.g", 7, 1, "bolt") + "environment:\n  num_of_samples: 600\n  bounds: 0, 0, 10, 4\n";
+  const auto p = nav::parse_map_yaml(map, "6r.yaml", 1);
+  const auto r = plan(p);
+  ASSERT_TRUE(r.found) << r.message;
+  const auto text = nav::pddl_problem(p, r.plan.abstraction());
+  EXPECT_NE(text.find("(define (problem p_6r)"), std::string::npos) << text.substr(0, 200);
+  const nav::PddlSymbols sym(p, r.plan.abstraction());
+  std::set<std::string> seen;
+  for (const std::string name : {"1a", "wp0", "r 2"}) seen.insert(sym.robot(name));
+  for (const std::string name : {"c0", "8.g"}) seen.insert(sym.goal(name));
+  EXPECT_EQ(seen.size(), 5u);
+  for (const auto& s : seen) {
+    EXPECT_TRUE(nav::legal_pddl_symbol(s)) << s;
+    EXPECT_NE(s, "wp0");
+    EXPECT_NE(s, "c0");
+    EXPECT_NE(text.find(" " + s + " "), std::string::npos) << s;
+  }
+  // Objects and facts: every word of the problem outside comments is a legal symbol or a number.
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(';') != std::string::npos) line = line.substr(0, line.find(';'));
+    for (char& c : line)
+      if (c == '(' || c == ')') c = ' ';
+    std::istringstream words(line);
+    for (std::string w; words >> w;)
+      EXPECT_TRUE(nav::legal_pddl_symbol(w) || w == "-" || w == "=" || w[0] == ':' || std::isdigit(w[0])) << w;
+  }
+  // A listing written in the symbols (upper case, as some planners print) imports to the names.
+  std::string upper = r.plan.listing();
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  const auto imported = nav::import_optic_plan(p, r.plan, upper, "optic.plan");
+  for (const auto& t : imported.tasks()) {
+    EXPECT_TRUE(t.goal() == "c0" || t.goal() == "8.g") << t.goal();
+    EXPECT_TRUE(t.robots(0) == "1a" || t.robots(0) == "wp0" || t.robots(0) == "r 2") << t.robots(0);
+  }
+  const auto v = nav::validate_navigation_plan(p, imported, 5e-3);
+  EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
+}
+
 class AuthorsMap : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(AuthorsMap, PlansConflictFreeAndValidates) {
@@ -459,6 +671,25 @@ TEST(NavigationPlanner, CancelTokenStopsTheRun) {
   EXPECT_FALSE(r.found);
   EXPECT_NE(r.message.find("deadline"), std::string::npos) << r.message;
   EXPECT_LT(r.timings.total, 1.0);
+}
+
+// Regression: one roadmap draw left Scenario1_High seed 4 at a makespan of 59.1 s, both robots
+// doing the work they are slow at, against 24.0 s on the other seeds.
+TEST(NavigationPlanner, SeveralRoadmapsKeepTheSkilledRobotsAtTheirWork) {
+  NEED_AUTHORS_MAPS();
+  const auto p = nav::load_map_yaml(kMaps + "Scenario1_High.yaml", 4);
+  const auto r = plan(p, 4);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_LT(r.plan.makespan(), 1.15 * 24.0);
+  for (const auto& t : r.plan.tasks()) {
+    double fastest = 1e300, mine = 0;
+    for (const auto& robot : p.robots()) {
+      const double c = nav::service_cost(robot, t.service());
+      if (c >= 0) fastest = std::min(fastest, c);
+      if (robot.name() == t.robots(0)) mine = c;
+    }
+    EXPECT_LE(mine, fastest) << t.goal() << " " << t.service() << " by " << t.robots(0);
+  }
 }
 
 TEST(NavigationPlanner, SameSeedSamePlan) {
