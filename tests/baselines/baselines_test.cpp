@@ -211,7 +211,7 @@ TEST(Baselines, ImpossibleProblemIsExhaustedWithAReason) {
     const auto r = p.run(planner, 120, false);
     EXPECT_FALSE(r.found);
     EXPECT_TRUE(r.exhausted) << r.message;
-    EXPECT_NE(r.message.find("every task plan was tried"), std::string::npos) << r.message;
+    EXPECT_EQ(r.no_plan_reason, gtamp::proto::NO_PLAN_SEARCH_EXHAUSTED) << r.message;
   }
 }
 

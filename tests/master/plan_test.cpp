@@ -101,7 +101,7 @@ TEST(PlanErrors, UnreachableGoalSaysNoPlanWithWhatWasTried) {
   const auto result = gtamp::search_plan(scene, table, options);
   EXPECT_FALSE(result.found);
   EXPECT_TRUE(result.exhausted);
-  EXPECT_NE(result.message.find("no task skeleton"), std::string::npos) << result.message;
+  EXPECT_EQ(result.no_plan_reason, gtamp::proto::NO_PLAN_NO_SKELETON) << result.message;
   EXPECT_EQ(result.stats.groundings, 0);
 }
 
@@ -137,7 +137,7 @@ TEST(RegressionFalseExhausted, RootCutByTheDeadlineIsATimeoutNotExhausted) {
   const auto result = gtamp::search_plan(scene, table, options);
   EXPECT_FALSE(result.found);
   EXPECT_FALSE(result.exhausted);
-  EXPECT_NE(result.message.find("time budget"), std::string::npos) << result.message;
+  EXPECT_EQ(result.no_plan_reason, gtamp::proto::NO_PLAN_TIME_BUDGET) << result.message;
 }
 
 // The in-process search with groundings on two threads (several edges in flight) still

@@ -179,6 +179,7 @@ TEST(NavigationRoadmap, ASaturatedRoadmapStopsAtTheDeadlineWithAMessage) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = nav::plan_navigation(p, o);
   EXPECT_FALSE(r.found);
+  EXPECT_EQ(r.reason, gtamp::proto::NO_PLAN_TIME_BUDGET) << r.message;
   EXPECT_NE(r.message.find("while building the roadmap"), std::string::npos) << r.message;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
 }
@@ -457,7 +458,7 @@ TEST(NavigationPlanner, CancelTokenStopsTheRun) {
   o.deadline = gtamp::Deadline::never(token);
   const auto r = nav::plan_navigation(p, o);
   EXPECT_FALSE(r.found);
-  EXPECT_NE(r.message.find("deadline"), std::string::npos) << r.message;
+  EXPECT_EQ(r.reason, gtamp::proto::NO_PLAN_CANCELLED) << r.message;
   EXPECT_LT(r.timings.total, 1.0);
 }
 

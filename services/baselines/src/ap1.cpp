@@ -57,6 +57,7 @@ class Ap1 {
     for (int g : goals)
       if (catalogue_.actions_of(g).empty()) {
         keeper_.result().exhausted = true;
+        keeper_.result().no_plan_reason = proto::NO_PLAN_NO_SKELETON;
         return keeper_.finish("ap1", "goal object " + scene_.objects()[g].name +
                                          " has no action: the reachability predicates show no way to pick and place it");
       }

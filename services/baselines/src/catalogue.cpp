@@ -97,6 +97,8 @@ void ResultKeeper::tick() {
 
 SearchResult ResultKeeper::finish(const std::string& planner, const std::string& tried) {
   if (!result_.found) {
+    if (result_.no_plan_reason == proto::NO_PLAN_REASON_NONE)
+      result_.no_plan_reason = no_plan_reason(result_.exhausted, options_.deadline);
     const auto& st = result_.stats;
     result_.message = planner + ": no plan found: " + tried + "; " + std::to_string(st.groundings) + " groundings (" +
                       std::to_string(st.grounding_failures) + " failed, " + std::to_string(st.grounding_partial) +

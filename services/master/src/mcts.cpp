@@ -81,6 +81,8 @@ class Search {
     if (nodes_[0].edges.empty()) {
       // An empty root is proof of no plan only when the MIP was not cut short.
       result_.exhausted = !options_.deadline.expired();
+      result_.no_plan_reason =
+          result_.exhausted ? proto::NO_PLAN_NO_SKELETON : no_plan_reason(false, options_.deadline);
       result_.message = result_.exhausted
                             ? "no task skeleton moves the goal objects: the predicates show no way to pick and place them"
                             : "the time budget ran out before the skeleton MIP found a first skeleton";
@@ -404,6 +406,8 @@ class Search {
   SearchResult finish() {
     result_.root_skeleton_steps = root_bound_.first, result_.root_skeleton_moved = root_bound_.second;
     if (!result_.found) {
+      if (result_.no_plan_reason == proto::NO_PLAN_REASON_NONE)
+        result_.no_plan_reason = no_plan_reason(result_.exhausted, options_.deadline);
       const auto& st = result_.stats;
       const std::string cause = result_.message.empty() ? "" : result_.message + "; ";
       result_.message = cause + "no plan found: " + std::to_string(st.skeletons_generated) + " skeletons generated, " +
@@ -491,6 +495,11 @@ class BatchCache final : public SearchBackend {
 };
 
 }  // namespace
+
+proto::NoPlanReason no_plan_reason(bool exhausted, const Deadline& deadline) {
+  if (exhausted) return proto::NO_PLAN_SEARCH_EXHAUSTED;
+  return deadline.cancelled() ? proto::NO_PLAN_CANCELLED : proto::NO_PLAN_TIME_BUDGET;
+}
 
 SearchResult search_plan(const Scene& scene, SearchBackend& inner, const SearchOptions& options) {
   const auto start = Clock::now();

@@ -139,6 +139,7 @@ class Driver {
       }
     }
     if (!result_.found) {
+      result_.reason = options_.deadline.expired() ? out_of_time() : proto::NO_PLAN_NO_CONFLICT_FREE_PLAN;
       result_.message = "no conflict-free plan";
       for (const auto& n : notes_) result_.message += "; " + n;
     }
@@ -171,16 +172,22 @@ class Driver {
     return true;
   }
 
+  proto::NoPlanReason out_of_time() const {
+    return options_.deadline.cancelled() ? proto::NO_PLAN_CANCELLED : proto::NO_PLAN_TIME_BUDGET;
+  }
+
   bool roadmap(Setup& setup, const NavigationOptions& attempt_options) {
     const auto t0 = Clock::now();
     const bool ok = build_roadmap(setup, attempt_options);
     result_.timings.roadmap += since(t0);
     result_.roadmap_nodes = static_cast<int>(setup.roadmap.nodes.size());
-    if (!ok)
+    if (!ok) {
+      result_.reason = options_.deadline.expired() ? out_of_time() : proto::NO_PLAN_ROADMAP_DISCONNECTED;
       result_.message = options_.deadline.expired()
                             ? "the time budget ran out (or the problem was cancelled) while building the roadmap of " +
                                   std::to_string(problem_.environment().num_samples()) + " samples"
                             : "the roadmap does not connect every start and goal (resampled up to 6 times)";
+    }
     return ok;
   }
 

@@ -45,7 +45,8 @@ class ResultKeeper {
   SearchResult& result() { return result_; }
   const SearchResult& result() const { return result_; }
   double elapsed() const;
-  /// Finishes: when nothing was found, `tried` says what was tried, in the message.
+  /// Finishes: when nothing was found, `tried` says what was tried, in the message, and the
+  /// reason, unless one was set, comes from `exhausted` and the deadline.
   SearchResult finish(const std::string& planner, const std::string& tried);
 
  private:

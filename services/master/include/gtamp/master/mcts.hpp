@@ -31,8 +31,14 @@ struct SearchResult {
   /// the search (a plan assembled from partial groundings is normally longer).
   int root_skeleton_steps = 0, root_skeleton_moved = 0;
   SearchStats stats;
+  /// Why nothing was found (NO_PLAN_REASON_NONE when a plan was); `message` explains it.
+  proto::NoPlanReason no_plan_reason = proto::NO_PLAN_REASON_NONE;
   std::string message;     ///< a summary of what was tried when nothing was found
 };
+
+/// The reason of a search that ended without a plan: every branch tried (`exhausted`),
+/// else cancelled or out of time, as `deadline` tells.
+proto::NoPlanReason no_plan_reason(bool exhausted, const Deadline& deadline);
 
 struct SearchOptions {
   Deadline deadline = Deadline::in(60);

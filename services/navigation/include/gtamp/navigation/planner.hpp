@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include "gtamp.pb.h"
 #include "gtamp/core/deadline.hpp"
 #include "navigation.pb.h"
 
@@ -47,7 +48,8 @@ struct NavigationTimings {
 
 struct NavigationResult {
   bool found = false;            ///< a conflict-free plan exists in `plan`
-  std::string message;           ///< why not, when !found
+  proto::NoPlanReason reason = proto::NO_PLAN_REASON_NONE;  ///< why not, when !found
+  std::string message;           ///< the explanation, when !found
   proto::NavigationPlan plan;    ///< best (smallest makespan) conflict-free plan
   NavigationTimings timings;
   int iterations = 0;            ///< task-planning calls made
