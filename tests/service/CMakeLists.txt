@@ -10,5 +10,5 @@ target_compile_definitions(cluster_test PRIVATE
   GTAMP_GROUNDER_BIN="$<TARGET_FILE:gtamp-grounder>")
 add_dependencies(cluster_test gtamp gtamp-master gtamp-predicates gtamp-solver gtamp-grounder)
 
-# The master's job scheduling on a fake clock (no DDS).
+# The master's job scheduling on a fake clock, and the texts of the protocol's enums (no DDS).
 gtamp_add_test(scheduler_test SOURCES scheduler_test.cpp LIBS gtamp_service)

@@ -264,14 +264,14 @@ TEST_F(Cluster, BadProblemsGetNamedErrorsAndTheDaemonsServeTheNext) {
   const std::string id = client_->submit(missing);
   auto r = client_->wait(id, 30);
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->kind(), "error");
-  EXPECT_NE(r->message().find("/nonexistent/gone.urdf"), std::string::npos) << r->message();
+  EXPECT_EQ(r->kind, ReplyKind::kError);
+  EXPECT_NE(r->message.find("/nonexistent/gone.urdf"), std::string::npos) << r->message;
   // A payload that is not a submission at all.
   proto::SubmitRequest garbage = submission("tiny.json", 30, true);
   garbage.mutable_problem()->mutable_robots(0)->set_urdf_xml("not xml");
   auto rg = client_->wait(client_->submit(garbage), 30);
   ASSERT_TRUE(rg);
-  EXPECT_EQ(rg->kind(), "error");
+  EXPECT_EQ(rg->kind, ReplyKind::kError);
   // The daemons are all still up and serve the next problem.
   const std::string plan = (dir_ / "tiny_plan.json").string();
   Process ok = gtamp({"submit", kExamples + "tiny.json", "--wait", "--first", "-o", plan}, "next");
@@ -303,7 +303,7 @@ TEST_F(Cluster, CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) {
   // loaded 2-core machine the reply is given more time.
   auto r = client_->wait(slow, 60);
   ASSERT_TRUE(r) << read_file(daemons_[0].log);
-  EXPECT_EQ(r->kind(), "cancelled");
+  EXPECT_EQ(r->kind, ReplyKind::kCancelled);
   // Within a second of the cancel no worker is doing anything for that problem.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   bool still = false;

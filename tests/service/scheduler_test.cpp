@@ -1,5 +1,5 @@
 // The master's job scheduling on a fake clock: assignment, results counted once, retries,
-// leases, restarts, failed sends, cancel.
+// leases, restarts, failed sends, cancel; the texts of the protocol's enums.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -37,13 +37,13 @@ TEST(JobScheduler, SendsToAnIdleReachableWorkerOfTheRightKind) {
   f.status("p1", kPredicates);
   f.status("s1", kSolver);
   f.status("s2", kSolver);
-  const auto id = f.s.add("skeletons", "prob", "bytes", f.record());
+  const auto id = f.s.add(JobKind::kSkeletons, "prob", "bytes", f.record());
   EXPECT_TRUE(f.assign({"p1"}).empty()) << "a predicates worker does not plan skeletons";
   const auto sends = f.assign({"p1", "s2"});
   ASSERT_EQ(sends.size(), 1u);
   EXPECT_EQ(sends[0].job, id);
   EXPECT_EQ(sends[0].worker, "s2");  // s1 is not reachable
-  EXPECT_EQ(sends[0].kind, "skeletons");
+  EXPECT_EQ(sends[0].kind, JobKind::kSkeletons);
   EXPECT_EQ(sends[0].problem, "prob");
   EXPECT_EQ(sends[0].payload, "bytes");
   EXPECT_EQ(sends[0].attempt, 1);
@@ -54,7 +54,7 @@ TEST(JobScheduler, RespectsCapacityAndSpreadsLoad) {
   Fixture f;
   f.status("a", kSolver, 1, 2);
   f.status("b", kSolver, 2, 1);
-  for (int i = 0; i < 4; ++i) f.s.add("skeletons", "prob", "", f.record());
+  for (int i = 0; i < 4; ++i) f.s.add(JobKind::kSkeletons, "prob", "", f.record());
   const auto sends = f.assign({"a", "b"});
   ASSERT_EQ(sends.size(), 3u) << "capacities 2 + 1";
   int on_a = 0;
@@ -71,7 +71,7 @@ TEST(JobScheduler, RespectsCapacityAndSpreadsLoad) {
 TEST(JobScheduler, CountsEachResultOnce) {
   Fixture f;
   f.status("s1", kSolver);
-  f.s.add("skeletons", "prob", "", f.record());
+  f.s.add(JobKind::kSkeletons, "prob", "", f.record());
   const auto sends = f.assign({"s1"});
   ASSERT_EQ(sends.size(), 1u);
   auto wrong_sender = sends[0];
@@ -91,7 +91,7 @@ TEST(JobScheduler, CountsEachResultOnce) {
 TEST(JobScheduler, RetriesAFailedJobUpToTheAttemptLimit) {
   Fixture f;
   f.status("s1", kSolver);
-  f.s.add("skeletons", "prob", "", f.record());
+  f.s.add(JobKind::kSkeletons, "prob", "", f.record());
   for (int attempt = 1; attempt <= kMaxAttempts; ++attempt) {
     const auto sends = f.assign({"s1"});
     ASSERT_EQ(sends.size(), 1u) << attempt;
@@ -109,7 +109,7 @@ TEST(JobScheduler, ASilentWorkerIsGoneAfterItsLeaseAndItsJobsGoElsewhere) {
   Fixture f;
   f.status("s1", kSolver);
   f.status("s2", kSolver);
-  f.s.add("skeletons", "prob", "", f.record());
+  f.s.add(JobKind::kSkeletons, "prob", "", f.record());
   const auto first = f.assign({"s1"});
   ASSERT_EQ(first.size(), 1u);
   f.advance(kWorkerTimeoutS * 0.75);
@@ -134,7 +134,7 @@ TEST(JobScheduler, ASilentWorkerIsGoneAfterItsLeaseAndItsJobsGoElsewhere) {
 TEST(JobScheduler, JobsOfARestartedWorkerAreSentAgain) {
   Fixture f;
   f.status("s1", kSolver, 100);
-  f.s.add("skeletons", "prob", "", f.record());
+  f.s.add(JobKind::kSkeletons, "prob", "", f.record());
   ASSERT_EQ(f.assign({"s1"}).size(), 1u);
   f.status("s1", kSolver, 100);  // the same process: nothing changes
   EXPECT_TRUE(f.assign({"s1"}).empty());
@@ -146,7 +146,7 @@ TEST(JobScheduler, JobsOfARestartedWorkerAreSentAgain) {
 
 TEST(JobScheduler, AJobOutOfAttemptsGivesUp) {
   Fixture f;
-  f.s.add("skeletons", "prob", "", f.record());
+  f.s.add(JobKind::kSkeletons, "prob", "", f.record());
   for (int attempt = 1; attempt <= kMaxAttempts; ++attempt) {
     f.status("s1", kSolver, attempt);  // each send's worker restarts before answering
     ASSERT_EQ(f.assign({"s1"}).size(), 1u);
@@ -163,7 +163,7 @@ TEST(JobScheduler, AFailedSendGoesBackUnlessTheJobMovedOn) {
   Fixture f;
   f.status("s1", kSolver);
   f.status("s2", kSolver);
-  f.s.add("skeletons", "prob", "", f.record());
+  f.s.add(JobKind::kSkeletons, "prob", "", f.record());
   const auto first = f.assign({"s1"});
   ASSERT_EQ(first.size(), 1u);
   f.s.send_failed(first[0].job, "s2");  // not where it is: ignored
@@ -178,9 +178,9 @@ TEST(JobScheduler, AFailedSendGoesBackUnlessTheJobMovedOn) {
 TEST(JobScheduler, CancelDropsAProblemsJobsOrOneJob) {
   Fixture f;
   f.status("s1", kSolver, 1, 4);
-  const auto a = f.s.add("skeletons", "p", "", f.record());
-  const auto b = f.s.add("skeletons", "p", "", f.record());
-  const auto c = f.s.add("skeletons", "q", "", f.record());
+  const auto a = f.s.add(JobKind::kSkeletons, "p", "", f.record());
+  const auto b = f.s.add(JobKind::kSkeletons, "p", "", f.record());
+  const auto c = f.s.add(JobKind::kSkeletons, "q", "", f.record());
   const auto sent = f.assign({"s1"});
   ASSERT_EQ(sent.size(), 3u);
   EXPECT_EQ(f.s.cancel("p", b).size(), 1u);
@@ -207,6 +207,43 @@ TEST(JobScheduler, WaitEndsAfterStop) {
   EXPECT_TRUE(f.s.wait(milliseconds(1)));
   f.s.stop();
   EXPECT_FALSE(f.s.wait(milliseconds(1)));
+}
+
+/// Every value of `E` from 0 to `count` - 1 parses back from its text.
+template <class E>
+void expect_round_trip(int count) {
+  for (int i = 0; i < count; ++i) {
+    const auto value = static_cast<E>(i);
+    EXPECT_EQ(parse<E>(to_string(value)), value) << to_string(value);
+  }
+}
+
+TEST(Protocol, EveryKindAndStatusParsesBackFromItsText) {
+  expect_round_trip<SubmitKind>(2);
+  expect_round_trip<ControlKind>(2);
+  expect_round_trip<BroadcastKind>(2);
+  expect_round_trip<ReplyKind>(8);
+  expect_round_trip<ReplyStatus>(10);
+  expect_round_trip<JobKind>(4);
+  expect_round_trip<JobStatus>(2);
+  expect_round_trip<proto::RunState>(proto::RunState_ARRAYSIZE);
+  expect_round_trip<proto::NoPlanReason>(proto::NoPlanReason_ARRAYSIZE);
+}
+
+TEST(Protocol, TheWireTextsStayAsTheyWere) {
+  EXPECT_EQ(to_string(SubmitKind::kNavigation), "submit_nav");
+  EXPECT_EQ(to_string(ReplyKind::kNoPlan), "no_plan");
+  EXPECT_EQ(to_string(ReplyKind::kCancelAck), "cancel_ack");
+  EXPECT_EQ(to_string(ReplyStatus::kUnknownProblem), "unknown_problem");
+  EXPECT_EQ(to_string(JobKind::kGround), "ground");
+  EXPECT_EQ(to_string(proto::RUN_STATE_QUEUED), "queued");
+  EXPECT_EQ(to_string(proto::NO_PLAN_TIME_BUDGET), "time budget ran out");
+}
+
+TEST(Protocol, AnUnknownTextParsesToNothing) {
+  EXPECT_FALSE(parse<ReplyKind>("plans"));
+  EXPECT_FALSE(parse<JobKind>(""));
+  EXPECT_FALSE(parse<ControlKind>("submit"));
 }
 
 }  // namespace

@@ -94,9 +94,9 @@ TEST_F(EmbeddedService, PlansTinyAndThePlanValidates) {
   const std::string id = client_->submit(submission("tiny.json", 60, true));
   const auto reply = client_->wait(id, 90);
   ASSERT_TRUE(reply);
-  ASSERT_EQ(reply->kind(), "plan") << reply->message();
+  ASSERT_EQ(reply->kind, ReplyKind::kPlan) << reply->message;
   proto::SearchReport report;
-  ASSERT_TRUE(report.ParseFromString(payload(*reply)));
+  ASSERT_TRUE(report.ParseFromString(reply->payload));
   const Scene scene = Scene::load(kExamples + "tiny.json");
   const ValidationReport v = validate_plan(scene, report.plan());
   EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations.front().to_string());
@@ -110,9 +110,9 @@ TEST_F(EmbeddedService, BadProblemsGetErrorsThatNameTheCauseAndServiceGoesOn) {
   const std::string a = client_->submit(missing);
   auto ra = client_->wait(a, 30);
   ASSERT_TRUE(ra);
-  EXPECT_EQ(ra->kind(), "error");
-  EXPECT_EQ(ra->status(), "bad_input");
-  EXPECT_NE(ra->message().find("/nonexistent/robot.urdf"), std::string::npos) << ra->message();
+  EXPECT_EQ(ra->kind, ReplyKind::kError);
+  EXPECT_EQ(ra->status, ReplyStatus::kBadInput);
+  EXPECT_NE(ra->message.find("/nonexistent/robot.urdf"), std::string::npos) << ra->message;
 
   // URDF text that does not parse.
   proto::SubmitRequest broken = submission("tiny.json", 30, true);
@@ -120,8 +120,8 @@ TEST_F(EmbeddedService, BadProblemsGetErrorsThatNameTheCauseAndServiceGoesOn) {
   const std::string b = client_->submit(broken);
   auto rb = client_->wait(b, 30);
   ASSERT_TRUE(rb);
-  EXPECT_EQ(rb->kind(), "error");
-  EXPECT_NE(rb->message().find("urdf_xml"), std::string::npos) << rb->message();
+  EXPECT_EQ(rb->kind, ReplyKind::kError);
+  EXPECT_NE(rb->message.find("urdf_xml"), std::string::npos) << rb->message;
 
   // A goal naming an object that does not exist.
   proto::SubmitRequest unknown = submission("tiny.json", 30, true);
@@ -129,14 +129,14 @@ TEST_F(EmbeddedService, BadProblemsGetErrorsThatNameTheCauseAndServiceGoesOn) {
   const std::string c = client_->submit(unknown);
   auto rc = client_->wait(c, 30);
   ASSERT_TRUE(rc);
-  EXPECT_EQ(rc->kind(), "error");
-  EXPECT_NE(rc->message().find("NoSuchBox"), std::string::npos) << rc->message();
+  EXPECT_EQ(rc->kind, ReplyKind::kError);
+  EXPECT_NE(rc->message.find("NoSuchBox"), std::string::npos) << rc->message;
 
   // And the next good problem is served.
   const std::string d = client_->submit(submission("tiny.json", 60, true));
   auto rd = client_->wait(d, 90);
   ASSERT_TRUE(rd);
-  EXPECT_EQ(rd->kind(), "plan") << rd->message();
+  EXPECT_EQ(rd->kind, ReplyKind::kPlan) << rd->message;
 }
 
 TEST_F(EmbeddedService, CancelStopsOneProblemWithinASecondAndLeavesOthersRunning) {
@@ -151,19 +151,20 @@ TEST_F(EmbeddedService, CancelStopsOneProblemWithinASecondAndLeavesOthersRunning
   const auto t0 = std::chrono::steady_clock::now();
   const auto ack = client_->cancel(slow, 5);
   ASSERT_TRUE(ack);
-  EXPECT_EQ(ack->status(), "ok") << ack->message();
+  EXPECT_EQ(ack->status, ReplyStatus::kOk) << ack->message;
   auto r = client_->wait(slow, 10);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->kind(), "cancelled");
+  EXPECT_EQ(r->kind, ReplyKind::kCancelled);
   EXPECT_LT(took, 1.0);
   auto s = client_->status(slow, 5);
   ASSERT_TRUE(s);
   ASSERT_EQ(s->problems_size(), 1);
-  EXPECT_EQ(s->problems(0).state(), "cancelled");
+  EXPECT_EQ(s->problems(0).run_state(), proto::RUN_STATE_CANCELLED);
+  EXPECT_EQ(s->problems(0).state(), "cancelled");  // the readable text, kept on the wire
   auto ro = client_->wait(other, 120);
   ASSERT_TRUE(ro);
-  EXPECT_EQ(ro->kind(), "plan") << ro->message();
+  EXPECT_EQ(ro->kind, ReplyKind::kPlan) << ro->message;
 }
 
 TEST_F(EmbeddedService, PlansANavigationMapAndRejectsABadOne) {
@@ -174,9 +175,9 @@ TEST_F(EmbeddedService, PlansANavigationMapAndRejectsABadOne) {
   const std::string id = client_->submit_navigation(job);
   const auto r = client_->wait(id, 90);
   ASSERT_TRUE(r);
-  ASSERT_EQ(r->kind(), "plan") << r->message();
+  ASSERT_EQ(r->kind, ReplyKind::kPlan) << r->message;
   proto::NavigationJobReply reply;
-  ASSERT_TRUE(reply.ParseFromString(payload(*r)));
+  ASSERT_TRUE(reply.ParseFromString(r->payload));
   ASSERT_TRUE(reply.found());
   const auto v = nav::validate_navigation_plan(job.problem(), reply.plan());
   EXPECT_TRUE(v.valid);
@@ -185,9 +186,9 @@ TEST_F(EmbeddedService, PlansANavigationMapAndRejectsABadOne) {
   bad.mutable_problem()->mutable_robots(0)->set_radius(-1);
   const auto rb = client_->wait(client_->submit_navigation(bad), 30);
   ASSERT_TRUE(rb);
-  EXPECT_EQ(rb->kind(), "error");
-  EXPECT_EQ(rb->status(), "bad_input");
-  EXPECT_NE(rb->message().find("radius"), std::string::npos) << rb->message();
+  EXPECT_EQ(rb->kind, ReplyKind::kError);
+  EXPECT_EQ(rb->status, ReplyStatus::kBadInput);
+  EXPECT_NE(rb->message.find("radius"), std::string::npos) << rb->message;
 }
 
 TEST_F(EmbeddedService, StatusOfAnUnknownProblemIsEmpty) {
@@ -213,8 +214,8 @@ void wait_until(F done, double seconds = 30) {
 /// from another pid, as when a daemon is restarted under the same id.
 class FakePredicateWorker {
  public:
-  FakePredicateWorker(Participant& p, std::string status, int answers, bool restart_on_first_job = false)
-      : status_(std::move(status)), answers_(answers), results_(p, topic::kResults, kStream), presence_(p, topic::kWorkers, kState) {
+  FakePredicateWorker(Participant& p, JobStatus status, int answers, bool restart_on_first_job = false)
+      : status_(status), answers_(answers), results_(p, topic::kResults, kStream), presence_(p, topic::kWorkers, kState) {
     jobs_ = std::make_unique<Reader<Envelope>>(p, topic::jobs("fake"), kStream, [this, restart_on_first_job](Envelope&& job) {
       if (++jobs_seen_ == 1 && restart_on_first_job) {
         pid_ = 2;
@@ -226,7 +227,7 @@ class FakePredicateWorker {
       r.kind(job.kind());
       r.sender("fake");
       r.attempt(job.attempt());
-      r.status(status_);
+      r.status(to_string(status_));
       r.message("synthetic failure");
       for (int i = 0; i < answers_; ++i) results_.write(r);
     });
@@ -249,7 +250,7 @@ class FakePredicateWorker {
   int jobs_seen() const { return jobs_seen_; }
 
  private:
-  std::string status_;
+  JobStatus status_;
   int answers_;
   std::atomic<int> jobs_seen_{0}, pid_{1};
   std::atomic<bool> stop_{false};
@@ -268,30 +269,30 @@ TEST(ServiceFailures, AProblemBeyondTheMastersCapWaitsQueuedUntilASlotFrees) {
   ASSERT_TRUE(client.wait_for_master(10));
   const std::string slow = client.submit(submission("box_moving.json", 120, false));  // anytime: runs on
   const std::string next = client.submit(submission("tiny.json", 60, true));
-  std::string state;
-  for (int i = 0; i < 50 && state != "queued"; ++i) {
+  proto::RunState state = proto::RUN_STATE_UNSPECIFIED;
+  for (int i = 0; i < 50 && state != proto::RUN_STATE_QUEUED; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const auto st = client.status(next, 5);
-    if (st && st->problems_size() == 1) state = st->problems(0).state();
+    if (st && st->problems_size() == 1) state = st->problems(0).run_state();
   }
-  EXPECT_EQ(state, "queued");
+  EXPECT_EQ(state, proto::RUN_STATE_QUEUED);
   ASSERT_TRUE(client.cancel(slow, 10));
   const auto r = client.wait(next, 90);
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->kind(), "plan") << r->message();
+  EXPECT_EQ(r->kind, ReplyKind::kPlan) << r->message;
 }
 
 TEST(ServiceFailures, AJobThatKeepsFailingIsRetriedThreeTimesThenFailsTheProblemWithTheMessage) {
   EmbeddedCluster cluster(test_config(), 0, 1, 1);  // no real predicate worker
-  FakePredicateWorker fake(cluster.participant(), "failed", 2);  // each failure arrives twice
+  FakePredicateWorker fake(cluster.participant(), JobStatus::kFailed, 2);  // each failure arrives twice
   Client client(cluster.participant());
   ASSERT_TRUE(client.wait_for_master(10));
   const std::string id = client.submit(submission("tiny.json", 60, true));
   const auto r = client.wait(id, 60);
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->kind(), "error");
-  EXPECT_NE(r->message().find("synthetic failure"), std::string::npos) << r->message();
-  EXPECT_NE(r->message().find("3 times"), std::string::npos) << r->message();
+  EXPECT_EQ(r->kind, ReplyKind::kError);
+  EXPECT_NE(r->message.find("synthetic failure"), std::string::npos) << r->message;
+  EXPECT_NE(r->message.find("3 times"), std::string::npos) << r->message;
   // Three attempts, duplicates counted once: the job was sent exactly three times.
   EXPECT_EQ(fake.jobs_seen(), kMaxAttempts);
 }
@@ -300,14 +301,14 @@ TEST(ServiceFailures, AJobThatKeepsFailingIsRetriedThreeTimesThenFailsTheProblem
 // so the job its old process held was never re-sent and the problem waited out its budget.
 TEST(ServiceFailures, AJobOfAWorkerRestartedUnderTheSameIdIsSentAgain) {
   EmbeddedCluster cluster(test_config(), 0, 1, 1);
-  FakePredicateWorker fake(cluster.participant(), "failed", 1, true);
+  FakePredicateWorker fake(cluster.participant(), JobStatus::kFailed, 1, true);
   Client client(cluster.participant());
   ASSERT_TRUE(client.wait_for_master(10));
   const std::string id = client.submit(submission("tiny.json", 120, true));
   const auto r = client.wait(id, 30);
   ASSERT_TRUE(r) << "the job held by the restarted worker was not sent again";
-  EXPECT_EQ(r->kind(), "error");
-  EXPECT_NE(r->message().find("synthetic failure"), std::string::npos) << r->message();
+  EXPECT_EQ(r->kind, ReplyKind::kError);
+  EXPECT_NE(r->message.find("synthetic failure"), std::string::npos) << r->message;
   EXPECT_EQ(fake.jobs_seen(), kMaxAttempts);
 }
 
@@ -331,7 +332,7 @@ TEST(ServiceFailures, AWorkerKeepsARunningProblemWhileManyOthersArePublished) {
   auto publish = [&](const std::string& id) {
     Envelope e;
     e.problem_id(id);
-    e.kind("problem");
+    e.kind(to_string(BroadcastKind::kProblem));
     set_payload(e, bundle.SerializeAsString());
     problems.write(e);
   };
@@ -343,7 +344,7 @@ TEST(ServiceFailures, AWorkerKeepsARunningProblemWhileManyOthersArePublished) {
   Envelope j;
   j.problem_id("p-running");
   j.job_id("predicates-p-running");
-  j.kind("predicates");
+  j.kind(to_string(JobKind::kPredicates));
   j.attempt(1);
   set_payload(j, job.SerializeAsString());
   jobs.write(j);
@@ -353,7 +354,37 @@ TEST(ServiceFailures, AWorkerKeepsARunningProblemWhileManyOthersArePublished) {
   });
   std::lock_guard lock(m);
   ASSERT_EQ(results.size(), 1u);
-  EXPECT_EQ(results[0].status(), "ok") << results[0].message();
+  EXPECT_EQ(parse<JobStatus>(results[0].status()), JobStatus::kOk) << results[0].message();
+}
+
+// A job of a kind the worker does not know is answered with a failed result (it used to be
+// dropped in silence, leaving the master waiting), not run.
+TEST(ServiceFailures, AWorkerAnswersAJobOfAnUnknownKindWithAFailedResult) {
+  Participant p(test_config(), "test");
+  Worker worker(p, kSolver, "w-kind");
+  Writer<Envelope> jobs(p, topic::jobs("w-kind"), kStream);
+  std::mutex m;
+  std::vector<Envelope> results;
+  Reader<Envelope> reader(p, topic::kResults, kStream, [&](Envelope&& e) {
+    std::lock_guard lock(m);
+    results.push_back(std::move(e));
+  });
+  for (int i = 0; i < 200 && (jobs.matched() == 0 || reader.matched() == 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  Envelope j;
+  j.problem_id("p-kind");
+  j.job_id("job-kind");
+  j.kind("teleport");
+  j.attempt(1);
+  jobs.write(j);
+  wait_until([&] {
+    std::lock_guard lock(m);
+    return !results.empty();
+  });
+  std::lock_guard lock(m);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(parse<JobStatus>(results[0].status()), JobStatus::kFailed);
+  EXPECT_NE(results[0].message().find("'teleport' is not a job kind"), std::string::npos) << results[0].message();
 }
 
 // Regression: a submission written before any master had matched was lost (the writer is
@@ -369,7 +400,7 @@ TEST(ServiceFailures, ASubmissionSentBeforeTheMasterIsUpIsServedOnceItIs) {
   EmbeddedCluster cluster(config, 1);
   const auto r = client.wait(id, 90);
   ASSERT_TRUE(r) << "the submission was lost";
-  EXPECT_EQ(r->kind(), "plan") << r->message();
+  EXPECT_EQ(r->kind, ReplyKind::kPlan) << r->message;
 }
 
 TEST(ServiceFailures, AReSentSubmissionIsAnsweredAgainAndRunsOnce) {
@@ -377,32 +408,32 @@ TEST(ServiceFailures, AReSentSubmissionIsAnsweredAgainAndRunsOnce) {
   Participant& p = cluster.participant();
   Writer<Envelope> submit(p, topic::kSubmit, kStream);
   std::mutex m;
-  std::vector<std::string> kinds;
+  std::vector<std::optional<ReplyKind>> kinds;
   Reader<Envelope> replies(p, topic::kReplies, kStream, [&](Envelope&& e) {
     if (e.target() != "raw-client") return;
     std::lock_guard lock(m);
-    kinds.push_back(e.kind());
+    kinds.push_back(parse<ReplyKind>(e.kind()));
   });
   for (int i = 0; i < 200 && (submit.matched() == 0 || replies.matched() == 0); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   Envelope e;
   e.problem_id("p-resent");
-  e.kind("submit");
+  e.kind(to_string(SubmitKind::kProblem));
   e.sender("raw-client");
   set_payload(e, "not a submission");
-  auto count = [&](const std::string& kind) {
+  auto count = [&](ReplyKind kind) {
     std::lock_guard lock(m);
     return std::count(kinds.begin(), kinds.end(), kind);
   };
-  auto wait_for = [&](const std::string& kind, long n) {
+  auto wait_for = [&](ReplyKind kind, long n) {
     for (int i = 0; i < 500 && count(kind) < n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     return count(kind);
   };
   submit.write(e);
-  EXPECT_EQ(wait_for("error", 1), 1);
+  EXPECT_EQ(wait_for(ReplyKind::kError, 1), 1);
   submit.write(e);  // as a client that heard nothing would
-  EXPECT_EQ(wait_for("error", 2), 2);
-  EXPECT_EQ(count("accepted"), 2);
+  EXPECT_EQ(wait_for(ReplyKind::kError, 2), 2);
+  EXPECT_EQ(count(ReplyKind::kAccepted), 2);
   Client client(p);
   ASSERT_TRUE(client.wait_for_master(10));
   const auto status = client.status("p-resent", 10);
@@ -429,13 +460,13 @@ TEST(ServiceFailures, AWorkerDropsAJobOfAProblemCancelledBeforeTheJobArrived) {
   nav_job.set_budget_s(30);
   Envelope c;
   c.problem_id("p-cancelled");
-  c.kind("cancel");
+  c.kind(to_string(BroadcastKind::kCancel));
   cancel.write(c);  // intra-process: delivered before write returns
   for (const std::string problem : {"p-cancelled", "p-live"}) {
     Envelope j;
     j.problem_id(problem);
     j.job_id("navigate-" + problem);
-    j.kind("navigate");
+    j.kind(to_string(JobKind::kNavigate));
     j.attempt(1);
     set_payload(j, nav_job.SerializeAsString());
     jobs.write(j);

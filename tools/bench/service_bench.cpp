@@ -80,9 +80,9 @@ double run_service(svc::Client& client, const gtamp::Scene& scene, const gtamp::
   const std::string id = client.submit(request);
   const auto reply = client.wait(id, timeout + 30);
   const double t = since(t0);
-  if (!reply || reply->kind() != "plan") return -1;
+  if (!reply || reply->kind != svc::ReplyKind::kPlan) return -1;
   gtamp::proto::SearchReport report;
-  report.ParseFromString(svc::payload(*reply));
+  report.ParseFromString(reply->payload);
   return gtamp::validate_plan(scene, report.plan()).valid ? t : -1;
 }
 
@@ -122,8 +122,9 @@ double run_throughput(svc::DdsConfig config, int workers, const gtamp::proto::Pr
   for (const auto& [id, scene] : runs) {
     const auto reply = client.wait(id, timeout + 30);
     gtamp::proto::SearchReport report;
-    if (reply && reply->kind() == "plan") report.ParseFromString(svc::payload(*reply));
-    ok = ok && reply && reply->kind() == "plan" && gtamp::validate_plan(scene, report.plan()).valid;
+    const bool plan = reply && reply->kind == svc::ReplyKind::kPlan;
+    if (plan) report.ParseFromString(reply->payload);
+    ok = ok && plan && gtamp::validate_plan(scene, report.plan()).valid;
   }
   cpu = cpu_seconds() - cpu0;
   return ok ? since(t0) : -1;

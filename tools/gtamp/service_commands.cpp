@@ -37,11 +37,11 @@ void add_connection_options(CLI::App* sub, Connection& c) {
 }
 
 /// The end of a navigation (CBTAMP) problem: the plan listing, makespan, the plan file.
-int report_navigation(const std::string& id, const svc::Envelope& final, const std::string& plan_out) {
+int report_navigation(const std::string& id, const svc::Reply& final, const std::string& plan_out) {
   proto::NavigationJobReply r;
-  r.ParseFromString(svc::payload(final));
+  r.ParseFromString(final.payload);
   if (!r.found()) {
-    std::printf("no plan found for %s: %s\n", id.c_str(), final.message().c_str());
+    std::printf("no plan found for %s: %s\n", id.c_str(), final.message.c_str());
     return kRejected;
   }
   if (!plan_out.empty()) write_json_file(plan_out, r.plan());
@@ -50,6 +50,11 @@ int report_navigation(const std::string& id, const svc::Envelope& final, const s
               id.c_str(), r.plan().makespan(), r.plan().sum_of_costs(), r.plan().domain_variant().c_str(),
               r.plan().iterations(), r.seconds());
   return kOk;
+}
+
+/// The readable state of a run (the text field, from a master that sends no RunState).
+std::string state_text(const proto::ProblemStatus& status) {
+  return status.run_state() == proto::RUN_STATE_UNSPECIFIED ? status.state() : svc::to_string(status.run_state());
 }
 
 bool is_navigation(const std::string& path, bool flag) {
@@ -62,12 +67,12 @@ bool is_navigation(const std::string& path, bool flag) {
 int follow(svc::Client& client, const std::string& id, double wait_s, const std::string& plan_out, bool quiet) {
   const bool tty = isatty(STDERR_FILENO);
   auto last_line = std::chrono::steady_clock::now() - std::chrono::seconds(10);
-  auto final = client.wait(id, wait_s, [&](const svc::Envelope& e) {
+  auto final = client.wait(id, wait_s, [&](const svc::Reply& e) {
     if (quiet) return;
     proto::SearchReport r;
-    r.ParseFromString(svc::payload(e));
+    r.ParseFromString(e.payload);
     char line[256];
-    if (e.status() == "predicates")
+    if (e.status == svc::ReplyStatus::kPredicates)
       std::snprintf(line, sizeof line, "predicates computed");
     else
       std::snprintf(line, sizeof line, "%6.1fs  %d groundings (%d failed, %d partial, %d complete)  best: %s",
@@ -76,7 +81,7 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
                               : "none yet");
     if (tty) {
       std::fprintf(stderr, "\r\033[K[%s] %s", id.c_str(), line);
-    } else if (e.status() != "searching" ||
+    } else if (e.status != svc::ReplyStatus::kSearching ||
                std::chrono::steady_clock::now() - last_line > std::chrono::seconds(5)) {
       std::fprintf(stderr, "[%s] %s\n", id.c_str(), line);
       last_line = std::chrono::steady_clock::now();
@@ -87,19 +92,19 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
     std::printf("problem %s: no answer within %.0f s\n", id.c_str(), wait_s);
     return kNoService;
   }
-  if (final->status() == "navigation") return report_navigation(id, *final, plan_out);
+  if (final->status == svc::ReplyStatus::kNavigation) return report_navigation(id, *final, plan_out);
   proto::SearchReport r;
-  r.ParseFromString(svc::payload(*final));
-  if (final->kind() == "error") {
-    std::fprintf(stderr, "error: problem %s: %s\n", id.c_str(), final->message().c_str());
-    return final->status() == "bad_input" ? kBadInput : kInternal;
+  r.ParseFromString(final->payload);
+  if (final->kind == svc::ReplyKind::kError) {
+    std::fprintf(stderr, "error: problem %s: %s\n", id.c_str(), final->message.c_str());
+    return final->status == svc::ReplyStatus::kBadInput ? kBadInput : kInternal;
   }
-  if (final->kind() == "cancelled") {
+  if (final->kind == svc::ReplyKind::kCancelled) {
     std::printf("problem %s: cancelled\n", id.c_str());
     return kRejected;
   }
-  if (final->kind() == "no_plan") {
-    std::printf("no plan found for %s in %.2f s: %s\n", id.c_str(), r.elapsed_s(), final->message().c_str());
+  if (final->kind == svc::ReplyKind::kNoPlan) {
+    std::printf("no plan found for %s in %.2f s: %s\n", id.c_str(), r.elapsed_s(), final->message.c_str());
     return kRejected;
   }
   if (!plan_out.empty()) write_json_file(plan_out, r.plan());
@@ -217,9 +222,9 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
     const std::string id = navigation ? client->submit_navigation(nav_job) : client->submit(request);
     auto accepted = client->next_reply(id, submit.conn.connect_s);
     if (!accepted) return no_master(submit.conn);
-    if (svc::is_final(*accepted)) {
-      std::fprintf(stderr, "error: problem %s: %s\n", id.c_str(), accepted->message().c_str());
-      return accepted->status() == "bad_input" ? kBadInput : kInternal;
+    if (svc::is_final(accepted->kind)) {
+      std::fprintf(stderr, "error: problem %s: %s\n", id.c_str(), accepted->message.c_str());
+      return accepted->status == svc::ReplyStatus::kBadInput ? kBadInput : kInternal;
     }
     if (!submit.wait) {
       std::printf("%s\n", id.c_str());
@@ -250,7 +255,7 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
       std::printf("no problems\n");
     }
     for (const auto& pr : s->problems())
-      std::printf("%-36s %-10s %7.1fs  best %s  %s%s\n", pr.problem_id().c_str(), pr.state().c_str(), pr.elapsed_s(),
+      std::printf("%-36s %-10s %7.1fs  best %s  %s%s\n", pr.problem_id().c_str(), state_text(pr).c_str(), pr.elapsed_s(),
                   pr.best_time_steps() ? (std::to_string(pr.best_time_steps()) + " steps").c_str() : "-",
                   pr.name().c_str(), pr.message().empty() ? "" : ("  (" + pr.message() + ")").c_str());
     return kOk;
@@ -265,11 +270,11 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
     svc::Client* client = session->client.get();
     auto ack = client->cancel(cancel_id, cancel_conn.connect_s);
     if (!ack) return no_master(cancel_conn);
-    if (ack->status() != "ok") {
-      std::fprintf(stderr, "error: %s\n", ack->message().c_str());
+    if (ack->status != svc::ReplyStatus::kOk) {
+      std::fprintf(stderr, "error: %s\n", ack->message.c_str());
       return kRejected;
     }
-    std::printf("cancel acknowledged for %s (%s)\n", cancel_id.c_str(), ack->message().c_str());
+    std::printf("cancel acknowledged for %s (%s)\n", cancel_id.c_str(), ack->message.c_str());
     return kOk;
   });
 

@@ -1,5 +1,7 @@
 #include "gtamp/service/client.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <map>
 #include <set>
@@ -11,25 +13,43 @@ namespace gtamp::service {
 
 using Clock = std::chrono::steady_clock;
 
-bool is_final(const Envelope& r) {
-  return r.kind() == "plan" || r.kind() == "no_plan" || r.kind() == "error" || r.kind() == "cancelled";
+namespace {
+
+/// The reply in `e`; nothing (with a warning) for a kind or status this client does not know.
+std::optional<Reply> parse_reply(const Envelope& e) {
+  const auto kind = parse<ReplyKind>(e.kind());
+  const auto status = parse<ReplyStatus>(e.status());
+  if (!kind || !status) {
+    spdlog::warn("client: reply about {} with the unknown kind '{}' or status '{}'; dropped", e.problem_id(), e.kind(),
+                 e.status());
+    return std::nullopt;
+  }
+  return Reply{*kind, *status, e.problem_id(), e.message(), payload(e)};
 }
+
+}  // namespace
 
 Client::Client(Participant& participant)
     : participant_(participant),
       id_("client-" + random_id()),
       submit_(participant, topic::kSubmit, kStream),
       control_(participant, topic::kControl, kStream) {
-  reader_ = std::make_unique<Reader<Envelope>>(participant, topic::kReplies, kStream, [this](Envelope&& e) {
-    if (e.target() != id_) return;
-    std::lock_guard lock(mutex_);
-    unanswered_.erase(e.problem_id());
-    // A second final reply or a late "accepted" answers a re-sent submission: dropped.
-    if (finished_.count(e.problem_id()) && (is_final(e) || e.kind() == "accepted")) return;
-    if (is_final(e)) finished_.insert(e.problem_id());
-    replies_.push_back(std::move(e));
-    changed_.notify_all();
-  });
+  reader_ = std::make_unique<Reader<Envelope>>(participant, topic::kReplies, kStream,
+                                                [this](Envelope&& e) { on_reply(e); });
+}
+
+void Client::on_reply(const Envelope& e) {
+  if (e.target() != id_) return;
+  auto reply = parse_reply(e);
+  std::lock_guard lock(mutex_);
+  unanswered_.erase(e.problem_id());
+  if (!reply) return;
+  // A second final reply or a late "accepted" answers a re-sent submission: dropped.
+  const bool ends_problem = is_final(reply->kind);
+  if (finished_.count(reply->problem_id) && (ends_problem || reply->kind == ReplyKind::kAccepted)) return;
+  if (ends_problem) finished_.insert(reply->problem_id);
+  replies_.push_back(std::move(*reply));
+  changed_.notify_all();
 }
 
 Client::~Client() { reader_.reset(); }
@@ -43,12 +63,12 @@ bool Client::wait_for_master(double seconds) {
   return false;
 }
 
-std::string Client::send(const std::string& name, const std::string& kind, const std::string& bytes) {
+std::string Client::send(const std::string& name, SubmitKind kind, const std::string& bytes) {
   Envelope e;
   e.problem_id(name.substr(0, 24) + "-" + random_id());
   for (char& c : e.problem_id())
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  e.kind(kind);
+  e.kind(to_string(kind));
   e.sender(id_);
   set_payload(e, bytes);
   {
@@ -60,23 +80,23 @@ std::string Client::send(const std::string& name, const std::string& kind, const
 }
 
 std::string Client::submit(const proto::SubmitRequest& request) {
-  return send(request.problem().name(), "submit", request.SerializeAsString());
+  return send(request.problem().name(), SubmitKind::kProblem, request.SerializeAsString());
 }
 
 std::string Client::submit_navigation(const proto::NavigationJob& job) {
-  return send(job.problem().name(), "submit_nav", job.SerializeAsString());
+  return send(job.problem().name(), SubmitKind::kNavigation, job.SerializeAsString());
 }
 
-std::optional<Envelope> Client::next_reply(const std::string& problem, double seconds) {
+std::optional<Reply> Client::next_reply(const std::string& problem, double seconds) {
   std::unique_lock lock(mutex_);
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   auto resend = Clock::now() + std::chrono::seconds(1);
   for (;;) {
     for (auto it = replies_.begin(); it != replies_.end(); ++it)
-      if (it->problem_id() == problem) {
-        Envelope e = std::move(*it);
+      if (it->problem_id == problem) {
+        Reply r = std::move(*it);
         replies_.erase(it);
-        return e;
+        return r;
       }
     if (Clock::now() >= until) return std::nullopt;
     if (Clock::now() >= resend) {
@@ -92,24 +112,23 @@ std::optional<Envelope> Client::next_reply(const std::string& problem, double se
   }
 }
 
-std::optional<Envelope> Client::wait(const std::string& problem, double seconds,
-                                     const std::function<void(const Envelope&)>& on_progress) {
+std::optional<Reply> Client::wait(const std::string& problem, double seconds,
+                                  const std::function<void(const Reply&)>& on_progress) {
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   for (;;) {
     const double left = std::chrono::duration<double>(until - Clock::now()).count();
     if (left <= 0) return std::nullopt;
     auto r = next_reply(problem, left);
     if (!r) return std::nullopt;
-    if (is_final(*r)) return r;
+    if (is_final(r->kind)) return r;
     if (on_progress) on_progress(*r);
   }
 }
 
-std::optional<Envelope> Client::request(const std::string& problem, const std::string& kind,
-                                       const std::set<std::string>& answers, double seconds) {
+std::optional<Reply> Client::request(const std::string& problem, ControlKind kind, ReplyKind answer, double seconds) {
   Envelope e;
   e.problem_id(problem);
-  e.kind(kind);
+  e.kind(to_string(kind));
   e.sender(id_);
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   std::unique_lock lock(mutex_);
@@ -122,8 +141,8 @@ std::optional<Envelope> Client::request(const std::string& problem, const std::s
     const auto resend = std::min(until, Clock::now() + std::chrono::seconds(1));
     for (;;) {
       for (auto it = replies_.begin(); it != replies_.end(); ++it)
-        if (answers.count(it->kind()) && it->problem_id() == problem) {
-          Envelope r = std::move(*it);
+        if (it->kind == answer && it->problem_id == problem) {
+          Reply r = std::move(*it);
           replies_.erase(it);
           return r;
         }
@@ -134,15 +153,15 @@ std::optional<Envelope> Client::request(const std::string& problem, const std::s
 }
 
 std::optional<proto::StatusReply> Client::status(const std::string& problem, double seconds) {
-  auto r = request(problem, "status", {"status"}, seconds);
+  auto r = request(problem, ControlKind::kStatus, ReplyKind::kStatus, seconds);
   if (!r) return std::nullopt;
   proto::StatusReply s;
-  s.ParseFromString(payload(*r));
+  s.ParseFromString(r->payload);
   return s;
 }
 
-std::optional<Envelope> Client::cancel(const std::string& problem, double seconds) {
-  return request(problem, "cancel", {"cancel_ack"}, seconds);
+std::optional<Reply> Client::cancel(const std::string& problem, double seconds) {
+  return request(problem, ControlKind::kCancel, ReplyKind::kCancelAck, seconds);
 }
 
 std::vector<WorkerStatus> Client::workers(double seconds) {

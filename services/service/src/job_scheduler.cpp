@@ -12,8 +12,8 @@ JobScheduler::JobScheduler(Now now) : now_(std::move(now)) {}
 
 double JobScheduler::since(Clock::time_point t) const { return std::chrono::duration<double>(now_() - t).count(); }
 
-std::string JobScheduler::add(const std::string& kind, const std::string& problem, std::string payload, JobCallback done) {
-  const std::string id = kind + "-" + random_id(12);
+std::string JobScheduler::add(JobKind kind, const std::string& problem, std::string payload, JobCallback done) {
+  const std::string id = to_string(kind) + "-" + random_id(12);
   std::lock_guard lock(mutex_);
   Job& j = jobs_[id];
   j.kind = kind;

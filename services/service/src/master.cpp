@@ -46,7 +46,7 @@ class Dispatcher {
   }
 
   /// Queues a job; `done` is called once, on another thread.
-  std::string add(const std::string& kind, const std::string& problem, std::string payload, JobCallback done) {
+  std::string add(JobKind kind, const std::string& problem, std::string payload, JobCallback done) {
     return scheduler_.add(kind, problem, std::move(payload), std::move(done));
   }
 
@@ -56,9 +56,9 @@ class Dispatcher {
     Envelope e;
     e.problem_id(job.empty() ? problem : "");
     e.job_id(job);
-    e.kind("cancel");
+    e.kind(to_string(BroadcastKind::kCancel));
     cancel_.write(e);
-    for (auto& c : calls) c({false, "", "cancelled"});
+    for (auto& c : calls) c({false, "", "cancelled", true});
   }
 
   int live_workers(const std::string& kind) {
@@ -76,7 +76,13 @@ class Dispatcher {
   }
 
   void on_result(Envelope&& e) {
-    const bool ok = e.status() == "ok";
+    const auto status = parse<JobStatus>(e.status());
+    if (!status) {
+      spdlog::warn("master: result of job {} from {} has the unknown status '{}'; dropped", e.job_id(), e.sender(),
+                   e.status());
+      return;
+    }
+    const bool ok = *status == JobStatus::kOk;
     auto done = scheduler_.on_result(e.job_id(), e.sender(), e.attempt(), ok, e.message(), ok ? payload(e) : "");
     if (done) done->first(std::move(done->second));
   }
@@ -125,7 +131,7 @@ class Dispatcher {
         Envelope e;
         e.problem_id(s.problem);
         e.job_id(s.job);
-        e.kind(s.kind);
+        e.kind(to_string(s.kind));
         e.target(s.worker);
         e.attempt(s.attempt);
         set_payload(e, s.payload);
@@ -193,7 +199,7 @@ class DdsBackend final : public SearchBackend {
     job.set_budget_s(deadline.remaining());
     job.set_limit(limit);
     auto wait = std::make_shared<JobWait>();
-    const std::string id = dispatcher_.add("skeletons", problem_, job.SerializeAsString(), wait->callback());
+    const std::string id = dispatcher_.add(JobKind::kSkeletons, problem_, job.SerializeAsString(), wait->callback());
     SkeletonBatch batch;
     batch.graph = std::make_shared<const Cmtg>(build_cmtg(scene_, table_, targets, excluded));
     batch.excluded = excluded;
@@ -229,7 +235,7 @@ class DdsBackend final : public SearchBackend {
     g.set_budget_s(deadline.remaining());
     std::lock_guard lock(shared_->mutex);
     shared_->tickets[ticket] =
-        dispatcher_.add("ground", problem_, g.SerializeAsString(), [shared = shared_, ticket](JobOutcome o) {
+        dispatcher_.add(JobKind::kGround, problem_, g.SerializeAsString(), [shared = shared_, ticket](JobOutcome o) {
           std::lock_guard inner(shared->mutex);
           shared->tickets.erase(ticket);
           shared->done.emplace_back(ticket, std::move(o));
@@ -249,7 +255,7 @@ class DdsBackend final : public SearchBackend {
     GroundingDone d;
     d.ticket = ticket;
     if (!outcome.ok) {
-      if (deadline.expired() || outcome.error == "cancelled") {
+      if (deadline.expired() || outcome.cancelled) {
         d.error = outcome.error;
         return d;
       }
@@ -298,6 +304,16 @@ void fill_report(proto::SearchReport& r, const SearchResult& s, double elapsed, 
   r.set_predicate_seconds(predicate_s);
   r.set_mip_seconds(s.stats.mip_seconds);
   r.set_grounding_seconds(s.stats.grounding_seconds);
+}
+
+/// The report's state, and its text in the older `phase` field.
+void set_report_state(proto::SearchReport& r, proto::RunState state) {
+  r.set_state(state);
+  r.set_phase(to_string(state));
+}
+
+bool is_finished(proto::RunState state) {
+  return state == proto::RUN_STATE_DONE || state == proto::RUN_STATE_FAILED || state == proto::RUN_STATE_CANCELLED;
 }
 
 }  // namespace
@@ -382,23 +398,25 @@ class Master::Impl {
     std::string id, client, name;
     CancelToken cancel;
     Clock::time_point start = Clock::now();
-    std::string state = "queued", message;
+    proto::RunState state = proto::RUN_STATE_QUEUED;
+    proto::NoPlanReason no_plan_reason = proto::NO_PLAN_REASON_NONE;
+    std::string message;
     int best_steps = 0;
     double finished_after = -1;
     std::optional<Envelope> final_reply;
   };
 
-  void reply(const std::string& problem, const std::string& client, const std::string& kind,
-             const std::string& status, const std::string& message, const std::string& bytes = "") {
+  void reply(const std::string& problem, const std::string& client, ReplyKind kind, ReplyStatus status,
+             const std::string& message, const std::string& bytes = "") {
     Envelope e;
     e.problem_id(problem);
-    e.kind(kind);
-    e.status(status);
+    e.kind(to_string(kind));
+    e.status(to_string(status));
     e.sender("master");
     e.target(client);
     e.message(message);
     set_payload(e, bytes);
-    if (is_final(e)) {  // kept to answer a re-sent submission
+    if (is_final(kind)) {  // kept to answer a re-sent submission
       std::lock_guard lock(mutex_);
       if (auto it = runs_.find(problem); it != runs_.end()) it->second->final_reply = e;
     }
@@ -406,6 +424,11 @@ class Master::Impl {
   }
 
   void on_submit(Envelope&& e) {
+    const auto kind = parse<SubmitKind>(e.kind());
+    if (!kind) {
+      spdlog::warn("master: submission {} from {} has the unknown kind '{}'; dropped", e.problem_id(), e.sender(), e.kind());
+      return;
+    }
     bool again = false;
     std::optional<Envelope> final_reply;
     {
@@ -416,7 +439,7 @@ class Master::Impl {
     if (again) {
       // A re-sent submission (its client has heard nothing yet) counts once; the replies it
       // may have missed (sent before the replies writer matched its reader) are sent again.
-      reply(e.problem_id(), e.sender(), "accepted", "ok", "");
+      reply(e.problem_id(), e.sender(), ReplyKind::kAccepted, ReplyStatus::kOk, "");
       if (final_reply) replies_.write(*final_reply);
       return;
     }
@@ -435,7 +458,7 @@ class Master::Impl {
         std::sort(finished.begin(), finished.end(), [&](const auto& a, const auto& b) { return runs_[a]->start < runs_[b]->start; });
         for (std::size_t i = 0; i + 100 < finished.size(); ++i) runs_.erase(finished[i]);
       }
-      if (e.kind() == "submit_nav")
+      if (*kind == SubmitKind::kNavigation)
         pool_.post([this, run, bytes = payload(e)] { serve_navigation(*run, bytes); });
       else
         pool_.post([this, run, bytes = payload(e)] { serve(*run, bytes); });
@@ -443,7 +466,12 @@ class Master::Impl {
   }
 
   void on_control(Envelope&& e) {
-    if (e.kind() == "cancel") {
+    const auto kind = parse<ControlKind>(e.kind());
+    if (!kind) {
+      spdlog::warn("master: control request from {} has the unknown kind '{}'; dropped", e.sender(), e.kind());
+      return;
+    }
+    if (*kind == ControlKind::kCancel) {
       std::shared_ptr<Run> run;
       {
         std::lock_guard lock(mutex_);
@@ -451,15 +479,15 @@ class Master::Impl {
         if (it != runs_.end()) run = it->second;
       }
       if (!run) {
-        reply(e.problem_id(), e.sender(), "cancel_ack", "unknown_problem", "no problem with id '" + e.problem_id() + "'");
+        reply(e.problem_id(), e.sender(), ReplyKind::kCancelAck, ReplyStatus::kUnknownProblem, "no problem with id '" + e.problem_id() + "'");
         return;
       }
       run->cancel.cancel();
       dispatcher_.cancel(run->id);
-      reply(run->id, e.sender(), "cancel_ack", "ok", "cancelling; state was " + state_of(*run));
+      reply(run->id, e.sender(), ReplyKind::kCancelAck, ReplyStatus::kOk, "cancelling; state was " + state_of(*run));
       return;
     }
-    if (e.kind() == "status") {
+    if (*kind == ControlKind::kStatus) {
       proto::StatusReply status;
       {
         std::lock_guard lock(mutex_);
@@ -469,19 +497,21 @@ class Master::Impl {
           s->set_problem_id(id);
           s->set_name(r->name);
           s->set_client(r->client);
-          s->set_state(r->state);
+          s->set_run_state(r->state);
+          s->set_state(to_string(r->state));
+          s->set_no_plan_reason(r->no_plan_reason);
           s->set_elapsed_s(r->finished_after >= 0 ? r->finished_after : since(r->start));
           s->set_best_time_steps(r->best_steps);
           s->set_message(r->message);
         }
       }
-      reply(e.problem_id(), e.sender(), "status", "ok", "", status.SerializeAsString());
+      reply(e.problem_id(), e.sender(), ReplyKind::kStatus, ReplyStatus::kOk, "", status.SerializeAsString());
     }
   }
 
   std::string state_of(const Run& run) {
     std::lock_guard lock(mutex_);
-    return run.state;
+    return to_string(run.state);
   }
 
   void set_name(Run& run, const std::string& name) {
@@ -489,11 +519,13 @@ class Master::Impl {
     run.name = name;
   }
 
-  void set_state(Run& run, const std::string& state, const std::string& message = "") {
+  void set_state(Run& run, proto::RunState state, const std::string& message = "",
+                 proto::NoPlanReason reason = proto::NO_PLAN_REASON_NONE) {
     std::lock_guard lock(mutex_);
     run.state = state;
     run.message = message;
-    if (state == "done" || state == "failed" || state == "cancelled") run.finished_after = since(run.start);
+    run.no_plan_reason = reason;
+    if (is_finished(state)) run.finished_after = since(run.start);
   }
 
   void publish_bundle(const std::string& id, const proto::Problem& problem, const proto::PredicateTable* table) {
@@ -505,17 +537,17 @@ class Master::Impl {
     }
     Envelope e;
     e.problem_id(id);
-    e.kind("problem");
+    e.kind(to_string(BroadcastKind::kProblem));
     set_payload(e, bundle.SerializeAsString());
     problems_.write(e);
   }
 
   void serve(Run& run, const std::string& bytes) {
-    reply(run.id, run.client, "accepted", "ok", "");
+    reply(run.id, run.client, ReplyKind::kAccepted, ReplyStatus::kOk, "");
     proto::SubmitRequest request;
     if (!request.ParseFromString(bytes)) {
-      set_state(run, "failed", "the submission does not parse");
-      reply(run.id, run.client, "error", "bad_input", "the submission does not parse as a SubmitRequest");
+      set_state(run, proto::RUN_STATE_FAILED, "the submission does not parse");
+      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kBadInput, "the submission does not parse as a SubmitRequest");
       return;
     }
     set_name(run, request.problem().name());
@@ -523,8 +555,8 @@ class Master::Impl {
     try {
       scene = std::make_unique<Scene>(Scene::from_proto(request.problem(), "problem '" + run.name + "'", "."));
     } catch (const std::exception& ex) {
-      set_state(run, "failed", ex.what());
-      reply(run.id, run.client, "error", "bad_input", ex.what());
+      set_state(run, proto::RUN_STATE_FAILED, ex.what());
+      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kBadInput, ex.what());
       return;
     }
     const double budget = request.budget_s() > 0 ? request.budget_s() : scene->settings().time_budget_s;
@@ -541,7 +573,7 @@ class Master::Impl {
     } unpublish{problems_, run.id};
     try {
       publish_bundle(run.id, request.problem(), nullptr);
-      set_state(run, "predicates");
+      set_state(run, proto::RUN_STATE_PREDICATES);
       // One predicate job per robot, spread over the predicate workers.
       const std::size_t n = scene->robots().size();
       std::vector<std::shared_ptr<JobWait>> waits;
@@ -550,7 +582,7 @@ class Master::Impl {
         job.set_robot(scene->robots()[r].name);
         job.set_budget_s(deadline.remaining());
         waits.push_back(std::make_shared<JobWait>());
-        dispatcher_.add("predicates", run.id, job.SerializeAsString(), waits.back()->callback());
+        dispatcher_.add(JobKind::kPredicates, run.id, job.SerializeAsString(), waits.back()->callback());
       }
       std::vector<proto::PredicateTable> tables(n);
       for (std::size_t r = 0; r < n; ++r) {
@@ -563,8 +595,8 @@ class Master::Impl {
       const proto::PredicateTable table = merge_predicates(*scene, tables);
       const double predicate_s = since(run.start);
       publish_bundle(run.id, request.problem(), &table);
-      set_state(run, "search");
-      reply(run.id, run.client, "progress", "predicates", "predicates computed");
+      set_state(run, proto::RUN_STATE_SEARCH);
+      reply(run.id, run.client, ReplyKind::kProgress, ReplyStatus::kPredicates, "predicates computed");
 
       SearchResult result;
       {
@@ -582,83 +614,85 @@ class Master::Impl {
           }
           proto::SearchReport report;
           fill_report(report, r, since(run.start), predicate_s);
-          report.set_phase("search");
-          reply(run.id, run.client, "progress", improved ? "improved" : "searching", "", report.SerializeAsString());
+          set_report_state(report, proto::RUN_STATE_SEARCH);
+          reply(run.id, run.client, ReplyKind::kProgress, improved ? ReplyStatus::kImproved : ReplyStatus::kSearching, "",
+                report.SerializeAsString());
         };
         result = search_plan(*scene, backend, options);
       }
       if (run.cancel.cancelled()) return finish_cancelled(run);
       proto::SearchReport report;
       fill_report(report, result, since(run.start), predicate_s);
-      report.set_phase("done");
+      set_report_state(report, proto::RUN_STATE_DONE);
       if (result.found) {
         *report.mutable_plan() = result.plan;
-        set_state(run, "done");
-        reply(run.id, run.client, "plan", "ok", "", report.SerializeAsString());
+        set_state(run, proto::RUN_STATE_DONE);
+        reply(run.id, run.client, ReplyKind::kPlan, ReplyStatus::kOk, "", report.SerializeAsString());
       } else {
-        set_state(run, "done", result.message);
-        reply(run.id, run.client, "no_plan", "no_plan", result.message, report.SerializeAsString());
+        report.set_no_plan_reason(result.no_plan_reason);
+        set_state(run, proto::RUN_STATE_DONE, result.message, result.no_plan_reason);
+        reply(run.id, run.client, ReplyKind::kNoPlan, ReplyStatus::kNoPlan, result.message, report.SerializeAsString());
       }
     } catch (const std::exception& ex) {
       if (run.cancel.cancelled()) return finish_cancelled(run);
       spdlog::error("master: problem {} failed: {}", run.id, ex.what());
-      set_state(run, "failed", ex.what());
+      set_state(run, proto::RUN_STATE_FAILED, ex.what());
       dispatcher_.cancel(run.id);
-      reply(run.id, run.client, "error", "failed", ex.what());
+      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kFailed, ex.what());
     }
   }
 
   /// A CBTAMP problem: checked here, planned by one solver worker.
   void serve_navigation(Run& run, const std::string& bytes) {
-    reply(run.id, run.client, "accepted", "ok", "");
+    reply(run.id, run.client, ReplyKind::kAccepted, ReplyStatus::kOk, "");
     proto::NavigationJob job;
     if (!job.ParseFromString(bytes)) {
-      set_state(run, "failed", "the submission does not parse");
-      reply(run.id, run.client, "error", "bad_input", "the submission does not parse as a NavigationJob");
+      set_state(run, proto::RUN_STATE_FAILED, "the submission does not parse");
+      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kBadInput, "the submission does not parse as a NavigationJob");
       return;
     }
     set_name(run, job.problem().name());
     try {
       nav::check_problem(job.problem(), "problem '" + run.name + "'");
     } catch (const std::exception& ex) {
-      set_state(run, "failed", ex.what());
-      reply(run.id, run.client, "error", "bad_input", ex.what());
+      set_state(run, proto::RUN_STATE_FAILED, ex.what());
+      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kBadInput, ex.what());
       return;
     }
     const double budget = job.budget_s() > 0 ? job.budget_s() : 60.0;
     job.set_budget_s(budget);
     const Deadline deadline = Deadline::in(budget + 10, run.cancel);
-    set_state(run, "search");
+    set_state(run, proto::RUN_STATE_SEARCH);
     auto wait = std::make_shared<JobWait>();
-    dispatcher_.add("navigate", run.id, job.SerializeAsString(), wait->callback());
+    dispatcher_.add(JobKind::kNavigate, run.id, job.SerializeAsString(), wait->callback());
     const auto outcome = wait->get(deadline);
     if (run.cancel.cancelled()) return finish_cancelled(run);
     if (!outcome || !outcome->ok) {
       const std::string why = outcome ? outcome->error : "the time budget ran out";
-      set_state(run, "failed", why);
+      set_state(run, proto::RUN_STATE_FAILED, why);
       dispatcher_.cancel(run.id);
-      reply(run.id, run.client, "error", "failed", why);
+      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kFailed, why);
       return;
     }
     proto::NavigationJobReply r;
     r.ParseFromString(outcome->payload);
     if (r.found()) {
-      set_state(run, "done");
+      set_state(run, proto::RUN_STATE_DONE);
       {
         std::lock_guard lock(mutex_);
         run.best_steps = r.plan().actions_size();
       }
-      reply(run.id, run.client, "plan", "navigation", "", outcome->payload);
+      reply(run.id, run.client, ReplyKind::kPlan, ReplyStatus::kNavigation, "", outcome->payload);
     } else {
-      set_state(run, "done", r.message());
-      reply(run.id, run.client, "no_plan", "navigation", r.message(), outcome->payload);
+      set_state(run, proto::RUN_STATE_DONE, r.message(), r.reason());
+      reply(run.id, run.client, ReplyKind::kNoPlan, ReplyStatus::kNavigation, r.message(), outcome->payload);
     }
   }
 
   void finish_cancelled(Run& run) {
     dispatcher_.cancel(run.id);
-    set_state(run, "cancelled");
-    reply(run.id, run.client, "cancelled", "cancelled", "cancelled by a client");
+    set_state(run, proto::RUN_STATE_CANCELLED);
+    reply(run.id, run.client, ReplyKind::kCancelled, ReplyStatus::kCancelled, "cancelled by a client");
   }
 
   Participant& participant_;

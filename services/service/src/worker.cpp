@@ -122,9 +122,12 @@ Worker::Worker(Participant& participant, std::string kind, std::string id)
       results_(participant, topic::kResults, kStream),
       status_(participant, topic::kWorkers, kState) {
   jobs_ = std::make_unique<Reader<Envelope>>(participant, topic::jobs(id_), kStream, [this](Envelope&& e) {
+    const auto job_kind = parse<JobKind>(e.kind());
+    // Kept, so that the master hears of it through a failed result.
+    if (!job_kind) spdlog::warn("worker {}: job {} has the unknown kind '{}'", id_, e.job_id(), e.kind());
     std::lock_guard lock(mutex_);
     if (is_cancelled(e)) return;
-    queue_.push_back(std::move(e));
+    queue_.push_back({job_kind, std::move(e)});
     changed_.notify_all();
   });
   cancel_ = std::make_unique<Reader<Envelope>>(participant, topic::kCancel, kStream, [this](Envelope&& e) {
@@ -132,7 +135,8 @@ Worker::Worker(Participant& participant, std::string kind, std::string id)
     for (const std::string& cancelled_id : {e.problem_id(), e.job_id()})
       if (!cancelled_id.empty()) cancelled_.push_back(cancelled_id);
     while (cancelled_.size() > 1024) cancelled_.pop_front();
-    std::erase_if(queue_, [&](const Envelope& j) {
+    std::erase_if(queue_, [&](const Job& queued) {
+      const Envelope& j = queued.envelope;
       return (!e.problem_id().empty() && j.problem_id() == e.problem_id()) || (!e.job_id().empty() && j.job_id() == e.job_id());
     });
     if ((!e.problem_id().empty() && e.problem_id() == current_problem_) || (!e.job_id().empty() && e.job_id() == current_job_))
@@ -188,7 +192,7 @@ void Worker::publish_status() {
 void Worker::loop() {
   auto next_status = std::chrono::steady_clock::now();
   for (;;) {
-    Envelope job;
+    Job job;
     {
       std::unique_lock lock(mutex_);
       changed_.wait_until(lock, next_status, [&] { return stopping_ || !queue_.empty(); });
@@ -201,8 +205,8 @@ void Worker::loop() {
       }
       job = std::move(queue_.front());
       queue_.pop_front();
-      current_job_ = job.job_id();
-      current_problem_ = job.problem_id();
+      current_job_ = job.envelope.job_id();
+      current_problem_ = job.envelope.problem_id();
       current_cancel_ = CancelToken();
     }
     publish_status();
@@ -243,86 +247,110 @@ void Worker::loop() {
   }
 }
 
-Envelope Worker::run_job(const Envelope& job, const Deadline& cancel_only) {
+namespace {
+
+std::string navigate_job(const std::string& bytes, const Deadline& cancel_only) {
+  proto::NavigationJob nj;
+  if (!nj.ParseFromString(bytes)) throw InputError("job", "payload", "a navigate job that does not parse");
+  nav::NavigationOptions options;
+  options.seed = nj.seed();
+  if (nj.max_iterations() > 0) options.max_iterations = nj.max_iterations();
+  options.deadline = Deadline::in(nj.budget_s() > 0 ? nj.budget_s() : 60.0, cancel_only.token());
+  const nav::NavigationResult result = nav::plan_navigation(nj.problem(), options);
+  proto::NavigationJobReply reply;
+  reply.set_found(result.found);
+  reply.set_message(result.message);
+  reply.set_reason(result.reason);
+  *reply.mutable_plan() = result.plan;
+  reply.set_seconds(result.timings.total);
+  return reply.SerializeAsString();
+}
+
+/// The job's deadline: its budget when it has one, else only cancellation.
+Deadline job_deadline(double budget_s, const Deadline& cancel_only) {
+  return budget_s > 0 ? Deadline::in(budget_s, cancel_only.token()) : cancel_only;
+}
+
+std::string predicates_job(const Scene& scene, const std::string& bytes, const Deadline& cancel_only) {
+  proto::PredicateJob pj;
+  if (!pj.ParseFromString(bytes)) throw InputError("job", "payload", "a predicates job that does not parse");
+  const int robot = scene.find_robot(pj.robot());
+  if (robot < 0) throw InputError("job", "robot", "no robot '" + pj.robot() + "'");
+  return robot_predicates(scene, robot, job_deadline(pj.budget_s(), cancel_only)).SerializeAsString();
+}
+
+std::string skeletons_job(const Scene& scene, const proto::PredicateTable& table, const std::string& bytes,
+                          const Deadline& cancel_only) {
+  proto::SkeletonJob sj;
+  if (!sj.ParseFromString(bytes)) throw InputError("job", "payload", "a skeletons job that does not parse");
+  const SkeletonBatch batch =
+      solve_skeleton_batch(scene, table, {sj.targets().begin(), sj.targets().end()},
+                           {sj.excluded().begin(), sj.excluded().end()}, job_deadline(sj.budget_s(), cancel_only), sj.limit());
+  proto::SkeletonReply reply;
+  for (const auto& s : batch.skeletons) *reply.add_skeletons() = skeleton_to_proto(s);
+  return reply.SerializeAsString();
+}
+
+std::string ground_job(const Scene& scene, const proto::PredicateTable& table, const std::string& bytes,
+                       const Deadline& cancel_only) {
+  proto::GroundJob gj;
+  if (!gj.ParseFromString(bytes)) throw InputError("job", "payload", "a ground job that does not parse");
+  const Cmtg graph = build_cmtg(scene, table, {gj.targets().begin(), gj.targets().end()},
+                                {gj.excluded().begin(), gj.excluded().end()});
+  const Skeleton skeleton = skeleton_from_proto(gj.skeleton(), graph);
+  Manipulator m(scene, gj.seed());
+  const GroundedSequence future = sequence_from_plan(scene, gj.future(), &m);
+  const GroundingResult g = ground_skeleton(scene, graph, skeleton, future, gj.seed(), job_deadline(gj.budget_s(), cancel_only));
+  proto::GroundReply reply;
+  reply.set_outcome(g.outcome == GroundingResult::Outcome::kComplete  ? proto::GroundReply::COMPLETE
+                    : g.outcome == GroundingResult::Outcome::kPartial ? proto::GroundReply::PARTIAL
+                                                                      : proto::GroundReply::FAILURE);
+  *reply.mutable_sequence() = to_plan(scene, g.sequence);
+  reply.mutable_to_relocate()->Add(g.to_relocate.begin(), g.to_relocate.end());
+  reply.set_reason(g.reason);
+  reply.set_steps_grounded(g.steps_grounded);
+  return reply.SerializeAsString();
+}
+
+}  // namespace
+
+std::string Worker::compute(JobKind kind, const Envelope& job, const Deadline& cancel_only) {
+  if (kind == JobKind::kNavigate) return navigate_job(payload(job), cancel_only);  // a CBTAMP problem travels whole
+  const bool need_predicates = kind != JobKind::kPredicates;
+  auto entry = problems_->get(job.problem_id(), need_predicates, Deadline::in(10.0, cancel_only.token()));
+  if (!entry) throw std::runtime_error("problem " + job.problem_id() + " was never published to this worker");
+  if (!entry->error.empty()) throw std::runtime_error(entry->error);
+  if (need_predicates && !entry->has_predicates)
+    throw std::runtime_error("problem " + job.problem_id() + " has no predicate table yet");
+  const Scene& scene = *entry->scene;
+  switch (kind) {
+    case JobKind::kPredicates: return predicates_job(scene, payload(job), cancel_only);
+    case JobKind::kSkeletons: return skeletons_job(scene, entry->predicates, payload(job), cancel_only);
+    case JobKind::kGround: return ground_job(scene, entry->predicates, payload(job), cancel_only);
+    case JobKind::kNavigate: break;
+  }
+  throw std::logic_error("unreachable job kind");
+}
+
+Envelope Worker::run_job(const Job& job, const Deadline& cancel_only) {
+  const Envelope& e = job.envelope;
   Envelope r;
-  r.problem_id(job.problem_id());
-  r.job_id(job.job_id());
-  r.kind(job.kind());
+  r.problem_id(e.problem_id());
+  r.job_id(e.job_id());
+  r.kind(e.kind());
   r.sender(id_);
-  r.attempt(job.attempt());
-  r.status("failed");
+  r.attempt(e.attempt());
+  r.status(to_string(JobStatus::kFailed));
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    if (job.kind() == "navigate") {  // a CBTAMP problem travels whole in the job
-      proto::NavigationJob nj;
-      if (!nj.ParseFromString(payload(job))) throw InputError("job", "payload", "a navigate job that does not parse");
-      nav::NavigationOptions options;
-      options.seed = nj.seed();
-      if (nj.max_iterations() > 0) options.max_iterations = nj.max_iterations();
-      options.deadline = Deadline::in(nj.budget_s() > 0 ? nj.budget_s() : 60.0, cancel_only.token());
-      const nav::NavigationResult result = nav::plan_navigation(nj.problem(), options);
-      proto::NavigationJobReply reply;
-      reply.set_found(result.found);
-      reply.set_message(result.message);
-      *reply.mutable_plan() = result.plan;
-      reply.set_seconds(result.timings.total);
-      set_payload(r, reply.SerializeAsString());
-      r.status("ok");
-      return r;
-    }
-    const bool need_predicates = job.kind() != "predicates";
-    auto entry = problems_->get(job.problem_id(), need_predicates, Deadline::in(10.0, cancel_only.token()));
-    if (!entry) throw std::runtime_error("problem " + job.problem_id() + " was never published to this worker");
-    if (!entry->error.empty()) throw std::runtime_error(entry->error);
-    if (need_predicates && !entry->has_predicates)
-      throw std::runtime_error("problem " + job.problem_id() + " has no predicate table yet");
-    const Scene& scene = *entry->scene;
-    std::string out;
-    if (job.kind() == "predicates") {
-      proto::PredicateJob pj;
-      if (!pj.ParseFromString(payload(job))) throw InputError("job", "payload", "a predicates job that does not parse");
-      const int robot = scene.find_robot(pj.robot());
-      if (robot < 0) throw InputError("job", "robot", "no robot '" + pj.robot() + "'");
-      const Deadline d = pj.budget_s() > 0 ? Deadline::in(pj.budget_s(), cancel_only.token()) : cancel_only;
-      out = robot_predicates(scene, robot, d).SerializeAsString();
-    } else if (job.kind() == "skeletons") {
-      proto::SkeletonJob sj;
-      if (!sj.ParseFromString(payload(job))) throw InputError("job", "payload", "a skeletons job that does not parse");
-      const Deadline d = sj.budget_s() > 0 ? Deadline::in(sj.budget_s(), cancel_only.token()) : cancel_only;
-      const SkeletonBatch batch = solve_skeleton_batch(scene, entry->predicates, {sj.targets().begin(), sj.targets().end()},
-                                                       {sj.excluded().begin(), sj.excluded().end()}, d, sj.limit());
-      proto::SkeletonReply reply;
-      for (const auto& s : batch.skeletons) *reply.add_skeletons() = skeleton_to_proto(s);
-      out = reply.SerializeAsString();
-    } else if (job.kind() == "ground") {
-      proto::GroundJob gj;
-      if (!gj.ParseFromString(payload(job))) throw InputError("job", "payload", "a ground job that does not parse");
-      const Deadline d = gj.budget_s() > 0 ? Deadline::in(gj.budget_s(), cancel_only.token()) : cancel_only;
-      const Cmtg graph = build_cmtg(scene, entry->predicates, {gj.targets().begin(), gj.targets().end()},
-                                    {gj.excluded().begin(), gj.excluded().end()});
-      const Skeleton skeleton = skeleton_from_proto(gj.skeleton(), graph);
-      Manipulator m(scene, gj.seed());
-      const GroundedSequence future = sequence_from_plan(scene, gj.future(), &m);
-      const GroundingResult g = ground_skeleton(scene, graph, skeleton, future, gj.seed(), d);
-      proto::GroundReply reply;
-      reply.set_outcome(g.outcome == GroundingResult::Outcome::kComplete  ? proto::GroundReply::COMPLETE
-                        : g.outcome == GroundingResult::Outcome::kPartial ? proto::GroundReply::PARTIAL
-                                                                          : proto::GroundReply::FAILURE);
-      *reply.mutable_sequence() = to_plan(scene, g.sequence);
-      reply.mutable_to_relocate()->Add(g.to_relocate.begin(), g.to_relocate.end());
-      reply.set_reason(g.reason);
-      reply.set_steps_grounded(g.steps_grounded);
-      out = reply.SerializeAsString();
-    } else {
-      throw InputError("job", "kind", "'" + job.kind() + "' is not a job kind");
-    }
-    set_payload(r, out);
-    r.status("ok");
-  } catch (const std::exception& e) {
-    r.message(e.what());
-    spdlog::warn("worker {}: job {} of problem {} failed: {}", id_, job.job_id(), job.problem_id(), e.what());
+    if (!job.kind) throw InputError("job", "kind", "'" + e.kind() + "' is not a job kind");
+    set_payload(r, compute(*job.kind, e, cancel_only));
+    r.status(to_string(JobStatus::kOk));
+  } catch (const std::exception& ex) {
+    r.message(ex.what());
+    spdlog::warn("worker {}: job {} of problem {} failed: {}", id_, e.job_id(), e.problem_id(), ex.what());
   }
-  spdlog::debug("worker {}: {} job {} in {:.3f} s", id_, job.kind(), job.job_id(),
+  spdlog::debug("worker {}: {} job {} in {:.3f} s", id_, e.kind(), e.job_id(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return r;
 }

@@ -14,12 +14,16 @@
 #include <utility>
 #include <vector>
 
+#include "gtamp/service/protocol.hpp"
+
 namespace gtamp::service {
 
-/// What a job came to: `ok` with the result payload, or the error of its last attempt.
+/// What a job came to: `ok` with the result payload, or the error of its last attempt
+/// (`cancelled` when the job was dropped by a cancel).
 struct JobOutcome {
   bool ok = false;
   std::string payload, error;
+  bool cancelled = false;
 };
 using JobCallback = std::function<void(JobOutcome)>;
 /// Callbacks with their outcomes, to be called by the caller without any lock held.
@@ -27,7 +31,9 @@ using Completions = std::vector<std::pair<JobCallback, JobOutcome>>;
 
 /// One send of a job to a worker (attempt counts from 1).
 struct JobSend {
-  std::string job, worker, kind, problem, payload;
+  std::string job, worker;
+  JobKind kind = JobKind::kPredicates;
+  std::string problem, payload;
   int attempt = 0;
 };
 
@@ -41,7 +47,7 @@ class JobScheduler {
   explicit JobScheduler(Now now = Clock::now);
 
   /// Queues a job; returns its id.
-  std::string add(const std::string& kind, const std::string& problem, std::string payload, JobCallback done);
+  std::string add(JobKind kind, const std::string& problem, std::string payload, JobCallback done);
   /// Drops the jobs of `problem` (or only job `job` when not empty); returns their callbacks.
   std::vector<JobCallback> cancel(const std::string& problem, const std::string& job = "");
   /// A worker's status sample: joins it, renews its lease, re-queues its jobs when it restarted
@@ -72,7 +78,8 @@ class JobScheduler {
 
  private:
   struct Job {
-    std::string kind, problem, payload, worker;
+    JobKind kind = JobKind::kPredicates;
+    std::string problem, payload, worker;
     int attempts = 0;
     std::string last_error;
     JobCallback done;

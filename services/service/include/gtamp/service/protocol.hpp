@@ -1,16 +1,26 @@
 #pragma once
 /// Topic names and message kinds of the planning service (all under "gtamp/<cluster>/").
 ///
-///   submit     client -> master   kind "submit" (SubmitRequest) or "submit_nav" (NavigationJob)
-///   control    client -> master   kind "cancel" | "status"
-///   replies    master -> clients  kind "accepted" | "progress" | "plan" | "no_plan" | "error" | "cancelled" | "status"
-///                                 | "cancel_ack" (status "ok" or "unknown_problem")
-///   problems   master -> workers  ProblemBundle, keyed by problem id, transient-local
-///   cancel     master -> workers  a problem id, or a job id
-///   jobs/<id>  master -> one worker  kind "predicates" | "skeletons" | "ground" | "navigate"
-///   results    workers -> master  the job's kind, status "ok" | "failed"
+///   submit     client -> master   SubmitKind: "submit" (SubmitRequest) or "submit_nav" (NavigationJob)
+///   control    client -> master   ControlKind: "cancel" | "status"
+///   replies    master -> clients  ReplyKind: "accepted" | "progress" | "plan" | "no_plan" | "error" | "cancelled"
+///                                 | "status" | "cancel_ack", each with a ReplyStatus
+///   problems   master -> workers  BroadcastKind "problem": ProblemBundle, keyed by problem id, transient-local
+///   cancel     master -> workers  BroadcastKind "cancel": a problem id, or a job id
+///   jobs/<id>  master -> one worker  JobKind: "predicates" | "skeletons" | "ground" | "navigate"
+///   results    workers -> master  the job's kind, JobStatus "ok" | "failed"
 ///   workers    workers -> all     WorkerStatus every 0.5 s, keyed by worker id
+///
+/// The envelope carries kinds and statuses as text (`to_string`); a receiver turns them into
+/// the enums once (`parse`) and drops, with a warning, what it does not know.
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <ostream>
 #include <string>
+#include <string_view>
+
+#include "gtamp.pb.h"
 
 namespace gtamp::service::topic {
 inline constexpr const char* kSubmit = "submit";
@@ -24,16 +34,119 @@ inline std::string jobs(const std::string& worker) { return "jobs/" + worker; }
 }  // namespace gtamp::service::topic
 
 namespace gtamp::service {
-/// Worker kinds and the job kind each serves.
+
+/// Submissions on the submit topic.
+enum class SubmitKind { kProblem, kNavigation };
+/// Requests on the control topic.
+enum class ControlKind { kCancel, kStatus };
+/// What the master writes on the problems topic and the cancel topic.
+enum class BroadcastKind { kProblem, kCancel };
+/// Replies of the master to a client.
+enum class ReplyKind { kAccepted, kProgress, kPlan, kNoPlan, kError, kCancelled, kStatus, kCancelAck };
+/// The status of a reply: kOk for accepted, plan, status and cancel_ack; for progress the
+/// phase (kPredicates, kImproved, kSearching); kNavigation for the plan and no_plan of a
+/// navigation problem; kNoPlan, kBadInput, kFailed, kCancelled, kUnknownProblem otherwise.
+enum class ReplyStatus { kOk, kPredicates, kImproved, kSearching, kNavigation, kNoPlan, kBadInput, kFailed, kCancelled, kUnknownProblem };
+/// Jobs sent to workers; a result repeats its job's kind.
+enum class JobKind { kPredicates, kSkeletons, kGround, kNavigate };
+/// The status of a result.
+enum class JobStatus { kOk, kFailed };
+
+/// The text of each value of an enum, indexed by the value: on the wire for the kinds and
+/// statuses, for users for proto::RunState and proto::NoPlanReason. One specialisation per enum.
+template <class E>
+struct EnumText;
+
+template <>
+struct EnumText<SubmitKind> {
+  static constexpr std::array<std::string_view, 2> texts{"submit", "submit_nav"};
+};
+template <>
+struct EnumText<ControlKind> {
+  static constexpr std::array<std::string_view, 2> texts{"cancel", "status"};
+};
+template <>
+struct EnumText<BroadcastKind> {
+  static constexpr std::array<std::string_view, 2> texts{"problem", "cancel"};
+};
+template <>
+struct EnumText<ReplyKind> {
+  static constexpr std::array<std::string_view, 8> texts{"accepted",  "progress", "plan",   "no_plan",
+                                                         "error",     "cancelled", "status", "cancel_ack"};
+};
+template <>
+struct EnumText<ReplyStatus> {
+  static constexpr std::array<std::string_view, 10> texts{"ok",      "predicates", "improved",  "searching", "navigation",
+                                                          "no_plan", "bad_input",  "failed",    "cancelled", "unknown_problem"};
+};
+template <>
+struct EnumText<JobKind> {
+  static constexpr std::array<std::string_view, 4> texts{"predicates", "skeletons", "ground", "navigate"};
+};
+template <>
+struct EnumText<JobStatus> {
+  static constexpr std::array<std::string_view, 2> texts{"ok", "failed"};
+};
+template <>
+struct EnumText<proto::RunState> {
+  static constexpr std::array<std::string_view, 7> texts{"unknown", "queued", "predicates", "search",
+                                                         "done",    "failed", "cancelled"};
+  static_assert(texts.size() == proto::RunState_ARRAYSIZE);
+};
+template <>
+struct EnumText<proto::NoPlanReason> {
+  static constexpr std::array<std::string_view, 7> texts{
+      "none",      "no task skeleton",         "every branch tried",   "time budget ran out",
+      "cancelled", "roadmap does not connect", "no conflict-free plan"};
+  static_assert(texts.size() == proto::NoPlanReason_ARRAYSIZE);
+};
+
+template <class E>
+concept TextEnum = requires { EnumText<E>::texts; };
+
+/// The text of `value` ("unknown <n>" for a value out of range).
+template <TextEnum E>
+std::string to_string(E value) {
+  const auto& texts = EnumText<E>::texts;
+  const auto i = static_cast<std::size_t>(value);
+  return i < texts.size() ? std::string(texts[i]) : "unknown " + std::to_string(i);
+}
+
+/// The value whose text is `text`; nothing for a text of no value.
+template <TextEnum E>
+std::optional<E> parse(std::string_view text) {
+  const auto& texts = EnumText<E>::texts;
+  for (std::size_t i = 0; i < texts.size(); ++i)
+    if (texts[i] == text) return static_cast<E>(i);
+  return std::nullopt;
+}
+
+/// Writes the text of `value` (for logs and test messages).
+template <TextEnum E>
+std::ostream& operator<<(std::ostream& os, E value) {
+  return os << to_string(value);
+}
+
+/// True for the replies that end a problem.
+inline bool is_final(ReplyKind kind) {
+  return kind == ReplyKind::kPlan || kind == ReplyKind::kNoPlan || kind == ReplyKind::kError ||
+         kind == ReplyKind::kCancelled;
+}
+
+/// Worker kinds.
 inline constexpr const char* kPredicates = "predicates";
 inline constexpr const char* kSolver = "solver";
 inline constexpr const char* kGrounder = "grounder";
-/// Whether a worker of `worker_kind` takes jobs of `job_kind` (solver workers also plan
+/// Whether a worker of `worker_kind` takes jobs of `job` (solver workers also plan
 /// navigation problems, CBTAMP).
-inline bool serves(const std::string& worker_kind, const std::string& job_kind) {
-  if (worker_kind == kPredicates) return job_kind == "predicates";
-  if (worker_kind == kSolver) return job_kind == "skeletons" || job_kind == "navigate";
-  return worker_kind == kGrounder && job_kind == "ground";
+inline bool serves(const std::string& worker_kind, JobKind job) {
+  switch (job) {
+    case JobKind::kPredicates: return worker_kind == kPredicates;
+    case JobKind::kSkeletons:
+    case JobKind::kNavigate: return worker_kind == kSolver;
+    case JobKind::kGround: return worker_kind == kGrounder;
+  }
+  return false;
 }
 /// Seconds without a status sample after which a worker counts as gone.
 inline constexpr double kWorkerTimeoutS = 2.0;

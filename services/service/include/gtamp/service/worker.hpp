@@ -8,11 +8,13 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "gtamp/core/deadline.hpp"
 #include "gtamp/service/dds.hpp"
+#include "gtamp/service/protocol.hpp"
 
 namespace gtamp::service {
 
@@ -33,14 +35,22 @@ class Worker {
  private:
   void loop();
   void publish_status();
-  Envelope run_job(const Envelope& job, const Deadline& deadline);
+  /// A received job; `kind` is empty for a kind this worker does not know (it fails).
+  struct Job {
+    std::optional<JobKind> kind;
+    Envelope envelope;
+  };
+  /// The result envelope of `job` (status ok with the result, or failed with the error).
+  Envelope run_job(const Job& job, const Deadline& cancel_only);
+  /// The result payload of a job of a known kind; throws what the job throws.
+  std::string compute(JobKind kind, const Envelope& job, const Deadline& cancel_only);
 
   Participant& participant_;
   std::string kind_, id_;
   std::unique_ptr<ProblemCache> problems_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<Envelope> queue_;
+  std::deque<Job> queue_;
   std::string current_job_, current_problem_;
   CancelToken current_cancel_;
   /// Recent cancels (problem or job ids): a job sent before a cancel may arrive after it,
