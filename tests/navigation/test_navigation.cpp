@@ -266,6 +266,7 @@ TEST(NavigationRoadmap, ASaturatedRoadmapStopsAtTheDeadlineWithAMessage) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = nav::plan_navigation(p, o);
   EXPECT_FALSE(r.found);
+  EXPECT_EQ(r.reason, gtamp::proto::NO_PLAN_TIME_BUDGET) << r.message;
   EXPECT_NE(r.message.find("while building the roadmap"), std::string::npos) << r.message;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
 }
@@ -289,6 +290,7 @@ TEST(NavigationRoadmap, AGoalClosedOffFromItsRobotsIsReportedAtOnceByName) {
   const auto r = plan(p);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_FALSE(r.found);
+  EXPECT_EQ(r.reason, proto::NO_PLAN_GOAL_CUT_OFF);
   EXPECT_LT(seconds, 1.0);
   EXPECT_NE(r.message.find("goal 'g_right'"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("'a', 'b'"), std::string::npos) << r.message;
@@ -669,7 +671,7 @@ TEST(NavigationPlanner, CancelTokenStopsTheRun) {
   o.deadline = gtamp::Deadline::never(token);
   const auto r = nav::plan_navigation(p, o);
   EXPECT_FALSE(r.found);
-  EXPECT_NE(r.message.find("deadline"), std::string::npos) << r.message;
+  EXPECT_EQ(r.reason, gtamp::proto::NO_PLAN_CANCELLED) << r.message;
   EXPECT_LT(r.timings.total, 1.0);
 }
 
