@@ -25,5 +25,11 @@ viewer_test(planar_base --problem ${examples}/tiny.json --plan ${examples}/tiny_
 viewer_test(problem_only --problem ${examples}/tiny.json --expect "target")
 add_test(NAME viewer.plan_clock COMMAND ${GTAMP_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/plan_test.mjs)
 set_tests_properties(viewer.plan_clock PROPERTIES TIMEOUT 60)
-viewer_test(meshes --problem ${CMAKE_CURRENT_SOURCE_DIR}/data/mesh_problem.json --expect "data-meshes=\"2\"")
+viewer_test(meshes --problem ${CMAKE_CURRENT_SOURCE_DIR}/data/mesh_problem.json --offline --expect "data-meshes=\"2\"")
+# The vendor ABB arm (STL meshes through package://) with the bolt gripper on tool0, offline.
+viewer_test(real_roof_bolting --problem ${examples}/real/roof_bolting_1.json --plan-cmd manip --budget 60 --offline --check-fk
+            --robot-meshes R1:7 --tool R1:tool0:gripper_base,finger_a,finger_b,tcp --check-tool R1:0,0,0.15 --expect "label robot")
+# Objects whose shapes are mesh files (OBJ, PLY through package://, STL), scaled.
+viewer_test(mesh_objects --problem ${CMAKE_CURRENT_SOURCE_DIR}/data/mesh_objects.json --offline --robot-meshes R1:2
+            --object-size rock:0.4,0.16,0.1 --object-size wedge:0.2,0.2,0.2 --object-size C1:0.04,0.04,0.06)
 viewer_test(navigation_map --problem ${examples}/navigation/sample.json --expect robot0001 --expect "no token held")

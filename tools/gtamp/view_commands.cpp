@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "commands.hpp"
 #include "gtamp/core/error.hpp"
 #include "gtamp/execution/text.hpp"
+#include "gtamp/kinematics/resources.hpp"
 #include "gtamp/navigation/problem.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/problem/scene.hpp"
@@ -57,28 +59,6 @@ std::string proto_json(const google::protobuf::Message& m) {
   return s;
 }
 
-// Where a mesh filename of a URDF lives: relative to the URDF, or package://PKG/REL searched
-// as REL and PKG/REL in the URDF's folder and its parent.
-fs::path find_mesh(const std::string& name, const fs::path& urdf_dir) {
-  std::vector<fs::path> tries;
-  if (name.rfind("file://", 0) == 0) {
-    tries.push_back(name.substr(7));
-  } else if (name.rfind("package://", 0) == 0) {
-    const std::string rest = name.substr(10);
-    const auto slash = rest.find('/');
-    const std::string rel = slash == std::string::npos ? rest : rest.substr(slash + 1);
-    for (const auto& dir : {urdf_dir, urdf_dir.parent_path()}) {
-      tries.push_back(dir / rel);
-      tries.push_back(dir / rest);
-    }
-  } else {
-    tries.push_back(fs::path(name).is_absolute() ? fs::path(name) : urdf_dir / name);
-  }
-  for (const auto& p : tries)
-    if (fs::is_regular_file(p)) return p;
-  return {};
-}
-
 // The viewer bundle: --viewer-js, $GTAMP_VIEWER_JS, next to this executable, or the build tree.
 std::string find_bundle(const std::string& given) {
   if (!given.empty()) return read_file(given);  // named explicitly: no fallback
@@ -99,31 +79,99 @@ std::string find_bundle(const std::string& given) {
                           "viewer bundle not found (build the gtamp_viewer target, or set GTAMP_VIEWER_JS)");
 }
 
-// Manipulation data: problem with every URDF inlined, its meshes, coordinates, plan, predicates.
+// The mesh URIs of a URDF's <visual> elements, as written (the page draws visuals only).
+std::vector<std::string> visual_mesh_uris(const std::string& xml) {
+  static const std::regex visual_re(R"re(<visual\b[\s\S]*?</visual>)re");
+  static const std::regex mesh_re(R"re(<mesh[^>]*filename\s*=\s*"([^"]+)")re");
+  std::vector<std::string> uris;
+  for (std::sregex_iterator v(xml.begin(), xml.end(), visual_re), end; v != end; ++v) {
+    const std::string block = v->str();
+    for (std::sregex_iterator m(block.begin(), block.end(), mesh_re); m != end; ++m) uris.push_back((*m)[1]);
+  }
+  return uris;
+}
+
+// Mesh files for the page, each once: "m0", "m1", .. -> base64, and per URDF its URIs -> keys.
+struct PageMeshes {
+  std::map<std::string, std::string> key_of;  // resolved file (or inlined URI) -> key
+  std::string json;                           // "m0":"<base64>",..
+
+  // Adds the visual meshes of one URDF; returns the JSON object {uri: key}.
+  std::string add_urdf(const std::string& what, const std::string& xml, const fs::path& urdf_dir,
+                       const google::protobuf::Map<std::string, std::string>& inlined,
+                       const std::vector<std::string>& package_path) {
+    std::string keys;
+    std::set<std::string> seen;
+    for (const auto& uri : visual_mesh_uris(xml)) {
+      if (!seen.insert(uri).second) continue;
+      std::string id, bytes;
+      const auto in = inlined.find(uri);
+      if (in != inlined.end()) {
+        id = what + "\n" + uri;
+        bytes = in->second;
+      } else {
+        try {
+          const std::string file = gtamp::resolve_resource(uri, urdf_dir.string(), package_path);
+          std::error_code ec;
+          const fs::path canonical = fs::weakly_canonical(file, ec);
+          id = ec ? file : canonical.string();
+          if (!key_of.count(id)) bytes = read_file(file);
+        } catch (const gtamp::InputError& e) {
+          std::fprintf(stderr, "warning: %s: mesh %s left out: %s\n", what.c_str(), uri.c_str(), e.what());
+          continue;
+        }
+      }
+      auto [it, fresh] = key_of.emplace(id, "m" + std::to_string(key_of.size()));
+      if (fresh) json += (json.empty() ? "" : ",") + json_string(it->second) + ":" + json_string(base64(bytes));
+      keys += (keys.empty() ? "" : ",") + json_string(uri) + ":" + json_string(it->second);
+    }
+    return "{" + keys + "}";
+  }
+};
+
+// Reads a URDF named by a problem (path relative to the problem's folder) unless inlined.
+fs::path inline_urdf_text(const std::string& urdf_path, std::string* xml, const fs::path& base) {
+  fs::path urdf = urdf_path;
+  if (urdf.is_relative()) urdf = base / urdf;
+  if (xml->empty()) *xml = read_file(urdf);
+  return urdf.parent_path();
+}
+
+// Manipulation data: the problem with every URDF (arm and tool) inlined and each object mesh
+// file in shape.mesh.data, the robots' visual meshes, coordinate names, plan, predicates.
 std::string manipulation_data(const std::string& path, const std::string& plan_path, bool predicates, double budget) {
-  const gtamp::Scene scene = gtamp::Scene::load(path);  // validates the problem and the URDFs
+  const gtamp::Scene scene = gtamp::Scene::load(path);  // validates the problem, the URDFs and meshes
   gtamp::proto::Problem problem = scene.problem();
   const fs::path base = fs::path(path).parent_path();
-  std::string meshes, coordinates;
-  std::set<std::string> embedded;
-  static const std::regex mesh_re(R"re(<mesh[^>]*filename\s*=\s*"([^"]+)")re");
+  std::vector<std::string> package_path;
+  for (const auto& folder : problem.package_path()) {
+    const fs::path p = folder;
+    package_path.push_back((p.is_relative() ? base / p : p).string());
+  }
+  for (const auto& folder : gtamp::package_path_from_env()) package_path.push_back(folder);
+
+  PageMeshes meshes;
+  std::string mesh_keys, coordinates;
   for (int i = 0; i < problem.robots_size(); ++i) {
     auto& r = *problem.mutable_robots(i);
-    fs::path urdf = r.urdf();
-    if (urdf.is_relative()) urdf = base / urdf;
-    if (r.urdf_xml().empty()) r.set_urdf_xml(read_file(urdf));
-    const std::string& xml = r.urdf_xml();
-    for (std::sregex_iterator m(xml.begin(), xml.end(), mesh_re), end; m != end; ++m) {
-      const std::string name = (*m)[1];
-      if (!embedded.insert(name).second) continue;  // robots of one model share their meshes
-      const fs::path file = find_mesh(name, urdf.parent_path());
-      if (file.empty()) {
-        std::fprintf(stderr, "warning: robot %s: mesh %s not found; it is left out\n", r.name().c_str(), name.c_str());
-        continue;
-      }
-      meshes += (meshes.empty() ? "" : ",") + json_string(name) + ":" + json_string(base64(read_file(file)));
+    const fs::path dir = inline_urdf_text(r.urdf(), r.mutable_urdf_xml(), base);
+    std::string keys = "\"arm\":" + meshes.add_urdf("robot " + r.name(), r.urdf_xml(), dir, r.files(), package_path);
+    r.clear_files();  // in the page's mesh table instead
+    if (r.has_tool()) {
+      auto& t = *r.mutable_tool();
+      const fs::path tool_dir = inline_urdf_text(t.urdf(), t.mutable_urdf_xml(), base);
+      keys += ",\"tool\":" + meshes.add_urdf("robot " + r.name() + " tool", t.urdf_xml(), tool_dir, t.files(), package_path);
+      t.clear_files();
     }
+    mesh_keys += (mesh_keys.empty() ? "" : ",") + json_string(r.name()) + ":{" + keys + "}";
   }
+  for (auto* list : {problem.mutable_fixed_objects(), problem.mutable_movable_objects()})
+    for (auto& o : *list) {
+      if (!o.shape().has_mesh() || !o.shape().mesh().data().empty()) continue;
+      // Scene::load read this file already, so it resolves.
+      const std::string file = gtamp::resolve_resource(o.shape().mesh().path(), base.string(), package_path);
+      o.mutable_shape()->mutable_mesh()->set_data(read_file(file));  // base64 in the JSON
+    }
   for (const auto& r : scene.robots()) {
     coordinates += (coordinates.empty() ? "" : ",") + json_string(r.name) + ":[";
     for (std::size_t j = 0; j < r.model->joints().size(); ++j)
@@ -131,7 +179,7 @@ std::string manipulation_data(const std::string& path, const std::string& plan_p
     coordinates += "]";
   }
   std::string out = "{\"kind\":\"manipulation\",\"title\":" + json_string(problem.name()) + ",\"problem\":" + proto_json(problem) +
-                    ",\"meshes\":{" + meshes + "},\"coordinates\":{" + coordinates + "}";
+                    ",\"meshes\":{" + meshes.json + "},\"mesh_keys\":{" + mesh_keys + "},\"coordinates\":{" + coordinates + "}";
   if (!plan_path.empty()) {
     gtamp::proto::Plan plan;
     gtamp::read_json_file(plan_path, plan);
@@ -183,7 +231,7 @@ void gtamp::cli::add_view_commands(CLI::App& app, CommandTable& commands) {
   auto args = std::make_shared<ViewArgs>();
   auto* view = app.add_subcommand("view", "Write one self-contained HTML page that shows a problem or map and animates its plan");
   view->add_option("problem", args->problem, "problem JSON, or a navigation map (YAML or NavigationProblem JSON)")->required();
-  view->add_option("plan", args->plan, "plan JSON (manipulation or navigation)");
+  view->add_option("plan,--plan", args->plan, "plan JSON (manipulation or navigation)");
   view->add_option("-o,--output", args->output, "HTML file")->required();
   view->add_flag("--predicates", args->predicates, "colour objects by the predicate table and list it (manipulation)");
   view->add_option("--budget", args->budget, "time budget of the predicate table in s (default: the problem's)");

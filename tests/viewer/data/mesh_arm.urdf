@@ -1,9 +1,10 @@
 <?xml version="1.0"?>
-<!-- A one-joint arm whose visuals are mesh files (package:// and relative); collisions are boxes. -->
+<!-- A one-joint arm whose visuals are mesh files (package:// and relative); collisions are boxes.
+     package://data is this folder when the problem's package_path names its parent. -->
 <robot name="mesh_arm">
   <material name="teal"><color rgba="0 0.6 0.5 1"/></material>
   <link name="base_link">
-    <visual><geometry><mesh filename="package://viewer_data/meshes/pillar.stl"/></geometry><material name="teal"/></visual>
+    <visual><geometry><mesh filename="package://data/meshes/pillar.stl"/></geometry><material name="teal"/></visual>
     <collision><origin xyz="0 0 0.15"/><geometry><box size="0.1 0.1 0.3"/></geometry></collision>
   </link>
   <joint name="j1" type="revolute">

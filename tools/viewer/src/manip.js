@@ -4,6 +4,7 @@ import URDFLoader from 'urdf-loader';
 import { STLLoader } from 'three/examples/jsm/loaders/STLLoader.js';
 import { ColladaLoader } from 'three/examples/jsm/loaders/ColladaLoader.js';
 import { OBJLoader } from 'three/examples/jsm/loaders/OBJLoader.js';
+import { PLYLoader } from 'three/examples/jsm/loaders/PLYLoader.js';
 import { View3D, ROBOT_COLOURS, poseMatrix, setMatrix, shapeGeometry, label } from './scene3d.js';
 import { Timeline } from './timeline.js';
 import { stepTimes, sample, actionLabel } from './plan.js';
@@ -16,28 +17,93 @@ function decode(b64) {
   return out;
 }
 
-// Mesh files the URDF references come embedded as base64, keyed by the filename the URDF writes.
-function meshLoader(meshes) {
+// A mesh file's bytes as a three.js object (STL, PLY, OBJ, COLLADA). `material` goes on every
+// mesh, except that a COLLADA file keeps its own materials when `ownMaterials` is set. As in
+// common/kinematics, a COLLADA file keeps its <unit> scale but not its up-axis turn (z stays up).
+export function meshObject(bytes, ext, material, ownMaterials = false) {
+  const text = () => new TextDecoder().decode(bytes);
+  const buffer = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+  if (ext === 'stl' || ext === 'ply') {
+    let geometry = ext === 'stl' ? new STLLoader().parse(buffer) : new PLYLoader().parse(buffer);
+    if (ext === 'stl' || !geometry.getAttribute('normal')) { // many STL files carry zero normals; PLY often none
+      if (geometry.index) geometry = geometry.toNonIndexed(); // facet normals, not smoothed across edges
+      geometry.computeVertexNormals();
+    }
+    return new THREE.Mesh(geometry, material);
+  }
+  let obj;
+  if (ext === 'dae') {
+    obj = new ColladaLoader().parse(text(), '').scene;
+    obj.quaternion.identity();
+    if (ownMaterials) return obj;
+  } else if (ext === 'obj') obj = new OBJLoader().parse(text());
+  else throw new Error(`mesh format not supported: .${ext}`);
+  obj.traverse((c) => { if (c.isMesh) c.material = material; });
+  return obj;
+}
+
+const extension = (path) => path.split(/[?#]/)[0].split('.').pop().toLowerCase();
+
+// Mesh files a URDF references come embedded as base64: `keys` maps each URI as the URDF
+// writes it to a key of `meshes` (robots of one model share their files).
+function meshLoader(meshes, keys) {
   return (path, manager, material, done) => {
-    const b64 = meshes[path];
+    const b64 = meshes[keys[path]];
     if (!b64) { console.warn(`mesh not embedded: ${path}`); done(null); return; }
-    const bytes = decode(b64), ext = path.split('.').pop().toLowerCase();
     document.body.dataset.meshes = String(Number(document.body.dataset.meshes || 0) + 1); // for tests
-    try {
-      if (ext === 'stl') {
-        const geometry = new STLLoader().parse(bytes.buffer);
-        geometry.computeVertexNormals(); // many STL files carry zero facet normals
-        done(new THREE.Mesh(geometry, material));
-      }
-      else if (ext === 'dae') done(new ColladaLoader().parse(new TextDecoder().decode(bytes), '').scene);
-      else if (ext === 'obj') {
-        const obj = new OBJLoader().parse(new TextDecoder().decode(bytes));
-        obj.traverse((c) => { if (c.isMesh) c.material = material; });
-        done(obj);
-      } else { console.warn(`mesh format not supported: ${path}`); done(null); }
-    } catch (e) { done(null, e); }
+    try { done(meshObject(decode(b64), extension(path), material, true)); } catch (e) { done(null, e); }
   };
 }
+
+// URDF text for the browser's XML parser. Vendor URDFs may use element prefixes they never
+// declare (`<xacro:include>` left in a generated file); urdfdom ignores them, while DOMParser
+// stops at the first one. Each undeclared prefix gets a placeholder namespace on <robot>.
+function declarePrefixes(xml) {
+  const used = new Set([...xml.matchAll(/<\/?([A-Za-z_][\w.-]*):[A-Za-z_]/g)].map((m) => m[1]));
+  const missing = [...used].filter((p) => p !== 'xml' && !new RegExp(`xmlns:${p}\\s*=`).test(xml));
+  if (!missing.length) return xml;
+  return xml.replace(/<robot\b/, `<robot ${missing.map((p) => `xmlns:${p}="urn:gtamp:undeclared:${p}"`).join(' ')}`);
+}
+
+function parseUrdf(xml, meshes, keys) {
+  const loader = new URDFLoader();
+  loader.packages = (pkg) => `package://${pkg}`; // keep package:// URIs as written: the keys use them
+  loader.loadMeshCb = meshLoader(meshes, keys || {});
+  const doc = new DOMParser().parseFromString(declarePrefixes(xml), 'text/xml');
+  const bad = doc.querySelector('parsererror');
+  if (bad) throw new Error(`URDF does not parse: ${bad.textContent}`);
+  return loader.parse(doc, '');
+}
+
+// Joints the plan does not move stay at 0, clamped into their limits; mimic joints follow.
+function restJoints(urdf) {
+  const joints = Object.values(urdf.joints);
+  for (const j of joints) {
+    if (j.isURDFMimicJoint || !['revolute', 'prismatic'].includes(j.jointType)) continue;
+    const v = Math.min(Math.max(0, j.limit.lower), j.limit.upper);
+    if (v !== 0) j.setJointValue(v);
+  }
+  for (const j of joints) {
+    const leader = j.isURDFMimicJoint && urdf.joints[j.mimicJoint];
+    if (leader) j.updateFromMimickedJoint(...leader.jointValue);
+  }
+}
+
+// An object's shape: a primitive, or its mesh file (shape.mesh.data, base64) at its scale.
+function shapeObject(shape, material) {
+  if (!shape.mesh) return new THREE.Mesh(shapeGeometry(shape), material);
+  const m = shape.mesh;
+  if (!m.data) throw new Error(`mesh ${m.path} is not embedded`);
+  const inner = meshObject(decode(m.data), extension(m.path), material);
+  const scale = m.scale && m.scale.length === 3 ? m.scale : [1, 1, 1];
+  inner.scale.multiply(new THREE.Vector3(...scale));
+  const outer = new THREE.Group();
+  outer.add(inner);
+  return outer;
+}
+
+const countMeshes = (obj) => { let n = 0; obj.traverse((c) => { if (c.isMesh) n++; }); return n; };
+const rounded = (m) => m.elements.map((v) => Math.round(v * 1e6) / 1e6);
 
 // Grasp "name" or "name@k" of a robot for an object class: tool pose in the object frame.
 function graspMatrix(robot, cls, name) {
@@ -76,15 +142,30 @@ export function showManipulation(data, ui) {
   const view = new View3D(ui.viewport);
   const scene = view.scene;
 
-  // Robots.
-  const loader = new URDFLoader();
-  loader.packages = (pkg) => `package://${pkg}`; // keep package:// names: meshes are keyed by them
-  loader.loadMeshCb = meshLoader(data.meshes || {});
+  // Robots: the arm's URDF, its tool's URDF under the mount link, base_link at base_pose.
+  const meshes = data.meshes || {}, meshKeys = data.mesh_keys || {};
   const robots = {};
   problem.robots.forEach((r, i) => {
-    const urdf = loader.parse(r.urdf_xml, '');
+    const keys = meshKeys[r.name] || {};
+    const urdf = parseUrdf(r.urdf_xml, meshes, keys.arm);
+    restJoints(urdf);
+    let tool = null;
+    if (r.tool && r.tool.urdf_xml) {
+      const mount = urdf.links[r.tool.mount_link];
+      if (!mount) throw new Error(`robot ${r.name}: no link ${r.tool.mount_link} to mount the tool on`);
+      tool = parseUrdf(r.tool.urdf_xml, meshes, keys.tool);
+      restJoints(tool);
+      setMatrix(tool, poseMatrix(r.tool.pose));
+      mount.add(tool);
+    }
+    // The URDF's root such that base_link (default: "base_link" if there is one) sits at base_pose.
+    const baseName = r.base_link || (urdf.links.base_link ? 'base_link' : '');
+    const baseLink = baseName ? urdf.links[baseName] : urdf;
+    if (!baseLink) throw new Error(`robot ${r.name}: URDF has no link ${baseName}`);
+    urdf.updateMatrixWorld(true);
+    const baseInRoot = urdf.matrixWorld.clone().invert().multiply(baseLink.matrixWorld);
+    setMatrix(urdf, poseMatrix(r.base_pose).multiply(baseInRoot.invert()));
     const colour = ROBOT_COLOURS[i % ROBOT_COLOURS.length];
-    setMatrix(urdf, poseMatrix(r.base_pose));
     scene.add(urdf);
     const home = {};
     for (const c of (data.coordinates && data.coordinates[r.name]) || []) home[c] = 0;
@@ -92,34 +173,38 @@ export function showManipulation(data, ui) {
     const tag = label(r.name, 'robot');
     tag.element.style.borderColor = colour;
     scene.add(tag);
-    robots[r.name] = { spec: r, urdf, home, tag, colour, tool: urdf.frames[r.tool_link || 'tool0'] };
-    if (!robots[r.name].tool) throw new Error(`robot ${r.name}: URDF has no link ${r.tool_link || 'tool0'}`);
+    const toolName = r.tool_link || 'tool0';
+    const frame = urdf.frames[toolName] || (tool && tool.frames[toolName]);
+    if (!frame) throw new Error(`robot ${r.name}: URDF has no link ${toolName}`);
+    robots[r.name] = { spec: r, urdf, toolUrdf: tool, home, tag, colour, tool: frame, mount: tool && tool.parent };
   });
 
   // Fixed objects: walls and roofs well above the robot bases are see-through.
   const baseTop = Math.max(...problem.robots.map((r) => ((r.base_pose && r.base_pose.xyz) || [0, 0, 0])[2] || 0));
-  const walls = [];
+  const walls = [], fixed = {};
   for (const o of problem.fixed_objects || []) {
-    const geo = shapeGeometry(o.shape);
-    const mesh = new THREE.Mesh(geo, new THREE.MeshStandardMaterial({ color: FIXED, roughness: 0.9 }));
+    const material = new THREE.MeshStandardMaterial({ color: FIXED, roughness: 0.9 });
+    const mesh = shapeObject(o.shape, material);
     setMatrix(mesh, poseMatrix(o.pose));
-    mesh.updateMatrixWorld();
+    mesh.updateMatrixWorld(true);
     const top = new THREE.Box3().setFromObject(mesh).max.z;
     if (top > baseTop + 1.0) {
-      Object.assign(mesh.material, { transparent: true, opacity: 0.12, depthWrite: false });
+      Object.assign(material, { transparent: true, opacity: 0.12, depthWrite: false });
       walls.push(mesh);
     }
     scene.add(mesh);
+    fixed[o.name] = mesh;
   }
 
   // Movable objects, each with its name.
   const objects = {};
   for (const o of problem.movable_objects || []) {
-    const mesh = new THREE.Mesh(shapeGeometry(o.shape), new THREE.MeshStandardMaterial({ color: MOVABLE, roughness: 0.6 }));
+    const material = new THREE.MeshStandardMaterial({ color: MOVABLE, roughness: 0.6 });
+    const mesh = shapeObject(o.shape, material);
     const tag = label(o.name, 'object');
     mesh.add(tag);
     scene.add(mesh);
-    objects[o.name] = { spec: o, mesh, start: poseMatrix(o.pose), cls: o.object_class || o.name };
+    objects[o.name] = { spec: o, mesh, material, start: poseMatrix(o.pose), cls: o.object_class || o.name };
   }
 
   // Regions: translucent boxes with labels; handover points: a small frame and a label.
@@ -169,7 +254,10 @@ export function showManipulation(data, ui) {
         m.trajectory.joint_names.forEach((n, i) => (config[m.robot][n] = q[i]));
       }
     });
-    for (const [name, r] of Object.entries(robots)) applyConfig(r.urdf, config[name]);
+    for (const [name, r] of Object.entries(robots)) {
+      applyConfig(r.urdf, config[name]);
+      if (r.toolUrdf) applyConfig(r.toolUrdf, config[name]);
+    }
     scene.updateMatrixWorld(true);
     // Objects: at rest, with the pick robot's tool, the place robot's tool, then at place_pose.
     for (const o of Object.values(objects)) o.pose = o.start;
@@ -195,6 +283,14 @@ export function showManipulation(data, ui) {
     const where = {};
     for (const [name, o] of Object.entries(objects)) where[name] = o.mesh.position.toArray().map((v) => Math.round(v * 1e5) / 1e5);
     document.body.dataset.objects = JSON.stringify(where);
+    // Tool frames for tests and scripts: body[data-frames] = {"R1": {"tool": [16], "mount": [16]}}
+    // (world matrices, column-major; "mount" only for a robot with a mounted tool).
+    const frames = {};
+    for (const [name, r] of Object.entries(robots)) {
+      frames[name] = { tool: rounded(r.tool.matrixWorld) };
+      if (r.mount) frames[name].mount = rounded(r.mount.matrixWorld);
+    }
+    document.body.dataset.frames = JSON.stringify(frames);
     // Robot names above each robot.
     for (const r of Object.values(robots)) {
       box.setFromObject(r.urdf);
@@ -218,9 +314,28 @@ export function showManipulation(data, ui) {
   // #probe=T1,T2,..: body[data-probe] = [{"M1": [x, y, z], ..}, ..], the objects at those times.
   const probe = location.hash.match(/probe=([-0-9.,e]+)/);
   if (probe) {
-    const out = probe[1].split(',').map((t) => { setTime(Number(t)); return JSON.parse(document.body.dataset.objects); });
+    const out = [], frames = [];
+    for (const t of probe[1].split(',')) {
+      setTime(Number(t));
+      out.push(JSON.parse(document.body.dataset.objects));
+      frames.push(JSON.parse(document.body.dataset.frames));
+    }
     document.body.dataset.probe = JSON.stringify(out);
+    document.body.dataset.probeFrames = JSON.stringify(frames);
   }
+  // What the scene holds, for tests: per robot its links, its tool's links and mount, the
+  // drawn meshes (arm and tool); per object its drawn meshes.
+  const summary = { robots: {}, objects: {} };
+  for (const [name, r] of Object.entries(robots)) {
+    const toolMeshes = r.toolUrdf ? countMeshes(r.toolUrdf) : 0;
+    summary.robots[name] = { links: Object.keys(r.urdf.links), meshes: countMeshes(r.urdf) - toolMeshes };
+    if (r.toolUrdf) Object.assign(summary.robots[name], { tool_links: Object.keys(r.toolUrdf.links), tool_meshes: toolMeshes, mount: r.mount.name });
+  }
+  for (const [name, o] of [...Object.entries(fixed), ...Object.entries(objects).map(([n, o]) => [n, o.mesh])]) {
+    const size = new THREE.Box3().setFromObject(o).getSize(new THREE.Vector3());
+    summary.objects[name] = { meshes: countMeshes(o), size: size.toArray().map((v) => Math.round(v * 1e6) / 1e6) };
+  }
+  document.body.dataset.scene = JSON.stringify(summary);
   setTime(0);
   view.frame(frameBox());
   ui.onReset(() => view.frame(frameBox()));
@@ -241,7 +356,7 @@ function showPredicates(table, objects, robots, ui) {
   for (const [name, o] of Object.entries(objects)) {
     const who = [...(pickers[name] || [])];
     const colour = who.length === 0 ? NOBODY : who.length === 1 ? robots[who[0]].colour : SHARED;
-    o.mesh.material.color.set(colour);
+    o.material.color.set(colour);
     rows.push(`<tr><td><span class="swatch" style="background:${colour}"></span>${name}</td><td>${who.join(', ') || '-'}</td>` +
       `<td>${[...(placers[name] || [])].join(', ') || '-'}</td><td>${[...(blocks[name] || [])].join('<br>') || '-'}</td></tr>`);
   }
