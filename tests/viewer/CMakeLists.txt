@@ -30,6 +30,8 @@ viewer_test(meshes --problem ${CMAKE_CURRENT_SOURCE_DIR}/data/mesh_problem.json 
 viewer_test(real_roof_bolting --problem ${examples}/real/roof_bolting_1.json --plan-cmd manip --budget 60 --offline --check-fk
             --robot-meshes R1:7 --tool R1:tool0:gripper_base,finger_a,finger_b,tcp --check-tool R1:0,0,0.15 --expect "label robot")
 # Objects whose shapes are mesh files (OBJ, PLY through package://, STL), scaled.
+# and an arm whose root is not its base link, carrying a tool with a relative mesh.
 viewer_test(mesh_objects --problem ${CMAKE_CURRENT_SOURCE_DIR}/data/mesh_objects.json --offline --robot-meshes R1:2
-            --object-size rock:0.4,0.16,0.1 --object-size wedge:0.2,0.2,0.2 --object-size C1:0.04,0.04,0.06)
+            --object-size rock:0.4,0.16,0.1 --object-size wedge:0.2,0.2,0.2 --object-size C1:0.04,0.04,0.06
+            --robot-meshes R2:2 --tool R2:tool0:hand,tip --check-base R2 --expect "data-meshes=\"4\"")
 viewer_test(navigation_map --problem ${examples}/navigation/sample.json --expect robot0001 --expect "no token held")

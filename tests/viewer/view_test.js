@@ -5,12 +5,13 @@
 //   node view_test.js --gtamp BIN --work DIR --problem P [--plan PLAN | --plan-cmd manip|nav]
 //                     [--budget S] [--times 0.3,0.6] [--expect TEXT]... [--predicates] [--check-fk] [--check-fragments]
 //                     [--offline] [--robot-meshes R:N]... [--tool R:MOUNT:LINK,..]... [--check-tool R:X,Y,Z]
-//                     [--object-size NAME:SX,SY,SZ]...
+//                     [--object-size NAME:SX,SY,SZ]... [--check-base R]...
 // --offline: Chromium with every network request refused; the page must log nothing to its console.
 // --robot-meshes R:N: robot R's arm draws at least N meshes; --tool R:MOUNT:LINKS: R's tool URDF
 // hangs under link MOUNT and has those links; --check-tool R:X,Y,Z: R's tool frame moves between
 // two times of the plan and stays at X,Y,Z in the mount link's frame; --object-size: the object is
-// drawn (with meshes) and its world bounding box has that size (m, 1 mm).
+// drawn (with meshes) and its world bounding box has that size (m, 1 mm); --check-base R: robot
+// R's base link sits at its base_pose (position, 0.1 mm).
 'use strict';
 const { spawnSync } = require('child_process');
 const fs = require('fs');
@@ -21,7 +22,7 @@ const args = { expect: [], times: '0.3,0.6', budget: '20', chromium: 'chromium' 
 for (let i = 2; i < process.argv.length; i++) {
   const k = process.argv[i].replace(/^--/, '');
   if (['predicates', 'check-fk', 'check-fragments', 'offline'].includes(k)) args[k] = true;
-  else if (['expect', 'robot-meshes', 'tool', 'check-tool', 'object-size'].includes(k)) (args[k] ||= []).push(process.argv[++i]);
+  else if (['expect', 'robot-meshes', 'tool', 'check-tool', 'object-size', 'check-base'].includes(k)) (args[k] ||= []).push(process.argv[++i]);
   else args[k] = process.argv[++i];
 }
 function fail(msg) { console.error(`FAIL: ${msg}`); process.exit(1); }
@@ -99,6 +100,15 @@ for (const spec of args['object-size'] || []) {
   console.log(`object ${o}: ${got.meshes} meshes, bounding box ${got.size.join(' x ')} m`);
   if (!(got.meshes > 0)) fail(`object ${o} draws no meshes`);
   want.forEach((w, i) => { if (Math.abs(got.size[i] - w) > 1e-3) fail(`object ${o} is ${got.size.join(' x ')} m, expected ${want.join(' x ')} m`); });
+}
+
+for (const r of args['check-base'] || []) {
+  const spec = JSON.parse(fs.readFileSync(args.problem, 'utf8')).robots.find((x) => x.name === r);
+  const want = (spec.base_pose && spec.base_pose.xyz) || [0, 0, 0];
+  const m = unquote(dom.match(/data-frames="([^"]*)"/)[1])[r].base;
+  const got = [m[12], m[13], m[14]];
+  console.log(`robot ${r}: base link at ${got.join(', ')}`);
+  if (want.some((w, i) => Math.abs(got[i] - w) > 1e-4)) fail(`robot ${r}: base link at ${got}, base_pose is ${want}`);
 }
 
 // 4. URL fragments: a time past the end shows the end; #step=K opens at the start of step K (the last).

@@ -176,7 +176,7 @@ export function showManipulation(data, ui) {
     const toolName = r.tool_link || 'tool0';
     const frame = urdf.frames[toolName] || (tool && tool.frames[toolName]);
     if (!frame) throw new Error(`robot ${r.name}: URDF has no link ${toolName}`);
-    robots[r.name] = { spec: r, urdf, toolUrdf: tool, home, tag, colour, tool: frame, mount: tool && tool.parent };
+    robots[r.name] = { spec: r, urdf, toolUrdf: tool, home, tag, colour, tool: frame, mount: tool && tool.parent, base: baseLink };
   });
 
   // Fixed objects: walls and roofs well above the robot bases are see-through.
@@ -283,11 +283,11 @@ export function showManipulation(data, ui) {
     const where = {};
     for (const [name, o] of Object.entries(objects)) where[name] = o.mesh.position.toArray().map((v) => Math.round(v * 1e5) / 1e5);
     document.body.dataset.objects = JSON.stringify(where);
-    // Tool frames for tests and scripts: body[data-frames] = {"R1": {"tool": [16], "mount": [16]}}
+    // Frames for tests and scripts: body[data-frames] = {"R1": {"base": [16], "tool": [16], "mount": [16]}}
     // (world matrices, column-major; "mount" only for a robot with a mounted tool).
     const frames = {};
     for (const [name, r] of Object.entries(robots)) {
-      frames[name] = { tool: rounded(r.tool.matrixWorld) };
+      frames[name] = { base: rounded(r.base.matrixWorld), tool: rounded(r.tool.matrixWorld) };
       if (r.mount) frames[name].mount = rounded(r.mount.matrixWorld);
     }
     document.body.dataset.frames = JSON.stringify(frames);
