@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -25,11 +26,13 @@ double median(std::vector<double> v) {
 
 struct RobotCase {
   std::string name, urdf;
+  gtamp::MeshGeometry meshes = gtamp::MeshGeometry::kConvexHull;
 };
 
 /// A robot in a clutter of 12 boxes within its reach.
-gtamp::CollisionWorld make_clutter(const std::shared_ptr<const gtamp::RobotModel>& model, gtamp::Rng& rng) {
-  gtamp::CollisionWorld world(0.005);
+gtamp::CollisionWorld make_clutter(const std::shared_ptr<const gtamp::RobotModel>& model, gtamp::Rng& rng,
+                                   gtamp::MeshGeometry meshes) {
+  gtamp::CollisionWorld world(0.005, meshes);
   world.add_robot("R", model, gtamp::Pose3::Identity());
   const double reach = model->has_planar_base() ? 3.0 : 1.2;
   world.add_object("floor", gtamp::Shape::box({8, 8, 0.1}), gtamp::make_pose({0, 0, -0.06}, {0, 0, 0}), false);
@@ -53,7 +56,7 @@ gtamp::CollisionWorld make_clutter(const std::shared_ptr<const gtamp::RobotModel
 void bench_robot(const RobotCase& rc) {
   const auto model = gtamp::RobotModel::load(rc.urdf, "tool0");
   gtamp::Rng rng(11);
-  gtamp::CollisionWorld world = make_clutter(model, rng);
+  gtamp::CollisionWorld world = make_clutter(model, rng, rc.meshes);
   Eigen::VectorXd lo, hi;
   model->finite_bounds(lo, hi, {-3, -3}, {3, 3});
   auto random_q = [&] {
@@ -114,18 +117,65 @@ void bench_robot(const RobotCase& rc) {
   std::fflush(stdout);
 }
 
+/// Closed-form (OPW) against numeric IK on the same reachable poses: solves per second and the
+/// share of poses solved, for every solution and for the first.
+void bench_ik(const std::string& name, const std::string& urdf) {
+  const auto model = gtamp::RobotModel::load(urdf, "tool0");
+  Eigen::VectorXd lo, hi;
+  model->finite_bounds(lo, hi, {-3, -3}, {3, 3});
+  gtamp::Rng rng(17);
+  std::vector<gtamp::Pose3> targets;
+  for (int i = 0; i < 500; ++i) {
+    Eigen::VectorXd q(model->dof());
+    for (int j = 0; j < q.size(); ++j) q[j] = rng.uniform(lo[j], hi[j]);
+    targets.push_back(model->tool_pose(q));
+  }
+  for (bool analytic : {true, false}) {
+    if (analytic && !model->has_analytic_ik()) continue;
+    for (int max_solutions : {1, 8}) {
+      gtamp::IkOptions options;
+      options.lower = lo, options.upper = hi;
+      options.max_solutions = max_solutions;
+      options.analytic = analytic;
+      int solved = 0;
+      std::size_t solutions = 0;
+      const auto t0 = Clock::now();
+      for (const auto& target : targets) {
+        const auto found = model->inverse_kinematics(target, options, rng);
+        solved += !found.empty();
+        solutions += found.size();
+      }
+      const double s = seconds_since(t0);
+      std::printf("| %-28s | %-18s | %d | %10.0f | %5.1f%% | %4.2f |\n", name.c_str(),
+                  analytic ? "closed form (OPW)" : "damped Newton", max_solutions, targets.size() / s,
+                  100.0 * solved / targets.size(), static_cast<double>(solutions) / targets.size());
+      std::fflush(stdout);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string root = GTAMP_SOURCE_DIR;
+  if (!std::getenv("GTAMP_PACKAGE_PATH")) setenv("GTAMP_PACKAGE_PATH", (root + "/robots/vendor").c_str(), 1);
+  const std::string vendor_abb = root + "/robots/vendor/abb_irb1600_support/urdf/irb1600_8_145.urdf";
   std::printf("## Foundation micro-benchmark (medians of 3 repetitions; motion queries capped at 1 s)\n\n");
   std::printf("| robot              | dof | checks/s     | IK solves/s (first solution) | motion plans/s (RRTConnect+simplify, 12 boxes) |\n");
   std::printf("|---|---|---|---|---|\n");
   for (const RobotCase& rc : {RobotCase{"Kinova Gen2 6-DOF", root + "/robots/kinova_gen2_6dof.urdf"},
                               RobotCase{"ABB IRB 1600", root + "/robots/abb_irb1600.urdf"},
+                              RobotCase{"IRB 1600 meshes, hulls", vendor_abb, gtamp::MeshGeometry::kConvexHull},
+                              RobotCase{"IRB 1600 meshes, BVH", vendor_abb, gtamp::MeshGeometry::kTriangles},
                               RobotCase{"roof bolter", root + "/robots/roof_bolter.urdf"},
                               RobotCase{"mobile base", root + "/robots/mobile_base.urdf"}})
     bench_robot(rc);
+
+  std::printf("\n## IK on the same 500 reachable poses (random configurations within the limits)\n\n");
+  std::printf("| robot | solver | solutions wanted | solves/s | poses solved | solutions per pose |\n|---|---|---|---|---|---|\n");
+  bench_ik("ABB IRB 1600 (primitives)", root + "/robots/abb_irb1600.urdf");
+  bench_ik("IRB 1600-8/1.45 (vendor)", vendor_abb);
+  bench_ik("Kinova Gen2 (no closed form)", root + "/robots/kinova_gen2_6dof.urdf");
 
   if (argc > 1) {
     std::printf("\n## Predicate table wall time (median of 3 runs, one thread per robot)\n\n");

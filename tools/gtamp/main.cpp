@@ -12,6 +12,7 @@
 #include "gtamp/solver/cmtg.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/problem/scene.hpp"
+#include "gtamp/collision/collision_world.hpp"
 #include "gtamp/validator/validator.hpp"
 
 namespace {
@@ -25,8 +26,18 @@ int run_check(const std::string& problem_path) {
   std::printf("%s: problem '%s' is well formed: %zu robots, %zu objects (%zu movable), %zu regions, %zu goal terms\n",
               problem_path.c_str(), scene.problem().name().c_str(), scene.robots().size(), scene.objects().size(),
               scene.movable_objects().size(), scene.regions().size(), scene.goal().size());
-  for (const auto& r : scene.robots())
-    std::printf("  robot %s: %s, %d coordinates\n", r.name.c_str(), r.model->source().c_str(), r.model->dof());
+  for (const auto& r : scene.robots()) {
+    const auto& m = *r.model;
+    int meshes = 0;
+    for (const auto& s : m.shapes()) meshes += s.shape.kind == gtamp::Shape::Kind::kMesh;
+    std::string coordinates;
+    for (const auto& j : m.joints()) coordinates += (coordinates.empty() ? "" : " ") + j.name;
+    std::printf("  robot %s: %s, %d coordinates (%s), chain %s -> %s\n", r.name.c_str(), m.source().c_str(), m.dof(),
+                coordinates.c_str(), m.base_link_name().c_str(), m.link_names()[m.tool_link()].c_str());
+    std::printf("    %zu links, %zu collision shapes (%d meshes), %zu link pairs checked for self-collision (%s), %s IK\n",
+                m.link_names().size(), m.shapes().size(), meshes, gtamp::self_collision_link_pairs(m)->size(),
+                m.srdf_disabled_pairs() ? "SRDF" : "computed", m.has_analytic_ik() ? "closed-form (OPW)" : "numeric");
+  }
   return kOk;
 }
 

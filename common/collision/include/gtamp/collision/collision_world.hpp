@@ -153,7 +153,7 @@ class CollisionWorld {
 /// A union of posed shapes that objects can be tested against (V_pick, V_place, V_fut).
 class SweptVolume {
  public:
-  explicit SweptVolume(MeshGeometry meshes = MeshGeometry::kConvexHull);
+  SweptVolume(MeshGeometry meshes = MeshGeometry::kConvexHull);  // not explicit: `{}` is an empty volume
   SweptVolume(const SweptVolume& other);
   SweptVolume& operator=(const SweptVolume& other);
   SweptVolume(SweptVolume&&) noexcept;
