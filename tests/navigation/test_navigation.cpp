@@ -290,7 +290,7 @@ TEST(NavigationRoadmap, AGoalClosedOffFromItsRobotsIsReportedAtOnceByName) {
   const auto r = plan(p);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_FALSE(r.found);
-  EXPECT_EQ(r.reason, proto::NO_PLAN_GOAL_CUT_OFF);
+  EXPECT_EQ(r.reason, gtamp::proto::NO_PLAN_GOAL_CUT_OFF);
   EXPECT_LT(seconds, 1.0);
   EXPECT_NE(r.message.find("goal 'g_right'"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("'a', 'b'"), std::string::npos) << r.message;
