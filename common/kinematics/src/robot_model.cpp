@@ -520,47 +520,57 @@ Eigen::VectorXd RobotModel::normalized(const Eigen::VectorXd& q) const {
   return out;
 }
 
-std::vector<Eigen::VectorXd> RobotModel::analytic_ik(const Pose3& tool_in_root, const IkOptions& options,
-                                                     const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const {
+void RobotModel::add_if_solution(const Eigen::VectorXd& q, const Pose3& tool_in_root, const IkOptions& options,
+                                 std::vector<Eigen::VectorXd>& solutions) const {
+  const Pose3 reached = tool_pose(q);
+  if (!(translation_error(reached, tool_in_root) <= options.position_tolerance &&
+        rotation_error(reached, tool_in_root) <= options.rotation_tolerance))
+    return;
+  for (const auto& s : solutions)
+    if ((s - q).cwiseAbs().maxCoeff() < options.distinct_tolerance) return;
+  solutions.push_back(q);
+}
+
+void RobotModel::analytic_ik(const Pose3& tool_in_root, const IkOptions& options, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, std::vector<Eigen::VectorXd>& solutions) const {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  std::vector<Eigen::VectorXd> candidates;
+  // Per closed-form solution (an arm branch), its angles at every whole-turn shift inside the
+  // bounds (joint 6 of +-400 deg has three). Each branch's variant nearest the first seed
+  // comes first, so that few wanted solutions still cover different branches.
+  const Eigen::VectorXd seed = !options.seeds.empty() && options.seeds[0].size() == 6 ? options.seeds[0]
+                                                                                      : Eigen::VectorXd::Zero(6);
+  auto nearer = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return (a - seed).squaredNorm() < (b - seed).squaredNorm();
+  };
+  std::vector<Eigen::VectorXd> best_of_branch, other_variants;
   for (const auto& solution : opw_->solve(tool_in_root)) {
-    // Each angle at every whole-turn shift inside the bounds (joint 6 of +-400 deg has three).
     std::vector<std::vector<double>> values(6);
     for (int i = 0; i < 6; ++i)
       for (double v = solution[i] - kTwoPi * std::ceil((solution[i] - lower[i]) / kTwoPi - 1e-12); v <= upper[i] + 1e-9; v += kTwoPi)
         if (v >= lower[i] - 1e-9) values[i].push_back(std::clamp(v, lower[i], upper[i]));
-    std::vector<Eigen::VectorXd> partial{Eigen::VectorXd(6)};
+    std::vector<Eigen::VectorXd> variants{Eigen::VectorXd(6)};
     for (int i = 0; i < 6; ++i) {
       std::vector<Eigen::VectorXd> next;
-      for (const auto& q : partial)
+      for (const auto& q : variants)
         for (double v : values[i]) {
           next.push_back(q);
           next.back()[i] = v;
         }
-      partial.swap(next);
+      variants.swap(next);
     }
-    candidates.insert(candidates.end(), partial.begin(), partial.end());
+    if (variants.empty()) continue;
+    std::sort(variants.begin(), variants.end(), nearer);
+    best_of_branch.push_back(variants.front());
+    other_variants.insert(other_variants.end(), variants.begin() + 1, variants.end());
   }
-  if (!options.seeds.empty() && options.seeds[0].size() == 6) {
-    const Eigen::VectorXd& seed = options.seeds[0];
-    std::stable_sort(candidates.begin(), candidates.end(), [&](const auto& a, const auto& b) {
-      return (a - seed).squaredNorm() < (b - seed).squaredNorm();
-    });
-  }
-  std::vector<Eigen::VectorXd> solutions;
+  std::sort(best_of_branch.begin(), best_of_branch.end(), nearer);
+  std::sort(other_variants.begin(), other_variants.end(), nearer);
+  std::vector<Eigen::VectorXd> candidates = std::move(best_of_branch);
+  candidates.insert(candidates.end(), other_variants.begin(), other_variants.end());
   for (const auto& q : candidates) {
     if (static_cast<int>(solutions.size()) >= options.max_solutions) break;
-    const Pose3 reached = tool_pose(q);
-    if (!(translation_error(reached, tool_in_root) <= options.position_tolerance &&
-          rotation_error(reached, tool_in_root) <= options.rotation_tolerance))
-      continue;
-    bool distinct = true;
-    for (const auto& s : solutions)
-      if ((s - q).cwiseAbs().maxCoeff() < options.distinct_tolerance) distinct = false;
-    if (distinct) solutions.push_back(q);
+    add_if_solution(q, tool_in_root, options, solutions);
   }
-  return solutions;
 }
 
 std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in_root, const IkOptions& options,
@@ -568,7 +578,19 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
   Eigen::VectorXd lower = options.lower, upper = options.upper;
   if (lower.size() != dof() || upper.size() != dof())
     finite_bounds(lower, upper, Eigen::Vector2d::Constant(-10.0), Eigen::Vector2d::Constant(10.0));
-  if (opw_ && options.analytic) return analytic_ik(tool_in_root, options, lower, upper);
+  if (opw_ && options.analytic) {
+    // Newton from the given seeds first (at a wrist singularity it finds the member of the
+    // continuum nearest the seed, where the closed form gives one arbitrary member), then
+    // every closed-form branch instead of random restarts.
+    IkOptions seeded = options;
+    seeded.restarts = 0;
+    seeded.analytic = false;
+    seeded.lower = lower;
+    seeded.upper = upper;
+    std::vector<Eigen::VectorXd> solutions = inverse_kinematics(tool_in_root, seeded, rng);
+    analytic_ik(tool_in_root, options, lower, upper, solutions);
+    return solutions;
+  }
 
   // Damped Newton iteration within the joint bounds (unbounded angles get two turns of room
   // and are wrapped afterwards), in Eigen on the chain's own steps. It replaces KDL's
@@ -684,14 +706,7 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
     Eigen::VectorXd q = seed.cwiseMax(q_min).cwiseMin(q_max);
     newton(q);  // the tolerance test below decides, as a stalled solve may still be close enough
     if (!q.allFinite() || !fit(q)) continue;  // the solver can diverge to NaN near singularities
-    const Pose3 reached = tool_pose(q);
-    if (!(translation_error(reached, tool_in_root) <= options.position_tolerance &&
-          rotation_error(reached, tool_in_root) <= options.rotation_tolerance))
-      continue;
-    bool distinct = true;
-    for (const auto& s : solutions)
-      if ((s - q).cwiseAbs().maxCoeff() < options.distinct_tolerance) distinct = false;
-    if (distinct) solutions.push_back(q);
+    add_if_solution(q, tool_in_root, options, solutions);
   }
   return solutions;
 }

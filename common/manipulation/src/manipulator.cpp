@@ -7,6 +7,10 @@ namespace gtamp {
 Manipulator::Manipulator(const Scene& scene, std::uint64_t seed)
     : scene_(&scene), world_(scene.make_world(scene.settings().collision_margin)), rng_(seed) {}
 
+namespace {
+constexpr int kAnalyticIkSolutions = 3;
+}  // namespace
+
 Carried Manipulator::carried(int object, const GraspInfo& grasp) { return {object, grasp.tool_in_object.inverse()}; }
 
 std::vector<Eigen::VectorXd> Manipulator::grasp_configurations(
@@ -16,6 +20,10 @@ std::vector<Eigen::VectorXd> Manipulator::grasp_configurations(
   IkOptions options;
   options.restarts = scene_->settings().ik_seeds;
   options.seeds = {r.home};
+  // The closed form gives every branch (about 7.6 per pose on the IRB 1600, against 3 from
+  // Newton with restarts); each is a grasp configuration the grounding searches, so the
+  // nearest few to home are kept.
+  if (r.model->has_analytic_ik()) options.max_solutions = kAnalyticIkSolutions;
   options.lower = r.lower;
   options.upper = r.upper;
   const Pose3 tool_in_root = r.base.inverse() * object_pose * grasp.tool_in_object;

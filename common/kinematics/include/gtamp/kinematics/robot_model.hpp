@@ -134,9 +134,9 @@ class RobotModel {
 
   /// All distinct configurations found whose tool pose (root frame) matches `tool_in_root`
   /// within the tolerances and that lie inside the bounds. Deterministic for a given rng.
-  /// Arms with an OPW structure get every closed-form solution (each angle also shifted by
-  /// whole turns where the limits allow), nearest the first seed first; others get damped
-  /// Newton from the seeds and random restarts.
+  /// Damped Newton from the seeds, then: for arms with an OPW structure every closed-form
+  /// solution (each angle also shifted by whole turns where the limits allow), nearest the
+  /// first seed first; for other arms Newton from random restarts.
   std::vector<Eigen::VectorXd> inverse_kinematics(const Pose3& tool_in_root, const IkOptions& options, Rng& rng) const;
 
   /// Model bounds with infinite ones replaced: angles by [-pi, pi], planar x/y by `xy_min`
@@ -148,8 +148,12 @@ class RobotModel {
 
  private:
   RobotModel() = default;
-  std::vector<Eigen::VectorXd> analytic_ik(const Pose3& tool_in_root, const IkOptions& options,
-                                           const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const;
+  /// Appends q when it reaches the target within the tolerances and differs from the others.
+  void add_if_solution(const Eigen::VectorXd& q, const Pose3& tool_in_root, const IkOptions& options,
+                       std::vector<Eigen::VectorXd>& solutions) const;
+  /// Appends the closed-form solutions, up to options.max_solutions in all.
+  void analytic_ik(const Pose3& tool_in_root, const IkOptions& options, const Eigen::VectorXd& lower,
+                   const Eigen::VectorXd& upper, std::vector<Eigen::VectorXd>& solutions) const;
   struct Step;  // one joint's motion: fixed, or driven by a coordinate (or frozen)
   struct Builder;
 
