@@ -272,6 +272,25 @@ TEST_F(Cluster, BadProblemsGetNamedErrorsAndTheDaemonsServeTheNext) {
   auto rg = client_->wait(client_->submit(garbage), 30);
   ASSERT_TRUE(rg);
   EXPECT_EQ(rg->kind, ReplyKind::kError);
+  // A URDF naming a mesh that did not come with it, and one whose mesh is not a mesh.
+  const std::string mesh_urdf =
+      "<robot name='m'><link name='base_link'><collision><geometry><mesh filename='package://p/m.stl'/></geometry>"
+      "</collision></link><link name='tool0'/><joint name='t' type='fixed'><parent link='base_link'/>"
+      "<child link='tool0'/></joint></robot>";
+  proto::SubmitRequest no_mesh = submission("tiny.json", 30, true);
+  no_mesh.mutable_problem()->mutable_robots(0)->set_urdf_xml(mesh_urdf);
+  no_mesh.mutable_problem()->mutable_robots(0)->clear_files();
+  auto rn = client_->wait(client_->submit(no_mesh), 30);
+  ASSERT_TRUE(rn);
+  EXPECT_EQ(rn->kind, ReplyKind::kError);
+  EXPECT_NE(rn->message.find("link 'base_link'"), std::string::npos) << rn->message;
+  EXPECT_NE(rn->message.find("package://p/m.stl"), std::string::npos) << rn->message;
+  proto::SubmitRequest bad_mesh = no_mesh;
+  (*bad_mesh.mutable_problem()->mutable_robots(0)->mutable_files())["package://p/m.stl"] = "not a mesh";
+  auto rb = client_->wait(client_->submit(bad_mesh), 30);
+  ASSERT_TRUE(rb);
+  EXPECT_EQ(rb->kind, ReplyKind::kError);
+  EXPECT_NE(rb->message.find("m.stl"), std::string::npos) << rb->message;
   // The daemons are all still up and serve the next problem.
   const std::string plan = (dir_ / "tiny_plan.json").string();
   Process ok = gtamp({"submit", kExamples + "tiny.json", "--wait", "--first", "-o", plan}, "next");
