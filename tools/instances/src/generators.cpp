@@ -631,6 +631,7 @@ double footprint_area(const Shape& s) {
     case Shape::Kind::kBox: return s.size.x() * s.size.y();
     case Shape::Kind::kCylinder: return kPi * s.radius * s.radius;
     case Shape::Kind::kSphere: return 4 * s.radius * s.radius;
+    case Shape::Kind::kMesh: return (s.mesh->max - s.mesh->min).head<2>().prod();  // its bounding box
   }
   return 0.0;
 }
