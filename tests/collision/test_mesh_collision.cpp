@@ -55,7 +55,9 @@ TEST(MeshCollision, HullCoversTheNotchTrianglesDoNot) {
     EXPECT_FALSE(world.shape_collides(probe, far, all));
     // A probe crossing the L's surface collides either way.
     EXPECT_TRUE(world.shape_collides(Shape::box({0.2, 0.2, 0.2}), make_pose({1.0, 0.25, 0.5}, {0, 0, 0}), all));
-    if (mode == MeshGeometry::kConvexHull) EXPECT_TRUE(world.shape_collides(probe, inside, all));  // the hull is solid
+    if (mode == MeshGeometry::kConvexHull) {
+      EXPECT_TRUE(world.shape_collides(probe, inside, all));  // the hull is solid
+    }
   }
 }
 
