@@ -62,13 +62,11 @@ Shape mesh_from_proto(const proto::MeshShape& m, const FileContext& files, const
   if ((scale.array() == 0.0).any()) throw InputError(source, field + ".scale", "scale factors must be non-zero");
   std::string data = m.data();
   if (data.empty()) {
-    std::string path;
     try {
-      path = resolve_resource(m.path(), files.base_dir, files.package_path);
+      data = file_reader(files.base_dir, files.package_path)(m.path());
     } catch (const InputError& e) {
       throw InputError(source, field + ".path", e.what());
     }
-    data = read_file_bytes(path, source, field + ".path");
   }
   try {
     return Shape::from_mesh(Mesh::parse(data, m.path(), scale));
@@ -343,8 +341,7 @@ void inline_files(proto::Problem& problem, const std::string& base_dir) {
     for (auto& o : *list) {
       if (!o.shape().has_mesh() || !o.shape().mesh().data().empty()) continue;
       try {
-        const std::string path = resolve_resource(o.shape().mesh().path(), base_dir, files.package_path);
-        o.mutable_shape()->mutable_mesh()->set_data(read_file_bytes(path, "", "mesh"));
+        o.mutable_shape()->mutable_mesh()->set_data(file_reader(base_dir, files.package_path)(o.shape().mesh().path()));
       } catch (const InputError&) {
         // The receiver reports the missing file.
       }
