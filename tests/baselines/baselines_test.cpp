@@ -27,7 +27,8 @@ using Planner = gtamp::SearchResult (*)(const gtamp::Scene&, const gtamp::proto:
 struct Problem {
   gtamp::Scene scene;
   gtamp::proto::PredicateTable table;
-  explicit Problem(const gtamp::Scene& s) : scene(s), table(gtamp::compute_predicates(scene, gtamp::Deadline::in(60))) {}
+  explicit Problem(const gtamp::Scene& s)
+      : scene(s), table(gtamp::compute_predicates(scene, gtamp::Deadline::in(60))) {}
   explicit Problem(const std::string& path) : Problem(gtamp::Scene::load(path)) {}
 
   gtamp::SearchResult run(Planner planner, double budget, bool first = true) const {
@@ -126,8 +127,9 @@ TEST(Ap2, LearnsTheBlockerFromAMotionFailure) {
     m.world().set_object_pose(m2, aside);
     bool grounded = false;
     for (int attempt = 0; attempt < 10 && !grounded; ++attempt)  // sampling: fresh samples each time
-      grounded = gtamp::ground_forward(p.scene, m, catalogue, {catalogue.actions_of(m1).front()}, gtamp::Deadline::in(30))
-                     .has_value();
+      grounded =
+          gtamp::ground_forward(p.scene, m, catalogue, {catalogue.actions_of(m1).front()}, gtamp::Deadline::in(30))
+              .has_value();
     EXPECT_TRUE(grounded);
     EXPECT_TRUE(gtamp::learn_blockers(p.scene, m, catalogue, catalogue.actions_of(m1).front(), m2_moved,
                                       gtamp::Deadline::in(30))

@@ -12,9 +12,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-using test::vec;
 using test::at;
-
+using test::vec;
 
 std::shared_ptr<const RobotModel> two_link() {
   return RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool");
@@ -136,7 +135,7 @@ TEST(CollisionWorld, RobotCollidesWithAnObjectInItsWay) {
   EXPECT_EQ(world.robot_count(), 1);
   world.add_object("post", Shape::box({0.1, 0.1, 0.1}), at(0.5, 0.5, 0), false);
   const ObstacleSet all = world.all_objects();
-  EXPECT_FALSE(world.robot_collides(robot, vec({0.0, 0.0}), all));    // arm along x
+  EXPECT_FALSE(world.robot_collides(robot, vec({0.0, 0.0}), all));     // arm along x
   EXPECT_TRUE(world.robot_collides(robot, vec({kPi / 4, 0.0}), all));  // link1 through the post
   EXPECT_FALSE(world.robot_collides(robot, vec({kPi / 4, 0.0}), world.no_objects()));
   EXPECT_FALSE(world.robot_collides(robot, vec({kPi / 2, 0.0}), all));  // arm along y
@@ -300,7 +299,7 @@ TEST(CollisionWorld, SweepFindsObjectsCrossedByThePath) {
   ObstacleSet others = world.all_objects();
   others.remove(crossed);
   EXPECT_TRUE(volume.objects_overlapping(world, others).empty());
-  EXPECT_TRUE(volume.overlaps(small, at(1.2, 0.3, 0.0)));   // near the tool at mid path (~14 deg)
+  EXPECT_TRUE(volume.overlaps(small, at(1.2, 0.3, 0.0)));    // near the tool at mid path (~14 deg)
   EXPECT_FALSE(volume.overlaps(small, at(1.2, -0.9, 0.0)));  // -37 deg, beyond -0.5 rad
   (void)beside;
   (void)behind;
@@ -338,8 +337,7 @@ TEST(CollisionWorld, CopiesHaveIndependentObjectPoses) {
   EXPECT_EQ(copy.object_pose(box).translation(), Eigen::Vector3d(0, 3, 0));
   EXPECT_TRUE(original.robot_collides(robot, vec({0, 0}), original.all_objects()));
   EXPECT_FALSE(copy.robot_collides(robot, vec({0, 0}), copy.all_objects()));
-  EXPECT_TRUE(copy.robot_collides(robot, vec({kPi / 2, 0}), copy.all_objects()) ==
-              false);  // (0, 3) is beyond reach
+  EXPECT_TRUE(copy.robot_collides(robot, vec({kPi / 2, 0}), copy.all_objects()) == false);  // (0, 3) is beyond reach
   EXPECT_TRUE(copy.shape_collides(kCube, at(0, 3.1, 0), copy.all_objects()));
   EXPECT_FALSE(original.shape_collides(kCube, at(0, 3.1, 0), original.all_objects()));
   // Objects added to the copy do not appear in the original.

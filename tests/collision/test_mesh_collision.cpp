@@ -62,9 +62,10 @@ TEST(MeshCollision, HullCoversTheNotchTrianglesDoNot) {
 }
 
 TEST(MeshCollision, PaddedMeshLinksCollideWithinTheMargin) {
-  const std::string urdf = "<robot name='m'><link name='base_link'><collision><geometry><mesh filename='l.obj'/>"
-                           "</geometry></collision></link><link name='tool0'/><joint name='t' type='fixed'>"
-                           "<parent link='base_link'/><child link='tool0'/></joint></robot>";
+  const std::string urdf =
+      "<robot name='m'><link name='base_link'><collision><geometry><mesh filename='l.obj'/>"
+      "</geometry></collision></link><link name='tool0'/><joint name='t' type='fixed'>"
+      "<parent link='base_link'/><child link='tool0'/></joint></robot>";
   std::ostringstream obj;
   const auto l = l_prism();
   for (const auto& v : l->vertices) obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
@@ -115,9 +116,12 @@ TEST(MeshCollision, VendorArmSelfCollisionPairsAreComputedNotListed) {
   // Every pair the vendor's SRDF disables as never colliding stays unchecked here as well,
   // except where our hulls (larger than the meshes) do meet.
   std::size_t agree = 0;
-  for (const auto& p : std::vector<std::pair<std::string, std::string>>{
-           {"base_link", "link_2"}, {"link_2", "link_4"}, {"link_2", "link_5"}, {"link_2", "link_6"},
-           {"link_3", "link_5"}, {"link_3", "link_6"}})
+  for (const auto& p : std::vector<std::pair<std::string, std::string>>{{"base_link", "link_2"},
+                                                                        {"link_2", "link_4"},
+                                                                        {"link_2", "link_5"},
+                                                                        {"link_2", "link_6"},
+                                                                        {"link_3", "link_5"},
+                                                                        {"link_3", "link_6"}})
     agree += !checked.count(p);
   EXPECT_GE(agree, 4u) << "computed pairs disagree with the vendor's SRDF";
   EXPECT_EQ(self_collision_link_pairs(*model), pairs);  // cached by content

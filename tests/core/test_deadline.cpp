@@ -54,7 +54,7 @@ TEST(Deadline, CancelTokenIsSharedByCopies) {
   const Deadline timed = Deadline::in(100.0, copy);
   EXPECT_FALSE(d.expired());
   EXPECT_FALSE(timed.expired());
-  copy.cancel();  // cancelling through one copy ...
+  copy.cancel();                   // cancelling through one copy ...
   EXPECT_TRUE(token.cancelled());  // ... is seen by all of them
   EXPECT_TRUE(d.expired());
   EXPECT_TRUE(d_copy.expired());

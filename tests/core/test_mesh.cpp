@@ -31,8 +31,10 @@ std::string cube_stl(const std::string& vertex_text = "") {
   for (const auto& t : f) {
     s << " facet normal 0 0 0\n  outer loop\n";
     for (int i : t) {
-      if (!vertex_text.empty() && &t == &f[0] && i == 0) s << "   vertex " << vertex_text << "\n";
-      else s << "   vertex " << c[i][0] << " " << c[i][1] << " " << c[i][2] << "\n";
+      if (!vertex_text.empty() && &t == &f[0] && i == 0)
+        s << "   vertex " << vertex_text << "\n";
+      else
+        s << "   vertex " << c[i][0] << " " << c[i][1] << " " << c[i][2] << "\n";
     }
     s << "  endloop\n endfacet\n";
   }
@@ -124,7 +126,8 @@ TEST(Mesh, BadDataIsAnInputErrorNamingTheFile) {
   };
   EXPECT_NE(error_of("", "empty.stl").find("empty.stl: the mesh file is empty"), std::string::npos);
   EXPECT_NE(error_of("this is not a mesh at all", "junk.stl").find("junk.stl"), std::string::npos);
-  EXPECT_NE(error_of(cube_stl("nan 0 0"), "nan.stl").find("finite"), std::string::npos) << error_of(cube_stl("nan 0 0"), "nan.stl");
+  EXPECT_NE(error_of(cube_stl("nan 0 0"), "nan.stl").find("finite"), std::string::npos)
+      << error_of(cube_stl("nan 0 0"), "nan.stl");
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\n", "lines.obj").find("lines.obj"), std::string::npos);
   const std::string flat = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n";  // a zero-thickness plate
   EXPECT_EQ(error_of(flat, "plate.obj"), "");  // its hull is joggled to a sliver, not refused
@@ -135,9 +138,9 @@ TEST(Mesh, InflatedHullContainsTheGrownShape) {
   const auto m = Mesh::parse(cube_stl(), "cube.stl");
   const auto grown = m->inflated(0.1);
   EXPECT_GE(grown->max.x(), 0.6 - 1e-9);
-  EXPECT_LE(grown->max.x(), 0.6 + 1e-9);  // a cube grown by a cube: exactly the margin
+  EXPECT_LE(grown->max.x(), 0.6 + 1e-9);                    // a cube grown by a cube: exactly the margin
   EXPECT_NEAR(hull_volume(*grown), 1.2 * 1.2 * 1.2, 1e-6);  // a cube grown by a cube: exact
-  EXPECT_EQ(m->inflated(0.1), grown);  // computed once
+  EXPECT_EQ(m->inflated(0.1), grown);                       // computed once
   const Shape s = Shape::from_mesh(m).inflated(0.1);
   EXPECT_EQ(s.kind, Shape::Kind::kMesh);
   EXPECT_EQ(s.mesh, grown);

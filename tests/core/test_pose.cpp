@@ -13,8 +13,8 @@ constexpr double kPi = std::numbers::pi;
 
 Eigen::Matrix3d rot(double roll, double pitch, double yaw) {
   // Fixed-axis X, then Y, then Z: R = Rz(yaw) * Ry(pitch) * Rx(roll), written out by hand.
-  const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch),
-               cy = std::cos(yaw), sy = std::sin(yaw);
+  const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch), cy = std::cos(yaw),
+               sy = std::sin(yaw);
   Eigen::Matrix3d r;
   r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //

@@ -7,9 +7,9 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <numbers>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "gtamp/execution/plan_clock.hpp"
@@ -68,7 +68,8 @@ gtamp::execution::PlanClock clock_of(const std::string& problem, const std::stri
 
 TEST(ExportCli, WrongFormatListsTheFormats) {
   const auto dir = temp_dir("format");
-  const Result r = run("export " + kExamples + "tiny.json " + kExamples + "tiny_plan.json --format ros -o " + dir.string());
+  const Result r =
+      run("export " + kExamples + "tiny.json " + kExamples + "tiny_plan.json --format ros -o " + dir.string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("csv, trajectory-json, rapid"), std::string::npos) << r.output;
   fs::remove_all(dir);
@@ -76,7 +77,8 @@ TEST(ExportCli, WrongFormatListsTheFormats) {
 
 TEST(ExportCli, PlanOfAnotherProblem) {
   const auto dir = temp_dir("other");
-  const Result r = run("export " + kExamples + "roof_bolting_1.json " + kExamples + "tiny_plan.json --format csv -o " + dir.string());
+  const Result r = run("export " + kExamples + "roof_bolting_1.json " + kExamples + "tiny_plan.json --format csv -o " +
+                       dir.string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("the plan does not belong to this problem"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_empty(dir));
@@ -91,7 +93,8 @@ TEST(ExportCli, UnwritableFolderIsNamed) {
 
 TEST(ExportCli, RapidWithoutAnAbbArm) {
   const auto dir = temp_dir("rapid");
-  const Result r = run("export " + kExamples + "tiny.json " + kExamples + "tiny_plan.json --format rapid -o " + dir.string());
+  const Result r =
+      run("export " + kExamples + "tiny.json " + kExamples + "tiny_plan.json --format rapid -o " + dir.string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no robot"), std::string::npos) << r.output;
   fs::remove_all(dir);
@@ -156,7 +159,8 @@ TEST(ExportCli, PlanThenExportRapidEndToEnd) {
   ASSERT_EQ(csv.code, 0) << csv.output;
   const double duration = clock_of(problem, plan).duration();
   for (const char* robot : {"R1.csv", "R2.csv"})
-    EXPECT_EQ(line_count(read(dir / "csv" / robot)), static_cast<std::size_t>(std::floor(duration * 100 + 1e-9)) + 2) << robot;
+    EXPECT_EQ(line_count(read(dir / "csv" / robot)), static_cast<std::size_t>(std::floor(duration * 100 + 1e-9)) + 2)
+        << robot;
   fs::remove_all(dir);
 }
 

@@ -84,7 +84,8 @@ gtamp::proto::Plan two_arm_plan() {
 
 std::vector<double> limits_deg(const gtamp::Scene& scene, int r, bool upper) {
   std::vector<double> out;
-  for (const auto& j : scene.robots()[r].model->joints()) out.push_back((upper ? j.upper : j.lower) * 180 / std::numbers::pi);
+  for (const auto& j : scene.robots()[r].model->joints())
+    out.push_back((upper ? j.upper : j.lower) * 180 / std::numbers::pi);
   return out;
 }
 
@@ -158,7 +159,8 @@ TEST(JsonExport, JointTrajectoryShape) {
     last = pf.at("time_from_start").number_value();
   }
   EXPECT_DOUBLE_EQ(last, 80.0);
-  EXPECT_DOUBLE_EQ(points.values(1).struct_value().fields().at("positions").list_value().values(0).number_value(), 0.985);
+  EXPECT_DOUBLE_EQ(points.values(1).struct_value().fields().at("positions").list_value().values(0).number_value(),
+                   0.985);
   const auto& events = f.at("events").list_value();
   ASSERT_EQ(events.values_size(), 2);
   EXPECT_EQ(events.values(0).struct_value().fields().at("event").string_value(), "pick");
@@ -174,7 +176,8 @@ TEST(JsonExport, MergesStepsKeepsRestsAndVelocities) {
   std::vector<double> times;
   for (const auto& p : points.values()) times.push_back(p.struct_value().fields().at("time_from_start").number_value());
   EXPECT_EQ(times, (std::vector<double>{0, 0.5, 1.5, 2.5, 4, 5, 6}));
-  EXPECT_DOUBLE_EQ(points.values(2).struct_value().fields().at("velocities").list_value().values(0).number_value(), 0.5);
+  EXPECT_DOUBLE_EQ(points.values(2).struct_value().fields().at("velocities").list_value().values(0).number_value(),
+                   0.5);
   // The bolter never moves: home at 0 and at the end.
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(gx::trajectory_json(two_arms(), clock, 1), &json).ok());
   EXPECT_EQ(json.fields().at("points").list_value().values_size(), 2);
@@ -188,8 +191,11 @@ TEST(JsonExport, EscapesStrings) {
   auto plan = tiny_plan();
   plan.mutable_steps(0)->mutable_actions(0)->set_object("B\"1\\\n");
   google::protobuf::Struct json;
-  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(gx::trajectory_json(scene, gx::PlanClock(scene, plan), 0), &json).ok());
-  EXPECT_EQ(json.fields().at("events").list_value().values(0).struct_value().fields().at("object").string_value(), "B\"1\\\n");
+  ASSERT_TRUE(
+      google::protobuf::util::JsonStringToMessage(gx::trajectory_json(scene, gx::PlanClock(scene, plan), 0), &json)
+          .ok());
+  EXPECT_EQ(json.fields().at("events").list_value().values(0).struct_value().fields().at("object").string_value(),
+            "B\"1\\\n");
 }
 
 TEST(RapidExport, SelectsAbbArms) {
@@ -218,9 +224,10 @@ TEST(RapidExport, ModulesPassTheChecker) {
   const std::string r1 = module_of("R1");
   EXPECT_NE(r1.find("GripperClose \"M3\";"), std::string::npos) << r1;
   EXPECT_NE(r1.find("GripperOpen \"M3\";"), std::string::npos) << r1;
-  EXPECT_NE(r1.find("WaitTime 0.500;"), std::string::npos) << r1;  // first motion at 0.5 s
+  EXPECT_NE(r1.find("WaitTime 0.500;"), std::string::npos) << r1;              // first motion at 0.5 s
   EXPECT_NE(r1.find("v1000\\T:=1.000, z1, tool0;"), std::string::npos) << r1;  // moving on at 1.5 s
-  EXPECT_NE(r1.find("[[34.3775,17.1887,-11.4592,0.0000,90.0000,90.0000],[9E9,9E9,9E9,9E9,9E9,9E9]]"), std::string::npos) << r1;
+  EXPECT_NE(r1.find("[[34.3775,17.1887,-11.4592,0.0000,90.0000,90.0000],[9E9,9E9,9E9,9E9,9E9,9E9]]"), std::string::npos)
+      << r1;
   EXPECT_EQ(count(r1, "MoveAbsJ"), 4);  // home + 2 + 1
   const std::string r3 = module_of("R3");
   EXPECT_NE(r3.find("v1000\\T:=3.000, fine, tool0;"), std::string::npos) << r3;
@@ -274,19 +281,19 @@ TEST(RapidCheck, RejectsBrokenModules) {
   const std::string good = module_of("R1");
   ASSERT_TRUE(check(good).empty());
   const std::vector<std::pair<std::string, std::string>> breaks{
-      {"GripperClose \"M3\";", "GripperClose \"M3\""},             // no ';'
-      {"  ENDPROC\n", "\n"},                                        // PROC without ENDPROC
-      {"ENDMODULE\n", "\n"},                                        // no ENDMODULE
-      {"CONST jointtarget jt1 :=", "CONST jointtarget jt99 :="},   // MoveAbsJ jt1 undeclared
-      {"VAR syncident sync1;", "VAR syncident other;"},            // WaitSyncTask sync1 undeclared
-      {"[[34.3775,", "[[500.0,"},                                  // axis 1 beyond 180 deg
-      {"[[34.3775,17.1887,", "[[34.3775,"},                        // 5 robax
+      {"GripperClose \"M3\";", "GripperClose \"M3\""},                // no ';'
+      {"  ENDPROC\n", "\n"},                                          // PROC without ENDPROC
+      {"ENDMODULE\n", "\n"},                                          // no ENDMODULE
+      {"CONST jointtarget jt1 :=", "CONST jointtarget jt99 :="},      // MoveAbsJ jt1 undeclared
+      {"VAR syncident sync1;", "VAR syncident other;"},               // WaitSyncTask sync1 undeclared
+      {"[[34.3775,", "[[500.0,"},                                     // axis 1 beyond 180 deg
+      {"[[34.3775,17.1887,", "[[34.3775,"},                           // 5 robax
       {"[9E9,9E9,9E9,9E9,9E9,9E9]];", "[9E9,9E9,9E9,9E9,9E9,9E9];"},  // unbalanced brackets
-      {"PROC main()", "PROC main("},                                // unclosed parameters
-      {"MODULE gtamp_R1", "MODULE 1gtamp"},                        // not an identifier
+      {"PROC main()", "PROC main("},                                  // unclosed parameters
+      {"MODULE gtamp_R1", "MODULE 1gtamp"},                           // not an identifier
       {"WaitTime 0.500;", "WaitTime;"},
-      {"GripperClose \"M3\";", "GripperClose \"M3;"},              // unterminated string
-      {"  PROC main()\n", "  PROC main()\n  PROC inner()\n"},       // nested PROC
+      {"GripperClose \"M3\";", "GripperClose \"M3;"},          // unterminated string
+      {"  PROC main()\n", "  PROC main()\n  PROC inner()\n"},  // nested PROC
   };
   for (const auto& [from, to] : breaks) {
     const std::string bad = replace_first(good, from, to);
@@ -305,8 +312,10 @@ TEST(ExportFiles, WritesOneFilePerRobotAndCreatesTheFolder) {
   gx::ExportOptions o;
   o.rapid_tasks = {"T_ROB1"};
   EXPECT_THROW(gx::export_plan(two_arms(), clock, gx::Format::kRapid, dir.string(), o), gtamp::InputError);
-  EXPECT_THROW(gx::export_plan(tiny(), gx::PlanClock(tiny(), tiny_plan()), gx::Format::kRapid, dir.string()), gtamp::InputError);
-  EXPECT_THROW(gx::export_plan(tiny(), gx::PlanClock(tiny(), tiny_plan()), gx::Format::kCsv, "/proc/gtamp_x"), gtamp::InputError);
+  EXPECT_THROW(gx::export_plan(tiny(), gx::PlanClock(tiny(), tiny_plan()), gx::Format::kRapid, dir.string()),
+               gtamp::InputError);
+  EXPECT_THROW(gx::export_plan(tiny(), gx::PlanClock(tiny(), tiny_plan()), gx::Format::kCsv, "/proc/gtamp_x"),
+               gtamp::InputError);
   fs::remove_all(dir.parent_path().parent_path());
   EXPECT_EQ(gx::parse_format("rapid"), gx::Format::kRapid);
   EXPECT_FALSE(gx::parse_format("ros"));

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
-#include <tuple>
 #include <stdexcept>
+#include <tuple>
 
 namespace gtamp::test {
 namespace {
@@ -26,7 +26,9 @@ struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-[[noreturn]] void fail(int line, const std::string& what) { throw Failure("line " + std::to_string(line) + ": " + what); }
+[[noreturn]] void fail(int line, const std::string& what) {
+  throw Failure("line " + std::to_string(line) + ": " + what);
+}
 
 std::vector<Token> tokenize(const std::string& s) {
   std::vector<Token> out;
@@ -36,9 +38,12 @@ std::vector<Token> tokenize(const std::string& s) {
   while (i < s.size()) {
     const char c = s[i];
     const auto uc = static_cast<unsigned char>(c);
-    if (c == '\n') ++line, ++i;
-    else if (std::isspace(uc)) ++i;
-    else if (c == '!') while (i < s.size() && s[i] != '\n') ++i;
+    if (c == '\n')
+      ++line, ++i;
+    else if (std::isspace(uc))
+      ++i;
+    else if (c == '!')
+      while (i < s.size() && s[i] != '\n') ++i;
     else if (std::isalpha(uc)) {
       std::size_t j = i;
       while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_')) ++j;
@@ -54,7 +59,8 @@ std::vector<Token> tokenize(const std::string& s) {
         if (!std::isdigit(static_cast<unsigned char>(at(j)))) fail(line, "bad number exponent");
         while (std::isdigit(static_cast<unsigned char>(at(j)))) ++j;
       }
-      if (std::isalpha(static_cast<unsigned char>(at(j))) || at(j) == '_') fail(line, "bad number " + s.substr(i, j + 1 - i));
+      if (std::isalpha(static_cast<unsigned char>(at(j))) || at(j) == '_')
+        fail(line, "bad number " + s.substr(i, j + 1 - i));
       out.push_back({Kind::kNumber, s.substr(i, j - i), line});
       i = j;
     } else if (c == '"') {
@@ -62,9 +68,12 @@ std::vector<Token> tokenize(const std::string& s) {
       std::string text;
       for (;; ++j) {
         if (j >= s.size() || s[j] == '\n') fail(line, "unterminated string");
-        if ((s[j] == '"' || s[j] == '\\') && at(j + 1) == s[j]) text += s[j++];
-        else if (s[j] == '"') break;
-        else text += s[j];
+        if ((s[j] == '"' || s[j] == '\\') && at(j + 1) == s[j])
+          text += s[j++];
+        else if (s[j] == '"')
+          break;
+        else
+          text += s[j];
       }
       if (text.size() > 80) fail(line, "string longer than 80 characters");
       out.push_back({Kind::kString, text, line});
@@ -98,9 +107,12 @@ class Checker {
     ident("module name");
     while (!is_word("ENDMODULE")) {
       if (peek().kind == Kind::kEnd) fail(peek().line, "missing ENDMODULE");
-      if (is_word("CONST") || is_word("VAR") || is_word("PERS")) declaration();
-      else if (is_word("PROC")) proc();
-      else fail(peek().line, "expected a declaration or PROC, found '" + peek().text + "'");
+      if (is_word("CONST") || is_word("VAR") || is_word("PERS"))
+        declaration();
+      else if (is_word("PROC"))
+        proc();
+      else
+        fail(peek().line, "expected a declaration or PROC, found '" + peek().text + "'");
     }
     next();
     if (peek().kind != Kind::kEnd) fail(peek().line, "text after ENDMODULE");
@@ -205,25 +217,31 @@ class Checker {
       const auto& x = s[i].text;
       if (s[i].kind == Kind::kPunct && (x == "[" || x == "(" || x == "{")) ++depth;
       if (s[i].kind == Kind::kPunct && (x == "]" || x == ")" || x == "}")) --depth;
-      if (depth == 0 && s[i].kind == Kind::kPunct && x == ",") args.emplace_back();
-      else args.back().push_back(s[i]);
+      if (depth == 0 && s[i].kind == Kind::kPunct && x == ",")
+        args.emplace_back();
+      else
+        args.back().push_back(s[i]);
     }
     return args;
   }
 
   void statement() {
     const int line = peek().line;
-    if (peek().kind != Kind::kIdent) fail(line, "a statement must start with an instruction, found '" + peek().text + "'");
+    if (peek().kind != Kind::kIdent)
+      fail(line, "a statement must start with an instruction, found '" + peek().text + "'");
     const auto s = until_semicolon(line);
     for (std::size_t i = 2; i < s.size(); ++i)
-      if (s[i].kind != Kind::kPunct && s[i - 1].kind != Kind::kPunct) fail(s[i].line, "missing ';' or ',' before '" + s[i].text + "'");
+      if (s[i].kind != Kind::kPunct && s[i - 1].kind != Kind::kPunct)
+        fail(s[i].line, "missing ';' or ',' before '" + s[i].text + "'");
     const std::string op = upper(s[0].text);
     const auto args = arguments(s);
     if (op == "MOVEABSJ") {
-      if (args.size() != 4 || args[0].empty() || args[0][0].kind != Kind::kIdent) fail(line, "MoveAbsJ needs target, speed, zone, tool");
+      if (args.size() != 4 || args[0].empty() || args[0][0].kind != Kind::kIdent)
+        fail(line, "MoveAbsJ needs target, speed, zone, tool");
       uses_.emplace_back(line, args[0][0].text, "JOINTTARGET");
     } else if (op == "WAITSYNCTASK") {
-      if (args.size() != 2 || args[0].size() != 1 || args[1].size() != 1) fail(line, "WaitSyncTask needs a syncident and a task list");
+      if (args.size() != 2 || args[0].size() != 1 || args[1].size() != 1)
+        fail(line, "WaitSyncTask needs a syncident and a task list");
       uses_.emplace_back(line, args[0][0].text, "SYNCIDENT");
       uses_.emplace_back(line, args[1][0].text, "TASKS");
     } else if (op == "WAITTIME") {
@@ -242,7 +260,8 @@ class Checker {
     std::vector<std::vector<double>> groups;
     std::size_t i = 0;
     const auto punct = [&](const char* x) {
-      if (i >= v.size() || v[i].kind != Kind::kPunct || v[i].text != x) fail(line, std::string("jointtarget: expected '") + x + "'");
+      if (i >= v.size() || v[i].kind != Kind::kPunct || v[i].text != x)
+        fail(line, std::string("jointtarget: expected '") + x + "'");
       ++i;
     };
     punct("[");
@@ -255,8 +274,10 @@ class Checker {
         if (i < v.size() && v[i].kind == Kind::kPunct && v[i].text == "-") sign = -1.0, ++i;
         if (i >= v.size() || v[i].kind != Kind::kNumber) fail(line, "jointtarget: expected a number");
         groups.back().push_back(sign * std::stod(v[i++].text));
-        if (i < v.size() && v[i].kind == Kind::kPunct && v[i].text == ",") ++i;
-        else break;
+        if (i < v.size() && v[i].kind == Kind::kPunct && v[i].text == ",")
+          ++i;
+        else
+          break;
       }
       punct("]");
     }
@@ -265,7 +286,8 @@ class Checker {
     if (groups[0].size() != 6 || groups[1].size() != 6) fail(line, "jointtarget needs 6 robax and 6 extax values");
     for (std::size_t k = 0; k < lo_.size() && k < 6; ++k)
       if (groups[0][k] < lo_[k] - 1e-3 || groups[0][k] > hi_[k] + 1e-3)
-        fail(line, "jointtarget: axis " + std::to_string(k + 1) + " = " + std::to_string(groups[0][k]) + " deg is outside its limits");
+        fail(line, "jointtarget: axis " + std::to_string(k + 1) + " = " + std::to_string(groups[0][k]) +
+                       " deg is outside its limits");
   }
 };
 

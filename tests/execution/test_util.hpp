@@ -21,7 +21,8 @@ inline Scene two_arm_scene() {
   return Scene::from_proto(p, example("roof_bolting_1.json"), std::string(GTAMP_SOURCE_DIR) + "/examples");
 }
 
-inline void add_waypoint(proto::Trajectory& t, double time, const std::vector<double>& q, const std::vector<double>& v = {}) {
+inline void add_waypoint(proto::Trajectory& t, double time, const std::vector<double>& q,
+                         const std::vector<double>& v = {}) {
   auto* w = t.add_waypoints();
   w->set_time(time);
   for (double x : q) w->add_positions(x);
@@ -31,7 +32,8 @@ inline void add_waypoint(proto::Trajectory& t, double time, const std::vector<do
 inline proto::Trajectory& add_motion(proto::TimeStep& step, const Scene& scene, const std::string& robot) {
   auto* m = step.add_motions();
   m->set_robot(robot);
-  for (const auto& j : scene.robots()[scene.find_robot(robot)].model->joints()) m->mutable_trajectory()->add_joint_names(j.name);
+  for (const auto& j : scene.robots()[scene.find_robot(robot)].model->joints())
+    m->mutable_trajectory()->add_joint_names(j.name);
   return *m->mutable_trajectory();
 }
 

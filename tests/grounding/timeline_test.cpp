@@ -21,7 +21,8 @@ Scene packaging(proto::Execution execution) {
 }
 
 struct Fixture {
-  explicit Fixture(proto::Execution e) : scene(packaging(e)), world(scene.make_world(scene.settings().collision_margin)) {}
+  explicit Fixture(proto::Execution e)
+      : scene(packaging(e)), world(scene.make_world(scene.settings().collision_margin)) {}
   Scene scene;
   CollisionWorld world;
 };
@@ -33,7 +34,8 @@ bool free_straight(CollisionWorld& world, const Scene& scene, int robot, const E
   for (const auto& q : densify({from, to}, 0.01)) {
     if (world.robot_collides(robot, q, all)) return false;
     for (int other = 0; other < static_cast<int>(scene.robots().size()); ++other)
-      if (other != robot && world.robots_collide(robot, q, std::nullopt, other, scene.robots()[other].home, std::nullopt))
+      if (other != robot &&
+          world.robots_collide(robot, q, std::nullopt, other, scene.robots()[other].home, std::nullopt))
         return false;
   }
   return true;
@@ -90,8 +92,10 @@ TEST(Timeline, ArmsThatDoNotMeetMoveAtTheSameTime) {
     tl.append(1, {q2, r2.home});
     const StepTiming timing = tl.schedule(f.world, f.world.all_objects());
     const double r1_end = timing.motions[0].times.back(), r2_start = timing.motions[1].times.front();
-    if (execution == proto::CONCURRENT) EXPECT_EQ(r2_start, 0.0);
-    else EXPECT_GE(r2_start, r1_end);
+    if (execution == proto::CONCURRENT)
+      EXPECT_EQ(r2_start, 0.0);
+    else
+      EXPECT_GE(r2_start, r1_end);
     EXPECT_FALSE(robots_meet(f.scene, timing));
     // Every motion starts and ends at rest, velocities given for every waypoint.
     for (const auto& m : timing.motions) {

@@ -94,7 +94,9 @@ TEST(FkReference, ForwardKinematicsMatches) {
           << "case " << c << " q " << k.q.transpose() << "\n got " << tool.translation().transpose() << "\nwant "
           << k.position.transpose();
       EXPECT_LT((tool.linear() - k.rotation).cwiseAbs().maxCoeff(), 1e-6)
-          << "case " << c << " q " << k.q.transpose() << "\n got\n" << tool.linear() << "\nwant\n" << k.rotation;
+          << "case " << c << " q " << k.q.transpose() << "\n got\n"
+          << tool.linear() << "\nwant\n"
+          << k.rotation;
     }
   }
 }

@@ -141,7 +141,8 @@ void expect_round_trips(const OpwSolver& solver, const Arm& arm, int count, std:
     const bool found =
         std::any_of(solutions.begin(), solutions.end(), [&](const Q& s) { return angle_gap(s, q) < 1e-6; });
     if (!found && ++missing <= 3) ADD_FAILURE() << what << ": q = " << str(q) << " not among " << solutions.size();
-    bad += count_bad(solutions, pose, [&](const Q& s) { return poe(arm, s); }, what);
+    bad += count_bad(
+        solutions, pose, [&](const Q& s) { return poe(arm, s); }, what);
   }
   EXPECT_EQ(missing, 0) << what;
   EXPECT_EQ(bad, 0) << what;
@@ -242,8 +243,7 @@ TEST(Opw, MatchesUrdfModel) {
     const Q q = random_q(rng);
     const Pose3 pose = urdf_fk(q);
     const auto solutions = solver->solve(pose);
-    if (std::none_of(solutions.begin(), solutions.end(), [&](const Q& s) { return angle_gap(s, q) < 1e-6; }))
-      ++missing;
+    if (std::none_of(solutions.begin(), solutions.end(), [&](const Q& s) { return angle_gap(s, q) < 1e-6; })) ++missing;
     bad += count_bad(solutions, pose, urdf_fk, "URDF");
   }
   EXPECT_EQ(missing, 0);
@@ -324,7 +324,7 @@ TEST(Opw, RejectsOtherArms) {
   const Vector3d y = Vector3d::UnitY(), z = Vector3d::UnitZ();
   // UR5-like: axes 2, 3, 4 parallel, wrist offsets d5, d6.
   Arm ur5;
-  ur5.axes = {axis(0, 0, 0.0892, z),          axis(0, 0.1359, 0.0892, y),      axis(0.425, 0.0162, 0.0892, y),
+  ur5.axes = {axis(0, 0, 0.0892, z),           axis(0, 0.1359, 0.0892, y),      axis(0.425, 0.0162, 0.0892, y),
               axis(0.8173, 0.0162, 0.0892, y), axis(0.8173, 0.1092, 0.0892, z), axis(0.8173, 0.1092, -0.0054, y)};
   ur5.tool_at_zero = make_pose({0.8173, 0.1915, -0.0054}, {-kPi / 2, 0, 0});
   EXPECT_FALSE(OpwSolver::detect(ur5.axes, ur5.tool_at_zero).has_value());
@@ -374,7 +374,10 @@ void expect_singular_round_trip(const Arm& arm, const Q& q, const std::string& w
   const Pose3 pose = poe(arm, q);
   const auto solutions = solver->solve(pose);
   EXPECT_FALSE(solutions.empty()) << what;
-  EXPECT_EQ(count_bad(solutions, pose, [&](const Q& s) { return poe(arm, s); }, what), 0) << what;
+  EXPECT_EQ(count_bad(
+                solutions, pose, [&](const Q& s) { return poe(arm, s); }, what),
+            0)
+      << what;
   const bool arm_found = std::any_of(solutions.begin(), solutions.end(), [&](const Q& s) {
     Q a{}, b{};
     for (int i = first; i < 3; ++i) a[i] = s[i], b[i] = q[i];

@@ -1,5 +1,5 @@
-#include <thread>
 #include <gtest/gtest.h>
+#include <thread>
 
 #include <algorithm>
 #include <cmath>
@@ -89,8 +89,8 @@ TEST(RobotModel, TwoLinkArmForwardKinematicsMatchesHandComputation) {
   for (const auto& [a, b] : angles) {
     const Eigen::VectorXd q = vec({a, b});
     const Pose3 tool = m->tool_pose(q);
-    Pose3 expected = make_pose({std::cos(a) + 0.5 * std::cos(a + b), std::sin(a) + 0.5 * std::sin(a + b), 0.0},
-                               {0.0, 0.0, a + b});
+    Pose3 expected =
+        make_pose({std::cos(a) + 0.5 * std::cos(a + b), std::sin(a) + 0.5 * std::sin(a + b), 0.0}, {0.0, 0.0, a + b});
     expect_pose_near(tool, expected, 1e-12, "tool at " + std::to_string(a) + "," + std::to_string(b));
     m->link_poses(q, links);
     ASSERT_EQ(links.size(), 4u);
@@ -114,8 +114,8 @@ TEST(RobotModel, JointOriginRotationAndAxisAreApplied) {
                           fixed("f", "b", "t", "1 0 0") + "</robot>";
   const auto m = RobotModel::from_xml(xml, "r.urdf", "t");
   for (double q : {0.0, 0.5, -1.2}) {
-    const Pose3 expected = make_pose({0.1, 0.2, 0.3}, {kPi / 2, 0, 0}) * make_pose({0, 0, 0}, {0, q, 0}) *
-                           make_pose({1, 0, 0}, {0, 0, 0});
+    const Pose3 expected =
+        make_pose({0.1, 0.2, 0.3}, {kPi / 2, 0, 0}) * make_pose({0, 0, 0}, {0, q, 0}) * make_pose({1, 0, 0}, {0, 0, 0});
     expect_pose_near(m->tool_pose(vec({q})), expected, 1e-12);
     // Equivalently: a rotation about parent z by -q applied after the origin (Rx(90) maps y to z).
     EXPECT_NEAR(m->tool_pose(vec({q})).translation().z(), 0.3, 1e-12);
@@ -146,12 +146,11 @@ TEST(RobotModel, PrismaticJoint) {
 }
 
 TEST(RobotModel, PlanarBaseWithFixedToolOffset) {
-  const std::string xml =
-      "<robot name='mobile'><link name='odom'/>" + box_link("body", "0.6 0.4 0.3", "0 0 0.15") +
-      "<link name='tool'/>"
-      "<joint name='J' type='planar'><parent link='odom'/><child link='body'/>"
-      "<origin xyz='0.1 -0.2 0.05' rpy='0 0 0.3'/><axis xyz='0 0 1'/></joint>" +
-      fixed("tool_mount", "body", "tool", "0.3 0.1 0.5", "0 0 1.5707963267948966") + "</robot>";
+  const std::string xml = "<robot name='mobile'><link name='odom'/>" + box_link("body", "0.6 0.4 0.3", "0 0 0.15") +
+                          "<link name='tool'/>"
+                          "<joint name='J' type='planar'><parent link='odom'/><child link='body'/>"
+                          "<origin xyz='0.1 -0.2 0.05' rpy='0 0 0.3'/><axis xyz='0 0 1'/></joint>" +
+                          fixed("tool_mount", "body", "tool", "0.3 0.1 0.5", "0 0 1.5707963267948966") + "</robot>";
   const auto m = RobotModel::from_xml(xml, "mobile.urdf", "tool");
   ASSERT_EQ(m->dof(), 3);
   EXPECT_TRUE(m->has_planar_base());
@@ -390,12 +389,11 @@ TEST(RobotModel, IkWithPlanarBase) {
 // ---- adjacency --------------------------------------------------------------------------
 
 TEST(RobotModel, AdjacencyFollowsJointsAndRigidGroups) {
-  const std::string xml = "<robot name='adj'>" + box_link("base") + box_link("link1") + box_link("sensor") +
-                          box_link("link2") + box_link("tool") + box_link("link3") +
-                          revolute("j1", "base", "link1", "0 0 0.1") + fixed("fs", "link1", "sensor", "0.1 0 0") +
-                          revolute("j2", "link1", "link2", "0 0 0.5", "0 1 0") +
-                          revolute("j3", "link2", "link3", "0 0 0.5", "0 1 0") +
-                          fixed("ft", "link3", "tool", "0 0 0.2") + "</robot>";
+  const std::string xml =
+      "<robot name='adj'>" + box_link("base") + box_link("link1") + box_link("sensor") + box_link("link2") +
+      box_link("tool") + box_link("link3") + revolute("j1", "base", "link1", "0 0 0.1") +
+      fixed("fs", "link1", "sensor", "0.1 0 0") + revolute("j2", "link1", "link2", "0 0 0.5", "0 1 0") +
+      revolute("j3", "link2", "link3", "0 0 0.5", "0 1 0") + fixed("ft", "link3", "tool", "0 0 0.2") + "</robot>";
   const auto m = RobotModel::from_xml(xml, "adj.urdf", "tool");
   ASSERT_EQ(m->dof(), 3);
   EXPECT_EQ(m->link_names().size(), 6u);
@@ -466,16 +464,19 @@ TEST(RobotModelErrors, MeshGeometryNamesTheLink) {
 TEST(RobotModel, MovableJointOffTheToolChainIsFrozen) {
   // finger_joint branches off the chain base -> tool: it stays at 0 (clamped into its
   // limits) and the finger moves rigidly with l1.
-  const std::string xml = "<robot name='m'><link name='base'/><link name='l1'/><link name='tool'/><link name='finger'/>" +
-                          revolute("j1", "base", "l1", "0 0 0") + fixed("tf", "l1", "tool", "1 0 0") +
-                          revolute("finger_joint", "l1", "finger", "0 0.1 0", "0 0 1", 0.2, 0.5) + "</robot>";
+  const std::string xml =
+      "<robot name='m'><link name='base'/><link name='l1'/><link name='tool'/><link name='finger'/>" +
+      revolute("j1", "base", "l1", "0 0 0") + fixed("tf", "l1", "tool", "1 0 0") +
+      revolute("finger_joint", "l1", "finger", "0 0.1 0", "0 0 1", 0.2, 0.5) + "</robot>";
   const auto m = RobotModel::from_xml(xml, "branch.urdf", "tool");
   ASSERT_EQ(m->dof(), 1);
   EXPECT_EQ(m->joints()[0].name, "j1");
   std::vector<Pose3> poses;
   m->link_poses(test::vec({0.7}), poses);
-  const int finger = static_cast<int>(std::find(m->link_names().begin(), m->link_names().end(), "finger") - m->link_names().begin());
-  const int l1 = static_cast<int>(std::find(m->link_names().begin(), m->link_names().end(), "l1") - m->link_names().begin());
+  const int finger =
+      static_cast<int>(std::find(m->link_names().begin(), m->link_names().end(), "finger") - m->link_names().begin());
+  const int l1 =
+      static_cast<int>(std::find(m->link_names().begin(), m->link_names().end(), "l1") - m->link_names().begin());
   // Frozen at 0.2 (its lower limit), relative to l1 whatever j1 does.
   expect_pose_near(poses[l1].inverse() * poses[finger], make_pose({0, 0.1, 0}, {0, 0, 0.2}), 1e-12, "finger in l1");
   EXPECT_TRUE(adjacent(*m, "l1", "finger"));  // rigidly joined
@@ -542,8 +543,12 @@ TEST(RegressionKdlJointCacheRace, ConcurrentForwardKinematicsMatchesSerial) {
   std::vector<gtamp::Pose3> serial;
   for (const auto& q : qs) serial.push_back(model->tool_pose(q));
   std::vector<gtamp::Pose3> a(qs.size()), b(qs.size());
-  std::thread ta([&] { for (std::size_t i = 0; i < qs.size(); ++i) a[i] = model->tool_pose(qs[i]); });
-  std::thread tb([&] { for (std::size_t i = qs.size(); i-- > 0;) b[i] = model->tool_pose(qs[i]); });
+  std::thread ta([&] {
+    for (std::size_t i = 0; i < qs.size(); ++i) a[i] = model->tool_pose(qs[i]);
+  });
+  std::thread tb([&] {
+    for (std::size_t i = qs.size(); i-- > 0;) b[i] = model->tool_pose(qs[i]);
+  });
   ta.join();
   tb.join();
   for (std::size_t i = 0; i < qs.size(); ++i) {

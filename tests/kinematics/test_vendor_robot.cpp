@@ -88,7 +88,8 @@ TEST(VendorRobot, UnresolvedPackageNamesLinkUriAndFolders) {
   spec.urdf = vendor_urdf("8_145", {"/nonexistent/a", "/nonexistent/b"});
   const std::string what = build_error(spec);
   EXPECT_NE(what.find("link 'base_link'"), std::string::npos) << what;
-  EXPECT_NE(what.find("package://abb_irb1600_support/meshes/irb1600/collision/base_link.stl"), std::string::npos) << what;
+  EXPECT_NE(what.find("package://abb_irb1600_support/meshes/irb1600/collision/base_link.stl"), std::string::npos)
+      << what;
   EXPECT_NE(what.find("/nonexistent/a, /nonexistent/b"), std::string::npos) << what;
   spec.urdf = vendor_urdf("8_145", {});
   EXPECT_NE(build_error(spec).find("GTAMP_PACKAGE_PATH"), std::string::npos);
@@ -98,7 +99,8 @@ TEST(VendorRobot, UrisResolveLikeRos) {
   // package:// by a folder of that name, by the search folder itself, or by package.xml below.
   EXPECT_EQ(resolve_resource("package://abb_irb1600_support/package.xml", "/", {kVendor}), kAbb + "/package.xml");
   EXPECT_EQ(resolve_resource("package://abb_irb1600_support/package.xml", "/", {kAbb}), kAbb + "/package.xml");
-  EXPECT_EQ(resolve_resource("package://abb_irb1600_support/package.xml", "/", {kRepo + "/robots"}), kAbb + "/package.xml");
+  EXPECT_EQ(resolve_resource("package://abb_irb1600_support/package.xml", "/", {kRepo + "/robots"}),
+            kAbb + "/package.xml");
   EXPECT_EQ(resolve_resource("file://" + kAbb + "/package.xml", "/", {}), kAbb + "/package.xml");
   EXPECT_EQ(resolve_resource("../package.xml", kAbb + "/urdf", {}), kAbb + "/urdf/../package.xml");
   try {
@@ -176,9 +178,10 @@ TEST(VendorRobot, ContentHashFollowsTheInputs) {
 // ---- trees, chains and mimic joints on small URDFs ----------------------------------------
 
 TEST(RobotTree, BaseLinkBelowTheRootIsTheModelFrame) {
-  const std::string xml = "<robot name='w'><link name='world'/><link name='base_link'/><link name='l1'/><link name='tool0'/>" +
-                          fixed("mount", "world", "base_link", "1 2 3", "0 0 1.5707963267948966") +
-                          revolute("j1", "base_link", "l1", "0 0 0.5") + fixed("t", "l1", "tool0", "1 0 0") + "</robot>";
+  const std::string xml =
+      "<robot name='w'><link name='world'/><link name='base_link'/><link name='l1'/><link name='tool0'/>" +
+      fixed("mount", "world", "base_link", "1 2 3", "0 0 1.5707963267948966") +
+      revolute("j1", "base_link", "l1", "0 0 0.5") + fixed("t", "l1", "tool0", "1 0 0") + "</robot>";
   const auto m = RobotModel::from_xml(xml, "w.urdf", "tool0");
   EXPECT_EQ(m->base_link_name(), "base_link");  // the default when the URDF has it
   std::vector<Pose3> poses;
@@ -195,7 +198,8 @@ TEST(RobotTree, BaseLinkBelowTheRootIsTheModelFrame) {
 
 TEST(RobotTree, TipNotBelowTheBaseIsAnError) {
   const std::string xml = "<robot name='w'><link name='base_link'/><link name='a'/><link name='b'/>" +
-                          revolute("ja", "base_link", "a", "0 0 0") + revolute("jb", "base_link", "b", "0 0 0") + "</robot>";
+                          revolute("ja", "base_link", "a", "0 0 0") + revolute("jb", "base_link", "b", "0 0 0") +
+                          "</robot>";
   RobotSpec spec;
   spec.urdf = {xml, "w.urdf", nullptr};
   spec.base_link = "a";
@@ -208,17 +212,18 @@ TEST(RobotTree, TipNotBelowTheBaseIsAnError) {
 
 TEST(RobotTree, MimicJointOnTheChainFollowsItsLeader) {
   // j2 turns twice as far as j1 plus 0.1: one coordinate drives both.
-  const std::string xml = "<robot name='m'><link name='base_link'/><link name='l1'/><link name='l2'/><link name='tool0'/>" +
-                          revolute("j1", "base_link", "l1", "0 0 0") +
-                          "<joint name='j2' type='revolute'><parent link='l1'/><child link='l2'/><origin xyz='1 0 0'/>"
-                          "<axis xyz='0 0 1'/><limit lower='-3' upper='3' effort='1' velocity='1'/>"
-                          "<mimic joint='j1' multiplier='2' offset='0.1'/></joint>" +
-                          fixed("t", "l2", "tool0", "1 0 0") + "</robot>";
+  const std::string xml =
+      "<robot name='m'><link name='base_link'/><link name='l1'/><link name='l2'/><link name='tool0'/>" +
+      revolute("j1", "base_link", "l1", "0 0 0") +
+      "<joint name='j2' type='revolute'><parent link='l1'/><child link='l2'/><origin xyz='1 0 0'/>"
+      "<axis xyz='0 0 1'/><limit lower='-3' upper='3' effort='1' velocity='1'/>"
+      "<mimic joint='j1' multiplier='2' offset='0.1'/></joint>" +
+      fixed("t", "l2", "tool0", "1 0 0") + "</robot>";
   const auto m = RobotModel::from_xml(xml, "mimic.urdf", "tool0");
   ASSERT_EQ(m->dof(), 1);
   const double q = 0.3;
-  const Pose3 expected = make_pose({std::cos(q) + std::cos(3 * q + 0.1), std::sin(q) + std::sin(3 * q + 0.1), 0},
-                                   {0, 0, 3 * q + 0.1});
+  const Pose3 expected =
+      make_pose({std::cos(q) + std::cos(3 * q + 0.1), std::sin(q) + std::sin(3 * q + 0.1), 0}, {0, 0, 3 * q + 0.1});
   expect_near(m->tool_pose(vec({q})), expected, 1e-12);
   // The IK Jacobian counts the mimic joint: position-only targets of this 1-DOF arm solve.
   Rng rng(2);
@@ -229,11 +234,12 @@ TEST(RobotTree, MimicJointOnTheChainFollowsItsLeader) {
 }
 
 TEST(RobotTree, MimicOfNothingIsAnErrorNamingTheJoint) {
-  const std::string xml = "<robot name='m'><link name='base_link'/><link name='l1'/><link name='tool0'/>"
-                          "<joint name='j1' type='revolute'><parent link='base_link'/><child link='l1'/>"
-                          "<axis xyz='0 0 1'/><limit lower='-3' upper='3' effort='1' velocity='1'/>"
-                          "<mimic joint='ghost'/></joint>" +
-                          fixed("t", "l1", "tool0", "1 0 0") + "</robot>";
+  const std::string xml =
+      "<robot name='m'><link name='base_link'/><link name='l1'/><link name='tool0'/>"
+      "<joint name='j1' type='revolute'><parent link='base_link'/><child link='l1'/>"
+      "<axis xyz='0 0 1'/><limit lower='-3' upper='3' effort='1' velocity='1'/>"
+      "<mimic joint='ghost'/></joint>" +
+      fixed("t", "l1", "tool0", "1 0 0") + "</robot>";
   try {
     RobotModel::from_xml(xml, "ghost.urdf", "tool0");
     ADD_FAILURE() << "no error";
@@ -245,9 +251,10 @@ TEST(RobotTree, MimicOfNothingIsAnErrorNamingTheJoint) {
 }
 
 TEST(RobotTree, ContinuousJointsWrapAndSolve) {
-  const std::string xml = "<robot name='c'><link name='base_link'/><link name='l1'/><link name='tool0'/>"
-                          "<joint name='j' type='continuous'><parent link='base_link'/><child link='l1'/><axis xyz='0 0 1'/></joint>" +
-                          fixed("t", "l1", "tool0", "1 0 0") + "</robot>";
+  const std::string xml =
+      "<robot name='c'><link name='base_link'/><link name='l1'/><link name='tool0'/>"
+      "<joint name='j' type='continuous'><parent link='base_link'/><child link='l1'/><axis xyz='0 0 1'/></joint>" +
+      fixed("t", "l1", "tool0", "1 0 0") + "</robot>";
   const auto m = RobotModel::from_xml(xml, "c.urdf", "tool0");
   ASSERT_EQ(m->dof(), 1);
   EXPECT_EQ(m->joints()[0].kind, Joint::Kind::kContinuous);
@@ -270,7 +277,8 @@ TEST(VendorRobot, BadMeshFilesNameRobotLinkAndFile) {
   }
   auto urdf_with = [](const std::string& file) {
     return "<robot name='r'><link name='base_link'><collision><geometry><mesh filename='" + file +
-           "'/></geometry></collision></link><link name='tool0'/>" + fixed("t", "base_link", "tool0", "0 0 1") + "</robot>";
+           "'/></geometry></collision></link><link name='tool0'/>" + fixed("t", "base_link", "tool0", "0 0 1") +
+           "</robot>";
   };
   for (const auto& [file, expect] : std::vector<std::pair<std::string, std::string>>{
            {"empty.stl", "empty"}, {"junk.stl", "junk.stl"}, {"big.stl", "MB"}, {"missing.stl", "missing.stl"}}) {

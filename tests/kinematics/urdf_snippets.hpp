@@ -41,11 +41,11 @@ inline std::string fixed(const std::string& name, const std::string& parent, con
 /// Planar two-link arm: joints j1 (at the base) and j2 (1.0 further along x), tool 0.5
 /// beyond j2. Links are boxes along their length.
 inline std::string two_link_arm(double lower = -3.14159, double upper = 3.14159) {
-  return "<robot name='two_link'>" + box_link("base", "0.2 0.2 0.1") +
-         box_link("link1", "1.0 0.1 0.1", "0.5 0 0") + box_link("link2", "0.5 0.1 0.1", "0.25 0 0") +
-         "<link name='tool'/>" + revolute("j1", "base", "link1", "0 0 0", "0 0 1", lower, upper) +
-         revolute("j2", "link1", "link2", "1 0 0", "0 0 1", lower, upper) + fixed("tool_fixed", "link2", "tool", "0.5 0 0") +
-         "</robot>";
+  return "<robot name='two_link'>" + box_link("base", "0.2 0.2 0.1") + box_link("link1", "1.0 0.1 0.1", "0.5 0 0") +
+         box_link("link2", "0.5 0.1 0.1", "0.25 0 0") + "<link name='tool'/>" +
+         revolute("j1", "base", "link1", "0 0 0", "0 0 1", lower, upper) +
+         revolute("j2", "link1", "link2", "1 0 0", "0 0 1", lower, upper) +
+         fixed("tool_fixed", "link2", "tool", "0.5 0 0") + "</robot>";
 }
 
 }  // namespace gtamp::test

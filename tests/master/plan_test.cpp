@@ -113,17 +113,13 @@ namespace {
 // (ancestor's) step of S' ran through, because MOVABLESOCCLUDE looked only at the steps
 // grounded in that call; the complete plan then failed the validator. Seed 1009 of the
 // box-moving example hit it.
-TEST(RegressionDroppedOccluder, BoxMovingSeed1009PlansAndValidates) {
-  expect_box_moving_plans_first_time(1009);
-}
+TEST(RegressionDroppedOccluder, BoxMovingSeed1009PlansAndValidates) { expect_box_moving_plans_first_time(1009); }
 
 // Regression: grounding the actions of a step last to first, each earlier placement avoiding
 // the whole sweep of the later actions (a change made for the 3-arm packaging set), left the
 // two goal boxes of box-moving seed 1005 no placement in room B: every skeleton failed and
 // the search ran dry. Reverted to execution order.
-TEST(RegressionStepOrder, BoxMovingSeed1005PlansAndValidates) {
-  expect_box_moving_plans_first_time(1005);
-}
+TEST(RegressionStepOrder, BoxMovingSeed1005PlansAndValidates) { expect_box_moving_plans_first_time(1005); }
 
 }  // namespace
 
@@ -317,9 +313,7 @@ TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
 // Placements ignored the robots standing at home, where every step starts and ends: a box
 // placed in an early step was hit by a robot at home later, and all three complete
 // groundings of box-moving seed 1006 were rejected by the validator.
-TEST(RegressionPlacementOnARobotsHome, BoxMovingSeed1006PlansAndValidates) {
-  expect_box_moving_plans_first_time(1006);
-}
+TEST(RegressionPlacementOnARobotsHome, BoxMovingSeed1006PlansAndValidates) { expect_box_moving_plans_first_time(1006); }
 
 // The 6-arm Table 2 instance (18 objects, 5 goals) timed out in 40-80% of the trials at 60 s:
 // the root MIP took 10-35 s (bare branch and bound in CBC, no cut generators) and most
@@ -345,7 +339,8 @@ TEST(RegressionCrowdedStart, SixArmFirstPlansReachTheRootOptimum) {
     gtamp::proto::Problem problem;
     gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
     problem.mutable_settings()->set_seed(seed);
-    const auto scene = gtamp::Scene::from_proto(problem, "t2_r6 seed " + std::to_string(seed), kExamples + "generated/");
+    const auto scene =
+        gtamp::Scene::from_proto(problem, "t2_r6 seed " + std::to_string(seed), kExamples + "generated/");
     const auto result = first_plan(scene, 30);
     ASSERT_TRUE(result.found) << "seed " << seed << ": " << result.message;
     EXPECT_EQ(result.time_steps, 3) << "seed " << seed;

@@ -13,9 +13,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 using Status = MotionResult::Status;
 
-using test::vec;
 using test::at;
-
+using test::vec;
 
 /// Planners check states `resolution` apart, so they plan with padded links (as the
 /// services do); paths are then checked densely without padding (as the validator does).
@@ -31,8 +30,8 @@ struct ArmScene {
   int box = -1;
   ArmScene() {
     for (CollisionWorld* w : {&world, &exact}) {
-      robot = w->add_robot("arm", RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool"),
-                           Pose3::Identity());
+      robot =
+          w->add_robot("arm", RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool"), Pose3::Identity());
       box = w->add_object("box", Shape::box({0.2, 0.2, 0.2}), at(1.3, 0, 0), false);
     }
   }
@@ -138,8 +137,8 @@ TEST(MotionPlanner, UnreachableGoalEndsWithNoPathBeforeTheDeadline) {
   // A wall along +x from 0.15 m: link1 can never pass q1 = 0, and the bounds stop it going
   // round through +-pi, so q1 = 0.5 and q1 = -0.5 are in different components.
   CollisionWorld world;
-  const int robot = world.add_robot("arm", RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool"),
-                                    Pose3::Identity());
+  const int robot =
+      world.add_robot("arm", RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool"), Pose3::Identity());
   world.add_object("wall", Shape::box({1.6, 0.04, 0.3}), at(0.95, 0, 0), false);
   MotionRequest request;
   request.robot = robot;
@@ -163,8 +162,8 @@ TEST(MotionPlanner, UnreachableGoalEndsWithNoPathBeforeTheDeadline) {
 
 TEST(MotionPlanner, CancelledDeadlineStopsTheSearch) {
   CollisionWorld world;
-  const int robot = world.add_robot("arm", RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool"),
-                                    Pose3::Identity());
+  const int robot =
+      world.add_robot("arm", RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool"), Pose3::Identity());
   world.add_object("wall", Shape::box({1.6, 0.04, 0.3}), at(0.95, 0, 0), false);
   MotionRequest request;
   request.robot = robot;
@@ -210,8 +209,8 @@ TEST(MotionPlanner, SameSeedGivesTheSamePath) {
 TEST(MotionPlanner, StaticRobotsAreObstacles) {
   ArmScene scene;
   // A second arm whose stretched links lie where the first arm's goal is.
-  const int other = scene.world.add_robot(
-      "other", RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool"), at(0.0, 2.0, 0.0, -kPi / 2));
+  const int other = scene.world.add_robot("other", RobotModel::from_xml(test::two_link_arm(), "two_link.urdf", "tool"),
+                                          at(0.0, 2.0, 0.0, -kPi / 2));
   MotionRequest request = scene.request(vec({-0.8, 0.0}), vec({kPi / 2, 0.0}));
   request.obstacles = scene.world.no_objects();
   EXPECT_EQ(plan_motion(scene.world, request).status, Status::kSolved);
@@ -240,8 +239,8 @@ struct BaseScene {
         "<axis xyz='0 0 1'/></joint>" +
         test::fixed("tf", "body", "tool", "0.2 0 0.2") + "</robot>";
     robot = w.add_robot("cart", RobotModel::from_xml(xml, "cart.urdf", "tool"), Pose3::Identity());
-    w.add_object("wall_low", Shape::box({0.2, 3.5, 0.5}), at(0, -1.25, 0.25), false);   // y in [-3, 0.5]
-    w.add_object("wall_high", Shape::box({0.2, 1.8, 0.5}), at(0, 2.1, 0.25), false);    // y in [1.2, 3]
+    w.add_object("wall_low", Shape::box({0.2, 3.5, 0.5}), at(0, -1.25, 0.25), false);  // y in [-3, 0.5]
+    w.add_object("wall_high", Shape::box({0.2, 1.8, 0.5}), at(0, 2.1, 0.25), false);   // y in [1.2, 3]
   }
   MotionRequest request(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) const {
     MotionRequest r;

@@ -77,7 +77,8 @@ TEST(TrajectoryTiming, FollowsThePathAndStopsAtCorners) {
 TEST(TrajectoryTiming, CollinearVerticesDoNotStop) {
   const Vec vmax = vec({1.0}), amax = vec({1.0});
   const auto one = time_parameterize({vec({0}), vec({2})}, vmax, amax, TimingProfile::kTimeOptimal);
-  const auto split = time_parameterize({vec({0}), vec({0.5}), vec({0.5}), vec({2})}, vmax, amax, TimingProfile::kTimeOptimal);
+  const auto split =
+      time_parameterize({vec({0}), vec({0.5}), vec({0.5}), vec({2})}, vmax, amax, TimingProfile::kTimeOptimal);
   EXPECT_NEAR(one.duration(), split.duration(), 1e-9);
 }
 

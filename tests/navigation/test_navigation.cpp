@@ -25,7 +25,8 @@ const std::string kMaps = [] {
   const char* env = std::getenv("GTAMP_CBTAMP_MAPS");
   return std::string(env ? env : GTAMP_SOURCE_DIR "/examples/navigation/authors") + "/";
 }();
-#define NEED_AUTHORS_MAPS() ASSERT_TRUE(std::filesystem::exists(kMaps + "Sample.yaml")) << "no authors' maps in " << kMaps
+#define NEED_AUTHORS_MAPS() \
+  ASSERT_TRUE(std::filesystem::exists(kMaps + "Sample.yaml")) << "no authors' maps in " << kMaps
 
 // A hand-built map: two open rooms joined by a corridor of `width` m and `length` m.
 std::string corridor_map(double width, double length, const std::string& robots, const std::string& goals) {
@@ -48,7 +49,8 @@ std::string robot(const std::string& name, double x, double y, const std::string
   return buf;
 }
 
-std::string goal(const std::string& name, double x, double y, const std::string& services, const std::string& extra = "") {
+std::string goal(const std::string& name, double x, double y, const std::string& services,
+                 const std::string& extra = "") {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "    %s:\n      corners: [[%.2f, %.2f], [%.2f, %.2f], [%.2f, %.2f], [%.2f, %.2f], [%.2f, %.2f]]\n"
@@ -140,7 +142,9 @@ TEST(NavigationYaml, ErrorsNameKeyAndLine) {
 // self-crossing goal or an absurd speed gave plans that failed validation (exit 3).
 TEST(NavigationYaml, WrongShapesAndAbsurdCountsAreInputErrors) {
   const std::string env = "environment:\n  num_of_samples: 10\n  bounds: -1, -1, 1, 1\n";
-  const std::string robot = "robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n";
+  const std::string robot =
+      "robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n      "
+      "action_cost: [5]\n";
   auto error_of = [](const std::string& text) -> std::string {
     try {
       nav::parse_map_yaml(text, "shape.yaml", 1);
@@ -159,25 +163,36 @@ TEST(NavigationYaml, WrongShapesAndAbsurdCountsAreInputErrors) {
   m = error_of(robot + "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 2.5\n  bounds: -1, -1, 1, 1\n");
   EXPECT_NE(m.find("whole number"), std::string::npos) << m;
   // Corners on one line: no order of them makes a polygon.
-  m = error_of(robot + "goals:\n  goal:\n    g0:\n      corners: [[0, 0], [0.4, 0.4], [0.8, 0.8], [0.2, 0.2]]\n      service: weld\n" + env);
+  m = error_of(
+      robot +
+      "goals:\n  goal:\n    g0:\n      corners: [[0, 0], [0.4, 0.4], [0.8, 0.8], [0.2, 0.2]]\n      service: weld\n" +
+      env);
   EXPECT_NE(m.find("goals.goal.g0.corners"), std::string::npos) << m;
   EXPECT_NE(m.find("no order of the corners"), std::string::npos) << m;
   // Fewer costs than services (the authors' loader fails on it too).
-  m = error_of("robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld, bolt\n"
-               "      action_cost: [5]\ngoals:\n  goal: {}\n" + env);
+  m = error_of(
+      "robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld, bolt\n"
+      "      action_cost: [5]\ngoals:\n  goal: {}\n" +
+      env);
   EXPECT_NE(m.find("robots.robot.r0.action_cost"), std::string::npos) << m;
   EXPECT_NE(m.find("has 1 costs for 2 services"), std::string::npos) << m;
-  m = error_of(robot + "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 10\n  bounds: -1, -1, 1, 1\n  obstacles:\n"
+  m = error_of(robot +
+               "goals:\n  goal: {}\nenvironment:\n  num_of_samples: 10\n  bounds: -1, -1, 1, 1\n  obstacles:\n"
                "    o0:\n      shape: circle\n      corners: [[0, 0], [1, 0], [1, 1]]\n");
   EXPECT_NE(m.find("environment.obstacles.o0.shape"), std::string::npos) << m;
   // Two robots on the same start: an input error naming both, not a planner stall.
-  m = error_of(robot + "    r1:\n      state: [0.1, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
-               "goals:\n  goal: {}\n" + env);
+  m = error_of(robot +
+               "    r1:\n      state: [0.1, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
+               "goals:\n  goal: {}\n" +
+               env);
   EXPECT_NE(m.find("'r0' and 'r1'"), std::string::npos) << m;
   EXPECT_NE(m.find("overlap"), std::string::npos) << m;
   // A speed of 1e12 m/s: leg times below the rounding of plan times, plans that fail validation.
-  m = error_of("robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
-               "      ctr_parameter: [1e12, 0, 90, 2.5, 90]\ngoals:\n  goal: {}\n" + env);
+  m = error_of(
+      "robots:\n  robot:\n    r0:\n      state: [0, 0]\n      robot_radius: 0.3\n      service: weld\n      "
+      "action_cost: [5]\n"
+      "      ctr_parameter: [1e12, 0, 90, 2.5, 90]\ngoals:\n  goal: {}\n" +
+      env);
   EXPECT_NE(m.find("max speed"), std::string::npos) << m;
 }
 
@@ -257,7 +272,8 @@ TEST(NavigationYaml, RandomObstaclesNeverCrossThemselves) {
 // than fit at the sampling distance drew for hours.
 TEST(NavigationRoadmap, ASaturatedRoadmapStopsAtTheDeadlineWithAMessage) {
   auto p = nav::parse_map_yaml(
-      "robots:\n  robot:\n    r0:\n      state: [-3, -3]\n      robot_radius: 0.3\n      service: weld\n      action_cost: [5]\n"
+      "robots:\n  robot:\n    r0:\n      state: [-3, -3]\n      robot_radius: 0.3\n      service: weld\n      "
+      "action_cost: [5]\n"
       "goals:\n  goal:\n    g0:\n      corners: [[2, 2], [2, 3], [3, 3], [3, 2], [2, 2]]\n      service: weld\n"
       "environment:\n  num_of_samples: 500000\n  bounds: -5, -5, 5, 5\n",
       "saturated.yaml", 1);
@@ -283,9 +299,10 @@ std::string closed_rooms_map(const std::string& robots, const std::string& goals
 // Regression: a goal closed off from every robot able to do it took 24-57 s of resampling to
 // fail, without naming it.
 TEST(NavigationRoadmap, AGoalClosedOffFromItsRobotsIsReportedAtOnceByName) {
-  const auto p = nav::parse_map_yaml(closed_rooms_map(robot("a", 1, 2, "weld, bolt", 5, 5) + robot("b", 3, 2, "bolt, weld", 5, 5),
-                                                      goal("g_left", 2, 1, "weld") + goal("g_right", 8, 2, "bolt")),
-                                     "closed.yaml", 1);
+  const auto p =
+      nav::parse_map_yaml(closed_rooms_map(robot("a", 1, 2, "weld, bolt", 5, 5) + robot("b", 3, 2, "bolt, weld", 5, 5),
+                                           goal("g_left", 2, 1, "weld") + goal("g_right", 8, 2, "bolt")),
+                          "closed.yaml", 1);
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = plan(p);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -299,9 +316,10 @@ TEST(NavigationRoadmap, AGoalClosedOffFromItsRobotsIsReportedAtOnceByName) {
 // Regression: closed rooms that each hold a robot with the skills for their goals were
 // refused (the roadmap had to join every start and goal).
 TEST(NavigationRoadmap, ClosedRoomsThatServeTheirOwnGoalsPlan) {
-  const auto p = nav::parse_map_yaml(closed_rooms_map(robot("a", 1, 2, "weld, paint", 5, 5) + robot("b", 9, 2, "bolt, paint", 5, 5),
-                                                      goal("g_left", 3, 2, "weld") + goal("g_right", 7, 2, "bolt")),
-                                     "rooms.yaml", 1);
+  const auto p = nav::parse_map_yaml(
+      closed_rooms_map(robot("a", 1, 2, "weld, paint", 5, 5) + robot("b", 9, 2, "bolt, paint", 5, 5),
+                       goal("g_left", 3, 2, "weld") + goal("g_right", 7, 2, "bolt")),
+      "rooms.yaml", 1);
   const auto r = plan(p);
   ASSERT_TRUE(r.found) << r.message;
   const auto v = nav::validate_navigation_plan(p, r.plan);
@@ -325,17 +343,20 @@ TEST(NavigationRoadmap, ConnectsStartsAndGoalsAndSamplesThePassage) {
   }
   EXPECT_GT(in_passage, 5);
   for (int u = 0; u < static_cast<int>(s.roadmap.adj.size()); ++u)
-    for (const auto& [v, w] : s.roadmap.adj[u]) EXPECT_TRUE(s.world.segment_ok(s.roadmap.nodes[u], s.roadmap.nodes[v], 0.3));
+    for (const auto& [v, w] : s.roadmap.adj[u])
+      EXPECT_TRUE(s.world.segment_ok(s.roadmap.nodes[u], s.roadmap.nodes[v], 0.3));
 }
 
 // Regression (found by mutating maps): a goal reaching far outside the map had its grid of
 // work points outside the map but for its bottom edge; the point taken lay on the edge, and
 // the validator, interpolating the trajectory, found the robot just outside the goal.
 TEST(NavigationTasks, AGoalReachingOutOfTheMapGetsAWorkPointInsideBoth) {
-  const std::string tall = "    gt:\n      corners: [[6.5, 1], [6.5, 0], [7.5, 0], [7.5, 1], [6.5, 1000000000]]\n      service: bolt\n";
-  const auto p = nav::parse_map_yaml(open_map(robot("w", 1, 2, "weld, bolt", 5, 5) + robot("b", 9, 2, "bolt, weld", 5, 5),
-                                              goal("gw", 3, 2, "weld") + tall),
-                                     "tall.yaml", 1);
+  const std::string tall =
+      "    gt:\n      corners: [[6.5, 1], [6.5, 0], [7.5, 0], [7.5, 1], [6.5, 1000000000]]\n      service: bolt\n";
+  const auto p =
+      nav::parse_map_yaml(open_map(robot("w", 1, 2, "weld, bolt", 5, 5) + robot("b", 9, 2, "bolt, weld", 5, 5),
+                                   goal("gw", 3, 2, "weld") + tall),
+                          "tall.yaml", 1);
   const auto r = plan(p);
   ASSERT_TRUE(r.found) << r.message;
   const auto v = nav::validate_navigation_plan(p, r.plan);
@@ -344,9 +365,10 @@ TEST(NavigationTasks, AGoalReachingOutOfTheMapGetsAWorkPointInsideBoth) {
 
 TEST(NavigationTasks, OptimalOnTinyProblem) {
   // Weld robot near the weld goal, bolt robot near the bolt goal: each does its own, 2 m + 5 s.
-  const auto p = nav::parse_map_yaml(open_map(robot("w", 1, 2, "weld, bolt", 5, 50) + robot("b", 9, 2, "bolt, weld", 5, 50),
-                                              goal("gw", 3, 2, "weld") + goal("gb", 7, 2, "bolt")),
-                                     "tiny.yaml", 1);
+  const auto p =
+      nav::parse_map_yaml(open_map(robot("w", 1, 2, "weld, bolt", 5, 50) + robot("b", 9, 2, "bolt, weld", 5, 50),
+                                   goal("gw", 3, 2, "weld") + goal("gb", 7, 2, "bolt")),
+                          "tiny.yaml", 1);
   const auto r = plan(p);
   ASSERT_TRUE(r.found) << r.message;
   EXPECT_GE(r.plan.makespan(), 7.0 - 1e-6);
@@ -360,9 +382,10 @@ TEST(NavigationTasks, OrderingAndWorkstationAndSkills) {
   // and must wait for the weld to end and for the welder to step aside from the exclusive goal
   // waypoint (to its parking waypoint, about 1-2.4 m): 12 s plus that move; one robot doing
   // both would take 57 s.
-  const auto p = nav::parse_map_yaml(open_map(robot("w", 1, 2, "weld, bolt", 5, 50) + robot("b", 9, 2, "bolt, weld", 5, 50),
-                                              goal("g", 3, 2, "weld, bolt", "      order: [weld-bolt]\n")),
-                                     "order.yaml", 1);
+  const auto p =
+      nav::parse_map_yaml(open_map(robot("w", 1, 2, "weld, bolt", 5, 50) + robot("b", 9, 2, "bolt, weld", 5, 50),
+                                   goal("g", 3, 2, "weld, bolt", "      order: [weld-bolt]\n")),
+                          "order.yaml", 1);
   const auto r = plan(p);
   ASSERT_TRUE(r.found) << r.message;
   EXPECT_GE(r.plan.makespan(), 12.0 - 1e-6);
@@ -377,10 +400,10 @@ TEST(NavigationTasks, OrderingAndWorkstationAndSkills) {
 }
 
 TEST(NavigationTasks, DoubleTaskUsesTwoRobotsForTheMeanDuration) {
-  const auto p = nav::parse_map_yaml(
-      open_map(robot("a", 1, 2, "lift, weld", 4, 9) + robot("b", 9, 2, "lift, weld", 8, 9),
-               goal("g", 5, 2, "lift", "      service_type: double_task\n")),
-      "double.yaml", 1);
+  const auto p =
+      nav::parse_map_yaml(open_map(robot("a", 1, 2, "lift, weld", 4, 9) + robot("b", 9, 2, "lift, weld", 8, 9),
+                                   goal("g", 5, 2, "lift", "      service_type: double_task\n")),
+                          "double.yaml", 1);
   const auto r = plan(p);
   ASSERT_TRUE(r.found) << r.message;
   ASSERT_EQ(r.plan.tasks_size(), 1);
@@ -393,7 +416,8 @@ TEST(NavigationTasks, DoubleTaskUsesTwoRobotsForTheMeanDuration) {
 TEST(NavigationLoop, HeadOnConflictInCorridorIsFoundAndResolved) {
   // Two robots swap rooms through a corridor too narrow to pass (1 m, radius 0.3).
   const auto p = nav::parse_map_yaml(
-      corridor_map(1.0, 6.0, robot("left", -5.5, 0, "bolt, weld", 5, 100) + robot("right", 5.5, 0, "weld, bolt", 5, 100),
+      corridor_map(1.0, 6.0,
+                   robot("left", -5.5, 0, "bolt, weld", 5, 100) + robot("right", 5.5, 0, "weld, bolt", 5, 100),
                    goal("gr", 6, 2, "bolt") + goal("gl", -6, 2, "weld")),
       "corridor.yaml", 1);
   int first_conflicts = -1, calls = 0;
@@ -545,24 +569,29 @@ TEST(NavigationPddl, ListingsUseOnlyTheActionsOfTheDomain) {
   const auto r = plan(p, 1);
   const auto& gate = r.plan.abstraction().gates(0);
   const std::string g = "e0 c" + std::to_string(gate.region());
-  std::string m = import_error(p, r.plan, "; header\n0.000: (normal_navigate robot0000 " + gate.col() + " " + gate.entry() + " " + g + ") [1.0]\n");
+  std::string m = import_error(
+      p, r.plan,
+      "; header\n0.000: (normal_navigate robot0000 " + gate.col() + " " + gate.entry() + " " + g + ") [1.0]\n");
   EXPECT_NE(m.find("line 2"), std::string::npos) << m;
   EXPECT_NE(m.find("normal_navigate takes 3 arguments"), std::string::npos) << m;
   m = import_error(p, r.plan, "0.000: (fly robot0000 wp0 wp1) [1.0]\n");
   EXPECT_NE(m.find("not an action of the domain"), std::string::npos) << m;
-  m = import_error(p, r.plan, "0.000: (col_to_entry_navigate robot0000 " + gate.entry() + " " + gate.col() + " " + g + ") [1.0]\n");
+  m = import_error(
+      p, r.plan, "0.000: (col_to_entry_navigate robot0000 " + gate.entry() + " " + gate.col() + " " + g + ") [1.0]\n");
   EXPECT_NE(m.find("is not a col_way"), std::string::npos) << m;
-  m = import_error(p, r.plan, "0.000: (do_task_single robot0000 " + r.plan.abstraction().robot_at().at("robot0000") + " " +
-                                  p.goals(0).name() + " " + p.goals(0).services(0) + ") [1.0]\n");
+  m = import_error(p, r.plan,
+                   "0.000: (do_task_single robot0000 " + r.plan.abstraction().robot_at().at("robot0000") + " " +
+                       p.goals(0).name() + " " + p.goals(0).services(0) + ") [1.0]\n");
   EXPECT_NE(m.find("located"), std::string::npos) << m;
 }
 
 // Regression: names starting with a digit (the map '6r') were written into the PDDL problem
 // as they are, which VAL rejects ("Illegal symbol").
 TEST(NavigationPddl, EveryNameIsALegalSymbolAndMapsBackOnImport) {
-  const std::string map = "robots:\n  robot:\n" + robot("1a", 1, 2, "weld, bolt", 5, 20) + robot("wp0", 9, 2, "bolt, weld", 5, 20) +
-                          robot("r 2", 5, 3, "weld, bolt", 9, 9) + "goals:\n  goal:\n" + goal("c0", 3, 1, "weld") +
-                          goal("8.g", 7, 1, "bolt") + "environment:\n  num_of_samples: 600\n  bounds: 0, 0, 10, 4\n";
+  const std::string map = "robots:\n  robot:\n" + robot("1a", 1, 2, "weld, bolt", 5, 20) +
+                          robot("wp0", 9, 2, "bolt, weld", 5, 20) + robot("r 2", 5, 3, "weld, bolt", 9, 9) +
+                          "goals:\n  goal:\n" + goal("c0", 3, 1, "weld") + goal("8.g", 7, 1, "bolt") +
+                          "environment:\n  num_of_samples: 600\n  bounds: 0, 0, 10, 4\n";
   const auto p = nav::parse_map_yaml(map, "6r.yaml", 1);
   const auto r = plan(p);
   ASSERT_TRUE(r.found) << r.message;
@@ -615,7 +644,9 @@ TEST_P(AuthorsMap, PlansConflictFreeAndValidates) {
 INSTANTIATE_TEST_SUITE_P(Maps, AuthorsMap,
                          ::testing::Values("Sample.yaml", "Scenario1_High.yaml", "Scenario1_Low.yaml",
                                            "Scenario2_Order.yaml", "Scenario3_Passage.yaml", "4r_4g.yaml"),
-                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param.substr(0, p.param.find('.')); });
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           return p.param.substr(0, p.param.find('.'));
+                         });
 
 namespace {
 // Tasks by a robot slower at them than the fastest one offering the service, and robot passes
@@ -634,7 +665,8 @@ void behaviour(const gtamp::proto::NavigationProblem& p, const gtamp::proto::Nav
   }
   for (const auto& tr : plan.trajectories())
     for (int i = 1; i < tr.points_size(); ++i)
-      if ((tr.points(i - 1).x() < 0) != (tr.points(i).x() < 0)) passes->emplace_back(tr.points(i).t(), tr.points(i).y());
+      if ((tr.points(i - 1).x() < 0) != (tr.points(i).x() < 0))
+        passes->emplace_back(tr.points(i).t(), tr.points(i).y());
 }
 }  // namespace
 
@@ -731,11 +763,12 @@ TEST(NavigationSimulation, OneRobotAtATimeWaitsAtAHoldingWaypoint) {
     for (int q = r + 1; q < 3; ++q)
       for (const auto& e : logs[r])
         for (const auto& f : logs[q]) {
-          if (e.kind != d::Event::kWait || f.kind != d::Event::kWait || e.t1 - e.t0 < 1e-6 || f.t1 - f.t0 < 1e-6) continue;
+          if (e.kind != d::Event::kWait || f.kind != d::Event::kWait || e.t1 - e.t0 < 1e-6 || f.t1 - f.t0 < 1e-6)
+            continue;
           ++waits;
           EXPECT_FALSE(e.from == f.from && e.t0 < f.t1 && f.t0 < e.t1)
-              << "robots " << r << " and " << q << " wait at " << a.wps[e.from].name << " over [" << e.t0 << ", " << e.t1
-              << "] and [" << f.t0 << ", " << f.t1 << "]";
+              << "robots " << r << " and " << q << " wait at " << a.wps[e.from].name << " over [" << e.t0 << ", "
+              << e.t1 << "] and [" << f.t0 << ", " << f.t1 << "]";
         }
   EXPECT_GT(waits, 0) << "the queue should make two robots wait";
   // And the whole loop: a conflict-free, valid plan.
@@ -765,7 +798,8 @@ TEST(NavigationLanes, WidePassageRobotsCrossAtOverlappingTimes) {
   // Scenario IV: a 2 m passage (x in [-0.5, 0.5]). The robots swap rooms head-on; the wide
   // conflict region gets two lanes, so both are in the passage at once (one token per lane),
   // and the plan still validates (pairwise separation of the timed trajectories).
-  const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario4_wide_passage.yaml", 1);
+  const auto p =
+      nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario4_wide_passage.yaml", 1);
   const auto r = plan(p, 1);
   ASSERT_TRUE(r.found) << r.message;
   const auto v = nav::validate_navigation_plan(p, r.plan);
@@ -786,7 +820,8 @@ TEST(NavigationLanes, WidePassageRobotsCrossAtOverlappingTimes) {
   const auto ma = inside_x(mutex.plan.trajectories(0), -0.5, 0.5), mb = inside_x(mutex.plan.trajectories(1), -0.5, 0.5);
   EXPECT_FALSE(ma.first < mb.second && mb.first < ma.second);
   EXPECT_LT(r.plan.makespan(), mutex.plan.makespan() - 1.0);
-  const auto p2 = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario2_short_costly.yaml", 1);
+  const auto p2 =
+      nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario2_short_costly.yaml", 1);
   const auto r2 = plan(p2, 1);
   ASSERT_TRUE(r2.found) << r2.message;
   EXPECT_LT(r.plan.makespan(), r2.plan.makespan() - 1.0);
@@ -811,8 +846,8 @@ TEST(NavigationLanes, OffCentreWiderPassageOnAGeneratedMap) {
   // The robots start level with it and must cross to goals low in the other room (their
   // unskilled work costs 50 s), so their shortest paths meet head-on along its lower wall.
   const std::string map = "robots:\n  robot:\n" + robot("left", -4.0, 1.4, "bolt, weld", 5, 50) +
-                          robot("right", 4.0, 1.4, "weld, bolt", 5, 50) + "goals:\n  goal:\n" + goal("gr", 4.0, -1.5, "bolt") +
-                          goal("gl", -4.0, -1.5, "weld") +
+                          robot("right", 4.0, 1.4, "weld, bolt", 5, 50) + "goals:\n  goal:\n" +
+                          goal("gr", 4.0, -1.5, "bolt") + goal("gl", -4.0, -1.5, "weld") +
                           "environment:\n  num_of_samples: 500\n  bounds: -5, -3, 5, 3\n  obstacles:\n"
                           "    low:\n      corners: [[-0.75, -3], [-0.75, 0.2], [0.75, 0.2], [0.75, -3]]\n"
                           "    high:\n      corners: [[-0.75, 2.6], [-0.75, 3], [0.75, 3], [0.75, 2.6]]\n";
@@ -843,7 +878,8 @@ TEST(NavigationLanes, ConflictOnLanesFallsBackToOneToken) {
   // A laned region hit by a conflict goes back to its samples before the lanes, as one token,
   // and the lane nodes leave the roadmap.
   namespace d = nav::detail;
-  const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario4_wide_passage.yaml", 1);
+  const auto p =
+      nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario4_wide_passage.yaml", 1);
   nav::NavigationOptions o;
   d::Setup s = d::make_setup(p, o);
   ASSERT_TRUE(d::build_roadmap(s, o));
@@ -867,8 +903,9 @@ TEST(NavigationLanes, ConflictOnLanesFallsBackToOneToken) {
   double closest = 1e300;
   for (std::size_t i = 0; i + 1 < cand.lanes[0].size(); ++i)
     for (std::size_t j = 0; j + 1 < cand.lanes[1].size(); ++j)
-      closest = std::min(closest, d::segment_segment_distance(s.roadmap.nodes[cand.lanes[0][i]], s.roadmap.nodes[cand.lanes[0][i + 1]],
-                                                               s.roadmap.nodes[cand.lanes[1][j]], s.roadmap.nodes[cand.lanes[1][j + 1]]));
+      closest = std::min(closest, d::segment_segment_distance(
+                                      s.roadmap.nodes[cand.lanes[0][i]], s.roadmap.nodes[cand.lanes[0][i + 1]],
+                                      s.roadmap.nodes[cand.lanes[1][j]], s.roadmap.nodes[cand.lanes[1][j + 1]]));
   EXPECT_GE(closest, 2 * s.radius + 0.1 - 1e-9);
   // The abstraction: two tokens of one region, the other samples closed, two gates per lane.
   std::vector<d::RegionNodes> regions{cand};

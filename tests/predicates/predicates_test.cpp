@@ -28,12 +28,14 @@ class PlanarPredicates : public ::testing::Test {
   }
   static int count_place(const std::string& object, const std::string& region, const std::string& robot) {
     int n = 0;
-    for (const auto& p : table_->reachable_place()) n += p.object() == object && p.region() == region && p.robot() == robot;
+    for (const auto& p : table_->reachable_place())
+      n += p.object() == object && p.region() == region && p.robot() == robot;
     return n;
   }
   static int count_occludes_pick(const std::string& occluder, const std::string& object, const std::string& robot) {
     int n = 0;
-    for (const auto& p : table_->occludes_pick()) n += p.occluder() == occluder && p.object() == object && p.robot() == robot;
+    for (const auto& p : table_->occludes_pick())
+      n += p.occluder() == occluder && p.object() == object && p.robot() == robot;
     return n;
   }
   static int count_occludes_place(const std::string& occluder, const std::string& object, const std::string& robot) {
@@ -112,7 +114,8 @@ TEST_F(PlanarPredicates, DeterministicForASeed) {
   // One thread or one per robot: the same table.
   const auto serial = gtamp::compute_predicates(*scene_, gtamp::Deadline::in(120), 1);
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(strip(serial), strip(*table_)))
-      << gtamp::format_predicates(serial) << "\n---\n" << gtamp::format_predicates(*table_);
+      << gtamp::format_predicates(serial) << "\n---\n"
+      << gtamp::format_predicates(*table_);
 }
 
 TEST_F(PlanarPredicates, ExpiredDeadlineStopsEarly) {

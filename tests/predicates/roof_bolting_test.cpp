@@ -16,24 +16,30 @@ struct Table {
       : scene(gtamp::Scene::load(kExamples + file)), t(gtamp::compute_predicates(scene, gtamp::Deadline::in(300))) {}
 
   bool picks(const std::string& m, const std::string& r) const {
-    for (const auto& p : t.reachable_pick()) if (p.object() == m && p.robot() == r) return true;
+    for (const auto& p : t.reachable_pick())
+      if (p.object() == m && p.robot() == r) return true;
     return false;
   }
   bool places(const std::string& m, const std::string& r) const {
-    for (const auto& p : t.reachable_place()) if (p.object() == m && p.robot() == r) return true;
+    for (const auto& p : t.reachable_place())
+      if (p.object() == m && p.robot() == r) return true;
     return false;
   }
   bool occludes_pick(const std::string& o, const std::string& m, const std::string& r) const {
-    for (const auto& p : t.occludes_pick()) if (p.occluder() == o && p.object() == m && p.robot() == r) return true;
+    for (const auto& p : t.occludes_pick())
+      if (p.occluder() == o && p.object() == m && p.robot() == r) return true;
     return false;
   }
   bool occludes_place(const std::string& o, const std::string& m, const std::string& r) const {
-    for (const auto& p : t.occludes_goal_place()) if (p.occluder() == o && p.object() == m && p.robot() == r) return true;
+    for (const auto& p : t.occludes_goal_place())
+      if (p.occluder() == o && p.object() == m && p.robot() == r) return true;
     return false;
   }
   bool occludes_anything_of(const std::string& o, const std::string& m) const {
-    for (const auto& p : t.occludes_pick()) if (p.occluder() == o && p.object() == m) return true;
-    for (const auto& p : t.occludes_goal_place()) if (p.occluder() == o && p.object() == m) return true;
+    for (const auto& p : t.occludes_pick())
+      if (p.occluder() == o && p.object() == m) return true;
+    for (const auto& p : t.occludes_goal_place())
+      if (p.occluder() == o && p.object() == m) return true;
     return false;
   }
   bool handover(const std::string& m, const std::string& from, const std::string& to) const {

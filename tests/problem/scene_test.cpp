@@ -84,7 +84,7 @@ TEST_F(SceneFiles, LoadsAndFillsDefaults) {
   EXPECT_EQ(scene.movable_objects(), std::vector<int>{1});
   ASSERT_EQ(scene.goal().size(), 1u);
   EXPECT_EQ(scene.goal_region(1), 0);
-  EXPECT_EQ(scene.initial_region(1), -1);  // M1 is not inside Re1 at the start
+  EXPECT_EQ(scene.initial_region(1), -1);    // M1 is not inside Re1 at the start
   EXPECT_EQ(scene.grasps(0, 1).size(), 4u);  // one grasp, four-fold symmetric
   EXPECT_NE(scene.find_grasp(0, 1, "top@3"), nullptr);
   EXPECT_EQ(scene.settings().max_time_steps, 6);
@@ -98,7 +98,7 @@ TEST_F(SceneFiles, SymmetricGraspsAreRotationsAboutObjectZ) {
   const auto scene = gtamp::Scene::load(write("problem.json", kProblem));
   const auto& g = scene.grasps(0, 1);
   const Eigen::Vector3d x0 = g[0].tool_in_object.linear().col(0), x1 = g[1].tool_in_object.linear().col(0);
-  EXPECT_NEAR(x0.dot(x1), 0.0, 1e-6);  // 90 degrees apart
+  EXPECT_NEAR(x0.dot(x1), 0.0, 1e-6);                                // 90 degrees apart
   EXPECT_NEAR(g[1].tool_in_object.linear().col(2).z(), -1.0, 1e-6);  // still approaching from above
 }
 
@@ -157,7 +157,8 @@ TEST_F(SceneFiles, HomeOutsideLimits) {
 }
 
 TEST_F(SceneFiles, UnknownToolLink) {
-  const std::string e = error_of(variant("\"urdf\": \"arm.urdf\"", "\"urdf\": \"arm.urdf\", \"tool_link\": \"flange\""));
+  const std::string e =
+      error_of(variant("\"urdf\": \"arm.urdf\"", "\"urdf\": \"arm.urdf\", \"tool_link\": \"flange\""));
   EXPECT_NE(e.find("flange"), std::string::npos) << e;
 }
 
@@ -198,7 +199,8 @@ TEST_F(SceneFiles, EmptyGoal) {
 }
 
 TEST_F(SceneFiles, NegativeSetting) {
-  const std::string e = error_of(variant("\"name\": \"tiny\"", "\"name\": \"tiny\", \"settings\": {\"time_budget_s\": -1}"));
+  const std::string e =
+      error_of(variant("\"name\": \"tiny\"", "\"name\": \"tiny\", \"settings\": {\"time_budget_s\": -1}"));
   EXPECT_NE(e.find("settings.time_budget_s"), std::string::npos) << e;
 }
 
@@ -206,7 +208,7 @@ TEST(Region, ContainsChecksEveryHullPoint) {
   gtamp::RegionInfo r{"Re", gtamp::make_pose({0, 0, 0}, {0, 0, 0}), {1.0, 1.0, 1.0}};
   const auto cube = gtamp::Shape::box({0.2, 0.2, 0.2});
   EXPECT_TRUE(r.contains(cube, gtamp::make_pose({0.3, 0.3, 0}, {0, 0, 0})));
-  EXPECT_FALSE(r.contains(cube, gtamp::make_pose({0.45, 0, 0}, {0, 0, 0})));  // pokes out by 5 cm
+  EXPECT_FALSE(r.contains(cube, gtamp::make_pose({0.45, 0, 0}, {0, 0, 0})));      // pokes out by 5 cm
   EXPECT_FALSE(r.contains(cube, gtamp::make_pose({0.38, 0, 0}, {0, 0, 0.785})));  // rotated corner pokes out
 }
 

@@ -11,8 +11,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "gtamp/problem/scene.hpp"
@@ -87,12 +87,16 @@ class Cluster : public ::testing::Test {
     config_.cluster = "ctest-" + random_id();
     dir_ = fs::temp_directory_path() / ("gtamp-" + config_.cluster);
     fs::create_directories(dir_);
-    env_ = {"GTAMP_DOMAIN=" + std::to_string(config_.domain), "GTAMP_DDS_PROFILE=loopback", "GTAMP_CLUSTER=" + config_.cluster};
+    env_ = {"GTAMP_DOMAIN=" + std::to_string(config_.domain), "GTAMP_DDS_PROFILE=loopback",
+            "GTAMP_CLUSTER=" + config_.cluster};
     daemons_.push_back(spawn({GTAMP_MASTER_BIN}, env_, log("master")));
     for (int i = 0; i < 2; ++i) {
-      daemons_.push_back(spawn({GTAMP_PREDICATES_BIN, "--id", "predicates-" + std::to_string(i)}, env_, log("predicates" + std::to_string(i))));
-      daemons_.push_back(spawn({GTAMP_SOLVER_BIN, "--id", "solver-" + std::to_string(i)}, env_, log("solver" + std::to_string(i))));
-      daemons_.push_back(spawn({GTAMP_GROUNDER_BIN, "--id", "grounder-" + std::to_string(i)}, env_, log("grounder" + std::to_string(i))));
+      daemons_.push_back(spawn({GTAMP_PREDICATES_BIN, "--id", "predicates-" + std::to_string(i)}, env_,
+                               log("predicates" + std::to_string(i))));
+      daemons_.push_back(
+          spawn({GTAMP_SOLVER_BIN, "--id", "solver-" + std::to_string(i)}, env_, log("solver" + std::to_string(i))));
+      daemons_.push_back(spawn({GTAMP_GROUNDER_BIN, "--id", "grounder-" + std::to_string(i)}, env_,
+                               log("grounder" + std::to_string(i))));
     }
     for (const auto& d : daemons_) ASSERT_GT(d.pid, 0);
     participant_ = std::make_unique<Participant>(config_, "test");
@@ -100,7 +104,8 @@ class Cluster : public ::testing::Test {
     ASSERT_TRUE(client_->wait_for_master(20)) << read_file(daemons_[0].log);
     // Wait until all six workers are heard.
     const auto t0 = Clock::now();
-    while (client_->workers(0.7).size() < 6 && since(t0) < 20) {}
+    while (client_->workers(0.7).size() < 6 && since(t0) < 20) {
+    }
   }
 
   void TearDown() override {
@@ -220,8 +225,9 @@ TEST_F(Cluster, WorkersComingAndGoingWhileOthersReportDoNotStallTheMaster) {
   constexpr int kInstances = 16;
   std::vector<Process> crowds;
   auto start_crowd = [&](int k) {
-    crowds.push_back(spawn({GTAMP_PREDICATES_BIN, "--instances", std::to_string(kInstances), "--id", "crowd" + std::to_string(k)},
-                           env_, log("crowd" + std::to_string(k))));
+    crowds.push_back(
+        spawn({GTAMP_PREDICATES_BIN, "--instances", std::to_string(kInstances), "--id", "crowd" + std::to_string(k)},
+              env_, log("crowd" + std::to_string(k))));
     ASSERT_GT(crowds.back().pid, 0);
   };
   auto heard = [&](const std::string& prefix) {
@@ -233,7 +239,8 @@ TEST_F(Cluster, WorkersComingAndGoingWhileOthersReportDoNotStallTheMaster) {
   for (int k = 1; k <= 4; ++k) {
     start_crowd(k);  // the next crowd reports while the previous one is dropped
     const auto t0 = Clock::now();
-    while (heard("crowd" + std::to_string(k) + "-") < kInstances && since(t0) < 30) {}
+    while (heard("crowd" + std::to_string(k) + "-") < kInstances && since(t0) < 30) {
+    }
     Process& gone = crowds[k - 1];
     kill(gone.pid, SIGKILL);
     waitpid(gone.pid, nullptr, 0);
@@ -346,8 +353,9 @@ TEST(DiscoveryServer, TheClusterMeetsOnlyThroughTheServer) {
   const fs::path dir = fs::temp_directory_path() / ("gtamp-" + cluster);
   fs::create_directories(dir);
   auto log = [&](const std::string& name) { return (dir / (name + ".log")).string(); };
-  const std::vector<std::string> env = {"GTAMP_DOMAIN=" + std::to_string(getpid() % 200 + 10), "GTAMP_DDS_PROFILE=loopback",
-                                        "GTAMP_CLUSTER=" + cluster, "ROS_DISCOVERY_SERVER=127.0.0.1:" + std::to_string(port)};
+  const std::vector<std::string> env = {"GTAMP_DOMAIN=" + std::to_string(getpid() % 200 + 10),
+                                        "GTAMP_DDS_PROFILE=loopback", "GTAMP_CLUSTER=" + cluster,
+                                        "ROS_DISCOVERY_SERVER=127.0.0.1:" + std::to_string(port)};
   std::vector<Process> daemons = {spawn({GTAMP_MASTER_BIN}, env, log("master")),
                                   spawn({GTAMP_PREDICATES_BIN, "--id", "p0"}, env, log("p0")),
                                   spawn({GTAMP_SOLVER_BIN, "--id", "s0"}, env, log("s0")),
@@ -360,9 +368,9 @@ TEST(DiscoveryServer, TheClusterMeetsOnlyThroughTheServer) {
       spawn({server_bin, "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)}, {}, log("server"));
   ASSERT_GT(server.pid, 0);
   const std::string plan = (dir / "plan.json").string();
-  const Process submit = spawn({GTAMP_BIN, "submit", kExamples + "packaging.json", "--wait", "--first", "-o", plan,
-                                "--connect-timeout", "30"},
-                               env, log("submit"));
+  const Process submit = spawn(
+      {GTAMP_BIN, "submit", kExamples + "packaging.json", "--wait", "--first", "-o", plan, "--connect-timeout", "30"},
+      env, log("submit"));
   EXPECT_EQ(wait_exit(submit.pid, 150), 0) << read_file(submit.log);
   const Process v = spawn({GTAMP_BIN, "validate", kExamples + "packaging.json", plan}, {}, log("validate"));
   EXPECT_EQ(wait_exit(v.pid, 60), 0) << read_file(v.log);

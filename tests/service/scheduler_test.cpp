@@ -21,7 +21,9 @@ struct Fixture {
   JobCallback record() {
     return [this](JobOutcome o) { outcomes.push_back(std::move(o)); };
   }
-  void advance(double seconds) { t += std::chrono::duration_cast<JobScheduler::Clock::duration>(std::chrono::duration<double>(seconds)); }
+  void advance(double seconds) {
+    t += std::chrono::duration_cast<JobScheduler::Clock::duration>(std::chrono::duration<double>(seconds));
+  }
   void status(const std::string& id, const std::string& kind, long pid = 1, int capacity = 1) {
     s.on_status(id, kind, "host", pid, capacity);
   }

@@ -206,7 +206,8 @@ namespace {
 /// Polls `done` every 20 ms for up to `seconds`.
 template <class F>
 void wait_until(F done, double seconds = 30) {
-  for (int i = 0; i < static_cast<int>(seconds * 50) && !done(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  for (int i = 0; i < static_cast<int>(seconds * 50) && !done(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
 /// A predicate worker that answers every job `answers` times with `status`. With
@@ -215,22 +216,26 @@ void wait_until(F done, double seconds = 30) {
 class FakePredicateWorker {
  public:
   FakePredicateWorker(Participant& p, JobStatus status, int answers, bool restart_on_first_job = false)
-      : status_(status), answers_(answers), results_(p, topic::kResults, kStream), presence_(p, topic::kWorkers, kState) {
-    jobs_ = std::make_unique<Reader<Envelope>>(p, topic::jobs("fake"), kStream, [this, restart_on_first_job](Envelope&& job) {
-      if (++jobs_seen_ == 1 && restart_on_first_job) {
-        pid_ = 2;
-        return;
-      }
-      Envelope r;
-      r.problem_id(job.problem_id());
-      r.job_id(job.job_id());
-      r.kind(job.kind());
-      r.sender("fake");
-      r.attempt(job.attempt());
-      r.status(to_string(status_));
-      r.message("synthetic failure");
-      for (int i = 0; i < answers_; ++i) results_.write(r);
-    });
+      : status_(status),
+        answers_(answers),
+        results_(p, topic::kResults, kStream),
+        presence_(p, topic::kWorkers, kState) {
+    jobs_ = std::make_unique<Reader<Envelope>>(p, topic::jobs("fake"), kStream,
+                                               [this, restart_on_first_job](Envelope&& job) {
+                                                 if (++jobs_seen_ == 1 && restart_on_first_job) {
+                                                   pid_ = 2;
+                                                   return;
+                                                 }
+                                                 Envelope r;
+                                                 r.problem_id(job.problem_id());
+                                                 r.job_id(job.job_id());
+                                                 r.kind(job.kind());
+                                                 r.sender("fake");
+                                                 r.attempt(job.attempt());
+                                                 r.status(to_string(status_));
+                                                 r.message("synthetic failure");
+                                                 for (int i = 0; i < answers_; ++i) results_.write(r);
+                                               });
     beat_ = std::thread([this] {
       while (!stop_) {
         WorkerStatus s;
@@ -283,7 +288,7 @@ TEST(ServiceFailures, AProblemBeyondTheMastersCapWaitsQueuedUntilASlotFrees) {
 }
 
 TEST(ServiceFailures, AJobThatKeepsFailingIsRetriedThreeTimesThenFailsTheProblemWithTheMessage) {
-  EmbeddedCluster cluster(test_config(), 0, 1, 1);  // no real predicate worker
+  EmbeddedCluster cluster(test_config(), 0, 1, 1);                         // no real predicate worker
   FakePredicateWorker fake(cluster.participant(), JobStatus::kFailed, 2);  // each failure arrives twice
   Client client(cluster.participant());
   ASSERT_TRUE(client.wait_for_master(10));

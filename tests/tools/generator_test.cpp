@@ -23,7 +23,9 @@ std::string temp_dir() {
   return dir.string();
 }
 
-gtamp::Scene scene_of(const gtamp::proto::Problem& p) { return gtamp::Scene::from_proto(p, "generated", GTAMP_SOURCE_DIR "/examples"); }
+gtamp::Scene scene_of(const gtamp::proto::Problem& p) {
+  return gtamp::Scene::from_proto(p, "generated", GTAMP_SOURCE_DIR "/examples");
+}
 
 TEST(Generators, SameSeedGivesTheSameFile) {
   for (const auto& f : gi::family_names())
@@ -52,9 +54,13 @@ TEST(Generators, DifferentSeedsGiveDifferentInstances) {
 }
 
 TEST(Generators, CountsMatchTheFamily) {
-  struct Want { const char* family; int robots, movable, goals, regions; };
-  for (const Want& w : {Want{"pa5", 2, 5, 3, 4}, Want{"pa7", 2, 7, 3, 4}, Want{"pa10", 2, 10, 3, 4}, Want{"bo8", 2, 8, 2, 2},
-                        Want{"t2_r2", 2, 18, 5, 4}, Want{"t2_r4", 4, 18, 5, 4}, Want{"t2_r6", 6, 18, 5, 4}}) {
+  struct Want {
+    const char* family;
+    int robots, movable, goals, regions;
+  };
+  for (const Want& w :
+       {Want{"pa5", 2, 5, 3, 4}, Want{"pa7", 2, 7, 3, 4}, Want{"pa10", 2, 10, 3, 4}, Want{"bo8", 2, 8, 2, 2},
+        Want{"t2_r2", 2, 18, 5, 4}, Want{"t2_r4", 4, 18, 5, 4}, Want{"t2_r6", 6, 18, 5, 4}}) {
     const auto p = gi::generate_family(w.family, 3, "../robots");
     EXPECT_EQ(p.robots_size(), w.robots) << w.family;
     EXPECT_EQ(p.movable_objects_size(), w.movable) << w.family;
@@ -77,7 +83,8 @@ TEST(Generators, EveryFamilyIsValidForManySeeds) {
           << f << " seed " << seed;
       const auto scene = gtamp::Scene::load(file);
       // White objects start in a region, so the planner can relocate them within it.
-      for (int o : scene.movable_objects()) EXPECT_GE(scene.initial_region(o), 0) << f << " " << scene.objects()[o].name;
+      for (int o : scene.movable_objects())
+        EXPECT_GE(scene.initial_region(o), 0) << f << " " << scene.objects()[o].name;
     }
   std::filesystem::remove_all(dir);
 }

@@ -1,14 +1,14 @@
 // The `gtamp bench` harness on the tiny example: trials in child processes, the paper's
 // columns in JSON and Markdown, and failures (a child that overruns, one that crashes)
 // counted as such.
-#include <gtest/gtest.h>
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -114,7 +114,8 @@ TEST(Harness, BenchCommandWritesJsonMarkdownAndSvg) {
   EXPECT_DOUBLE_EQ(row.at("success_rate").number_value(), 100.0);
   EXPECT_EQ(json.fields().at("trials").list_value().values_size(), 2);
   // Trials are reproducible by seed: trial i has planner seed trial-seed + i.
-  EXPECT_DOUBLE_EQ(json.fields().at("trials").list_value().values(1).struct_value().fields().at("seed").number_value(), 1001);
+  EXPECT_DOUBLE_EQ(json.fields().at("trials").list_value().values(1).struct_value().fields().at("seed").number_value(),
+                   1001);
   EXPECT_NE(read(dir / "tiny_run.svg").find("<svg"), std::string::npos);
   fs::remove_all(dir.parent_path());
 }

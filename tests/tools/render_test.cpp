@@ -85,7 +85,8 @@ TEST(Render, CommandLineWritesSvgAndPng) {
   const std::string exe = GTAMP_EXE;
   const std::string plan = (dir / "plan.json").string();
   ASSERT_EQ(std::system((exe + " nav plan " + kMap + " -q -o " + plan + " > /dev/null").c_str()), 0);
-  ASSERT_EQ(std::system((exe + " render " + kMap + " " + plan + " --no-roadmap -o " + (dir / "m.svg").string()).c_str()), 0);
+  ASSERT_EQ(
+      std::system((exe + " render " + kMap + " " + plan + " --no-roadmap -o " + (dir / "m.svg").string()).c_str()), 0);
   const std::string svg = read(dir / "m.svg");
   EXPECT_NE(svg.find("class=\"legend\""), std::string::npos);
   EXPECT_EQ(svg.find("class=\"roadmap\""), std::string::npos);

@@ -19,7 +19,9 @@ class CarryPlan : public ::testing::Test {
     gtamp::read_json_file(kData + "carry_valid.json", plan_);
   }
   gtamp::Scene scene() const { return gtamp::Scene::from_proto(problem_, "carry_problem.json", kData); }
-  gtamp::proto::Trajectory& r1_trajectory(int step = 0) { return *plan_.mutable_steps(step)->mutable_motions(0)->mutable_trajectory(); }
+  gtamp::proto::Trajectory& r1_trajectory(int step = 0) {
+    return *plan_.mutable_steps(step)->mutable_motions(0)->mutable_trajectory();
+  }
   gtamp::ValidationReport validate() const { return gtamp::validate_plan(scene(), plan_); }
   static std::string first(const gtamp::ValidationReport& r) {
     return r.violations.empty() ? "" : r.violations.front().to_string();

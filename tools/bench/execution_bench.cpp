@@ -97,15 +97,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "--seeds" && a + 1 < argc) seeds = std::atoi(argv[++a]);
-    else if (arg == "--timeout" && a + 1 < argc) timeout = std::atof(argv[++a]);
+    if (arg == "--seeds" && a + 1 < argc)
+      seeds = std::atoi(argv[++a]);
+    else if (arg == "--timeout" && a + 1 < argc)
+      timeout = std::atof(argv[++a]);
     else if (arg == "--help" || arg == "-h") {
       std::printf("usage: execution_bench [--seeds N] [--timeout S] PROBLEM.json...\n");
       return 0;
-    } else files.push_back(arg);
+    } else
+      files.push_back(arg);
   }
-  std::printf("| problem | valid seq / conc | execution s seq | execution s conc | seq / conc | moving together (conc) | "
-              "planning s seq | planning s conc | conc / seq |\n");
+  std::printf(
+      "| problem | valid seq / conc | execution s seq | execution s conc | seq / conc | moving together (conc) | "
+      "planning s seq | planning s conc | conc / seq |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& file : files) {
     gtamp::proto::Problem problem;
@@ -127,14 +131,16 @@ int main(int argc, char** argv) {
       return median(v);
     };
     auto valid = [&](int mode) {
-      return static_cast<int>(std::count_if(trials[mode].begin(), trials[mode].end(), [](const Trial& t) { return t.valid; }));
+      return static_cast<int>(
+          std::count_if(trials[mode].begin(), trials[mode].end(), [](const Trial& t) { return t.valid; }));
     };
     std::vector<double> share;
     for (const auto& t : trials[1])
       if (t.valid && t.execution_s > 0) share.push_back(t.overlap_s / t.execution_s);
     std::printf("| %s | %d / %d of %d | %.2f | %.2f | %.2fx | %.0f%% | %.2f | %.2f | %.2fx |\n", file.c_str(), valid(0),
                 valid(1), seeds, column(0, &Trial::execution_s), column(1, &Trial::execution_s), median(exec_ratio),
-                100.0 * median(share), column(0, &Trial::planning_s), column(1, &Trial::planning_s), median(plan_ratio));
+                100.0 * median(share), column(0, &Trial::planning_s), column(1, &Trial::planning_s),
+                median(plan_ratio));
     std::fflush(stdout);
   }
   return 0;

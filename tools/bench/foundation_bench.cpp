@@ -45,7 +45,8 @@ gtamp::CollisionWorld make_clutter(const std::shared_ptr<const gtamp::RobotModel
   for (int i = 0; i < 12; ++i) {
     gtamp::Pose3 pose;
     for (int attempt = 0; attempt < 100; ++attempt) {
-      pose = gtamp::make_pose({rng.uniform(-reach, reach), rng.uniform(-reach, reach), rng.uniform(0.05, reach)}, {0, 0, 0});
+      pose = gtamp::make_pose({rng.uniform(-reach, reach), rng.uniform(-reach, reach), rng.uniform(0.05, reach)},
+                              {0, 0, 0});
       if (!world.robot_touches(0, mid, cube.inflated(0.05), pose, false)) break;
     }
     world.add_object("b" + std::to_string(i), cube, pose, true);
@@ -113,7 +114,8 @@ void bench_robot(const RobotCase& rc) {
   std::printf("| %-18s | %3d | %12.0f | %10.0f (%3.0f%% solved) | %10.1f (%3.0f%% solved) |\n", rc.name.c_str(),
               model->dof(), median(checks_per_s), median(ik_per_s), 100.0 * ik_ok / ik_total, median(plans_per_s),
               plan_total ? 100.0 * plan_ok / plan_total : 0.0);
-  if (query_count < 30) std::printf("|   (%s: only %d valid start/goal pairs found in clutter) | | | | |\n", rc.name.c_str(), query_count);
+  if (query_count < 30)
+    std::printf("|   (%s: only %d valid start/goal pairs found in clutter) | | | | |\n", rc.name.c_str(), query_count);
   std::fflush(stdout);
 }
 
@@ -161,7 +163,9 @@ int main(int argc, char** argv) {
   if (!std::getenv("GTAMP_PACKAGE_PATH")) setenv("GTAMP_PACKAGE_PATH", (root + "/robots/vendor").c_str(), 1);
   const std::string vendor_abb = root + "/robots/vendor/abb_irb1600_support/urdf/irb1600_8_145.urdf";
   std::printf("## Foundation micro-benchmark (medians of 3 repetitions; motion queries capped at 1 s)\n\n");
-  std::printf("| robot              | dof | checks/s     | IK solves/s (first solution) | motion plans/s (RRTConnect+simplify, 12 boxes) |\n");
+  std::printf(
+      "| robot              | dof | checks/s     | IK solves/s (first solution) | motion plans/s (RRTConnect+simplify, "
+      "12 boxes) |\n");
   std::printf("|---|---|---|---|---|\n");
   for (const RobotCase& rc : {RobotCase{"Kinova Gen2 6-DOF", root + "/robots/kinova_gen2_6dof.urdf"},
                               RobotCase{"ABB IRB 1600", root + "/robots/abb_irb1600.urdf"},
@@ -172,14 +176,17 @@ int main(int argc, char** argv) {
     bench_robot(rc);
 
   std::printf("\n## IK on the same 500 reachable poses (random configurations within the limits)\n\n");
-  std::printf("| robot | solver | solutions wanted | solves/s | poses solved | solutions per pose |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "| robot | solver | solutions wanted | solves/s | poses solved | solutions per pose "
+      "|\n|---|---|---|---|---|---|\n");
   bench_ik("ABB IRB 1600 (primitives)", root + "/robots/abb_irb1600.urdf");
   bench_ik("IRB 1600-8/1.45 (vendor)", vendor_abb);
   bench_ik("Kinova Gen2 (no closed form)", root + "/robots/kinova_gen2_6dof.urdf");
 
   if (argc > 1) {
     std::printf("\n## Predicate table wall time (median of 3 runs, one thread per robot)\n\n");
-    std::printf("| problem | robots | movable | true predicates | median s | min s | max s |\n|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| problem | robots | movable | true predicates | median s | min s | max s |\n|---|---|---|---|---|---|---|\n");
   }
   for (int a = 1; a < argc; ++a) {
     const auto scene = gtamp::Scene::load(argv[a]);

@@ -1,6 +1,7 @@
 // CBTAMP benchmark: per map, success over N seeds (validated plans only), median runtime and
 // its split, makespan and sum of costs. Not a timed test: run it by hand.
-//   navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--regions-per-iteration N] [--per-seed] MAP.yaml|problem.json ...
+//   navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--regions-per-iteration N]
+//   [--per-seed] MAP.yaml|problem.json ...
 // --per-seed also prints one line per run (seed, time, makespan or the failure); max/med is the
 // largest makespan over the seeds divided by the median.
 #include <algorithm>
@@ -43,7 +44,8 @@ void behaviour(const gtamp::proto::NavigationProblem& p, const gtamp::proto::Nav
 }
 
 constexpr const char* kUsage =
-    "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--regions-per-iteration N] [--per-seed] MAP.yaml|problem.json ...\n"
+    "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--regions-per-iteration "
+    "N] [--per-seed] MAP.yaml|problem.json ...\n"
     "Plans every map for seeds 1 to N, validates each plan and prints one line per map.\n"
     "  --seeds N     seeds per map (default 10)\n"
     "  --budget S    time budget per run in s (default none)\n"
@@ -99,8 +101,8 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stderr);
     return 2;
   }
-  std::printf("%-28s %7s %8s %8s %8s %8s %8s %9s %7s %9s %6s %5s %8s %7s\n", "map", "success", "median_s", "roadmap", "task",
-              "motion", "collis.", "makespan", "max/med", "soc", "iters", "regs", "unskill", "cross");
+  std::printf("%-28s %7s %8s %8s %8s %8s %8s %9s %7s %9s %6s %5s %8s %7s\n", "map", "success", "median_s", "roadmap",
+              "task", "motion", "collis.", "makespan", "max/med", "soc", "iters", "regs", "unskill", "cross");
   for (const auto& path : maps) {
     std::vector<double> total, roadmap, task, motion, collision, makespan, soc, iters, regions, unskilled, crossings;
     int ok = 0;
@@ -154,9 +156,10 @@ int main(int argc, char** argv) {
     }
     std::string name = path.substr(path.find_last_of('/') + 1);
     const double spread = makespan.empty() ? 0 : *std::max_element(makespan.begin(), makespan.end()) / median(makespan);
-    std::printf("%-28s %3d/%-3d %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %7.3f %9.3f %6.1f %5.1f %8.1f %7.1f\n", name.c_str(), ok,
-                seeds, median(total), median(roadmap), median(task), median(motion), median(collision), median(makespan),
-                spread, median(soc), median(iters), median(regions), median(unskilled), median(crossings));
+    std::printf("%-28s %3d/%-3d %8.3f %8.3f %8.3f %8.3f %8.3f %9.3f %7.3f %9.3f %6.1f %5.1f %8.1f %7.1f\n",
+                name.c_str(), ok, seeds, median(total), median(roadmap), median(task), median(motion),
+                median(collision), median(makespan), spread, median(soc), median(iters), median(regions),
+                median(unskilled), median(crossings));
     if (ok < seeds) std::printf("  last failure: %s\n", last_error.c_str());
     std::fflush(stdout);
   }

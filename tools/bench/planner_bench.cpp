@@ -28,11 +28,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "--seeds" && a + 1 < argc) seeds = std::atoi(argv[++a]);
-    else if (arg == "--timeout" && a + 1 < argc) timeout = std::atof(argv[++a]);
-    else files.push_back(arg);
+    if (arg == "--seeds" && a + 1 < argc)
+      seeds = std::atoi(argv[++a]);
+    else if (arg == "--timeout" && a + 1 < argc)
+      timeout = std::atof(argv[++a]);
+    else
+      files.push_back(arg);
   }
-  std::printf("| problem | success | median s | max s | makespan (median) | motion cost (median) | predicates | MIP | grounding |\n");
+  std::printf(
+      "| problem | success | median s | max s | makespan (median) | motion cost (median) | predicates | MIP | "
+      "grounding |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& file : files) {
     gtamp::proto::Problem problem;

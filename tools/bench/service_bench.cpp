@@ -90,7 +90,8 @@ double run_service(svc::Client& client, const gtamp::Scene& scene, const gtamp::
 double cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 /// Wall seconds until every seed of `problem` submitted at once has a validated plan from a
@@ -156,7 +157,9 @@ int main(int argc, char** argv) {
     } else if (arg == "--throughput" && a + 1 < argc) {
       throughput = int_list(argv[++a]);
     } else if (!arg.empty() && arg[0] == '-') {
-      std::fprintf(stderr, "usage: service_bench [--seeds 10] [--timeout 120] [--grounders 1,2,4] [--throughput 1,2,4] problem.json...\n");
+      std::fprintf(stderr,
+                   "usage: service_bench [--seeds 10] [--timeout 120] [--grounders 1,2,4] [--throughput 1,2,4] "
+                   "problem.json...\n");
       return arg == "--help" || arg == "-h" ? 0 : 2;
     } else {
       files.push_back(arg);
@@ -221,7 +224,8 @@ int main(int argc, char** argv) {
       std::vector<double> td;
       for (auto& st : setups) td.push_back(run_service(*st.client, scene, problem, dir, timeout));
       std::fprintf(stderr, "%s seed %d: library %.2f s", file.c_str(), 1000 + s, tl);
-      for (std::size_t k = 0; k < setups.size(); ++k) std::fprintf(stderr, ", %s %.2f s", setups[k].label.c_str(), td[k]);
+      for (std::size_t k = 0; k < setups.size(); ++k)
+        std::fprintf(stderr, ", %s %.2f s", setups[k].label.c_str(), td[k]);
       std::fprintf(stderr, "\n");
       if (tl <= 0 || std::any_of(td.begin(), td.end(), [](double t) { return t <= 0; })) {
         ++failures;
@@ -244,9 +248,10 @@ int main(int argc, char** argv) {
       if (k != base_of(k)) std::printf("%.2fx | ", median(ratios[k]));
     std::printf("%.0f | %.2f | %.2fx | %d |\n", median(groundings), median(share), median(bound), failures);
   }
-  std::printf("\nratios are medians of per-seed ratios; a seed counts only when every configuration found a validated plan;\n"
-              "search share: the library run's time after its predicates (MIP and groundings) over its total; bound:\n"
-              "1/(1 - share/2), the most 2 grounding workers can give if they halved the whole search (Amdahl)\n");
+  std::printf(
+      "\nratios are medians of per-seed ratios; a seed counts only when every configuration found a validated plan;\n"
+      "search share: the library run's time after its predicates (MIP and groundings) over its total; bound:\n"
+      "1/(1 - share/2), the most 2 grounding workers can give if they halved the whole search (Amdahl)\n");
   setups.clear();
   if (throughput.empty()) return 0;
   std::printf("\n| problem | problems at once | ");
@@ -266,17 +271,21 @@ int main(int argc, char** argv) {
     std::map<int, double> wall, cpu;
     for (int n : throughput) {
       wall[n] = run_throughput(config, n, problem, file, dir, seeds, timeout, cpu[n]);
-      std::fprintf(stderr, "%s: %d seeds at once on %d workers of each kind: %.2f s\n", file.c_str(), seeds, n, wall[n]);
+      std::fprintf(stderr, "%s: %d seeds at once on %d workers of each kind: %.2f s\n", file.c_str(), seeds, n,
+                   wall[n]);
     }
     std::printf("| %s | %d | ", problem.name().c_str(), seeds);
     for (int n : throughput) std::printf(wall[n] > 0 ? "%.2f | " : "failed | ", wall[n]);
     for (int n : throughput)
       if (n != throughput.front()) {
-        if (wall[n] > 0 && wall[throughput.front()] > 0) std::printf("%.2fx | ", wall[throughput.front()] / wall[n]);
-        else std::printf("- | ");
+        if (wall[n] > 0 && wall[throughput.front()] > 0)
+          std::printf("%.2fx | ", wall[throughput.front()] / wall[n]);
+        else
+          std::printf("- | ");
       }
     const double first = wall[throughput.front()];
-    std::printf("%.1f | %.2fx |\n", cpu[throughput.front()], first > 0 ? first / (cpu[throughput.front()] / cores) : 0.0);
+    std::printf("%.1f | %.2fx |\n", cpu[throughput.front()],
+                first > 0 ? first / (cpu[throughput.front()] / cores) : 0.0);
   }
   return 0;
 }

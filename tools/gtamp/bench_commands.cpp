@@ -4,11 +4,11 @@
 // run down with it.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <algorithm>
 #include <memory>
 #include <string>
 #include <thread>

@@ -49,7 +49,8 @@ void print_motion_summary(const gtamp::Scene& scene, const gtamp::execution::Pla
     for (double t = dt; t <= clock.duration() + 1e-9; t += dt) {
       const Eigen::VectorXd v = clock.velocity(r, t);
       for (int j = 0; j < v.size(); ++j) {
-        const double vr = std::abs(v[j]) / robot.max_velocity[j], ar = std::abs(v[j] - previous[j]) / dt / robot.max_acceleration[j];
+        const double vr = std::abs(v[j]) / robot.max_velocity[j],
+                     ar = std::abs(v[j] - previous[j]) / dt / robot.max_acceleration[j];
         if (vr > v_ratio) v_ratio = vr, v_joint = j;
         if (ar > a_ratio) a_ratio = ar, a_joint = j;
       }
@@ -57,10 +58,11 @@ void print_motion_summary(const gtamp::Scene& scene, const gtamp::execution::Pla
       previous = v;
     }
     const auto& joints = robot.model->joints();
-    std::printf("  %s: fastest joint %s at %.0f%% of its velocity limit, hardest acceleration %s at %.0f%% of its "
-                "limit, moving %.2f s\n",
-                robot.name.c_str(), joints[static_cast<std::size_t>(v_joint)].name.c_str(), 100 * v_ratio,
-                joints[static_cast<std::size_t>(a_joint)].name.c_str(), 100 * a_ratio, moving_s[static_cast<std::size_t>(r)]);
+    std::printf(
+        "  %s: fastest joint %s at %.0f%% of its velocity limit, hardest acceleration %s at %.0f%% of its "
+        "limit, moving %.2f s\n",
+        robot.name.c_str(), joints[static_cast<std::size_t>(v_joint)].name.c_str(), 100 * v_ratio,
+        joints[static_cast<std::size_t>(a_joint)].name.c_str(), 100 * a_ratio, moving_s[static_cast<std::size_t>(r)]);
   }
   for (double t = dt; t <= clock.duration() + 1e-9; t += dt) {
     int moving = 0;
@@ -72,7 +74,8 @@ void print_motion_summary(const gtamp::Scene& scene, const gtamp::execution::Pla
 
 int run_export(const ExportArgs& a) {
   const auto format = gtamp::execution::parse_format(a.format);
-  if (!format) throw gtamp::InputError("command line", "--format", "unknown format '" + a.format + "'; formats: " + format_list());
+  if (!format)
+    throw gtamp::InputError("command line", "--format", "unknown format '" + a.format + "'; formats: " + format_list());
   if (!(a.options.rate_hz > 0.0)) throw gtamp::InputError("command line", "--rate", "must be a positive number of Hz");
   const gtamp::Scene scene = gtamp::Scene::load(a.problem);
   gtamp::proto::Plan plan;
@@ -90,14 +93,17 @@ int run_export(const ExportArgs& a) {
 
 void gtamp::cli::add_export_commands(CLI::App& app, gtamp::cli::CommandTable& commands) {
   auto args = std::make_shared<ExportArgs>();
-  auto* sub = app.add_subcommand("export", "Write a validated plan for execution: csv, trajectory-json or rapid (docs/exports.md)");
+  auto* sub = app.add_subcommand(
+      "export", "Write a validated plan for execution: csv, trajectory-json or rapid (docs/exports.md)");
   sub->add_option("problem", args->problem, "problem JSON")->required();
   sub->add_option("plan", args->plan, "plan JSON")->required();
   sub->add_option("--format", args->format, "csv, trajectory-json or rapid")->required();
   sub->add_option("-o,--output", args->output, "output folder (created when missing)")->required();
   sub->add_option("--rate", args->options.rate_hz, "csv: samples per second (default 100)");
-  sub->add_option("--rapid-robots", args->options.rapid_robots, "rapid: robots to export (default: ABB arms)")->delimiter(',');
-  sub->add_option("--rapid-tasks", args->options.rapid_tasks, "rapid: controller task of each (default T_ROB1, T_ROB2, ...)")
+  sub->add_option("--rapid-robots", args->options.rapid_robots, "rapid: robots to export (default: ABB arms)")
+      ->delimiter(',');
+  sub->add_option("--rapid-tasks", args->options.rapid_tasks,
+                  "rapid: controller task of each (default T_ROB1, T_ROB2, ...)")
       ->delimiter(',');
   commands.add(sub, [args] { return run_export(*args); });
 }

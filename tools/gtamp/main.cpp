@@ -1,6 +1,6 @@
 // gtamp: the one command-line entry point.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -8,11 +8,11 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "gtamp/collision/collision_world.hpp"
 #include "gtamp/core/error.hpp"
-#include "gtamp/solver/cmtg.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/problem/scene.hpp"
-#include "gtamp/collision/collision_world.hpp"
+#include "gtamp/solver/cmtg.hpp"
 #include "gtamp/validator/validator.hpp"
 
 namespace {
@@ -34,9 +34,10 @@ int run_check(const std::string& problem_path) {
     for (const auto& j : m.joints()) coordinates += (coordinates.empty() ? "" : " ") + j.name;
     std::printf("  robot %s: %s, %d coordinates (%s), chain %s -> %s\n", r.name.c_str(), m.source().c_str(), m.dof(),
                 coordinates.c_str(), m.base_link_name().c_str(), m.link_names()[m.tool_link()].c_str());
-    std::printf("    %zu links, %zu collision shapes (%d meshes), %zu link pairs checked for self-collision (%s), %s IK\n",
-                m.link_names().size(), m.shapes().size(), meshes, gtamp::self_collision_link_pairs(m)->size(),
-                m.srdf_disabled_pairs() ? "SRDF" : "computed", m.has_analytic_ik() ? "closed-form (OPW)" : "numeric");
+    std::printf(
+        "    %zu links, %zu collision shapes (%d meshes), %zu link pairs checked for self-collision (%s), %s IK\n",
+        m.link_names().size(), m.shapes().size(), meshes, gtamp::self_collision_link_pairs(m)->size(),
+        m.srdf_disabled_pairs() ? "SRDF" : "computed", m.has_analytic_ik() ? "closed-form (OPW)" : "numeric");
   }
   return kOk;
 }
@@ -90,7 +91,6 @@ int run_cmtg(const std::string& problem_path, const std::vector<std::string>& ob
 }
 
 }  // namespace
-
 
 int main(int argc, char** argv) {
   CLI::App app{"gtamp: multi-robot task-and-motion planning"};

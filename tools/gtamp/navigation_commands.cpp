@@ -62,7 +62,8 @@ void write_png(const std::string& path, const std::string& svg) {
   const int spawned = posix_spawnp(&pid, "rsvg-convert", nullptr, nullptr, argv.data(), environ);
   if (spawned == 0) waitpid(pid, &status, 0);
   std::remove(tmp.c_str());
-  if (spawned != 0) throw std::runtime_error("cannot run rsvg-convert (install librsvg2-bin): " + std::string(std::strerror(spawned)));
+  if (spawned != 0)
+    throw std::runtime_error("cannot run rsvg-convert (install librsvg2-bin): " + std::string(std::strerror(spawned)));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("rsvg-convert failed writing " + path);
 }
 
@@ -101,16 +102,21 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   auto* nav = app.add_subcommand("nav", "CBTAMP (Lee and Long): conflict-based multi-robot multi-goal navigation");
   nav->require_subcommand(1);
 
-  auto* plan_cmd = nav->add_subcommand("plan", "Plan a map (authors' YAML) or NavigationProblem JSON; writes a validated plan");
+  auto* plan_cmd =
+      nav->add_subcommand("plan", "Plan a map (authors' YAML) or NavigationProblem JSON; writes a validated plan");
   plan_cmd->add_option("problem", args->problem, "map YAML or problem JSON")->required();
   plan_cmd->add_option("-o,--output", args->output, "plan JSON");
   plan_cmd->add_option("--seed", args->seed, "seed (roadmap, random maps, region picks)");
   plan_cmd->add_option("--budget", args->budget, "time budget in s (default none)");
   plan_cmd->add_option("--iterations", args->iterations, "Alg. 3 iteration limit per domain variant");
-  plan_cmd->add_option("--variant", args->variant, "early, late or both")->check(CLI::IsMember({"early", "late", "both"}));
-  plan_cmd->add_option("--lanes", args->lanes, "lanes per wide collision region (its capacity); 0 or 1: one token per region")
+  plan_cmd->add_option("--variant", args->variant, "early, late or both")
+      ->check(CLI::IsMember({"early", "late", "both"}));
+  plan_cmd
+      ->add_option("--lanes", args->lanes,
+                   "lanes per wide collision region (its capacity); 0 or 1: one token per region")
       ->check(CLI::NonNegativeNumber);
-  plan_cmd->add_option("--roadmaps", args->roadmaps, "roadmaps drawn, the best plan wins (default 3)")->check(CLI::PositiveNumber);
+  plan_cmd->add_option("--roadmaps", args->roadmaps, "roadmaps drawn, the best plan wins (default 3)")
+      ->check(CLI::PositiveNumber);
   plan_cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   commands.add(plan_cmd, [args] {
     const auto problem = load_problem(args->problem, args->seed);
@@ -134,20 +140,23 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
     }
     const auto v = gtamp::nav::validate_navigation_plan(problem, r.plan);
     if (!v.valid) {
-      std::printf("INTERNAL: the plan for '%s' fails validation: %s\n", problem.name().c_str(), v.violations[0].c_str());
+      std::printf("INTERNAL: the plan for '%s' fails validation: %s\n", problem.name().c_str(),
+                  v.violations[0].c_str());
       return static_cast<int>(gtamp::cli::kInternal);
     }
     std::fputs(r.plan.listing().c_str(), stdout);
-    std::printf("plan for '%s': makespan %.3f s, sum of costs %.3f s, %s release, %d iterations, %zu regions; validated\n",
-                problem.name().c_str(), r.plan.makespan(), r.plan.sum_of_costs(), r.plan.domain_variant().c_str(),
-                r.iterations, static_cast<std::size_t>(r.plan.regions_size()));
-    std::printf("time %.3f s: roadmap %.3f (%d nodes), task planning %.3f, motion %.3f, collision detection %.3f\n", t.total,
-                t.roadmap, r.roadmap_nodes, t.task_planning, t.motion, t.collision);
+    std::printf(
+        "plan for '%s': makespan %.3f s, sum of costs %.3f s, %s release, %d iterations, %zu regions; validated\n",
+        problem.name().c_str(), r.plan.makespan(), r.plan.sum_of_costs(), r.plan.domain_variant().c_str(), r.iterations,
+        static_cast<std::size_t>(r.plan.regions_size()));
+    std::printf("time %.3f s: roadmap %.3f (%d nodes), task planning %.3f, motion %.3f, collision detection %.3f\n",
+                t.total, t.roadmap, r.roadmap_nodes, t.task_planning, t.motion, t.collision);
     if (!args->output.empty()) write_text(args->output, to_json(r.plan));
     return static_cast<int>(gtamp::cli::kOk);
   });
 
-  auto* convert = nav->add_subcommand("convert", "Write a map (YAML, random: block drawn with --seed) as NavigationProblem JSON");
+  auto* convert =
+      nav->add_subcommand("convert", "Write a map (YAML, random: block drawn with --seed) as NavigationProblem JSON");
   convert->add_option("problem", args->problem, "map YAML or problem JSON")->required();
   convert->add_option("-o,--output", args->output, "problem JSON (default stdout)");
   convert->add_option("--seed", args->seed, "seed of a random: map");
@@ -174,7 +183,8 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   auto* pddl = nav->add_subcommand("pddl", "Write the PDDL domain and problem of a planned map (for OPTIC)");
   pddl->add_option("problem", args->problem, "map YAML or problem JSON")->required();
   pddl->add_option("plan", args->plan, "plan JSON written by 'gtamp nav plan' (its regions and waypoints)")->required();
-  pddl->add_option("-o,--output", args->output, "prefix: writes PREFIX-domain.pddl and PREFIX-problem.pddl")->required();
+  pddl->add_option("-o,--output", args->output, "prefix: writes PREFIX-domain.pddl and PREFIX-problem.pddl")
+      ->required();
   pddl->add_option("--seed", args->seed, "seed of a random: map");
   pddl->add_flag("--late", args->late, "the late-release domain (default early)");
   commands.add(pddl, [args] {
@@ -187,7 +197,8 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
     return static_cast<int>(gtamp::cli::kOk);
   });
 
-  auto* import = nav->add_subcommand("import-plan", "Turn an OPTIC plan (Listing 2 syntax) into a plan JSON and validate it");
+  auto* import =
+      nav->add_subcommand("import-plan", "Turn an OPTIC plan (Listing 2 syntax) into a plan JSON and validate it");
   import->add_option("problem", args->problem, "map YAML or problem JSON")->required();
   import->add_option("reference", args->reference, "plan JSON the PDDL problem was written from")->required();
   import->add_option("optic", args->optic, "OPTIC plan text")->required();
@@ -195,7 +206,8 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
   import->add_option("--seed", args->seed, "seed of a random: map");
   commands.add(import, [args] {
     const auto problem = load_problem(args->problem, args->seed);
-    const auto plan = gtamp::nav::import_optic_plan(problem, read_plan(args->reference), read_text(args->optic), args->optic);
+    const auto plan =
+        gtamp::nav::import_optic_plan(problem, read_plan(args->reference), read_text(args->optic), args->optic);
     const auto v = gtamp::nav::validate_navigation_plan(problem, plan, 5e-3);  // plan times have 3 decimals
     if (!args->output.empty()) write_text(args->output, to_json(plan));
     if (v.valid) {
@@ -206,7 +218,8 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
     return static_cast<int>(gtamp::cli::kRejected);
   });
 
-  auto* render = app.add_subcommand("render", "Top-down SVG (or PNG: -o X.png) of a navigation map and optionally its plan");
+  auto* render =
+      app.add_subcommand("render", "Top-down SVG (or PNG: -o X.png) of a navigation map and optionally its plan");
   render->add_option("problem", args->problem, "map YAML or problem JSON")->required();
   render->add_option("plan", args->plan, "plan JSON (roadmap, regions, trajectories)");
   render->add_option("-o,--output", args->output, "SVG file, or PNG when it ends in .png (default: SVG on stdout)");

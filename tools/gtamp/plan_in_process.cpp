@@ -20,9 +20,10 @@ int run_plan_in_process(const std::string& problem_path, const std::string& plan
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const auto table = gtamp::compute_predicates(scene, deadline);
   const double predicate_s = elapsed();
-  if (!quiet) std::fprintf(stderr, "[%7.2fs] predicates computed (%d true instances)\n", predicate_s,
-                           table.reachable_pick_size() + table.reachable_place_size() + table.occludes_pick_size() +
-                               table.occludes_goal_place_size() + table.enable_goal_handover_size());
+  if (!quiet)
+    std::fprintf(stderr, "[%7.2fs] predicates computed (%d true instances)\n", predicate_s,
+                 table.reachable_pick_size() + table.reachable_place_size() + table.occludes_pick_size() +
+                     table.occludes_goal_place_size() + table.enable_goal_handover_size());
   gtamp::SearchOptions options;
   options.deadline = deadline;
   options.stop_at_first = first;
@@ -45,20 +46,22 @@ int run_plan_in_process(const std::string& problem_path, const std::string& plan
                                          : gtamp::search_plan(scene, table, options);
   const double seconds = elapsed();
   if (!result.found) {
-    std::printf("no plan found for '%s' in %.2f s: %s\n", scene.problem().name().c_str(), seconds, result.message.c_str());
+    std::printf("no plan found for '%s' in %.2f s: %s\n", scene.problem().name().c_str(), seconds,
+                result.message.c_str());
     return kRejected;
   }
   if (!plan_out.empty()) gtamp::write_json_file(plan_out, result.plan);
   const auto& st = result.stats;
-  std::printf("plan for '%s': %d time steps, %.2f s to execute, %d objects moved; first plan after %.2f s, best after "
-              "%.2f s, total %.2f s\n",
-              scene.problem().name().c_str(), result.time_steps, result.plan.duration_s(), result.moved_objects,
-              result.seconds_to_first,
-              result.seconds_to_best, seconds);
-  std::printf("time: predicates %.2f s, MIP %.2f s, grounding %.2f s, validation %.2f s; %d iterations, %d skeletons, "
-              "%d groundings\n",
-              predicate_s, st.mip_seconds, st.grounding_seconds, st.validation_seconds, st.iterations,
-              st.skeletons_generated, st.groundings);
+  std::printf(
+      "plan for '%s': %d time steps, %.2f s to execute, %d objects moved; first plan after %.2f s, best after "
+      "%.2f s, total %.2f s\n",
+      scene.problem().name().c_str(), result.time_steps, result.plan.duration_s(), result.moved_objects,
+      result.seconds_to_first, result.seconds_to_best, seconds);
+  std::printf(
+      "time: predicates %.2f s, MIP %.2f s, grounding %.2f s, validation %.2f s; %d iterations, %d skeletons, "
+      "%d groundings\n",
+      predicate_s, st.mip_seconds, st.grounding_seconds, st.validation_seconds, st.iterations, st.skeletons_generated,
+      st.groundings);
   for (int i = 0; i < result.plan.steps_size(); ++i) {
     std::printf("  step %d [%.2f-%.2f s]:", i + 1, result.plan.steps(i).start_time(), result.plan.steps(i).end_time());
     for (const auto& a : result.plan.steps(i).actions())

@@ -1,7 +1,7 @@
 // gtamp plan (embedded cluster), submit, status, cancel, workers: the planning service's client side.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -75,10 +75,12 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
     if (e.status == svc::ReplyStatus::kPredicates)
       std::snprintf(line, sizeof line, "predicates computed");
     else
-      std::snprintf(line, sizeof line, "%6.1fs  %d groundings (%d failed, %d partial, %d complete)  best: %s",
-                    r.elapsed_s(), r.groundings(), r.grounding_failures(), r.grounding_partial(), r.grounding_complete(),
-                    r.found() ? (std::to_string(r.time_steps()) + " steps, " + std::to_string(r.moved_objects()) + " moved").c_str()
-                              : "none yet");
+      std::snprintf(
+          line, sizeof line, "%6.1fs  %d groundings (%d failed, %d partial, %d complete)  best: %s", r.elapsed_s(),
+          r.groundings(), r.grounding_failures(), r.grounding_partial(), r.grounding_complete(),
+          r.found()
+              ? (std::to_string(r.time_steps()) + " steps, " + std::to_string(r.moved_objects()) + " moved").c_str()
+              : "none yet");
     if (tty) {
       std::fprintf(stderr, "\r\033[K[%s] %s", id.c_str(), line);
     } else if (e.status != svc::ReplyStatus::kSearching ||
@@ -108,17 +110,20 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
     return kRejected;
   }
   if (!plan_out.empty()) write_json_file(plan_out, r.plan());
-  std::printf("plan for %s: %d time steps, %.2f s to execute, %d objects moved; first plan after %.2f s, best after "
-              "%.2f s, total %.2f s\n",
-              id.c_str(), r.time_steps(), r.plan().duration_s(), r.moved_objects(), r.seconds_to_first(), r.seconds_to_best(),
-              r.elapsed_s());
-  std::printf("time: predicates %.2f s, MIP %.2f s, grounding %.2f s (summed over workers); %d iterations, %d skeletons, "
-              "%d groundings\n",
-              r.predicate_seconds(), r.mip_seconds(), r.grounding_seconds(), r.iterations(), r.skeletons(), r.groundings());
+  std::printf(
+      "plan for %s: %d time steps, %.2f s to execute, %d objects moved; first plan after %.2f s, best after "
+      "%.2f s, total %.2f s\n",
+      id.c_str(), r.time_steps(), r.plan().duration_s(), r.moved_objects(), r.seconds_to_first(), r.seconds_to_best(),
+      r.elapsed_s());
+  std::printf(
+      "time: predicates %.2f s, MIP %.2f s, grounding %.2f s (summed over workers); %d iterations, %d skeletons, "
+      "%d groundings\n",
+      r.predicate_seconds(), r.mip_seconds(), r.grounding_seconds(), r.iterations(), r.skeletons(), r.groundings());
   for (int i = 0; i < r.plan().steps_size(); ++i) {
     std::printf("  step %d [%.2f-%.2f s]:", i + 1, r.plan().steps(i).start_time(), r.plan().steps(i).end_time());
     for (const auto& a : r.plan().steps(i).actions())
-      std::printf(" %s %s->%s (%s)", a.object().c_str(), a.pick_robot().c_str(), a.place_robot().c_str(), a.region().c_str());
+      std::printf(" %s %s->%s (%s)", a.object().c_str(), a.pick_robot().c_str(), a.place_robot().c_str(),
+                  a.region().c_str());
     std::printf("\n");
   }
   return kOk;
@@ -175,7 +180,8 @@ int no_master(const Connection& c) {
 
 void add_service_commands(CLI::App& app, CommandTable& commands) {
   static PlanArgs plan, submit;
-  auto* plan_cmd = app.add_subcommand("plan", "Plan a problem (MR-GTAMP) on an embedded master and workers; write a validated plan");
+  auto* plan_cmd =
+      app.add_subcommand("plan", "Plan a problem (MR-GTAMP) on an embedded master and workers; write a validated plan");
   plan_cmd->add_option("problem", plan.problem, "problem JSON")->required();
   plan_cmd->add_option("-o,--output", plan.plan_out, "write the plan JSON here");
   plan_cmd->add_option("--budget", plan.budget, "time budget in s (default: settings.time_budget_s)");
@@ -183,7 +189,8 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
   plan_cmd->add_flag("-q,--quiet", plan.quiet, "no progress lines on stderr");
   plan_cmd->add_option("--workers", plan.workers, "workers of each kind (default: the number of cores)")
       ->check(CLI::PositiveNumber);
-  plan_cmd->add_option("--domain", plan.conn.dds.domain, "DDS domain id of the embedded cluster")->check(CLI::Range(0, 232));
+  plan_cmd->add_option("--domain", plan.conn.dds.domain, "DDS domain id of the embedded cluster")
+      ->check(CLI::Range(0, 232));
   plan_cmd->add_option("--planner", plan.planner, "ours (MR-GTAMP), ap1 or ap2 (the Sec. 5.1 baselines, in-process)")
       ->check(CLI::IsMember({"ours", "ap1", "ap2"}));
   plan_cmd->add_flag("--in-process", plan.in_process, "call the planning library directly, without DDS");
@@ -202,7 +209,7 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
   submit_cmd->add_flag("--first", submit.first, "stop at the first validated plan");
   submit_cmd->add_flag("-q,--quiet", submit.quiet, "no progress on stderr");
   submit_cmd->add_flag("--navigation", submit.navigation,
-                        "the file is a CBTAMP navigation problem (implied for .yaml maps)");
+                       "the file is a CBTAMP navigation problem (implied for .yaml maps)");
   submit_cmd->add_option("--seed", submit.seed, "navigation problems: roadmap seed");
   add_connection_options(submit_cmd, submit.conn);
   commands.add(submit_cmd, []() -> int {
@@ -231,14 +238,16 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
       return kOk;
     }
     std::fprintf(stderr, "submitted %s\n", id.c_str());
-    const double budget = navigation ? (submit.budget > 0 ? submit.budget : 60.0)
-                          : request.budget_s() > 0 ? request.budget_s() : request.problem().settings().time_budget_s();
+    const double budget = navigation               ? (submit.budget > 0 ? submit.budget : 60.0)
+                          : request.budget_s() > 0 ? request.budget_s()
+                                                   : request.problem().settings().time_budget_s();
     return follow(*client, id, (budget > 0 ? budget : 60) + 60, submit.plan_out, submit.quiet);
   });
 
   static Connection status_conn, cancel_conn, workers_conn;
   static std::string status_id, cancel_id;
-  auto* status_cmd = app.add_subcommand("status", "Problems the master knows (or one), with state and best plan so far");
+  auto* status_cmd =
+      app.add_subcommand("status", "Problems the master knows (or one), with state and best plan so far");
   status_cmd->add_option("id", status_id, "problem id (default: all)");
   add_connection_options(status_cmd, status_conn);
   commands.add(status_cmd, []() -> int {
@@ -255,7 +264,8 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
       std::printf("no problems\n");
     }
     for (const auto& pr : s->problems())
-      std::printf("%-36s %-10s %7.1fs  best %s  %s%s\n", pr.problem_id().c_str(), state_text(pr).c_str(), pr.elapsed_s(),
+      std::printf("%-36s %-10s %7.1fs  best %s  %s%s\n", pr.problem_id().c_str(), state_text(pr).c_str(),
+                  pr.elapsed_s(),
                   pr.best_time_steps() ? (std::to_string(pr.best_time_steps()) + " steps").c_str() : "-",
                   pr.name().c_str(), pr.message().empty() ? "" : ("  (" + pr.message() + ")").c_str());
     return kOk;
@@ -287,13 +297,15 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
     svc::Client client(p);
     const auto list = client.workers(listen_s);
     if (list.empty()) {
-      std::printf("no workers heard on domain %d, cluster '%s'\n", workers_conn.dds.domain, workers_conn.dds.cluster.c_str());
+      std::printf("no workers heard on domain %d, cluster '%s'\n", workers_conn.dds.domain,
+                  workers_conn.dds.cluster.c_str());
       return kNoService;
     }
     std::printf("%-40s %-11s %-16s %8s %6s  %s\n", "worker", "kind", "host", "pid", "done", "doing");
     for (const auto& w : list)
       std::printf("%-40s %-11s %-16s %8d %6d  %s\n", w.worker_id().c_str(), w.kind().c_str(), w.host().c_str(), w.pid(),
-                  w.jobs_done(), w.current_job().empty() ? "idle" : (w.current_job() + " of " + w.current_problem()).c_str());
+                  w.jobs_done(),
+                  w.current_job().empty() ? "idle" : (w.current_job() + " of " + w.current_problem()).c_str());
     return kOk;
   });
 }

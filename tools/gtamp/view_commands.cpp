@@ -160,7 +160,8 @@ std::string manipulation_data(const std::string& path, const std::string& plan_p
     if (r.has_tool()) {
       auto& t = *r.mutable_tool();
       const fs::path tool_dir = inline_urdf_text(t.urdf(), t.mutable_urdf_xml(), base);
-      keys += ",\"tool\":" + meshes.add_urdf("robot " + r.name() + " tool", t.urdf_xml(), tool_dir, t.files(), package_path);
+      keys += ",\"tool\":" +
+              meshes.add_urdf("robot " + r.name() + " tool", t.urdf_xml(), tool_dir, t.files(), package_path);
       t.clear_files();
     }
     mesh_keys += (mesh_keys.empty() ? "" : ",") + json_string(r.name()) + ":{" + keys + "}";
@@ -178,8 +179,9 @@ std::string manipulation_data(const std::string& path, const std::string& plan_p
       coordinates += (j ? "," : "") + json_string(r.model->joints()[j].name);
     coordinates += "]";
   }
-  std::string out = "{\"kind\":\"manipulation\",\"title\":" + json_string(problem.name()) + ",\"problem\":" + proto_json(problem) +
-                    ",\"meshes\":{" + meshes.json + "},\"mesh_keys\":{" + mesh_keys + "},\"coordinates\":{" + coordinates + "}";
+  std::string out = "{\"kind\":\"manipulation\",\"title\":" + json_string(problem.name()) +
+                    ",\"problem\":" + proto_json(problem) + ",\"meshes\":{" + meshes.json + "},\"mesh_keys\":{" +
+                    mesh_keys + "},\"coordinates\":{" + coordinates + "}";
   if (!plan_path.empty()) {
     gtamp::proto::Plan plan;
     gtamp::read_json_file(plan_path, plan);
@@ -194,7 +196,8 @@ std::string manipulation_data(const std::string& path, const std::string& plan_p
 
 std::string navigation_data(const std::string& path, const std::string& plan_path, std::uint64_t seed) {
   const auto problem = gtamp::nav::load_navigation_problem(path, seed);
-  std::string out = "{\"kind\":\"navigation\",\"title\":" + json_string(problem.name()) + ",\"problem\":" + proto_json(problem);
+  std::string out =
+      "{\"kind\":\"navigation\",\"title\":" + json_string(problem.name()) + ",\"problem\":" + proto_json(problem);
   if (!plan_path.empty()) {
     gtamp::proto::NavigationPlan plan;
     const auto status = google::protobuf::util::JsonStringToMessage(read_file(plan_path), &plan);
@@ -229,8 +232,10 @@ struct ViewArgs {
 
 void gtamp::cli::add_view_commands(CLI::App& app, CommandTable& commands) {
   auto args = std::make_shared<ViewArgs>();
-  auto* view = app.add_subcommand("view", "Write one self-contained HTML page that shows a problem or map and animates its plan");
-  view->add_option("problem", args->problem, "problem JSON, or a navigation map (YAML or NavigationProblem JSON)")->required();
+  auto* view = app.add_subcommand(
+      "view", "Write one self-contained HTML page that shows a problem or map and animates its plan");
+  view->add_option("problem", args->problem, "problem JSON, or a navigation map (YAML or NavigationProblem JSON)")
+      ->required();
   view->add_option("plan,--plan", args->plan, "plan JSON (manipulation or navigation)");
   view->add_option("-o,--output", args->output, "HTML file")->required();
   view->add_flag("--predicates", args->predicates, "colour objects by the predicate table and list it (manipulation)");
@@ -240,9 +245,8 @@ void gtamp::cli::add_view_commands(CLI::App& app, CommandTable& commands) {
   commands.add(view, [args] {
     const std::string bundle = find_bundle(args->viewer_js);
     const bool nav = is_navigation(args->problem);
-    const std::string data =
-        nav ? navigation_data(args->problem, args->plan, args->seed)
-            : manipulation_data(args->problem, args->plan, args->predicates, args->budget);
+    const std::string data = nav ? navigation_data(args->problem, args->plan, args->seed)
+                                 : manipulation_data(args->problem, args->plan, args->predicates, args->budget);
     std::ofstream out(args->output, std::ios::binary);
     if (!out) throw gtamp::InputError(args->output, "file", "cannot write");
     out << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>gtamp view</title></head><body>\n"

@@ -26,7 +26,8 @@ using FclGeometry = std::shared_ptr<fcl::CollisionGeometryd>;
 using Manager = fcl::DynamicAABBTreeCollisionManagerd;
 
 std::shared_ptr<const void> make_convex(const Mesh& mesh) {
-  auto vertices = std::make_shared<const std::vector<fcl::Vector3d>>(mesh.hull_vertices.begin(), mesh.hull_vertices.end());
+  auto vertices =
+      std::make_shared<const std::vector<fcl::Vector3d>>(mesh.hull_vertices.begin(), mesh.hull_vertices.end());
   auto faces = std::make_shared<std::vector<int>>();
   for (const auto& t : mesh.hull_triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
   return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(mesh.hull_triangles.size()), faces);
@@ -65,7 +66,9 @@ FclGeometry make_geometry(const Shape& s, MeshGeometry meshes = MeshGeometry::kC
 /// never misses what FCL would report).
 struct Aabb {
   Eigen::Vector3d lo, hi;
-  bool overlaps(const Aabb& o) const { return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all(); }
+  bool overlaps(const Aabb& o) const {
+    return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all();
+  }
 };
 
 Aabb aabb_of(const Shape& s, const Pose3& pose) {
@@ -137,8 +140,8 @@ struct CollisionWorld::Body {
   std::vector<std::vector<std::unique_ptr<FclObject>>> robot_shapes;  // per robot, per link shape (padded)
   std::vector<std::vector<std::unique_ptr<FclObject>>> self_shapes;   // the same unpadded, for self-collision
   std::vector<Pose3> link_buffer;
-  std::vector<Pose3> posed_tool;           ///< per robot: world tool pose where it was posed last
-  std::vector<Eigen::VectorXd> posed_q;    ///< per robot: the configuration it was posed at last
+  std::vector<Pose3> posed_tool;                       ///< per robot: world tool pose where it was posed last
+  std::vector<Eigen::VectorXd> posed_q;                ///< per robot: the configuration it was posed at last
   std::vector<const FclObject*> scratch_a, scratch_b;  ///< robots_collide's shape lists
 };
 
@@ -561,7 +564,8 @@ std::vector<int> SweptVolume::objects_overlapping(const CollisionWorld& world, c
     std::unique_ptr<FclObject> object;
     for (std::size_t k = 0; k < shapes_.size(); ++k) {
       if (!box.overlaps(boxes[k])) continue;
-      if (!object) object = std::make_unique<FclObject>(make_geometry(world.object_shape(i), meshes_), world.object_pose(i));
+      if (!object)
+        object = std::make_unique<FclObject>(make_geometry(world.object_shape(i), meshes_), world.object_pose(i));
       if (!fcl_shapes[k])
         fcl_shapes[k] = std::make_unique<FclObject>(make_geometry(shapes_[k].first, meshes_), shapes_[k].second);
       if (narrow_collide(object.get(), fcl_shapes[k].get())) {

@@ -1,8 +1,8 @@
 #include "gtamp/core/mesh.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -109,13 +109,15 @@ std::shared_ptr<const Mesh> Mesh::from_triangles(std::vector<Eigen::Vector3d> ve
                                                  std::vector<std::array<int, 3>> triangles, const std::string& name) {
   if (triangles.empty()) throw InputError(name, "", "the mesh has no triangles");
   if (triangles.size() > kMaxTriangles)
-    throw InputError(name, "", "the mesh has " + std::to_string(triangles.size()) + " triangles; at most " +
-                                   std::to_string(kMaxTriangles) + " are accepted (decimate it)");
+    throw InputError(name, "",
+                     "the mesh has " + std::to_string(triangles.size()) + " triangles; at most " +
+                         std::to_string(kMaxTriangles) + " are accepted (decimate it)");
   for (const auto& v : vertices)
     if (!v.allFinite()) throw InputError(name, "", "the mesh has a vertex that is not a finite number");
   for (const auto& t : triangles)
     for (int i : t)
-      if (i < 0 || i >= static_cast<int>(vertices.size())) throw InputError(name, "", "a triangle names a missing vertex");
+      if (i < 0 || i >= static_cast<int>(vertices.size()))
+        throw InputError(name, "", "a triangle names a missing vertex");
   auto mesh = std::make_shared<Mesh>();
   mesh->cache = std::make_shared<Cache>();
   mesh->source = name;
@@ -130,12 +132,15 @@ std::shared_ptr<const Mesh> Mesh::from_triangles(std::vector<Eigen::Vector3d> ve
   return mesh;
 }
 
-std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::string& name, const Eigen::Vector3d& scale) {
+std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::string& name,
+                                        const Eigen::Vector3d& scale) {
   if (data.empty()) throw InputError(name, "", "the mesh file is empty");
   if (data.size() > kMaxFileBytes)
-    throw InputError(name, "", "the mesh file has " + std::to_string(data.size() >> 20) + " MB; at most " +
-                                   std::to_string(kMaxFileBytes >> 20) + " MB are accepted (decimate it)");
-  if (!scale.allFinite() || (scale.array() == 0.0).any()) throw InputError(name, "scale", "scale must be finite and non-zero");
+    throw InputError(name, "",
+                     "the mesh file has " + std::to_string(data.size() >> 20) + " MB; at most " +
+                         std::to_string(kMaxFileBytes >> 20) + " MB are accepted (decimate it)");
+  if (!scale.allFinite() || (scale.array() == 0.0).any())
+    throw InputError(name, "scale", "scale must be finite and non-zero");
   Assimp::Importer importer;
   // Points and lines are dropped; a file with only those has no triangles (error below).
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

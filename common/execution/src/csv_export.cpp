@@ -7,7 +7,8 @@
 namespace gtamp::execution {
 
 std::string robot_csv(const Scene& scene, const PlanClock& clock, int robot, double rate_hz) {
-  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) throw InputError("export", "--rate", "must be a positive number of Hz");
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
+    throw InputError("export", "--rate", "must be a positive number of Hz");
   std::string out = "time";
   for (const auto& j : scene.robots()[robot].model->joints()) out += "," + text::csv_field(j.name);
   out += "\n";
@@ -27,8 +28,8 @@ std::string robot_csv(const Scene& scene, const PlanClock& clock, int robot, dou
 std::string events_csv(const Scene& scene, const PlanClock& clock) {
   std::string out = "time,robot,event,object\n";
   for (const auto& e : clock.events())
-    out += text::fixed(e.time, 6) + "," + text::csv_field(scene.robots()[e.robot].name) + "," + event_name(e.kind) + "," +
-           text::csv_field(e.object) + "\n";
+    out += text::fixed(e.time, 6) + "," + text::csv_field(scene.robots()[e.robot].name) + "," + event_name(e.kind) +
+           "," + text::csv_field(e.object) + "\n";
   return out;
 }
 

@@ -22,7 +22,8 @@ void write_file(const fs::path& path, const std::string& text) {
 fs::path make_folder(const std::string& folder) {
   std::error_code ec;
   fs::create_directories(folder, ec);
-  if (ec || !fs::is_directory(folder)) throw InputError(folder, "-o", "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
+  if (ec || !fs::is_directory(folder))
+    throw InputError(folder, "-o", "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
   return folder;
 }
 
@@ -33,7 +34,8 @@ std::vector<std::string> stems(const Scene& scene, const std::vector<int>& robot
   for (const int r : robots) {
     out.push_back(file_stem(scene.robots()[r].name));
     if (!seen.insert(out.back()).second)
-      throw InputError(scene.source(), "robots", "robot '" + scene.robots()[r].name + "' would overwrite the file " + out.back());
+      throw InputError(scene.source(), "robots",
+                       "robot '" + scene.robots()[r].name + "' would overwrite the file " + out.back());
   }
   return out;
 }
@@ -49,9 +51,11 @@ std::vector<std::string> task_names(const Scene& scene, const std::vector<int>& 
   if (tasks.empty())
     for (std::size_t i = 0; i < robots.size(); ++i) tasks.push_back("T_ROB" + std::to_string(i + 1));
   if (tasks.size() != robots.size())
-    throw InputError(scene.source(), "--rapid-tasks", "needs one task name per RAPID robot (" + std::to_string(robots.size()) + ")");
+    throw InputError(scene.source(), "--rapid-tasks",
+                     "needs one task name per RAPID robot (" + std::to_string(robots.size()) + ")");
   for (const auto& t : tasks)
-    if (t.empty() || rapid_identifier(t) != t) throw InputError(scene.source(), "--rapid-tasks", "'" + t + "' is not a RAPID task name");
+    if (t.empty() || rapid_identifier(t) != t)
+      throw InputError(scene.source(), "--rapid-tasks", "'" + t + "' is not a RAPID task name");
   return tasks;
 }
 
@@ -78,11 +82,12 @@ std::string file_stem(const std::string& name) {
   return s.empty() ? "_" : s;
 }
 
-std::vector<std::string> export_plan(const Scene& scene, const PlanClock& clock, Format format, const std::string& folder,
-                                     const ExportOptions& options) {
+std::vector<std::string> export_plan(const Scene& scene, const PlanClock& clock, Format format,
+                                     const std::string& folder, const ExportOptions& options) {
   std::vector<int> robots = format == Format::kRapid ? rapid_robots(scene, options.rapid_robots) : all_robots(scene);
   if (robots.empty())
-    throw InputError(scene.source(), "--format", "rapid: no robot is an ABB arm with 6 revolute joints (name them with --rapid-robots)");
+    throw InputError(scene.source(), "--format",
+                     "rapid: no robot is an ABB arm with 6 revolute joints (name them with --rapid-robots)");
   const auto tasks = format == Format::kRapid ? task_names(scene, robots, options) : std::vector<std::string>{};
   const auto names = stems(scene, robots, format == Format::kCsv ? "events" : "");
   const fs::path dir = make_folder(folder);

@@ -21,7 +21,8 @@ std::vector<Point> points_of(const PlanClock& clock, int robot) {
   const auto& segs = clock.segments(robot);
   if (segs.empty() || segs.front().times.front() > 1e-9) add(0.0, clock.home(robot), zero);
   for (const auto& s : segs)
-    for (std::size_t k = 0; k < s.times.size(); ++k) add(s.times[k], s.positions[k], s.hermite ? s.velocities[k] : zero);
+    for (std::size_t k = 0; k < s.times.size(); ++k)
+      add(s.times[k], s.positions[k], s.hermite ? s.velocities[k] : zero);
   add(clock.duration(), clock.position(robot, clock.duration()), zero);
   return pts;
 }
@@ -41,13 +42,14 @@ std::string trajectory_json(const Scene& scene, const PlanClock& clock, int robo
   out += "],\n  \"points\": [";
   const auto pts = points_of(clock, robot);
   for (std::size_t i = 0; i < pts.size(); ++i)
-    out += std::string(i ? "," : "") + "\n    {\"positions\": " + array(pts[i].q) + ", \"velocities\": " + array(pts[i].v) +
-           ", \"time_from_start\": " + text::json_number(pts[i].time) + "}";
+    out += std::string(i ? "," : "") + "\n    {\"positions\": " + array(pts[i].q) +
+           ", \"velocities\": " + array(pts[i].v) + ", \"time_from_start\": " + text::json_number(pts[i].time) + "}";
   out += "\n  ],\n  \"events\": [";
   const auto events = clock.events_of(robot);
   for (std::size_t i = 0; i < events.size(); ++i)
     out += std::string(i ? "," : "") + "\n    {\"time\": " + text::json_number(events[i].time) +
-           ", \"event\": " + text::json_string(event_name(events[i].kind)) + ", \"object\": " + text::json_string(events[i].object) + "}";
+           ", \"event\": " + text::json_string(event_name(events[i].kind)) +
+           ", \"object\": " + text::json_string(events[i].object) + "}";
   out += events.empty() ? "]\n}\n" : "\n  ]\n}\n";
   return out;
 }

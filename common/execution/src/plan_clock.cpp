@@ -22,13 +22,15 @@ std::vector<int> joint_columns(const RobotInstance& robot, const proto::Trajecto
   std::vector<char> seen(dof, 0);
   for (const auto& name : t.joint_names()) {
     const int j = robot.model->joint_index(name);
-    if (j < 0 || seen[j]) throw InputError("plan", field, "robot '" + robot.name + "': unknown or repeated joint '" + name + "'");
+    if (j < 0 || seen[j])
+      throw InputError("plan", field, "robot '" + robot.name + "': unknown or repeated joint '" + name + "'");
     seen[j] = 1;
     cols.push_back(j);
   }
   if (static_cast<int>(cols.size()) != dof)
-    throw InputError("plan", field, "robot '" + robot.name + "' has " + std::to_string(dof) + " joints, the trajectory names " +
-                                        std::to_string(cols.size()));
+    throw InputError("plan", field,
+                     "robot '" + robot.name + "' has " + std::to_string(dof) + " joints, the trajectory names " +
+                         std::to_string(cols.size()));
   return cols;
 }
 
@@ -38,15 +40,17 @@ Eigen::VectorXd reorder(const google::protobuf::RepeatedField<double>& values, c
   return out;
 }
 
-Segment make_segment(const RobotInstance& robot, const proto::Trajectory& t, int step, double start, const std::string& field) {
+Segment make_segment(const RobotInstance& robot, const proto::Trajectory& t, int step, double start,
+                     const std::string& field) {
   const auto cols = joint_columns(robot, t, field);
   Segment seg;
   seg.step = step;
   seg.hermite = true;
   for (const auto& wp : t.waypoints()) {
     if (wp.positions_size() != static_cast<int>(cols.size()))
-      throw InputError("plan", field, "robot '" + robot.name + "': a waypoint has " + std::to_string(wp.positions_size()) +
-                                          " positions, expected " + std::to_string(cols.size()));
+      throw InputError("plan", field,
+                       "robot '" + robot.name + "': a waypoint has " + std::to_string(wp.positions_size()) +
+                           " positions, expected " + std::to_string(cols.size()));
     seg.times.push_back(start + wp.time());
     seg.positions.push_back(reorder(wp.positions(), cols));
     if (wp.velocities_size() == static_cast<int>(cols.size()))
@@ -145,7 +149,8 @@ PlanClock::PlanClock(const Scene& scene, const proto::Plan& plan) {
     add_events(scene, ts, s, st.start, events_);
   }
   for (auto& segs : segments_)
-    std::stable_sort(segs.begin(), segs.end(), [](const Segment& a, const Segment& b) { return a.times.front() < b.times.front(); });
+    std::stable_sort(segs.begin(), segs.end(),
+                     [](const Segment& a, const Segment& b) { return a.times.front() < b.times.front(); });
   std::stable_sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.time < b.time; });
   duration_ = plan.duration_s() > 0.0 ? plan.duration_s() : (steps_.empty() ? 0.0 : steps_.back().end);
 }

@@ -177,9 +177,9 @@ std::optional<OpwSolver> OpwSolver::detect(const std::array<JointAxis, 6>& axes,
   for (int i = 1; i < 6; ++i) scale = std::max(scale, 1.0 + (p[i] - p[0]).norm());
   const double limit = 100.0 * tol * scale;
   const std::array<std::array<double, 6>, 4> probes{{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
-                                                      {0.3, -0.7, 1.1, -2.0, 0.9, 2.5},
-                                                      {-2.6, 1.4, -0.4, 0.8, -1.7, -1.1},
-                                                      {1.9, 2.8, -2.9, 3.0, 2.2, 0.4}}};
+                                                     {0.3, -0.7, 1.1, -2.0, 0.9, 2.5},
+                                                     {-2.6, 1.4, -0.4, 0.8, -1.7, -1.1},
+                                                     {1.9, 2.8, -2.9, 3.0, 2.2, 0.4}}};
   for (const auto& q : probes) {
     Pose3 poe = Pose3::Identity();
     for (int i = 0; i < 6; ++i) poe = poe * screw(p[i], d[i], q[i]);

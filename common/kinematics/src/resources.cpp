@@ -69,7 +69,8 @@ std::string resolve_resource(const std::string& uri, const std::string& relative
       const fs::path package = find_package(folder, name);
       if (package.empty()) continue;
       if (fs::is_regular_file(package / path, ec)) return (package / path).string();
-      throw InputError(uri, "", "package '" + name + "' is " + package.string() + ", but it has no file '" + path + "'");
+      throw InputError(uri, "",
+                       "package '" + name + "' is " + package.string() + ", but it has no file '" + path + "'");
     }
     throw InputError(uri, "", "no package '" + name + "' in the package path; searched: " + joined(package_path));
   }
@@ -86,8 +87,9 @@ ResourceReader file_reader(const std::string& urdf_dir, std::vector<std::string>
     std::error_code ec;
     const auto size = fs::file_size(path, ec);
     if (!ec && size > Mesh::kMaxFileBytes)
-      throw InputError(path, "", "the file has " + std::to_string(size >> 20) + " MB; at most " +
-                                     std::to_string(Mesh::kMaxFileBytes >> 20) + " MB are accepted (decimate the mesh)");
+      throw InputError(path, "",
+                       "the file has " + std::to_string(size >> 20) + " MB; at most " +
+                           std::to_string(Mesh::kMaxFileBytes >> 20) + " MB are accepted (decimate the mesh)");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, "", "cannot open the file");
     std::stringstream buffer;
@@ -101,7 +103,8 @@ ResourceReader inline_reader(std::map<std::string, std::string> files) {
   return [shared](const std::string& uri) {
     const auto it = shared->find(uri);
     if (it == shared->end())
-      throw InputError(uri, "", "the submission carries no file for this URI (the client sends the files a URDF names)");
+      throw InputError(uri, "",
+                       "the submission carries no file for this URI (the client sends the files a URDF names)");
     return it->second;
   };
 }

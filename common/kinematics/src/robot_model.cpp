@@ -34,7 +34,9 @@ struct RobotModel::Step {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   Pose3 tip = Pose3::Identity();
 
-  double value(const Eigen::VectorXd& q) const { return coordinate >= 0 ? multiplier * q[coordinate] + offset : offset; }
+  double value(const Eigen::VectorXd& q) const {
+    return coordinate >= 0 ? multiplier * q[coordinate] + offset : offset;
+  }
   Pose3 pose(double v) const {
     Pose3 joint = Pose3::Identity();
     if (motion == Motion::kRotate) {
@@ -69,7 +71,8 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const UrdfSource& source) {
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(source.xml);
   console_bridge::restorePreviousOutputHandler();
   if (!model)
-    throw InputError(source.name, "", "URDF does not parse" + (handler.messages.empty() ? "" : ": " + handler.messages));
+    throw InputError(source.name, "",
+                     "URDF does not parse" + (handler.messages.empty() ? "" : ": " + handler.messages));
   if (!model->getRoot()) throw InputError(source.name, "robot", "URDF has no root link");
   return model;
 }
@@ -119,14 +122,17 @@ struct RobotModel::Builder {
   std::set<int> chain;           ///< links whose parent joint lies on the chain base -> tip
   std::vector<int> rigid_group;  ///< links joined by fixed or frozen joints share a group
 
-  std::string where_joint(const urdf::Joint& j, const Entry& e) const { return e.source->name + ": joint '" + j.name + "'"; }
+  std::string where_joint(const urdf::Joint& j, const Entry& e) const {
+    return e.source->name + ": joint '" + j.name + "'";
+  }
 
   void collect_links() {
     arm = parse_urdf(spec.urdf);
     if (spec.tool) {
       tool = parse_urdf(spec.tool->urdf);
       if (!arm->getLink(spec.tool->mount_link))
-        throw InputError(spec.urdf.name, "tool.mount_link", "no link named '" + spec.tool->mount_link + "' to mount the tool on");
+        throw InputError(spec.urdf.name, "tool.mount_link",
+                         "no link named '" + spec.tool->mount_link + "' to mount the tool on");
     }
     entries.push_back({arm->getRoot(), -1, &spec.urdf, false});
     for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -197,27 +203,31 @@ struct RobotModel::Builder {
       case urdf::Joint::PRISMATIC: {
         if (axis.norm() < 1e-9) throw InputError(where, "axis", "joint axis is zero");
         const bool prismatic = joint.type == urdf::Joint::PRISMATIC;
-        const Joint::Kind kind = prismatic ? Joint::Kind::kPrismatic
-                                           : (joint.type == urdf::Joint::CONTINUOUS ? Joint::Kind::kContinuous
-                                                                                     : Joint::Kind::kRevolute);
+        const Joint::Kind kind =
+            prismatic ? Joint::Kind::kPrismatic
+                      : (joint.type == urdf::Joint::CONTINUOUS ? Joint::Kind::kContinuous : Joint::Kind::kRevolute);
         double lo = -kInf, hi = kInf;
         if (kind != Joint::Kind::kContinuous) {
           if (!joint.limits) throw InputError(where, "limit", "revolute and prismatic joints need <limit>");
           lo = joint.limits->lower;
           hi = joint.limits->upper;
-          if (!(lo <= hi)) throw InputError(where, "limit", "lower " + std::to_string(lo) + " > upper " + std::to_string(hi));
+          if (!(lo <= hi))
+            throw InputError(where, "limit", "lower " + std::to_string(lo) + " > upper " + std::to_string(hi));
         }
         step.motion = prismatic ? Step::Motion::kTranslate : Step::Motion::kRotate;
         step.axis = origin.linear() * axis.normalized();
-        if (driven) step.coordinate = add_coordinate(joint, joint.name, kind, lo, hi);
-        else step.offset = std::isfinite(lo) ? std::clamp(0.0, lo, hi) : 0.0;  // frozen (or mimic, resolved later)
+        if (driven)
+          step.coordinate = add_coordinate(joint, joint.name, kind, lo, hi);
+        else
+          step.offset = std::isfinite(lo) ? std::clamp(0.0, lo, hi) : 0.0;  // frozen (or mimic, resolved later)
         break;
       }
       case urdf::Joint::PLANAR: {
         if (!driven) throw InputError(where, "type", "a planar joint must be on the chain from base to tip");
         if (axis.norm() < 1e-9 || axis.z() < (1.0 - 1e-9) * axis.norm())  // urdfdom does not normalise
           throw InputError(where, "axis", "planar joints must have axis 0 0 1 (motion in the joint frame's xy plane)");
-        if (!model.joints_.empty()) throw InputError(where, "type", "a planar joint must be the first movable joint of the chain");
+        if (!model.joints_.empty())
+          throw InputError(where, "type", "a planar joint must be the first movable joint of the chain");
         Step x, y, yaw;
         x.motion = y.motion = Step::Motion::kTranslate;
         yaw.motion = Step::Motion::kRotate;
@@ -233,7 +243,8 @@ struct RobotModel::Builder {
         return;
       }
       default:
-        throw InputError(where, "type", "joint type is not supported (use fixed, revolute, continuous, prismatic or planar)");
+        throw InputError(where, "type",
+                         "joint type is not supported (use fixed, revolute, continuous, prismatic or planar)");
     }
     steps.push_back(step);
   }
@@ -249,9 +260,12 @@ struct RobotModel::Builder {
       const std::string where = where_joint(joint, entries[link]);
       if (depth > 16) throw InputError(where, "mimic", "mimic joints form a cycle");
       const auto it = joint_link.find(joint.mimic->joint_name);
-      if (it == joint_link.end()) throw InputError(where, "mimic", "mimics joint '" + joint.mimic->joint_name + "', which does not exist");
+      if (it == joint_link.end())
+        throw InputError(where, "mimic", "mimics joint '" + joint.mimic->joint_name + "', which does not exist");
       if (joint_of(it->second)->type == urdf::Joint::PLANAR || joint_of(it->second)->type == urdf::Joint::FIXED)
-        throw InputError(where, "mimic", "mimics '" + joint.mimic->joint_name + "', which is not a revolute, continuous or prismatic joint");
+        throw InputError(
+            where, "mimic",
+            "mimics '" + joint.mimic->joint_name + "', which is not a revolute, continuous or prismatic joint");
       const Step leader = source_of(it->second, depth + 1);
       Step out = leader;
       out.multiplier = joint.mimic->multiplier * leader.multiplier;
@@ -272,7 +286,8 @@ struct RobotModel::Builder {
   std::shared_ptr<const Mesh> load_mesh(const urdf::Mesh& m, const Entry& e, const std::string& where,
                                         std::map<std::string, std::shared_ptr<const Mesh>>& cache) {
     if (!e.source->read)
-      throw InputError(e.source->name, where, "mesh '" + m.filename + "' cannot be read here (no file access for this URDF)");
+      throw InputError(e.source->name, where,
+                       "mesh '" + m.filename + "' cannot be read here (no file access for this URDF)");
     const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
     const std::string key = e.source->name + "|" + m.filename + "|" + std::to_string(scale.x()) + "," +
                             std::to_string(scale.y()) + "," + std::to_string(scale.z());
@@ -328,9 +343,9 @@ struct RobotModel::Builder {
     const auto n = entries.size();
     rigid_group.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const bool moves = !model.link_steps_[i].empty() &&
-                         std::any_of(model.link_steps_[i].begin(), model.link_steps_[i].end(),
-                                     [](const Step& s) { return s.coordinate >= 0; });
+      const bool moves =
+          !model.link_steps_[i].empty() && std::any_of(model.link_steps_[i].begin(), model.link_steps_[i].end(),
+                                                       [](const Step& s) { return s.coordinate >= 0; });
       rigid_group[i] = i == 0 || moves ? static_cast<int>(i) : rigid_group[entries[i].parent];
     }
     for (std::size_t a = 0; a < n; ++a)
@@ -356,7 +371,9 @@ struct RobotModel::Builder {
       const char* b = d->Attribute("link2");
       if (!a || !b) throw InputError(name, "disable_collisions", "needs the attributes link1 and link2");
       for (const char* l : {a, b})
-        if (!link_index.count(l)) throw InputError(name, "disable_collisions", "names link '" + std::string(l) + "', which the URDF does not have");
+        if (!link_index.count(l))
+          throw InputError(name, "disable_collisions",
+                           "names link '" + std::string(l) + "', which the URDF does not have");
       pairs.emplace_back(link_index.at(a), link_index.at(b));
     }
     model.srdf_disabled_ = std::move(pairs);
@@ -369,9 +386,12 @@ struct RobotModel::Builder {
     for (int l = tip; l != base; l = entries[l].parent) path.push_back(l);
     for (auto it = path.rbegin(); it != path.rend(); ++it)
       for (const Step& step : model.link_steps_[*it]) {
-        if (step.coordinate >= 0) model.chain_steps_.push_back(step);
-        else if (model.chain_steps_.empty()) model.chain_prefix_ = model.chain_prefix_ * step.pose(step.offset);
-        else model.chain_steps_.back().tip = model.chain_steps_.back().tip * step.pose(step.offset);
+        if (step.coordinate >= 0)
+          model.chain_steps_.push_back(step);
+        else if (model.chain_steps_.empty())
+          model.chain_prefix_ = model.chain_prefix_ * step.pose(step.offset);
+        else
+          model.chain_steps_.back().tip = model.chain_steps_.back().tip * step.pose(step.offset);
       }
     // A sphere the tool cannot leave, centred on the first movable joint's axis: IK skips
     // targets outside it at once (infinite for planar bases: unbounded x, y).
@@ -379,8 +399,10 @@ struct RobotModel::Builder {
     double radius = 0.0;
     for (std::size_t k = 0; k < model.chain_steps_.size(); ++k) {
       const Step& step = model.chain_steps_[k];
-      if (k == 0) model.reach_center_ = frame * step.origin;
-      else radius += step.origin.norm();
+      if (k == 0)
+        model.reach_center_ = frame * step.origin;
+      else
+        radius += step.origin.norm();
       radius += (step.tip.translation() - step.origin).norm();
       if (step.motion == Step::Motion::kTranslate) {
         const Joint& j = model.joints_[step.coordinate];
@@ -413,8 +435,9 @@ struct RobotModel::Builder {
     model.name_ = arm->getName();
     model.source_ = spec.urdf.name;
     for (const auto& e : entries) model.link_names_.push_back(e.link->name);
-    model.base_link_name_ = !spec.base_link.empty() ? spec.base_link
-                            : link_index.count("base_link") ? "base_link" : arm->getRoot()->name;
+    model.base_link_name_ = !spec.base_link.empty()         ? spec.base_link
+                            : link_index.count("base_link") ? "base_link"
+                                                            : arm->getRoot()->name;
     const int base = find_link(model.base_link_name_, "base_link");
     const int tip = find_link(spec.tip_link, "tool_link");
     model.tool_link_ = tip;
@@ -501,10 +524,19 @@ void RobotModel::finite_bounds(Eigen::VectorXd& lower, Eigen::VectorXd& upper, c
   for (int i = 0; i < dof(); ++i) {
     const Joint& j = joints_[i];
     switch (j.kind) {
-      case Joint::Kind::kPlanarX: lower[i] = xy_min.x(); upper[i] = xy_max.x(); break;
-      case Joint::Kind::kPlanarY: lower[i] = xy_min.y(); upper[i] = xy_max.y(); break;
+      case Joint::Kind::kPlanarX:
+        lower[i] = xy_min.x();
+        upper[i] = xy_max.x();
+        break;
+      case Joint::Kind::kPlanarY:
+        lower[i] = xy_min.y();
+        upper[i] = xy_max.y();
+        break;
       case Joint::Kind::kContinuous:
-      case Joint::Kind::kPlanarYaw: lower[i] = -std::numbers::pi; upper[i] = std::numbers::pi; break;
+      case Joint::Kind::kPlanarYaw:
+        lower[i] = -std::numbers::pi;
+        upper[i] = std::numbers::pi;
+        break;
       default: lower[i] = j.lower; upper[i] = j.upper;
     }
   }
@@ -514,8 +546,10 @@ Eigen::VectorXd RobotModel::normalized(const Eigen::VectorXd& q) const {
   Eigen::VectorXd out = q;
   for (int i = 0; i < dof(); ++i) {
     const Joint& j = joints_[i];
-    if (j.is_bounded()) out[i] = std::clamp(q[i], j.lower, j.upper);
-    else if (j.is_angular()) out[i] = wrap_angle(q[i]);
+    if (j.is_bounded())
+      out[i] = std::clamp(q[i], j.lower, j.upper);
+    else if (j.is_angular())
+      out[i] = wrap_angle(q[i]);
   }
   return out;
 }
@@ -537,8 +571,8 @@ void RobotModel::analytic_ik(const Pose3& tool_in_root, const IkOptions& options
   // Per closed-form solution (an arm branch), its angles at every whole-turn shift inside the
   // bounds (joint 6 of +-400 deg has three). Each branch's variant nearest the first seed
   // comes first, so that few wanted solutions still cover different branches.
-  const Eigen::VectorXd seed = !options.seeds.empty() && options.seeds[0].size() == 6 ? options.seeds[0]
-                                                                                      : Eigen::VectorXd::Zero(6);
+  const Eigen::VectorXd seed =
+      !options.seeds.empty() && options.seeds[0].size() == 6 ? options.seeds[0] : Eigen::VectorXd::Zero(6);
   auto nearer = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return (a - seed).squaredNorm() < (b - seed).squaredNorm();
   };
@@ -546,7 +580,8 @@ void RobotModel::analytic_ik(const Pose3& tool_in_root, const IkOptions& options
   for (const auto& solution : opw_->solve(tool_in_root)) {
     std::vector<std::vector<double>> values(6);
     for (int i = 0; i < 6; ++i)
-      for (double v = solution[i] - kTwoPi * std::ceil((solution[i] - lower[i]) / kTwoPi - 1e-12); v <= upper[i] + 1e-9; v += kTwoPi)
+      for (double v = solution[i] - kTwoPi * std::ceil((solution[i] - lower[i]) / kTwoPi - 1e-12); v <= upper[i] + 1e-9;
+           v += kTwoPi)
         if (v >= lower[i] - 1e-9) values[i].push_back(std::clamp(v, lower[i], upper[i]));
     std::vector<Eigen::VectorXd> variants{Eigen::VectorXd(6)};
     for (int i = 0; i < 6; ++i) {
@@ -608,7 +643,7 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
   // At most 40 Newton steps: converging solves need under 20, failing ones stop at a local
   // minimum (below).
   constexpr int kMaxIterations = 40;
-  constexpr double kTwistEpsilon = 1e-9;     // per twist component, as KDL's Equal()
+  constexpr double kTwistEpsilon = 1e-9;  // per twist component, as KDL's Equal()
   // Damped least squares, (J^T J + lambda I) qdot = J^T e: the damping only matters near
   // singular configurations (singular values below ~1e-3), where it bounds the step.
   constexpr double kDamping = 1e-6;
@@ -702,7 +737,7 @@ std::vector<Eigen::VectorXd> RobotModel::inverse_kinematics(const Pose3& tool_in
   for (int attempt = 0; attempt < total && static_cast<int>(solutions.size()) < options.max_solutions; ++attempt) {
     for (int i = 0; i < n; ++i)
       seed[i] = attempt < static_cast<int>(options.seeds.size()) ? options.seeds[attempt][i]
-                                                                  : rng.uniform(lower[i], upper[i]);
+                                                                 : rng.uniform(lower[i], upper[i]);
     Eigen::VectorXd q = seed.cwiseMax(q_min).cwiseMin(q_max);
     newton(q);  // the tolerance test below decides, as a stalled solve may still be close enough
     if (!q.allFinite() || !fit(q)) continue;  // the solver can diverge to NaN near singularities

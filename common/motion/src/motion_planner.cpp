@@ -1,10 +1,10 @@
 #include "gtamp/motion/motion_planner.hpp"
 
 #include <ompl/base/goals/GoalStates.h>
-#include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -67,20 +67,31 @@ struct SpaceMap {
     if (!planar) {
       auto rv = std::make_shared<ob::RealVectorStateSpace>(dof);
       ob::RealVectorBounds b(dof);
-      for (int i = 0; i < dof; ++i) { b.setLow(i, lower[i]); b.setHigh(i, upper[i]); }
+      for (int i = 0; i < dof; ++i) {
+        b.setLow(i, lower[i]);
+        b.setHigh(i, upper[i]);
+      }
       rv->setBounds(b);
       space = rv;
       return;
     }
     auto se2 = std::make_shared<ob::SE2StateSpace>();
     ob::RealVectorBounds b2(2);
-    b2.setLow(0, lower[0]); b2.setHigh(0, upper[0]);
-    b2.setLow(1, lower[1]); b2.setHigh(1, upper[1]);
+    b2.setLow(0, lower[0]);
+    b2.setHigh(0, upper[0]);
+    b2.setLow(1, lower[1]);
+    b2.setHigh(1, upper[1]);
     se2->setBounds(b2);
-    if (dof == 3) { space = se2; return; }
+    if (dof == 3) {
+      space = se2;
+      return;
+    }
     auto rv = std::make_shared<ob::RealVectorStateSpace>(dof - 3);
     ob::RealVectorBounds b(dof - 3);
-    for (int i = 3; i < dof; ++i) { b.setLow(i - 3, lower[i]); b.setHigh(i - 3, upper[i]); }
+    for (int i = 3; i < dof; ++i) {
+      b.setLow(i - 3, lower[i]);
+      b.setHigh(i - 3, upper[i]);
+    }
     rv->setBounds(b);
     auto compound = std::make_shared<ob::CompoundStateSpace>();
     compound->addSubspace(se2, 1.0);
@@ -114,8 +125,9 @@ struct SpaceMap {
       for (int i = 0; i < dof; ++i) q[i] = rv->values[i];
       return q;
     }
-    const ob::SE2StateSpace::StateType* se2 =
-        dof == 3 ? s->as<ob::SE2StateSpace::StateType>() : s->as<ob::CompoundState>()->as<ob::SE2StateSpace::StateType>(0);
+    const ob::SE2StateSpace::StateType* se2 = dof == 3
+                                                  ? s->as<ob::SE2StateSpace::StateType>()
+                                                  : s->as<ob::CompoundState>()->as<ob::SE2StateSpace::StateType>(0);
     q[0] = se2->getX();
     q[1] = se2->getY();
     q[2] = se2->getYaw();
@@ -202,7 +214,8 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
     std::size_t stride = 1;
     while (2 * stride < last) stride *= 2;
     for (; ok && stride >= 1; stride /= 2)  // the odd multiples of each stride: every state once
-      for (std::size_t i = stride; ok && i < last; i += 2 * stride) ok = configuration_valid(world, request, straight[i]);
+      for (std::size_t i = stride; ok && i < last; i += 2 * stride)
+        ok = configuration_valid(world, request, straight[i]);
     if (ok) {
       result.status = MotionResult::Status::kSolved;
       result.path = {request.start, request.goals[g]};
@@ -246,8 +259,8 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
   planner->setup();
   const Deadline deadline = request.deadline;
   const long budget = request.check_budget;
-  const ob::PlannerStatus status = planner->solve(ob::PlannerTerminationCondition(
-      [&] { return deadline.expired() || (budget > 0 && checks > budget); }));
+  const ob::PlannerStatus status = planner->solve(
+      ob::PlannerTerminationCondition([&] { return deadline.expired() || (budget > 0 && checks > budget); }));
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
     result.status = MotionResult::Status::kNoPath;
     return result;
@@ -275,7 +288,10 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
   for (int g : valid_goals) {
     Eigen::VectorXd d = request.goals[g] - last;
     if (map.planar) d[2] = std::remainder(d[2], 2.0 * std::numbers::pi);
-    if (d.norm() < best_distance) { best_distance = d.norm(); best = g; }
+    if (d.norm() < best_distance) {
+      best_distance = d.norm();
+      best = g;
+    }
   }
   result.path.front() = request.start;
   Eigen::VectorXd goal = request.goals[best];

@@ -21,8 +21,10 @@ std::vector<Eigen::VectorXd> corners(const std::vector<Eigen::VectorXd>& path, b
     if (merge_collinear && out.size() >= 2) {
       const Eigen::VectorXd a = (out.back() - out[out.size() - 2]).normalized();
       const Eigen::VectorXd b = (path[i] - out.back()).normalized();
-      if (a.dot(b) >= 1.0 - kCollinear) out.back() = path[i];
-      else out.push_back(path[i]);
+      if (a.dot(b) >= 1.0 - kCollinear)
+        out.back() = path[i];
+      else
+        out.push_back(path[i]);
     } else {
       out.push_back(path[i]);
     }
@@ -92,8 +94,10 @@ TimedTrajectory time_parameterize(const std::vector<Eigen::VectorXd>& path, cons
   TimedTrajectory out;
   push(out, 0.0, vertices.front(), Eigen::VectorXd::Zero(n));
   for (std::size_t i = 1; i < vertices.size(); ++i) {
-    if (optimal) append_time_optimal(out, vertices[i - 1], vertices[i], max_velocity, max_acceleration);
-    else append_cubic(out, vertices[i - 1], vertices[i], max_velocity, max_acceleration);
+    if (optimal)
+      append_time_optimal(out, vertices[i - 1], vertices[i], max_velocity, max_acceleration);
+    else
+      append_cubic(out, vertices[i - 1], vertices[i], max_velocity, max_acceleration);
   }
   // The exact path end (merging may have moved nothing, but rounding in a + s*delta may).
   out.positions.back() = path.back();
@@ -119,7 +123,8 @@ void sample_trajectory(const TimedTrajectory& tr, double t, Eigen::VectorXd& pos
   const Eigen::VectorXd &v0 = tr.velocities[i - 1], &v1 = tr.velocities[i];
   position = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * h * v0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * h * v1;
   if (velocity)
-    *velocity = ((6 * s2 - 6 * s) * p0 + (-6 * s2 + 6 * s) * p1) / h + (3 * s2 - 4 * s + 1) * v0 + (3 * s2 - 2 * s) * v1;
+    *velocity =
+        ((6 * s2 - 6 * s) * p0 + (-6 * s2 + 6 * s) * p1) / h + (3 * s2 - 4 * s + 1) * v0 + (3 * s2 - 2 * s) * v1;
 }
 
 }  // namespace gtamp

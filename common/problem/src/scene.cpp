@@ -25,13 +25,13 @@ std::string indexed(const std::string& field, int i) { return field + "[" + std:
 Eigen::Vector3d vec3(const google::protobuf::RepeatedField<double>& values, const std::string& source,
                      const std::string& field, bool allow_empty) {
   if (values.empty() && allow_empty) return Eigen::Vector3d::Zero();
-  if (values.size() != 3)
-    throw InputError(source, field, "expected 3 numbers, got " + std::to_string(values.size()));
+  if (values.size() != 3) throw InputError(source, field, "expected 3 numbers, got " + std::to_string(values.size()));
   Eigen::Vector3d v(values[0], values[1], values[2]);
   // Beyond this a scene is a typo; near the double range, transforms overflow to inf and NaN
   // (FCL's trees then crash).
   if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxMagnitude)
-    throw InputError(source, field, "values must be finite numbers within +-" + std::to_string(static_cast<int>(kMaxMagnitude)));
+    throw InputError(source, field,
+                     "values must be finite numbers within +-" + std::to_string(static_cast<int>(kMaxMagnitude)));
   return v;
 }
 
@@ -39,8 +39,9 @@ std::string read_file_bytes(const std::string& path, const std::string& source, 
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
   if (!ec && size > Mesh::kMaxFileBytes)
-    throw InputError(source, field, "file '" + path + "' has " + std::to_string(size >> 20) + " MB; at most " +
-                                        std::to_string(Mesh::kMaxFileBytes >> 20) + " MB are accepted");
+    throw InputError(source, field,
+                     "file '" + path + "' has " + std::to_string(size >> 20) + " MB; at most " +
+                         std::to_string(Mesh::kMaxFileBytes >> 20) + " MB are accepted");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(source, field, "cannot open file '" + path + "'");
   std::stringstream buffer;
@@ -79,8 +80,9 @@ Shape shape_from_proto(const proto::Shape& s, const FileContext& files, const st
                        const std::string& field) {
   auto positive = [&](double v, const std::string& what) {
     if (!(v > 0.0) || !(v <= kMaxMagnitude))
-      throw InputError(source, field + "." + what, "must be a positive number up to " + std::to_string(static_cast<int>(kMaxMagnitude)) +
-                                                       ", got " + std::to_string(v));
+      throw InputError(source, field + "." + what,
+                       "must be a positive number up to " + std::to_string(static_cast<int>(kMaxMagnitude)) + ", got " +
+                           std::to_string(v));
   };
   switch (s.kind_case()) {
     case proto::Shape::kBox: {
@@ -96,8 +98,7 @@ Shape shape_from_proto(const proto::Shape& s, const FileContext& files, const st
       positive(s.sphere().radius(), "sphere.radius");
       return Shape::sphere(s.sphere().radius());
     case proto::Shape::kMesh: return mesh_from_proto(s.mesh(), files, source, field + ".mesh");
-    default:
-      throw InputError(source, field, "shape needs one of box, cylinder, sphere or mesh");
+    default: throw InputError(source, field, "shape needs one of box, cylinder, sphere or mesh");
   }
 }
 
@@ -111,7 +112,8 @@ void check_unique(const std::set<std::string>& seen, const std::string& name, co
 Settings settings_from_proto(const proto::PlannerSettings& s, const std::string& source) {
   Settings out;
   auto positive_or_default = [&](double v, double& target, const std::string& field) {
-    if (v < 0.0 || !std::isfinite(v)) throw InputError(source, "settings." + field, "must be >= 0, got " + std::to_string(v));
+    if (v < 0.0 || !std::isfinite(v))
+      throw InputError(source, "settings." + field, "must be >= 0, got " + std::to_string(v));
     if (v > 0.0) target = v;
   };
   auto count_or_default = [&](int v, int& target, const std::string& field) {
@@ -142,8 +144,9 @@ void set_motion_limits(const proto::Robot& r, const RobotModel& model, const std
                        RobotInstance& inst) {
   auto check_limit = [&](double v, const std::string& field) {
     if (!std::isfinite(v) || v <= 0.0 || v > kMaxMagnitude)
-      throw InputError(source, field, "acceleration limit must be in (0, " + std::to_string(kMaxMagnitude) + "], got " +
-                                          std::to_string(v));
+      throw InputError(
+          source, field,
+          "acceleration limit must be in (0, " + std::to_string(kMaxMagnitude) + "], got " + std::to_string(v));
   };
   if (r.max_acceleration() != 0.0) check_limit(r.max_acceleration(), f + ".max_acceleration");
   const int n = model.dof();
@@ -151,11 +154,13 @@ void set_motion_limits(const proto::Robot& r, const RobotModel& model, const std
   inst.max_acceleration.resize(n);
   for (int j = 0; j < n; ++j) {
     inst.max_velocity[j] = model.joints()[j].max_velocity;
-    inst.max_acceleration[j] = r.max_acceleration() > 0 ? r.max_acceleration() : inst.max_velocity[j] / kDefaultRampTime;
+    inst.max_acceleration[j] =
+        r.max_acceleration() > 0 ? r.max_acceleration() : inst.max_velocity[j] / kDefaultRampTime;
   }
   for (const auto& [joint, value] : r.joint_accelerations()) {
     const int j = model.joint_index(joint);
-    if (j < 0) throw InputError(source, f + ".joint_accelerations", "robot '" + r.name() + "' has no joint '" + joint + "'");
+    if (j < 0)
+      throw InputError(source, f + ".joint_accelerations", "robot '" + r.name() + "' has no joint '" + joint + "'");
     check_limit(value, f + ".joint_accelerations." + joint);
     inst.max_acceleration[j] = value;
   }
@@ -183,7 +188,8 @@ void read_json_file(const std::string& path, google::protobuf::Message& message)
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
   const auto status = google::protobuf::util::JsonStringToMessage(buffer.str(), &message, options);
-  if (!status.ok()) throw InputError(path, "", "not a valid " + message.GetTypeName() + " JSON: " + std::string(status.message()));
+  if (!status.ok())
+    throw InputError(path, "", "not a valid " + message.GetTypeName() + " JSON: " + std::string(status.message()));
 }
 
 std::string to_json(const google::protobuf::Message& message) {
@@ -223,8 +229,9 @@ Scene Scene::load(const std::string& path) {
 namespace {
 
 /// A URDF as a problem names it: inlined by a client (its files with it), or a file.
-UrdfSource urdf_source(const std::string& path, const std::string& xml, const google::protobuf::Map<std::string, std::string>& inlined,
-                       const FileContext& files, const std::string& source, const std::string& field) {
+UrdfSource urdf_source(const std::string& path, const std::string& xml,
+                       const google::protobuf::Map<std::string, std::string>& inlined, const FileContext& files,
+                       const std::string& source, const std::string& field) {
   if (!xml.empty()) {
     std::map<std::string, std::string> contents(inlined.begin(), inlined.end());
     return {xml, path.empty() ? field : path, inline_reader(std::move(contents))};
@@ -237,14 +244,16 @@ UrdfSource urdf_source(const std::string& path, const std::string& xml, const go
           file_reader(urdf.parent_path().string(), files.package_path)};
 }
 
-RobotSpec robot_spec(const proto::Robot& r, const FileContext& files, const std::string& source, const std::string& field) {
+RobotSpec robot_spec(const proto::Robot& r, const FileContext& files, const std::string& source,
+                     const std::string& field) {
   RobotSpec spec;
   spec.urdf = urdf_source(r.urdf(), r.urdf_xml(), r.files(), files, source, field);
   spec.base_link = r.base_link();
   spec.tip_link = r.tool_link().empty() ? "tool0" : r.tool_link();
   if (r.has_tool()) {
     const auto& t = r.tool();
-    if (t.mount_link().empty()) throw InputError(source, field + ".tool.mount_link", "a tool needs the link it is mounted on");
+    if (t.mount_link().empty())
+      throw InputError(source, field + ".tool.mount_link", "a tool needs the link it is mounted on");
     ToolMount mount;
     mount.urdf = urdf_source(t.urdf(), t.urdf_xml(), t.files(), files, source, field + ".tool");
     mount.mount_link = t.mount_link();
@@ -268,8 +277,9 @@ std::string model_key(const RobotSpec& spec) {
   std::ostringstream key;
   key << spec.urdf.name << '\0' << spec.urdf.xml << '\0' << spec.base_link << '\0' << spec.tip_link << '\0'
       << spec.srdf_xml << '\0';
-  if (spec.tool) key << spec.tool->urdf.name << '\0' << spec.tool->urdf.xml << '\0' << spec.tool->mount_link << '\0'
-                     << spec.tool->pose.matrix();
+  if (spec.tool)
+    key << spec.tool->urdf.name << '\0' << spec.tool->urdf.xml << '\0' << spec.tool->mount_link << '\0'
+        << spec.tool->pose.matrix();
   return key.str();
 }
 
@@ -409,10 +419,12 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
     const int region = scene.find_region(g.region());
     if (region < 0) throw InputError(source, f + ".region", "no region named '" + g.region() + "'");
     for (const auto& [o, r] : scene.goal_)
-      if (o == object) throw InputError(source, f + ".object", "object '" + g.object() + "' is named twice in the goal");
+      if (o == object)
+        throw InputError(source, f + ".object", "object '" + g.object() + "' is named twice in the goal");
     scene.goal_.emplace_back(object, region);
   }
-  if (scene.goal_.empty()) throw InputError(source, "goal", "the goal is empty: name at least one INREGION(object, region)");
+  if (scene.goal_.empty())
+    throw InputError(source, "goal", "the goal is empty: name at least one INREGION(object, region)");
 
   std::set<std::string> handover_names;
   for (int i = 0; i < problem.handover_points_size(); ++i) {
@@ -420,7 +432,8 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
     const std::string f = indexed("handover_points", i);
     check_unique(handover_names, h.name(), source, f, "a handover point");
     handover_names.insert(h.name());
-    scene.handovers_.push_back({h.name(), pose_from_proto(h.object_pose(), source, f + ".object_pose"),
+    scene.handovers_.push_back({h.name(),
+                                pose_from_proto(h.object_pose(), source, f + ".object_pose"),
                                 {h.object_classes().begin(), h.object_classes().end()}});
   }
 
@@ -437,7 +450,8 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
     try {
       if (!model) model = RobotModel::build(spec);
     } catch (const InputError& e) {
-      throw InputError(source, f + (r.urdf_xml().empty() ? ".urdf" : ".urdf_xml"), "robot '" + r.name() + "': " + e.what());
+      throw InputError(source, f + (r.urdf_xml().empty() ? ".urdf" : ".urdf_xml"),
+                       "robot '" + r.name() + "': " + e.what());
     }
     RobotInstance inst;
     inst.name = r.name();
@@ -445,7 +459,8 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
     inst.base = pose_from_proto(r.base_pose(), source, f + ".base_pose");
     // Planar coordinates are bounded by the workspace, expressed in the base frame.
     const Eigen::Vector3d lo = inst.base.inverse() * ws_min, hi = inst.base.inverse() * ws_max;
-    model->finite_bounds(inst.lower, inst.upper, lo.head<2>().cwiseMin(hi.head<2>()), lo.head<2>().cwiseMax(hi.head<2>()));
+    model->finite_bounds(inst.lower, inst.upper, lo.head<2>().cwiseMin(hi.head<2>()),
+                         lo.head<2>().cwiseMax(hi.head<2>()));
     inst.home = Eigen::VectorXd::Zero(model->dof());
     for (const auto& [joint, value] : r.home()) {
       const int j = model->joint_index(joint);
@@ -455,7 +470,8 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
     }
     for (int j = 0; j < model->dof(); ++j) {
       const Joint& joint = model->joints()[j];
-      if (joint.is_angular() && !joint.is_bounded()) inst.home[j] = std::remainder(inst.home[j], 2.0 * std::numbers::pi);
+      if (joint.is_angular() && !joint.is_bounded())
+        inst.home[j] = std::remainder(inst.home[j], 2.0 * std::numbers::pi);
       if (inst.home[j] < inst.lower[j] - 1e-6 || inst.home[j] > inst.upper[j] + 1e-6)
         throw InputError(source, f + ".home." + joint.name,
                          "value " + std::to_string(inst.home[j]) + " is outside [" + std::to_string(inst.lower[j]) +
@@ -468,20 +484,24 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
       const std::string gf = indexed(f + ".grasp_sets", k);
       if (gs.object_class().empty()) throw InputError(source, gf + ".object_class", "missing object class");
       auto& list = inst.grasps_by_class[gs.object_class()];
-      if (!list.empty()) throw InputError(source, gf + ".object_class", "duplicate grasp set for class '" + gs.object_class() + "'");
+      if (!list.empty())
+        throw InputError(source, gf + ".object_class", "duplicate grasp set for class '" + gs.object_class() + "'");
       if (gs.symmetric_about_z() < 0) throw InputError(source, gf + ".symmetric_about_z", "must be >= 0");
       const int copies = std::max(1, gs.symmetric_about_z());
       std::set<std::string> grasp_names;
       for (int g = 0; g < gs.grasps_size(); ++g) {
         const auto& grasp = gs.grasps(g);
         const std::string name = grasp.name().empty() ? "g" + std::to_string(g) : grasp.name();
-        const Pose3 base_grasp = pose_from_proto(grasp.tool_in_object(), source, indexed(gf + ".grasps", g) + ".tool_in_object");
+        const Pose3 base_grasp =
+            pose_from_proto(grasp.tool_in_object(), source, indexed(gf + ".grasps", g) + ".tool_in_object");
         for (int c = 0; c < copies; ++c) {
           const std::string n = c == 0 ? name : name + "@" + std::to_string(c);
-          if (grasp_names.count(n)) throw InputError(source, indexed(gf + ".grasps", g) + ".name", "duplicate grasp name '" + n + "'");
+          if (grasp_names.count(n))
+            throw InputError(source, indexed(gf + ".grasps", g) + ".name", "duplicate grasp name '" + n + "'");
           grasp_names.insert(n);
           Pose3 rot = Pose3::Identity();
-          rot.linear() = Eigen::AngleAxisd(c * 2.0 * std::numbers::pi / copies, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          rot.linear() =
+              Eigen::AngleAxisd(c * 2.0 * std::numbers::pi / copies, Eigen::Vector3d::UnitZ()).toRotationMatrix();
           list.push_back({n, rot * base_grasp});
         }
       }

@@ -72,9 +72,9 @@ class Replay {
     for (const auto& r : scene.robots()) q_.push_back(r.home);
     for (const auto& o : scene.objects()) pose_.push_back(o.pose);
     moved_.assign(scene.objects().size(), 0);
-    configurations_only_ = (plan.motion_mode() == proto::CONFIGURATIONS) ||
-                           (plan.motion_mode() == proto::MOTION_MODE_UNSPECIFIED &&
-                            scene.settings().motion_mode == proto::CONFIGURATIONS);
+    configurations_only_ =
+        (plan.motion_mode() == proto::CONFIGURATIONS) ||
+        (plan.motion_mode() == proto::MOTION_MODE_UNSPECIFIED && scene.settings().motion_mode == proto::CONFIGURATIONS);
   }
 
   ValidationReport run() {
@@ -104,7 +104,8 @@ class Replay {
   }
 
   bool same_pose(const Pose3& a, const Pose3& b) const {
-    return translation_error(a, b) <= options_.position_tolerance && rotation_error(a, b) <= options_.rotation_tolerance;
+    return translation_error(a, b) <= options_.position_tolerance &&
+           rotation_error(a, b) <= options_.rotation_tolerance;
   }
 
   static std::string describe(const Pose3& a, const Pose3& b) {
@@ -134,18 +135,25 @@ class Replay {
       if (s.object < 0 || !scene_.objects()[s.object].movable)
         return fail(step, 0, "format", {}, {}, where + ".object: no movable object named '" + a.object() + "'"), false;
       s.region = scene_.find_region(a.region());
-      if (s.region < 0) return fail(step, 0, "format", {}, {s.object}, where + ".region: no region named '" + a.region() + "'"), false;
+      if (s.region < 0)
+        return fail(step, 0, "format", {}, {s.object}, where + ".region: no region named '" + a.region() + "'"), false;
       s.pick_robot = scene_.find_robot(a.pick_robot());
       s.place_robot = scene_.find_robot(a.place_robot());
       if (s.pick_robot < 0 || s.place_robot < 0)
-        return fail(step, 0, "format", {}, {s.object}, where + ": unknown robot '" + (s.pick_robot < 0 ? a.pick_robot() : a.place_robot()) + "'"), false;
+        return fail(step, 0, "format", {}, {s.object},
+                    where + ": unknown robot '" + (s.pick_robot < 0 ? a.pick_robot() : a.place_robot()) + "'"),
+               false;
       s.pick_grasp = scene_.find_grasp(s.pick_robot, s.object, a.pick_grasp());
       s.place_grasp = scene_.find_grasp(s.place_robot, s.object, a.place_grasp());
       if (!s.pick_grasp || !s.place_grasp)
         return fail(step, 0, "format", {s.pick_robot, s.place_robot}, {s.object},
-                    where + ": robot has no grasp named '" + (!s.pick_grasp ? a.pick_grasp() : a.place_grasp()) + "' for this object"), false;
+                    where + ": robot has no grasp named '" + (!s.pick_grasp ? a.pick_grasp() : a.place_grasp()) +
+                        "' for this object"),
+               false;
       if (moved_[s.object])
-        return fail(step, 0, "moved-twice", {s.pick_robot}, {s.object}, "object is moved a second time (plans are monotone)"), false;
+        return fail(step, 0, "moved-twice", {s.pick_robot}, {s.object},
+                    "object is moved a second time (plans are monotone)"),
+               false;
       for (int r : {s.pick_robot, s.place_robot})
         if (busy.count(r) && !(r == s.place_robot && s.pick_robot == s.place_robot))
           return fail(step, 0, "format", {r}, {s.object}, "robot takes part in two actions of one time step"), false;
@@ -162,15 +170,19 @@ class Replay {
       s.t_handover = s.handover ? a.handover_time() : s.t_place;
       if (!(0 <= s.t_pick && s.t_pick <= s.t_handover && s.t_handover <= s.t_place))
         return fail(step, s.t_pick, "format", {s.pick_robot, s.place_robot}, {s.object},
-                    "action times must satisfy 0 <= pick_time <= handover_time <= place_time"), false;
+                    "action times must satisfy 0 <= pick_time <= handover_time <= place_time"),
+               false;
       if (s.handover && !a.handover_point().empty()) {
         s.handover_point = scene_.find_handover(a.handover_point());
         if (s.handover_point < 0)
-          return fail(step, s.t_handover, "format", {}, {s.object}, where + ".handover_point: no handover point named '" + a.handover_point() + "'"), false;
+          return fail(step, s.t_handover, "format", {}, {s.object},
+                      where + ".handover_point: no handover point named '" + a.handover_point() + "'"),
+                 false;
       }
       if (!scene_.regions()[s.region].contains(scene_.objects()[s.object].shape, s.place_pose))
         return fail(step, s.t_place, "placement", {s.place_robot}, {s.object},
-                    "place_pose is not inside region '" + a.region() + "'"), false;
+                    "place_pose is not inside region '" + a.region() + "'"),
+               false;
       actions.push_back(s);
     }
     return true;
@@ -202,9 +214,12 @@ class Replay {
         const auto& wp = t.waypoints(w);
         const std::string wf = where + ".trajectory.waypoints[" + std::to_string(w) + "]";
         if (wp.positions_size() != robot.model->dof())
-          return fail(step, wp.time(), "format", {r}, {}, wf + ": expected " + std::to_string(robot.model->dof()) + " positions"), false;
+          return fail(step, wp.time(), "format", {r}, {},
+                      wf + ": expected " + std::to_string(robot.model->dof()) + " positions"),
+                 false;
         if (!(wp.time() >= last) || !std::isfinite(wp.time()))
-          return fail(step, wp.time(), "format", {r}, {}, wf + ".time: times must be finite, >= 0 and non-decreasing"), false;
+          return fail(step, wp.time(), "format", {r}, {}, wf + ".time: times must be finite, >= 0 and non-decreasing"),
+                 false;
         last = wp.time();
         Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(wp.positions().data(), wp.positions_size());
         for (int i = 0; i < q.size(); ++i) {
@@ -214,16 +229,19 @@ class Replay {
           const double hi = (jt.is_bounded() || planar_xy) ? robot.upper[i] : 1e9;
           if (!std::isfinite(q[i]) || q[i] < lo - 1e-6 || q[i] > hi + 1e-6)
             return fail(step, wp.time(), "joint-limit", {r}, {},
-                        wf + ": joint " + jt.name + " = " + std::to_string(q[i]) + " is outside [" + std::to_string(lo) +
-                            ", " + std::to_string(hi) + "]"),
+                        wf + ": joint " + jt.name + " = " + std::to_string(q[i]) + " is outside [" +
+                            std::to_string(lo) + ", " + std::to_string(hi) + "]"),
                    false;
         }
         paths[r].times.push_back(wp.time());
         paths[r].configs.push_back(q);
         if (wp.velocities_size() != 0 && wp.velocities_size() != robot.model->dof())
-          return fail(step, wp.time(), "format", {r}, {}, wf + ": expected " + std::to_string(robot.model->dof()) + " velocities or none"), false;
+          return fail(step, wp.time(), "format", {r}, {},
+                      wf + ": expected " + std::to_string(robot.model->dof()) + " velocities or none"),
+                 false;
         if (wp.velocities_size() != 0) {
-          paths[r].velocities.emplace_back(Eigen::Map<const Eigen::VectorXd>(wp.velocities().data(), wp.velocities_size()));
+          paths[r].velocities.emplace_back(
+              Eigen::Map<const Eigen::VectorXd>(wp.velocities().data(), wp.velocities_size()));
           if (!paths[r].velocities.back().allFinite())
             return fail(step, wp.time(), "format", {r}, {}, wf + ".velocities: must be finite"), false;
         }
@@ -233,7 +251,9 @@ class Replay {
       if (paths[r].velocities.empty()) untimed_ = true;
       if (!check_limits(step, r, paths[r])) return false;
       if (!same_configuration(r, paths[r].configs.front(), q_[r]))
-        return fail(step, 0, "continuity", {r}, {}, "trajectory does not start where the robot is (end of the previous step)"), false;
+        return fail(step, 0, "continuity", {r}, {},
+                    "trajectory does not start where the robot is (end of the previous step)"),
+               false;
     }
     return true;
   }
@@ -249,7 +269,8 @@ class Replay {
       const double h = path.times[i] - path.times[i - 1];
       if (h <= 0) {
         if (!same_configuration(r, path.configs[i], path.configs[i - 1]))
-          return fail(step, path.times[i], "velocity", {r}, {}, "robot jumps between two waypoints at the same time"), false;
+          return fail(step, path.times[i], "velocity", {r}, {}, "robot jumps between two waypoints at the same time"),
+                 false;
         continue;
       }
       for (int j = 0; j < robot.model->dof(); ++j) {
@@ -265,7 +286,8 @@ class Replay {
         const double v_max = robot.max_velocity[j], a_max = robot.max_acceleration[j];
         if (v_peak > v_max * (1 + options_.limit_tolerance) + 1e-9)
           return fail(step, path.times[i - 1], "velocity", {r}, {},
-                      "joint " + joints[j].name + " reaches " + std::to_string(v_peak) + " /s, over its limit " + std::to_string(v_max)),
+                      "joint " + joints[j].name + " reaches " + std::to_string(v_peak) + " /s, over its limit " +
+                          std::to_string(v_max)),
                  false;
         if (a_peak > a_max * (1 + options_.limit_tolerance) + 1e-9)
           return fail(step, path.times[i - 1], "acceleration", {r}, {},
@@ -275,33 +297,37 @@ class Replay {
       }
     }
     if (!path.velocities.empty() && (!path.velocities.front().isZero(1e-9) || !path.velocities.back().isZero(1e-9)))
-      return fail(step, path.times.front(), "velocity", {r}, {}, "a timed trajectory must start and end at rest"), false;
+      return fail(step, path.times.front(), "velocity", {r}, {}, "a timed trajectory must start and end at rest"),
+             false;
     return true;
   }
 
   /// Steps back to back on the plan clock, each long enough for its motions and events.
   void check_clock() {
     if (plan_.duration_s() == 0.0 && std::all_of(plan_.steps().begin(), plan_.steps().end(),
-                                                  [](const proto::TimeStep& ts) { return ts.end_time() == 0.0; }))
+                                                 [](const proto::TimeStep& ts) { return ts.end_time() == 0.0; }))
       return;  // an untimed plan: steps back to back by convention
     double clock = 0.0;
     for (int j = 0; j < plan_.steps_size() && !stop_; ++j) {
       const auto& ts = plan_.steps(j);
       if (!std::isfinite(ts.start_time()) || std::abs(ts.start_time() - clock) > 1e-6)
-        return fail(j + 1, 0, "timing", {}, {}, "start_time " + std::to_string(ts.start_time()) +
-                                                   " is not the previous step's end_time " + std::to_string(clock));
+        return fail(j + 1, 0, "timing", {}, {},
+                    "start_time " + std::to_string(ts.start_time()) + " is not the previous step's end_time " +
+                        std::to_string(clock));
       double needed = 0.0;
       for (const auto& m : ts.motions())
         for (const auto& wp : m.trajectory().waypoints()) needed = std::max(needed, wp.time());
       for (const auto& a : ts.actions()) needed = std::max({needed, a.pick_time(), a.handover_time(), a.place_time()});
       if (!std::isfinite(ts.end_time()) || ts.end_time() - ts.start_time() < needed - 1e-6)
-        return fail(j + 1, needed, "timing", {}, {}, "end_time " + std::to_string(ts.end_time()) +
-                                                        " leaves the step less time than its motions take (" + std::to_string(needed) + " s)");
+        return fail(j + 1, needed, "timing", {}, {},
+                    "end_time " + std::to_string(ts.end_time()) + " leaves the step less time than its motions take (" +
+                        std::to_string(needed) + " s)");
       clock = ts.end_time();
     }
     if (!stop_ && std::abs(plan_.duration_s() - clock) > 1e-6)
-      fail(0, 0, "timing", {}, {}, "duration_s " + std::to_string(plan_.duration_s()) + " is not the last step's end_time " +
-                                     std::to_string(clock));
+      fail(0, 0, "timing", {}, {},
+           "duration_s " + std::to_string(plan_.duration_s()) + " is not the last step's end_time " +
+               std::to_string(clock));
   }
 
   // ---- replay ---------------------------------------------------------------------------
@@ -324,7 +350,8 @@ class Replay {
         const double h = breaks[b] - breaks[b - 1];
         for (std::size_t r = 0; r < paths.size(); ++r) {
           const int dof = static_cast<int>(q_[r].size());
-          delta = std::max({delta, (paths[r].at(breaks[b], q_[r]) - paths[r].at(breaks[b - 1], q_[r])).cwiseAbs().maxCoeff(),
+          delta = std::max({delta,
+                            (paths[r].at(breaks[b], q_[r]) - paths[r].at(breaks[b - 1], q_[r])).cwiseAbs().maxCoeff(),
                             h * paths[r].velocity_at(breaks[b - 1], dof).cwiseAbs().maxCoeff(),
                             h * paths[r].velocity_at(breaks[b], dof).cwiseAbs().maxCoeff()});
         }
@@ -371,8 +398,9 @@ class Replay {
         event_done[3 * k] = 1;
         const Pose3 held = world_.carried_pose(a.pick_robot, q[a.pick_robot], by_pick);
         if (!same_pose(held, pose_[a.object]))
-          return fail(step, t, "grasp", {a.pick_robot}, {a.object},
-                      "at pick_time the pick grasp does not hold the object where it is: " + describe(held, pose_[a.object]));
+          return fail(
+              step, t, "grasp", {a.pick_robot}, {a.object},
+              "at pick_time the pick grasp does not hold the object where it is: " + describe(held, pose_[a.object]));
       }
       if (a.handover && !event_done[3 * k + 1] && t >= a.t_handover) {
         event_done[3 * k + 1] = 1;
@@ -383,7 +411,8 @@ class Replay {
                       "at handover_time the two grasps do not hold the object at one pose: " + describe(from, to));
         if (a.handover_point >= 0 && !same_pose(from, scene_.handover_points()[a.handover_point].object_pose))
           return fail(step, t, "handover", {a.pick_robot, a.place_robot}, {a.object},
-                      "handover is not at its handover point: " + describe(from, scene_.handover_points()[a.handover_point].object_pose));
+                      "handover is not at its handover point: " +
+                          describe(from, scene_.handover_points()[a.handover_point].object_pose));
       }
       if (!event_done[3 * k + 2] && t >= a.t_place) {
         event_done[3 * k + 2] = 1;
@@ -430,8 +459,9 @@ class Replay {
             if (hit[o]) objects.push_back(static_cast<int>(o));
           if (carried[r]) objects.push_back(carried[r]->object);
           return fail(step, t, "collision", {r}, objects,
-                      objects.empty() || (objects.size() == 1 && carried[r]) ? "robot collides with itself or its load, or the load hits something"
-                                                                             : "robot or its load collides with an object");
+                      objects.empty() || (objects.size() == 1 && carried[r])
+                          ? "robot collides with itself or its load, or the load hits something"
+                          : "robot or its load collides with an object");
         }
       }
       for (int o : carried_objects) {
@@ -463,7 +493,8 @@ class Replay {
     for (const auto& [object, region] : scene_.goal())
       if (!scene_.regions()[region].contains(scene_.objects()[object].shape, pose_[object]))
         fail(0, 0, "goal", {}, {object},
-             "goal INREGION(" + scene_.objects()[object].name + ", " + scene_.regions()[region].name + ") is not reached");
+             "goal INREGION(" + scene_.objects()[object].name + ", " + scene_.regions()[region].name +
+                 ") is not reached");
   }
 
   const Scene& scene_;
@@ -474,8 +505,8 @@ class Replay {
   std::vector<Pose3> pose_;
   std::vector<char> moved_;
   bool configurations_only_ = false;
-  bool untimed_ = false;            ///< some trajectory gives no velocities
-  double untimed_duration_ = 0.0;   ///< steps back to back, for plans without a clock
+  bool untimed_ = false;           ///< some trajectory gives no velocities
+  double untimed_duration_ = 0.0;  ///< steps back to back, for plans without a clock
   bool stop_ = false;
   ValidationReport report_;
 };
@@ -484,8 +515,10 @@ class Replay {
 
 std::string Violation::to_string() const {
   std::ostringstream out;
-  if (step > 0) out << "step " << step << " t=" << time << "s ";
-  else out << "end state ";
+  if (step > 0)
+    out << "step " << step << " t=" << time << "s ";
+  else
+    out << "end state ";
   out << kind;
   if (!robots.empty()) {
     out << " [robots";

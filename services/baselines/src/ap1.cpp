@@ -58,17 +58,16 @@ class Ap1 {
       if (catalogue_.actions_of(g).empty()) {
         keeper_.result().exhausted = true;
         keeper_.result().no_plan_reason = proto::NO_PLAN_NO_SKELETON;
-        return keeper_.finish("ap1", "goal object " + scene_.objects()[g].name +
-                                         " has no action: the reachability predicates show no way to pick and place it");
+        return keeper_.finish("ap1",
+                              "goal object " + scene_.objects()[g].name +
+                                  " has no action: the reachability predicates show no way to pick and place it");
       }
     const bool complete = search(GroundedSequence{}, goals) != Outcome::kStopped;
     keeper_.result().exhausted = complete && !truncated_;
-    return keeper_.finish("ap1", std::to_string(keeper_.result().stats.iterations) + " nodes expanded, " +
-                                     std::to_string(keeper_.result().stats.skeletons_generated) +
-                                     " joint actions enumerated" +
-                                     (truncated_ ? " (some nodes' joint actions cut at " +
-                                                       std::to_string(kMaxJointActions) + ")"
-                                                 : ""));
+    return keeper_.finish(
+        "ap1", std::to_string(keeper_.result().stats.iterations) + " nodes expanded, " +
+                   std::to_string(keeper_.result().stats.skeletons_generated) + " joint actions enumerated" +
+                   (truncated_ ? " (some nodes' joint actions cut at " + std::to_string(kMaxJointActions) + ")" : ""));
   }
 
  private:
@@ -161,8 +160,7 @@ class Ap1 {
       // again with fresh samples, up to kGroundingAttempts times (as RSC redraws an action).
       for (int draw = 0; draw < kGroundingAttempts; ++draw) {
         if (stop()) return Outcome::kStopped;
-        std::optional<GroundedSequence> g =
-            draw == 0 && it != cache.end() ? std::move(it->second) : ground(child, s);
+        std::optional<GroundedSequence> g = draw == 0 && it != cache.end() ? std::move(it->second) : ground(child, s);
         if (!g) break;
         const std::vector<int> next = pending_before(*g);
         const auto& r = keeper_.result();

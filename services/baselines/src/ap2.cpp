@@ -31,7 +31,10 @@ constexpr std::size_t kSchedulerAlternatives = 8;
 class Ap2 {
  public:
   Ap2(const Scene& scene, const proto::PredicateTable& predicates, const SearchOptions& options)
-      : scene_(scene), options_(options), catalogue_(reachability_catalogue(scene, predicates)), keeper_(scene, options) {}
+      : scene_(scene),
+        options_(options),
+        catalogue_(reachability_catalogue(scene, predicates)),
+        keeper_(scene, options) {}
 
   SearchResult run() {
     std::vector<int> goals;
@@ -54,11 +57,10 @@ class Ap2 {
       keeper_.tick();
       if (keeper_.result().found) break;
     }
-    return keeper_.finish("ap2", std::to_string(st.skeletons_generated) + " task plans (up to " +
-                                     std::to_string(planner.horizon()) + " time steps), " +
-                                     std::to_string(planner.precedences().size()) + " precedences learned from " +
-                                     "motion-planning failures, " + std::to_string(planner.nogoods()) +
-                                     " failed prefixes cut");
+    return keeper_.finish(
+        "ap2", std::to_string(st.skeletons_generated) + " task plans (up to " + std::to_string(planner.horizon()) +
+                   " time steps), " + std::to_string(planner.precedences().size()) + " precedences learned from " +
+                   "motion-planning failures, " + std::to_string(planner.nogoods()) + " failed prefixes cut");
   }
 
  private:
@@ -74,7 +76,8 @@ class Ap2 {
       if (joint.size() != objects.size() || joint == own) continue;
       bool allowed = true;
       for (const auto& p : planner.precedences())
-        if (std::find(joint.begin(), joint.end(), p.action) != joint.end() && !moved[static_cast<std::size_t>(p.blocker)])
+        if (std::find(joint.begin(), joint.end(), p.action) != joint.end() &&
+            !moved[static_cast<std::size_t>(p.blocker)])
           allowed = false;
       if (!allowed) continue;
       if (out.size() >= kSchedulerAlternatives) {

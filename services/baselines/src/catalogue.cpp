@@ -77,8 +77,8 @@ bool ResultKeeper::accept(const GroundedSequence& s) {
     return false;
   }
   const int steps = static_cast<int>(s.size()), moved = static_cast<int>(objects_moved(s).size());
-  const bool better = !result_.found || steps < result_.time_steps ||
-                      (steps == result_.time_steps && moved < result_.moved_objects);
+  const bool better =
+      !result_.found || steps < result_.time_steps || (steps == result_.time_steps && moved < result_.moved_objects);
   if (better) {
     if (!result_.found) result_.seconds_to_first = elapsed();
     result_.found = true;

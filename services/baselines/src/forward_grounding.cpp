@@ -79,7 +79,8 @@ class ForwardGrounder {
                       scene_.robots()[robot].name);
         return false;
       }
-      const MotionResult r = m_.move(robot, tl.at(robot), goals, obstacles, carried, deadline_, tl.others(robot), target);
+      const MotionResult r =
+          m_.move(robot, tl.at(robot), goals, obstacles, carried, deadline_, tl.others(robot), target);
       if (!r.solved()) {
         spdlog::debug("forward grounding {}: motion of {} failed (status {})", scene_.objects()[m].name,
                       scene_.robots()[robot].name, static_cast<int>(r.status));
@@ -98,7 +99,8 @@ class ForwardGrounder {
       return false;
     events.pick_phase = recorded;
     if (!a.handover()) {
-      if (!phase(a.pick_robot, m_.grasp_configurations(a.pick_robot, m, place, *g_pick, obstacles, tl.others(a.pick_robot)),
+      if (!phase(a.pick_robot,
+                 m_.grasp_configurations(a.pick_robot, m, place, *g_pick, obstacles, tl.others(a.pick_robot)),
                  held_pick, -1))
         return false;
       events.place_phase = recorded;

@@ -77,13 +77,15 @@ class StepGrounder {
     if (!g_pick || !g_place) return false;
     const Carried held_pick = Manipulator::carried(m, *g_pick), held_place = Manipulator::carried(m, *g_place);
     const Pose3 start_pose = scene_.objects()[m].pose;
-    GroundedAction g{m, a.region, a.pick_robot, a.place_robot, a.pick_grasp, a.place_grasp, a.handover_point,
-                     Pose3::Identity(), 0, 0, 0};
+    GroundedAction g{
+        m, a.region, a.pick_robot, a.place_robot, a.pick_grasp, a.place_grasp, a.handover_point, Pose3::Identity(), 0,
+        0, 0};
     Timeline attempt = tl;
     SweptVolume volume;
     // The first few candidates are drawn before anything else, more only when they all fail.
-    const std::vector<Pose3> placements = m_.sample_placements(m, a.region, obstacles, kFirstPlacementCandidates, &v_fut,
-                                                         kFirstPlacementCandidates * scene_.settings().placement_samples);
+    const std::vector<Pose3> placements =
+        m_.sample_placements(m, a.region, obstacles, kFirstPlacementCandidates, &v_fut,
+                             kFirstPlacementCandidates * scene_.settings().placement_samples);
 
     int phase_index = 0;
     int recorded = -1;  // the timeline index of the phase last recorded
@@ -154,7 +156,8 @@ class StepGrounder {
         phase_index = prefix_phases;
         Timeline t = attempt;
         SweptVolume v = volume;
-        if (!phase(t, v, placer, m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer)), held, -1))
+        if (!phase(t, v, placer, m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer)), held,
+                   -1))
           continue;
         const int place_phase = recorded;
         world_.set_object_pose(m, p);
@@ -397,7 +400,8 @@ proto::Plan to_plan(const Scene& scene, const GroundedSequence& sequence) {
         wp->set_time(path.times[k]);
         wp->mutable_positions()->Add(path.configs[k].data(), path.configs[k].data() + path.configs[k].size());
         if (k < path.velocities.size())
-          wp->mutable_velocities()->Add(path.velocities[k].data(), path.velocities[k].data() + path.velocities[k].size());
+          wp->mutable_velocities()->Add(path.velocities[k].data(),
+                                        path.velocities[k].data() + path.velocities[k].size());
       }
     }
   }

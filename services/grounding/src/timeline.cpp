@@ -24,12 +24,15 @@ constexpr double kCoarseFactor = 4.0;
 /// Start times tried for a phase before it waits for every earlier phase to end.
 constexpr int kMaxCandidates = 16;
 
-
 class Scheduler {
  public:
   Scheduler(const Scene& scene, CollisionWorld& world, const ObstacleSet& obstacles,
             const std::vector<Timeline::Phase>& phases, const std::vector<TimelineAction>& actions)
-      : scene_(scene), world_(world), obstacles_(obstacles), phases_(phases), actions_(actions),
+      : scene_(scene),
+        world_(world),
+        obstacles_(obstacles),
+        phases_(phases),
+        actions_(actions),
         n_robots_(static_cast<int>(scene.robots().size())) {
     const bool vertices = scene.settings().motion_mode == proto::CONFIGURATIONS;
     for (const auto& p : phases) {
@@ -54,8 +57,10 @@ class Scheduler {
       double earliest = 0.0, others_end = 0.0, all_end = 0.0;
       for (std::size_t q = 0; q < p; ++q) {
         all_end = std::max(all_end, end(q));
-        if (phases_[q].robot == r) earliest = std::max(earliest, end(q));
-        else others_end = std::max(others_end, end(q));
+        if (phases_[q].robot == r)
+          earliest = std::max(earliest, end(q));
+        else
+          others_end = std::max(others_end, end(q));
       }
       for (int q : phases_[p].after) earliest = std::max(earliest, end(static_cast<std::size_t>(q)));
       for (int q : phases_[p].finish_after)
@@ -84,7 +89,8 @@ class Scheduler {
     if (earliest >= others_end) return earliest;
     std::vector<double> candidates{earliest};
     for (std::size_t q = 0; q < p; ++q)
-      if (phases_[q].robot != phases_[p].robot && end(q) > earliest && end(q) < others_end) candidates.push_back(end(q));
+      if (phases_[q].robot != phases_[p].robot && end(q) > earliest && end(q) < others_end)
+        candidates.push_back(end(q));
     for (int k = 1; k < 8; ++k) candidates.push_back(earliest + (others_end - earliest) * k / 8.0);
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
@@ -195,7 +201,8 @@ class Scheduler {
       if (phases_[q].robot != b || t <= timed_[q].start || t >= end(q)) continue;
       const auto& tr = timed_[q].trajectory;
       const double local = t - timed_[q].start;
-      const std::size_t i = static_cast<std::size_t>(std::upper_bound(tr.times.begin(), tr.times.end(), local) - tr.times.begin());
+      const std::size_t i =
+          static_cast<std::size_t>(std::upper_bound(tr.times.begin(), tr.times.end(), local) - tr.times.begin());
       if (i == 0 || i >= tr.times.size()) return false;
       return std::abs(local - tr.times[i - 1]) > 1e-9 && std::abs(tr.times[i] - local) > 1e-9 &&
              tr.positions[i] != tr.positions[i - 1];
@@ -224,7 +231,8 @@ class Scheduler {
     if (!st.carried[r]) return true;
     const int load = st.carried[r]->object;
     for (int b = 0; b < n_robots_; ++b)
-      if (b != r && world_.robot_touches(b, st.q[b], scene_.objects()[load].shape, world_.object_pose(load), handled_[b] == load))
+      if (b != r &&
+          world_.robot_touches(b, st.q[b], scene_.objects()[load].shape, world_.object_pose(load), handled_[b] == load))
         return false;
     ObstacleSet loads = world_.no_objects();
     for (int o : st.in_hand)

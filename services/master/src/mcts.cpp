@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <future>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
-#include <memory>
 #include <set>
 
 #include "gtamp/master/backend.hpp"
@@ -28,9 +28,9 @@ struct Edge {
   double prior = 1.0;
   double value = 0.0;
   int visits = 0;
-  int child = -1;       ///< head node once evaluated
-  bool closed = false;  ///< nothing more to gain below this edge
-  bool pending = false; ///< being grounded now
+  int child = -1;        ///< head node once evaluated
+  bool closed = false;   ///< nothing more to gain below this edge
+  bool pending = false;  ///< being grounded now
 };
 
 /// An edge being grounded, with the path that led to it (for backpropagation).
@@ -68,7 +68,11 @@ class Search {
  public:
   /// `round` > 0 grounds with other seeds (a restart); `start` is when the first round began.
   Search(const Scene& scene, SearchBackend& backend, const SearchOptions& options, int round, Clock::time_point start)
-      : scene_(scene), backend_(backend), options_(options), start_(start), round_(round),
+      : scene_(scene),
+        backend_(backend),
+        options_(options),
+        start_(start),
+        round_(round),
         job_deadline_(options.deadline.also_cancelled_by(stop_jobs_)) {}
   // Pending expansions end (their futures join) once their deadline is cancelled.
   ~Search() { stop_jobs_.cancel(); }
@@ -83,9 +87,10 @@ class Search {
       result_.exhausted = !options_.deadline.expired();
       result_.no_plan_reason =
           result_.exhausted ? proto::NO_PLAN_NO_SKELETON : no_plan_reason(false, options_.deadline);
-      result_.message = result_.exhausted
-                            ? "no task skeleton moves the goal objects: the predicates show no way to pick and place them"
-                            : "the time budget ran out before the skeleton MIP found a first skeleton";
+      result_.message =
+          result_.exhausted
+              ? "no task skeleton moves the goal objects: the predicates show no way to pick and place them"
+              : "the time budget ran out before the skeleton MIP found a first skeleton";
       return finish();
     }
     while (!options_.deadline.expired()) {
@@ -109,8 +114,8 @@ class Search {
         continue;
       }
       // With expansions pending, groundings are waited for in short slices.
-      std::optional<GroundingDone> done =
-          backend_.wait(expansions_.empty() ? options_.deadline : Deadline::in(std::min(0.005, options_.deadline.remaining())));
+      std::optional<GroundingDone> done = backend_.wait(
+          expansions_.empty() ? options_.deadline : Deadline::in(std::min(0.005, options_.deadline.remaining())));
       if (!done) continue;
       complete(std::move(*done));
       ++result_.stats.iterations;
@@ -132,8 +137,10 @@ class Search {
     result_.stats.mip_seconds += since(t0);
     const auto best = attach(node, batch);
     if (first_only && !batch.skeletons.empty()) {
-      if (backend_.capacity() > 1) start_expansion(node, -1, {}, objects, false);
-      else nodes_[node].rest_of_batch = objects;
+      if (backend_.capacity() > 1)
+        start_expansion(node, -1, {}, objects, false);
+      else
+        nodes_[node].rest_of_batch = objects;
     }
     return best;
   }
@@ -171,16 +178,18 @@ class Search {
   void start_expansion(int node, int edge, InFlight path, const std::vector<int>& objects, bool first_only) {
     if (edge < 0) nodes_[node].extending = true;
     Expansion x{node, edge, std::move(path), Clock::now(), objects, first_only, {}};
-    x.batch = std::async(std::launch::async, [this, objects, first_only, excluded = objects_moved(*nodes_[node].sequence)] {
-      return backend_.skeletons(objects, excluded, job_deadline_, first_only ? 1 : 0);
-    });
+    x.batch =
+        std::async(std::launch::async, [this, objects, first_only, excluded = objects_moved(*nodes_[node].sequence)] {
+          return backend_.skeletons(objects, excluded, job_deadline_, first_only ? 1 : 0);
+        });
     expansions_.push_back(std::move(x));
   }
 
   /// Takes in the finished expansions (with `block`, waits a little for one).
   void collect_expansions(bool block) {
     for (auto it = expansions_.begin(); it != expansions_.end();) {
-      const auto wait = block && it == expansions_.begin() ? std::chrono::milliseconds(5) : std::chrono::milliseconds(0);
+      const auto wait =
+          block && it == expansions_.begin() ? std::chrono::milliseconds(5) : std::chrono::milliseconds(0);
       if (it->batch.wait_for(wait) != std::future_status::ready) {
         ++it;
         continue;
@@ -266,7 +275,7 @@ class Search {
           if (selectable(e) && ucb(d, edges_[e]) > best_value) best_value = ucb(d, edges_[e]), best = e;
         }
         if (!any_open && d.extending) return Pick::kBusy;  // more skeletons are coming
-        if (!any_open) {  // everything below is spent: close the edge that led here
+        if (!any_open) {                                   // everything below is spent: close the edge that led here
           d.terminal = true;
           if (path_edges.empty()) return Pick::kSpent;
           edges_[path_edges.back()].closed = true;
@@ -290,8 +299,9 @@ class Search {
       job.excluded = edges_[edge].excluded;
       job.skeleton = edges_[edge].skeleton;
       job.future = nodes_[path_nodes.back()].sequence;
-      const std::uint64_t seed = round_ == 0 ? scene_.settings().seed
-                                             : mix_seed(scene_.settings().seed, 0x5245u + static_cast<std::uint64_t>(round_));
+      const std::uint64_t seed = round_ == 0
+                                     ? scene_.settings().seed
+                                     : mix_seed(scene_.settings().seed, 0x5245u + static_cast<std::uint64_t>(round_));
       job.seed = mix_seed(seed, static_cast<std::uint64_t>(edge));
       in_flight_[edge] = {path_nodes, path_edges};
       dispatched_at_[edge] = Clock::now();
@@ -382,8 +392,8 @@ class Search {
       return false;
     }
     const int steps = static_cast<int>(s.size()), moved = moved_count(s);
-    const bool better = !result_.found || steps < result_.time_steps ||
-                        (steps == result_.time_steps && moved < result_.moved_objects);
+    const bool better =
+        !result_.found || steps < result_.time_steps || (steps == result_.time_steps && moved < result_.moved_objects);
     if (better) {
       if (!result_.found) result_.seconds_to_first = since(start_);
       result_.found = true;
@@ -456,8 +466,8 @@ namespace {
 class BatchCache final : public SearchBackend {
  public:
   explicit BatchCache(SearchBackend& inner) : inner_(inner) {}
-  SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
-                          const Deadline& deadline, int limit) override {
+  SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded, const Deadline& deadline,
+                          int limit) override {
     const auto key = std::make_pair(targets, excluded);
     {
       std::lock_guard lock(mutex_);
@@ -472,13 +482,17 @@ class BatchCache final : public SearchBackend {
     if (!deadline.expired()) {
       std::lock_guard lock(mutex_);
       auto it = cache_.find(key);
-      if (it == cache_.end()) cache_.emplace(key, Kept{batch, limit});
-      else if (covers(limit, it->second.limit)) it->second = Kept{batch, limit};
+      if (it == cache_.end())
+        cache_.emplace(key, Kept{batch, limit});
+      else if (covers(limit, it->second.limit))
+        it->second = Kept{batch, limit};
     }
     return batch;
   }
   int capacity() const override { return inner_.capacity(); }
-  void start(int ticket, GroundingJob job, const Deadline& deadline) override { inner_.start(ticket, std::move(job), deadline); }
+  void start(int ticket, GroundingJob job, const Deadline& deadline) override {
+    inner_.start(ticket, std::move(job), deadline);
+  }
   std::optional<GroundingDone> wait(const Deadline& deadline) override { return inner_.wait(deadline); }
 
  private:
@@ -524,7 +538,8 @@ SearchResult search_plan(const Scene& scene, SearchBackend& inner, const SearchO
     result = std::move(next);
   }
   if (!result.found && result.restarts > 0)
-    result.message += "; " + std::to_string(result.restarts + 1) + " rounds with new grounding seeds (counts above: the last)";
+    result.message +=
+        "; " + std::to_string(result.restarts + 1) + " rounds with new grounding seeds (counts above: the last)";
   return result;
 }
 

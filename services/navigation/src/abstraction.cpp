@@ -69,7 +69,8 @@ void add_anchor_waypoints(const Setup& s, WaypointTable& table, Abstraction& a) 
   int k = s.problem.robots_size();
   for (std::size_t g = 0; g < s.goal_points.size(); ++g) {
     std::vector<int> w;
-    for (std::size_t i = 0; i < s.goal_points[g].size(); ++i) w.push_back(table.add(s.anchor_nodes[k++], "wp", kNormal));
+    for (std::size_t i = 0; i < s.goal_points[g].size(); ++i)
+      w.push_back(table.add(s.anchor_nodes[k++], "wp", kNormal));
     a.goal_wps.push_back(w);
   }
 }

@@ -30,8 +30,8 @@ std::vector<Conflict> detect_conflicts(const proto::NavigationProblem& problem, 
       for (std::size_t k = 0; k + 1 < times.size(); ++k) {
         const double t0 = times[k], t1 = times[k + 1];
         double f = 0;
-        const double d = min_distance_linear(position_at(A, t0), position_at(A, t1), position_at(B, t0),
-                                             position_at(B, t1), &f);
+        const double d =
+            min_distance_linear(position_at(A, t0), position_at(A, t1), position_at(B, t0), position_at(B, t1), &f);
         if (d < limit) {
           if (!open) current = Conflict{i, j, t0, t1, t0 + f * (t1 - t0), d}, open = true;
           current.t1 = t1;
@@ -114,10 +114,10 @@ struct LaneSite {
   const Setup& s;
   double r, spacing, reach;
   int n0;
-  Vec2 u0, p0;                    // the robots' mean direction (unit) and their midpoint at t_min
-  std::vector<char> fixed;        // nodes that cannot be closed: starts, goals, earlier regions, failed lanes
-  std::vector<char> in_cand;      // the candidate region's nodes
-  std::vector<Vec2> pts;          // the span the lanes must cover
+  Vec2 u0, p0;                // the robots' mean direction (unit) and their midpoint at t_min
+  std::vector<char> fixed;    // nodes that cannot be closed: starts, goals, earlier regions, failed lanes
+  std::vector<char> in_cand;  // the candidate region's nodes
+  std::vector<Vec2> pts;      // the span the lanes must cover
 };
 
 struct Placement {
@@ -236,7 +236,8 @@ std::vector<Placement> placements(const LaneSite& site, const std::vector<Vec2>&
       if (ok && in_passage(site, u, smin, smax, shift, k)) places.push_back(std::move(pl));
     }
   }
-  std::stable_sort(places.begin(), places.end(), [](const Placement& a, const Placement& b) { return a.cost < b.cost; });
+  std::stable_sort(places.begin(), places.end(),
+                   [](const Placement& a, const Placement& b) { return a.cost < b.cost; });
   return places;
 }
 

@@ -108,8 +108,8 @@ std::string unreachable_tasks(const Setup& s) {
       if (inside.size() >= need) continue;
       return "goal '" + s.problem.goals(static_cast<int>(g)).name() + "' (service '" + task.service +
              "') lies in a part of the map closed off from where the robots offering '" + task.service + "' start (" +
-             name_list(outside) + ")" + (inside.empty() ? "" : "; only " + name_list(inside) + " can reach it, it needs two") +
-             ": no plan exists";
+             name_list(outside) + ")" +
+             (inside.empty() ? "" : "; only " + name_list(inside) + " can reach it, it needs two") + ": no plan exists";
     }
   }
   return {};

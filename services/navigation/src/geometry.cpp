@@ -131,8 +131,8 @@ double World::ray(Vec2 p, Vec2 u) const {
     const double den = u.x * e.y - u.y * e.x;
     if (std::abs(den) < 1e-12) return;
     const Vec2 w = a - p;
-    const double s = (w.x * e.y - w.y * e.x) / den;   // along the ray
-    const double t = (w.x * u.y - w.y * u.x) / den;   // along the edge
+    const double s = (w.x * e.y - w.y * e.x) / den;  // along the ray
+    const double t = (w.x * u.y - w.y * u.x) / den;  // along the edge
     if (s > 1e-9 && t >= 0 && t <= 1) hit = std::min(hit, s);
   };
   for (int i = 0; i < 4; ++i) cast(box[i], box[(i + 1) % 4]);

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "detail.hpp"
-#include "planner_detail.hpp"
 #include "gtamp/core/error.hpp"
 #include "gtamp/navigation/problem.hpp"
+#include "planner_detail.hpp"
 
 namespace gtamp::nav {
 
@@ -28,7 +28,9 @@ std::string nav_action(const std::string& name, const std::string& params, const
          "                    (over all (connected ?from ?to))" +
          extra_cond +
          ")\n    :effect (and (at start (not (at ?r ?from)))\n"
-         "                 (" + release + " (vertex_free ?from))\n"
+         "                 (" +
+         release +
+         " (vertex_free ?from))\n"
          "                 (at end (not (vertex_free ?to)))\n"
          "                 (at end (at ?r ?to))" +
          extra_eff + "))\n\n";
@@ -37,34 +39,34 @@ std::string nav_action(const std::string& name, const std::string& params, const
 }  // namespace
 
 std::string pddl_domain(bool late) {
-  std::string d =
-      std::string("; CBTAMP weld/bolt navigation domain, ") + (late ? "late" : "early") +
-      "-release variant (written by gtamp).\n"
-      "(define (domain cbtamp)\n"
-      "(:requirements :strips :typing :fluents :durative-actions :adl :universal-preconditions)\n"
-      "(:types waypoint robot job jobtype region gate - object\n"
-      "        free_way col_way - waypoint\n"
-      "        normal_way entry_way - free_way\n"
-      "        single_task double_task - jobtype)\n"
-      "(:predicates (at ?r - robot ?w - waypoint)\n"
-      "             (connected ?w1 ?w2 - waypoint)\n"
-      "             (located ?j - job ?w - waypoint)\n"
-      "             (vertex_free ?w - waypoint)\n"
-      "             (work_free ?j - job)\n"
-      "             (finish ?j - job ?t - jobtype)\n"
-      "             (isJobOfType ?j - job ?t - jobtype)\n"
-      "             (can_perform ?r - robot ?t - jobtype)\n"
-      "             (before ?j - job ?t1 ?t2 - jobtype)\n"
-      "             (gate_of ?e - gate ?from - entry_way ?to - col_way ?c - region)\n"
-      "             (token ?c - region))\n"
-      "(:functions (distance ?from ?to - waypoint)\n"
-      "            (task_duration ?r - robot ?t - jobtype)\n"
-      "            (velocity ?r - robot))\n\n";
+  std::string d = std::string("; CBTAMP weld/bolt navigation domain, ") + (late ? "late" : "early") +
+                  "-release variant (written by gtamp).\n"
+                  "(define (domain cbtamp)\n"
+                  "(:requirements :strips :typing :fluents :durative-actions :adl :universal-preconditions)\n"
+                  "(:types waypoint robot job jobtype region gate - object\n"
+                  "        free_way col_way - waypoint\n"
+                  "        normal_way entry_way - free_way\n"
+                  "        single_task double_task - jobtype)\n"
+                  "(:predicates (at ?r - robot ?w - waypoint)\n"
+                  "             (connected ?w1 ?w2 - waypoint)\n"
+                  "             (located ?j - job ?w - waypoint)\n"
+                  "             (vertex_free ?w - waypoint)\n"
+                  "             (work_free ?j - job)\n"
+                  "             (finish ?j - job ?t - jobtype)\n"
+                  "             (isJobOfType ?j - job ?t - jobtype)\n"
+                  "             (can_perform ?r - robot ?t - jobtype)\n"
+                  "             (before ?j - job ?t1 ?t2 - jobtype)\n"
+                  "             (gate_of ?e - gate ?from - entry_way ?to - col_way ?c - region)\n"
+                  "             (token ?c - region))\n"
+                  "(:functions (distance ?from ?to - waypoint)\n"
+                  "            (task_duration ?r - robot ?t - jobtype)\n"
+                  "            (velocity ?r - robot))\n\n";
   d += nav_action("normal_navigate", "?r - robot ?from ?to - free_way", "", "", late);
   d += nav_action("col_navigate", "?r - robot ?from ?to - col_way", "", "", late);
-  d += nav_action("entry_to_col_navigate", "?r - robot ?from - entry_way ?to - col_way ?e - gate ?c - region",
-                  "\n                    (at start (gate_of ?e ?from ?to ?c))\n                    (at start (token ?c))",
-                  "\n                 (at start (not (token ?c)))", late);
+  d += nav_action(
+      "entry_to_col_navigate", "?r - robot ?from - entry_way ?to - col_way ?e - gate ?c - region",
+      "\n                    (at start (gate_of ?e ?from ?to ?c))\n                    (at start (token ?c))",
+      "\n                 (at start (not (token ?c)))", late);
   d += nav_action("col_to_entry_navigate", "?r - robot ?from - col_way ?to - entry_way ?e - gate ?c - region",
                   "\n                    (at start (gate_of ?e ?to ?from ?c))",
                   std::string("\n                 (") + (late ? "at end" : "at start") + " (token ?c))", late);
@@ -109,7 +111,9 @@ std::string lower(std::string s) {
   return s;
 }
 
-bool is_double(const proto::NavGoal& g, int i) { return i < g.service_types_size() && g.service_types(i) == proto::DOUBLE_TASK; }
+bool is_double(const proto::NavGoal& g, int i) {
+  return i < g.service_types_size() && g.service_types(i) == proto::DOUBLE_TASK;
+}
 
 /// The form of the waypoint, gate and region names (wp12, e3, c0), kept for them whatever
 /// the abstraction holds.
@@ -132,9 +136,11 @@ PddlSymbols::PddlSymbols(const proto::NavigationProblem& problem, const proto::N
   for (const auto& w : a.waypoints()) taken_.insert(lower(w.name()));
   for (int g = 0; g < a.gates_size(); ++g) taken_.insert("e" + std::to_string(g));
   for (int r = 0; r < a.num_regions(); ++r) taken_.insert("c" + std::to_string(r));
-  for (const char* k : {"cbtamp", "object", "waypoint", "robot", "job", "jobtype", "region", "gate", "free_way", "col_way",
-                        "normal_way", "entry_way", "single_task", "double_task", "and", "or", "not", "imply", "forall",
-                        "exists", "either", "at", "over", "all", "start", "end", "define", "domain", "problem"})
+  for (const char* k :
+       {"cbtamp",   "object",  "waypoint",   "robot",     "job",         "jobtype",     "region", "gate",
+        "free_way", "col_way", "normal_way", "entry_way", "single_task", "double_task", "and",    "or",
+        "not",      "imply",   "forall",     "exists",    "either",      "at",          "over",   "all",
+        "start",    "end",     "define",     "domain",    "problem"})
     taken_.insert(k);
   problem_ = make(problem.name().empty() ? "cbtamp-problem" : problem.name(), "p_");
   for (const auto& r : problem.robots()) add(robots_, r.name(), "r_");
@@ -237,7 +243,8 @@ std::string pddl_problem(const proto::NavigationProblem& problem, const proto::N
   for (int r = 0; r < a.num_regions(); ++r)
     if (!held.count(r)) o << "  (token c" << r << ")\n";
   for (int g = 0; g < a.gates_size(); ++g)
-    o << "  (gate_of e" << g << " " << a.gates(g).entry() << " " << a.gates(g).col() << " c" << a.gates(g).region() << ")\n";
+    o << "  (gate_of e" << g << " " << a.gates(g).entry() << " " << a.gates(g).col() << " c" << a.gates(g).region()
+      << ")\n";
   char buf[64];
   for (const auto& c : a.connections()) {
     std::snprintf(buf, sizeof buf, "%.3f", c.distance());
@@ -250,7 +257,8 @@ std::string pddl_problem(const proto::NavigationProblem& problem, const proto::N
     std::stringstream ws(a.goal_at().at(g.name()));
     std::string w;
     while (std::getline(ws, w, ',')) o << " (located " << job << " " << w << ")";
-    for (int i = 0; i < g.services_size(); ++i) o << " (isJobOfType " << job << " " << sym.jobtype(g.services(i), is_double(g, i)) << ")";
+    for (int i = 0; i < g.services_size(); ++i)
+      o << " (isJobOfType " << job << " " << sym.jobtype(g.services(i), is_double(g, i)) << ")";
     for (int k = 0; k < g.before_size(); ++k) {
       auto type_of = [&](const std::string& s) {
         for (int i = 0; i < g.services_size(); ++i)
@@ -304,7 +312,8 @@ std::vector<PlanLine> read_plan_lines(const std::string& text, const std::string
     const auto colon = line.find(':'), open = line.find('('), close = line.find(')');
     if (colon == std::string::npos || open == std::string::npos) continue;
     const std::string where = "line " + std::to_string(lineno);
-    if (close == std::string::npos || close < open || colon > open) throw InputError(source, where, "expected 't: (action args) [d]'");
+    if (close == std::string::npos || close < open || colon > open)
+      throw InputError(source, where, "expected 't: (action args) [d]'");
     PlanLine it;
     it.line = lineno;
     try {
@@ -365,11 +374,12 @@ class DomainCheck {
       if (it.name == s.name) sig = &s;
     if (!sig) reject(it, "'" + it.name + "' is not an action of the domain");
     if (it.args.size() != sig->types.size())
-      reject(it, it.name + " takes " + std::to_string(sig->types.size()) + " arguments (" + parameters_of(*sig) + "), got " +
-                     std::to_string(it.args.size()));
+      reject(it, it.name + " takes " + std::to_string(sig->types.size()) + " arguments (" + parameters_of(*sig) +
+                     "), got " + std::to_string(it.args.size()));
     for (std::size_t k = 0; k < it.args.size(); ++k)
       if (!has_type(it.args[k], sig->types[k]))
-        reject(it, "argument " + std::to_string(k + 1) + " '" + it.args[k] + "' of " + it.name + " is not a " + sig->types[k]);
+        reject(it, "argument " + std::to_string(k + 1) + " '" + it.args[k] + "' of " + it.name + " is not a " +
+                       sig->types[k]);
     if (it.name.find("navigate") != std::string::npos)
       check_move(it);
     else
@@ -411,7 +421,8 @@ class DomainCheck {
 
   void check_move(const PlanLine& it) const {
     const std::string &from = it.args[1], &to = it.args[2];
-    if (!connected_.count({lower(from), lower(to)})) reject(it, "(connected " + from + " " + to + ") is not in the problem");
+    if (!connected_.count({lower(from), lower(to)}))
+      reject(it, "(connected " + from + " " + to + ") is not in the problem");
     if (it.args.size() < 5) return;
     const bool in = it.name == "entry_to_col_navigate";
     const auto& gate = a_.gates(index_of(it.args[3], 'e', a_.gates_size()));
@@ -430,8 +441,10 @@ class DomainCheck {
     for (const auto& g : problem_.goals())
       if (g.name() == goal_name) goal = &g;
     bool typed = false;
-    for (int i = 0; i < goal->services_size(); ++i) typed = typed || (goal->services(i) == it.service && is_double(*goal, i) == dbl);
-    if (!typed) reject(it, "(isJobOfType " + it.args[dbl ? 4 : 2] + " " + it.args[dbl ? 5 : 3] + ") is not in the problem");
+    for (int i = 0; i < goal->services_size(); ++i)
+      typed = typed || (goal->services(i) == it.service && is_double(*goal, i) == dbl);
+    if (!typed)
+      reject(it, "(isJobOfType " + it.args[dbl ? 4 : 2] + " " + it.args[dbl ? 5 : 3] + ") is not in the problem");
     std::set<std::string> located;
     std::stringstream ws(a_.goal_at().at(goal_name));
     for (std::string w; std::getline(ws, w, ',');) located.insert(lower(w));
@@ -449,10 +462,14 @@ class DomainCheck {
   }
 
   void rename(PlanLine& it, std::size_t k, const std::string& type) const {
-    if (type == "robot") it.args[k] = *symbols_.robots().find(it.args[k]);
-    else if (type == "job") it.args[k] = *symbols_.goals().find(it.args[k]);
-    else if (type == "single_task" || type == "double_task") it.args[k] = it.service;
-    else it.args[k] = lower(it.args[k]);
+    if (type == "robot")
+      it.args[k] = *symbols_.robots().find(it.args[k]);
+    else if (type == "job")
+      it.args[k] = *symbols_.goals().find(it.args[k]);
+    else if (type == "single_task" || type == "double_task")
+      it.args[k] = it.service;
+    else
+      it.args[k] = lower(it.args[k]);
   }
 
   const proto::NavigationProblem& problem_;

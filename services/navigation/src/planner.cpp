@@ -51,7 +51,8 @@ bool overlaps(const RegionNodes& reg, const RegionNodes& cand) {
 }
 
 void log_iteration(const std::string& variant, int it, const proto::NavigationPlan& plan,
-                   const std::vector<Conflict>& conflicts, const std::vector<RegionNodes>& regions, const TaskPlan& tp) {
+                   const std::vector<Conflict>& conflicts, const std::vector<RegionNodes>& regions,
+                   const TaskPlan& tp) {
   if (logger()->should_log(spdlog::level::debug)) {
     std::string sizes;
     for (const auto& reg : regions)
@@ -63,8 +64,9 @@ void log_iteration(const std::string& variant, int it, const proto::NavigationPl
   }
   for (const auto& c : conflicts) {
     const Vec2 pa = position_at(plan.trajectories(c.a), c.t_min), pb = position_at(plan.trajectories(c.b), c.t_min);
-    logger()->debug("  conflict {}-{} over [{:.2f}, {:.2f}], closest {:.3f} m at t={:.2f} ({:.2f},{:.2f}) / ({:.2f},{:.2f})",
-                    c.a, c.b, c.t0, c.t1, c.distance, c.t_min, pa.x, pa.y, pb.x, pb.y);
+    logger()->debug(
+        "  conflict {}-{} over [{:.2f}, {:.2f}], closest {:.3f} m at t={:.2f} ({:.2f},{:.2f}) / ({:.2f},{:.2f})", c.a,
+        c.b, c.t0, c.t1, c.distance, c.t_min, pa.x, pa.y, pb.x, pb.y);
   }
   if (logger()->should_log(spdlog::level::trace)) logger()->trace("plan:\n{}", listing(plan));
 }
@@ -88,8 +90,8 @@ bool drop_failed_lanes(Setup& vs, std::vector<RegionNodes>& regions, const Regio
   for (auto& reg : regions) {
     if (reg.lanes.size() < 2 || !overlaps(reg, cand)) continue;
     on_lanes = true;
-    logger()->debug("  lanes of region {} failed (conflict {}-{} at t={:.2f}); back to one token", &reg - regions.data(),
-                    c.a, c.b, c.t_min);
+    logger()->debug("  lanes of region {} failed (conflict {}-{} at t={:.2f}); back to one token",
+                    &reg - regions.data(), c.a, c.b, c.t_min);
     std::vector<int> lane_nodes;
     for (const auto& lane : reg.lanes) lane_nodes.insert(lane_nodes.end(), lane.begin(), lane.end());
     for (int v : reg.nodes) vs.lane_failed[v] = 1;
@@ -258,7 +260,8 @@ class Driver {
 
   void keep_if_better(const Run& v, int it, const Abstraction& abs, proto::NavigationPlan& plan) {
     const double soc = plan.sum_of_costs();
-    if (plan.makespan() < best_makespan_ - 1e-9 || (plan.makespan() < best_makespan_ + 1e-9 && soc < best_soc_ - 1e-9)) {
+    if (plan.makespan() < best_makespan_ - 1e-9 ||
+        (plan.makespan() < best_makespan_ + 1e-9 && soc < best_soc_ - 1e-9)) {
       best_makespan_ = plan.makespan();
       best_soc_ = soc;
       fill_plan_extras(v.vs, abs, v.regions, plan);
@@ -278,8 +281,8 @@ class Driver {
     std::vector<RegionNodes> cands;
     for (const auto& c : conflicts) cands.push_back(conflict_region(v.vs, plan, c));
     const std::vector<int> order = conflict_order(cands, v.rng);
-    const int per_iteration = options_.regions_per_iteration > 0 ? options_.regions_per_iteration
-                                                                 : std::max(1, problem_.robots_size() / 2);
+    const int per_iteration =
+        options_.regions_per_iteration > 0 ? options_.regions_per_iteration : std::max(1, problem_.robots_size() / 2);
     const auto before = v.regions.size();
     const std::size_t nodes_before = total_samples(v.regions), lanes_before = total_lanes(v.regions);
     for (int k = 0; k < per_iteration && k < static_cast<int>(order.size()); ++k)

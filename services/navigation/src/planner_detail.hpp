@@ -38,12 +38,12 @@ struct Setup {
   std::vector<Vec2> anchors;                   // robot starts, then goal points
   Roadmap roadmap;
   std::vector<int> anchor_nodes;
-  std::vector<double> clearance;               // per roadmap node
-  std::vector<double> width;                   // per roadmap node, World::free_width
-  std::vector<char> retired;                   // per roadmap node: a lane node cut out again
-  std::vector<char> lane_failed;               // per roadmap node: closed by lanes that failed (no lanes here again)
-  std::vector<int> anchor_component;           // per anchor: its part of the free space (anchor_components)
-  std::string roadmap_gap;                     // after build_roadmap fails: the anchors it left apart
+  std::vector<double> clearance;      // per roadmap node
+  std::vector<double> width;          // per roadmap node, World::free_width
+  std::vector<char> retired;          // per roadmap node: a lane node cut out again
+  std::vector<char> lane_failed;      // per roadmap node: closed by lanes that failed (no lanes here again)
+  std::vector<int> anchor_component;  // per anchor: its part of the free space (anchor_components)
+  std::string roadmap_gap;            // after build_roadmap fails: the anchors it left apart
 };
 
 /// Per anchor, the part of the free space (for a disc of `radius`) it lies in, from a grid
@@ -105,7 +105,7 @@ struct Abstraction {
   std::vector<Waypoint> wps;
   std::vector<std::vector<Leg>> legs;
   std::vector<Gate> gates;
-  std::vector<int> node_region;  // token, -1 free, kClosedNode
+  std::vector<int> node_region;   // token, -1 free, kClosedNode
   std::vector<int> token_region;  // per token: the collision region (RegionNodes index) it belongs to
   std::vector<int> robot_wp;
   std::vector<std::vector<int>> goal_wps;
@@ -136,8 +136,8 @@ struct RegionState {
 };
 
 struct HoldUse {
-  int wp;          // a gate's holding waypoint
-  double t0, t1;   // a robot stands there over [t0, t1]
+  int wp;         // a gate's holding waypoint
+  double t0, t1;  // a robot stands there over [t0, t1]
 };
 
 struct State {

@@ -13,9 +13,9 @@
 #include <sstream>
 
 #include "detail.hpp"
-#include "planner_detail.hpp"
 #include "gtamp/core/error.hpp"
 #include "gtamp/core/rng.hpp"
+#include "planner_detail.hpp"
 
 namespace gtamp::nav {
 
@@ -46,7 +46,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 double signed_area(const detail::Polygon& poly) {
   double area = 0;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) area += poly[j].x * poly[i].y - poly[i].x * poly[j].y;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    area += poly[j].x * poly[i].y - poly[i].x * poly[j].y;
   return area / 2;
 }
 
@@ -145,14 +146,17 @@ struct Ctx {
       if (!std::isfinite(v)) fail(node, path, "not a finite number");
       return v;
     } catch (const YAML::Exception&) {
-      fail(node, path, "expected a number, got '" + (node.IsScalar() ? node.Scalar() : std::string("<non-scalar>")) + "'");
+      fail(node, path,
+           "expected a number, got '" + (node.IsScalar() ? node.Scalar() : std::string("<non-scalar>")) + "'");
     }
   }
   /// A whole number in [lo, hi].
   int count(const YAML::Node& node, const std::string& path, int lo, int hi) const {
     const double v = number(node, path);
     if (v != std::floor(v) || v < lo || v > hi)
-      fail(node, path, "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " + node.Scalar());
+      fail(node, path,
+           "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got " +
+               node.Scalar());
     return static_cast<int>(v);
   }
   /// `parent.bounds` (xmin, ymin, xmax, ymax) into `env`.
@@ -312,7 +316,8 @@ std::string draw_random(proto::NavigationProblem& problem, const YAML::Node& ran
       if (detail::dist(p, q) < r + rq + gap) return false;
     return true;
   };
-  const double lo_x = env->xmin() + diameter, hi_x = env->xmax() - diameter, lo_y = env->ymin() + diameter, hi_y = env->ymax() - diameter;
+  const double lo_x = env->xmin() + diameter, hi_x = env->xmax() - diameter, lo_y = env->ymin() + diameter,
+               hi_y = env->ymax() - diameter;
   if (lo_x >= hi_x || lo_y >= hi_y) ctx.fail(random["bounds"], "random.bounds", "bounds too small for the diameter");
   int starts = 0;
   for (auto& robot : *problem.mutable_robots()) {
@@ -428,7 +433,8 @@ void parse_robot(const Ctx& ctx, const std::string& name, const YAML::Node& r, b
   if (r["ctr_parameter"]) {
     const auto c = ctx.numbers(r["ctr_parameter"], path + ".ctr_parameter");
     if (c.empty() || c[0] <= 0 || c[0] > kMaxSpeed)
-      ctx.fail(r["ctr_parameter"], path + ".ctr_parameter", "max speed must be > 0 and at most " + std::to_string(kMaxSpeed) + " m/s");
+      ctx.fail(r["ctr_parameter"], path + ".ctr_parameter",
+               "max speed must be > 0 and at most " + std::to_string(kMaxSpeed) + " m/s");
     robot.set_speed(c[0]);
   }
 }
@@ -438,7 +444,8 @@ void parse_robots(const Ctx& ctx, const YAML::Node& root, bool random, proto::Na
   ctx.check_keys(robots, "robots", {"num_of_robot", "robot"});
   const YAML::Node robot_map = ctx.need(robots, "robot", "robots");
   if (!robot_map.IsMap()) ctx.fail(robot_map, "robots.robot", "expected a mapping of robot names");
-  for (const auto& entry : robot_map) parse_robot(ctx, entry.first.as<std::string>(), entry.second, random, *problem.add_robots());
+  for (const auto& entry : robot_map)
+    parse_robot(ctx, entry.first.as<std::string>(), entry.second, random, *problem.add_robots());
   if (robots["num_of_robot"] && ctx.number(robots["num_of_robot"], "robots.num_of_robot") != problem.robots_size())
     ctx.warn(robots["num_of_robot"], "robots.num_of_robot",
              "says " + robots["num_of_robot"].Scalar() + " but " + std::to_string(problem.robots_size()) +
@@ -501,7 +508,8 @@ void parse_obstacles(const Ctx& ctx, const YAML::Node& parent, const std::string
   const YAML::Node obstacles = parent["obstacles"];
   if (obstacles.IsNull()) {
     for (const auto& entry : parent)  // the line of the key: an empty value has none of its own
-      if (entry.first.IsScalar() && entry.first.Scalar() == "obstacles") ctx.warn(entry.first, path, "empty: the map has no obstacles");
+      if (entry.first.IsScalar() && entry.first.Scalar() == "obstacles")
+        ctx.warn(entry.first, path, "empty: the map has no obstacles");
     return;
   }
   if (!obstacles.IsMap()) ctx.fail(obstacles, path, "expected a mapping of obstacles");
@@ -518,7 +526,8 @@ void parse_obstacles(const Ctx& ctx, const YAML::Node& parent, const std::string
 bool parse_environment(const Ctx& ctx, const YAML::Node& env, proto::NavEnvironment& e) {
   ctx.check_keys(env, "environment", {"num_of_samples", "bounds", "obstacles"});
   ctx.bounds(env, "environment", e);
-  e.set_num_samples(ctx.count(ctx.need(env, "num_of_samples", "environment"), "environment.num_of_samples", 1, kMaxSamples));
+  e.set_num_samples(
+      ctx.count(ctx.need(env, "num_of_samples", "environment"), "environment.num_of_samples", 1, kMaxSamples));
   if (!env["obstacles"]) return false;
   parse_obstacles(ctx, env, "environment.obstacles", e);
   return true;
@@ -580,7 +589,8 @@ proto::NavigationProblem parse_map_yaml(const std::string& text, const std::stri
     parse_map(ctx, root, seed, problem);
     check_problem(problem, source);
   } catch (const YAML::Exception& e) {
-    throw InputError(source, "yaml", (e.mark.is_null() ? std::string() : "line " + std::to_string(e.mark.line + 1) + ": ") + e.msg);
+    throw InputError(source, "yaml",
+                     (e.mark.is_null() ? std::string() : "line " + std::to_string(e.mark.line + 1) + ": ") + e.msg);
   }
   return problem;
 }
@@ -623,8 +633,10 @@ void check_starts_apart(const proto::NavigationProblem& problem, const std::stri
       const double d = detail::dist(detail::from_proto(a.start()), detail::from_proto(b.start()));
       if (d >= a.radius() + b.radius()) continue;
       char buf[160];
-      std::snprintf(buf, sizeof buf, "robots '%s' and '%s' start %.3f m apart, closer than the sum of their radii (%.3f m): they overlap",
-                    a.name().c_str(), b.name().c_str(), d, a.radius() + b.radius());
+      std::snprintf(
+          buf, sizeof buf,
+          "robots '%s' and '%s' start %.3f m apart, closer than the sum of their radii (%.3f m): they overlap",
+          a.name().c_str(), b.name().c_str(), d, a.radius() + b.radius());
       throw InputError(source, "robots." + b.name() + ".start", buf);
     }
 }
@@ -637,7 +649,8 @@ void check_problem(const proto::NavigationProblem& problem, const std::string& s
   if (!(env.xmax() > env.xmin() && env.ymax() > env.ymin()))
     throw InputError(source, "environment.bounds", "empty bounds");
   if (problem.environment().num_samples() < 0 || problem.environment().num_samples() > kMaxSamples)
-    throw InputError(source, "environment.num_samples", "must be from 0 (the default, 500) to " + std::to_string(kMaxSamples));
+    throw InputError(source, "environment.num_samples",
+                     "must be from 0 (the default, 500) to " + std::to_string(kMaxSamples));
   const detail::World world(problem);
   std::map<std::string, int> names;
   for (const auto& r : problem.robots()) {
@@ -658,26 +671,30 @@ void check_problem(const proto::NavigationProblem& problem, const std::string& s
   for (const auto& g : problem.goals()) {
     const std::string f = "goals." + g.name();
     if (names[g.name()]++) throw InputError(source, f, "duplicate name");
-    if (detail::polygon_from_proto(g.region()).size() < 3) throw InputError(source, f + ".region", "degenerate polygon");
+    if (detail::polygon_from_proto(g.region()).size() < 3)
+      throw InputError(source, f + ".region", "degenerate polygon");
     if (detail::crosses_itself(detail::polygon_from_proto(g.region())))
       throw InputError(source, f + ".region", "the polygon crosses itself (list its corners in order around it)");
     if (g.services().empty()) throw InputError(source, f + ".services", "no services");
-    if (g.service_types_size() > g.services_size()) throw InputError(source, f + ".service_types", "more types than services");
+    if (g.service_types_size() > g.services_size())
+      throw InputError(source, f + ".service_types", "more types than services");
     if (g.before_size() != g.after_size()) throw InputError(source, f + ".before", "before and after differ in length");
     for (int i = 0; i < g.services_size(); ++i) {
       const bool dbl = i < g.service_types_size() && g.service_types(i) == proto::DOUBLE_TASK;
       int offer = 0;
       for (const auto& r : problem.robots()) offer += service_cost(r, g.services(i)) >= 0;
       if (offer < (dbl ? 2 : 1))
-        throw InputError(source, f + ".services", "service '" + g.services(i) + "' is offered by " +
-                                                      std::to_string(offer) + " robot(s), needs " + (dbl ? "2" : "1"));
+        throw InputError(source, f + ".services",
+                         "service '" + g.services(i) + "' is offered by " + std::to_string(offer) +
+                             " robot(s), needs " + (dbl ? "2" : "1"));
     }
   }
   for (const auto& o : env.obstacles()) {
     const detail::Polygon poly = detail::polygon_from_proto(o);
     if (poly.size() < 3) throw InputError(source, "environment.obstacles." + o.name(), "degenerate polygon");
     if (detail::crosses_itself(poly))
-      throw InputError(source, "environment.obstacles." + o.name(), "the polygon crosses itself (list its corners in order around it)");
+      throw InputError(source, "environment.obstacles." + o.name(),
+                       "the polygon crosses itself (list its corners in order around it)");
   }
 }
 

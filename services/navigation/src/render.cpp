@@ -19,11 +19,16 @@ const char* const kDashes[] = {"", "9,3", "3,3", "12,3,3,3"};
 std::string xml(const std::string& s) {
   std::string out;
   for (const char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -46,17 +51,17 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
   auto X = [&](double x) { return pad + (x - env.xmin()) * scale; };
   auto Y = [&](double y) { return title_h + pad + (env.ymax() - y) * scale; };
   std::ostringstream o;
-  o << fmt("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
-           "font-family=\"DejaVu Sans, sans-serif\">\n",
-           W, H, W, H);
+  o << fmt(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
+      "font-family=\"DejaVu Sans, sans-serif\">\n",
+      W, H, W, H);
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   std::string title = problem.name().empty() ? "navigation map" : problem.name();
-  if (plan)
-    title += fmt(": makespan %.2f s, sum of costs %.2f s", plan->makespan(), plan->sum_of_costs());
+  if (plan) title += fmt(": makespan %.2f s, sum of costs %.2f s", plan->makespan(), plan->sum_of_costs());
   o << fmt("<text class=\"title\" x=\"%.1f\" y=\"22\" font-size=\"16\" font-weight=\"bold\">", pad) << xml(title)
     << "</text>\n";
-  o << fmt("<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"black\"/>\n", X(env.xmin()),
-           Y(env.ymax()), map_w, map_h);
+  o << fmt("<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"black\"/>\n",
+           X(env.xmin()), Y(env.ymax()), map_w, map_h);
   auto polygon = [&](const proto::NavPolygon& p, const char* fill, const char* stroke) {
     o << "<polygon points=\"";
     for (const auto& c : p.corners()) o << fmt("%.1f,%.1f ", X(c.x()), Y(c.y()));
@@ -92,7 +97,8 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
       const auto& r = plan->regions(i);
       double lx = 0, ly = -1e9;  // label above the region's highest sample
       for (const auto& s : r.samples()) {
-        o << fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", X(s.x()), Y(s.y()), r.narrow() ? "#ff69b4" : "#f4b6d2");
+        o << fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n", X(s.x()), Y(s.y()),
+                 r.narrow() ? "#ff69b4" : "#f4b6d2");
         if (s.y() > ly) lx = s.x(), ly = s.y();
       }
       for (const auto& lane : r.lanes()) {  // a lane of a wide region: one token each
@@ -105,7 +111,8 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
       for (const auto& s : r.entry_waypoints())
         o << fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"#00c853\" stroke=\"black\"/>\n", X(s.x()), Y(s.y()));
       if (r.samples_size())
-        text(X(lx), Y(ly) - 7, fmt("region %d%s", i, r.narrow() ? " (narrow)" : ""), "region-label", "fill=\"#c2185b\"");
+        text(X(lx), Y(ly) - 7, fmt("region %d%s", i, r.narrow() ? " (narrow)" : ""), "region-label",
+             "fill=\"#c2185b\"");
     }
   }
   for (const auto& g : problem.goals()) {
@@ -128,7 +135,8 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
         if (t.robot() == robot.name()) traj = &t;
     double end_x = robot.start().x(), end_y = robot.start().y();
     if (traj && traj->points_size() > 1) {
-      o << "<polyline class=\"path\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" stroke-opacity=\"0.9\"";
+      o << "<polyline class=\"path\" fill=\"none\" stroke=\"" << colour
+        << "\" stroke-width=\"2\" stroke-opacity=\"0.9\"";
       if (*kDashes[(r / 2) % 4]) o << " stroke-dasharray=\"" << kDashes[(r / 2) % 4] << "\"";
       o << " points=\"";
       for (const auto& p : traj->points()) o << fmt("%.1f,%.1f ", X(p.x()) + dx, Y(p.y()) + dy);
@@ -143,7 +151,8 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
           const double x = X(a.x() + s * (b.x() - a.x())) + dx, y = Y(a.y() + s * (b.y() - a.y())) + dy;
           const double ux = (b.x() - a.x()) / len, uy = -(b.y() - a.y()) / len;  // screen direction
           o << fmt("<polygon class=\"arrow\" points=\"%.1f,%.1f %.1f,%.1f %.1f,%.1f\" fill=\"%s\"/>\n", x + 6 * ux,
-                   y + 6 * uy, x - 4 * ux - 4 * uy, y - 4 * uy + 4 * ux, x - 4 * ux + 4 * uy, y - 4 * uy - 4 * ux, colour);
+                   y + 6 * uy, x - 4 * ux - 4 * uy, y - 4 * uy + 4 * ux, x - 4 * ux + 4 * uy, y - 4 * uy - 4 * ux,
+                   colour);
           next += 1.2;
         }
         run += len;
@@ -152,12 +161,16 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
       end_y = traj->points(traj->points_size() - 1).y();
     }
     const double rad = robot.radius() * scale;
-    o << fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"%s\" fill-opacity=\"0.6\" stroke=\"black\"><title>%s</title></circle>\n",
-             X(robot.start().x()), Y(robot.start().y()), rad, colour, xml(robot.name()).c_str());
+    o << fmt(
+        "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"%s\" fill-opacity=\"0.6\" "
+        "stroke=\"black\"><title>%s</title></circle>\n",
+        X(robot.start().x()), Y(robot.start().y()), rad, colour, xml(robot.name()).c_str());
     text(X(robot.start().x()), Y(robot.start().y()) - rad - 3, robot.name(), "robot-label", "font-weight=\"bold\"");
     if (traj && traj->points_size() > 1) {
-      o << fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"none\" stroke=\"%s\" stroke-width=\"2\" stroke-dasharray=\"4,2\"/>\n",
-               X(end_x), Y(end_y), rad, colour);
+      o << fmt(
+          "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"none\" stroke=\"%s\" stroke-width=\"2\" "
+          "stroke-dasharray=\"4,2\"/>\n",
+          X(end_x), Y(end_y), rad, colour);
       text(X(end_x), Y(end_y) + rad + 11, robot.name() + " end", "robot-label");
     }
   }
@@ -169,8 +182,8 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
   o << fmt("<text x=\"%.1f\" y=\"%.1f\" font-weight=\"bold\">legend</text>\n", lx, ly);
   for (int r = 0; r < n; ++r) {
     ly += 16;
-    o << fmt("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"3\"", lx, ly - 4, lx + 24,
-             ly - 4, kRobotColours[r % 8]);
+    o << fmt("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"3\"", lx, ly - 4,
+             lx + 24, ly - 4, kRobotColours[r % 8]);
     if (*kDashes[(r / 2) % 4]) o << " stroke-dasharray=\"" << kDashes[(r / 2) % 4] << "\"";
     std::string services;
     for (const auto& s : problem.robots(r).services()) services += (services.empty() ? "" : ", ") + s;
@@ -182,10 +195,12 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
     o << shape << fmt("<text x=\"%.1f\" y=\"%.1f\">", lx + 30, ly) << xml(label) << "</text>\n";
   };
   auto rect = [&](const char* fill, const char* stroke) {
-    return fmt("<rect x=\"%.1f\" y=\"%.1f\" width=\"24\" height=\"12\" fill=\"%s\" stroke=\"%s\"/>", lx, ly + 8, fill, stroke);
+    return fmt("<rect x=\"%.1f\" y=\"%.1f\" width=\"24\" height=\"12\" fill=\"%s\" stroke=\"%s\"/>", lx, ly + 8, fill,
+               stroke);
   };
   auto dot = [&](double r, const char* fill, const char* stroke) {
-    return fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"%s\" stroke=\"%s\"/>", lx + 12, ly + 14, r, fill, stroke);
+    return fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"%s\" stroke=\"%s\"/>", lx + 12, ly + 14, r, fill,
+               stroke);
   };
   ly += 6;
   symbol(rect("#7a8899", "#445566"), "obstacle");
@@ -195,8 +210,13 @@ std::string render_svg(const proto::NavigationProblem& problem, const proto::Nav
     symbol(dot(3, "#f4b6d2", "none"), "wide region sample");
     symbol(dot(5, "#ffd600", "black"), "collision waypoint");
     symbol(dot(5, "#00c853", "black"), "entry waypoint");
-    if (options.roadmap) symbol(fmt("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#bbbbbb\"/>", lx, ly + 14, lx + 24, ly + 14), "roadmap");
-    symbol(fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"6\" fill=\"none\" stroke=\"black\" stroke-dasharray=\"4,2\"/>", lx + 12, ly + 14), "robot at the end");
+    if (options.roadmap)
+      symbol(fmt("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#bbbbbb\"/>", lx, ly + 14, lx + 24,
+                 ly + 14),
+             "roadmap");
+    symbol(fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"6\" fill=\"none\" stroke=\"black\" stroke-dasharray=\"4,2\"/>",
+               lx + 12, ly + 14),
+           "robot at the end");
   }
   symbol(dot(6, "#999999", "black"), "robot at the start");
   o << "</g>\n</svg>\n";

@@ -50,8 +50,10 @@ Setup make_setup(const proto::NavigationProblem& problem, const NavigationOption
     // The grid covers the region's part inside the map; a point on the region's edge is not
     // taken (interpolated along the trajectory, it may fall just outside).
     double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
-    for (const auto& p : poly) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
-    x0 = std::max(x0, s.world.xmin), y0 = std::max(y0, s.world.ymin), x1 = std::min(x1, s.world.xmax), y1 = std::min(y1, s.world.ymax);
+    for (const auto& p : poly)
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    x0 = std::max(x0, s.world.xmin), y0 = std::max(y0, s.world.ymin), x1 = std::min(x1, s.world.xmax),
+    y1 = std::min(y1, s.world.ymax);
     constexpr double kEdgeMargin = 1e-3;
     std::vector<Vec2> cands;
     const int n = 24;
@@ -65,7 +67,8 @@ Setup make_setup(const proto::NavigationProblem& problem, const NavigationOption
     if (well_inside(poly, c, kEdgeMargin) && s.world.point_ok(c, s.radius) && !dbl) {
       wps.push_back(c);
     } else if (!dbl) {
-      if (cands.empty()) throw InputError(problem.name(), "goals." + goal.name(), "no room for a robot inside the goal region");
+      if (cands.empty())
+        throw InputError(problem.name(), "goals." + goal.name(), "no room for a robot inside the goal region");
       wps.push_back(*std::max_element(cands.begin(), cands.end(), [&](Vec2 a, Vec2 b) {
         return s.world.clearance(a) - 0.1 * dist(a, c) < s.world.clearance(b) - 0.1 * dist(b, c);
       }));
@@ -78,7 +81,8 @@ Setup make_setup(const proto::NavigationProblem& problem, const NavigationOption
           if (d >= 2 * s.radius + 0.05 && (best < 0 || d < best)) best = d, a = cands[i], b = cands[j];
         }
       if (best < 0)
-        throw InputError(problem.name(), "goals." + goal.name(), "a double task needs room for two robots in the region");
+        throw InputError(problem.name(), "goals." + goal.name(),
+                         "a double task needs room for two robots in the region");
       wps = {a, b};
     }
     s.goal_points.push_back(wps);
@@ -96,7 +100,7 @@ namespace {
 // parts cannot be joined); otherwise s.roadmap_gap names two it leaves apart.
 bool joins_each_part(Setup& s) {
   std::vector<char> all(s.roadmap.nodes.size(), 1);
-  std::map<int, int> first_of_part;  // part -> its first anchor
+  std::map<int, int> first_of_part;          // part -> its first anchor
   std::map<int, std::vector<double>> reach;  // part -> distances from that anchor
   for (int k = 0; k < static_cast<int>(s.anchor_nodes.size()); ++k) {
     const int part = s.anchor_component[k];

@@ -39,7 +39,8 @@ double Simulator::move(State& st, int r, const Route& route, double depart, std:
   // A late release waits until the leaving robot is a robot diameter past the entry waypoint.
   const double clear_time = (2 * setup.radius + 0.05) / speed;
   double t = depart;
-  if (log && depart > rs.ready) log->push_back({Event::kWait, rs.ready, depart, route.wps.front(), route.wps.front(), nullptr});
+  if (log && depart > rs.ready)
+    log->push_back({Event::kWait, rs.ready, depart, route.wps.front(), route.wps.front(), nullptr});
   const int L = static_cast<int>(route.legs.size());
   auto dur = [&](int k) { return route.legs[k]->length / speed; };
   auto wp = [&](int k) -> const Waypoint& { return abs.wps[route.wps[k]]; };
@@ -273,8 +274,8 @@ double Simulator::lower_bound(const State& st) const {
     double best = kInf, cmin = kInf;
     for (int r = 0; r < setup.problem.robots_size(); ++r) {
       if (task.cost[r] < 0) continue;
-      const double travel = dist(setup.roadmap.nodes[abs.wps[st.robots[r].wp].node], goal) /
-                            robot_speed(setup.problem.robots(r));
+      const double travel =
+          dist(setup.roadmap.nodes[abs.wps[st.robots[r].wp].node], goal) / robot_speed(setup.problem.robots(r));
       best = std::min(best, st.robots[r].ready + travel + task.cost[r]);
       cmin = std::min(cmin, task.cost[r]);
     }

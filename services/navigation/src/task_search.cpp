@@ -69,9 +69,8 @@ struct Search {
         }
       }
     }
-    std::sort(children.begin(), children.begin() + static_cast<long>(n), [](const Child& a, const Child& b) {
-      return a.end != b.end ? a.end < b.end : a.start < b.start;
-    });
+    std::sort(children.begin(), children.begin() + static_cast<long>(n),
+              [](const Child& a, const Child& b) { return a.end != b.end ? a.end < b.end : a.start < b.start; });
     for (std::size_t k = 0; k < n; ++k) {
       const Child& c = children[k];
       if (sim.lower_bound(c.st) >= best - 1e-9) continue;

@@ -40,7 +40,8 @@ std::vector<P> poly(const proto::NavPolygon& p) {
 bool in_poly(const std::vector<P>& pl, P p) {
   bool in = false;
   for (std::size_t i = 0, j = pl.size() - 1; i < pl.size(); j = i++)
-    if ((pl[i].y > p.y) != (pl[j].y > p.y) && p.x < (pl[j].x - pl[i].x) * (p.y - pl[i].y) / (pl[j].y - pl[i].y) + pl[i].x)
+    if ((pl[i].y > p.y) != (pl[j].y > p.y) &&
+        p.x < (pl[j].x - pl[i].x) * (p.y - pl[i].y) / (pl[j].y - pl[i].y) + pl[i].x)
       in = !in;
   return in;
 }
@@ -204,7 +205,8 @@ NavValidation validate_navigation_plan(const proto::NavigationProblem& problem, 
       }
     }
     if (ok && std::abs(expected - t.duration()) > std::max(1e-3, tol))
-      bad("task '" + t.service() + "' of '" + t.goal() + "' lasts " + fmt("%.3f s, costed %.3f s", t.duration(), expected));
+      bad("task '" + t.service() + "' of '" + t.goal() + "' lasts " +
+          fmt("%.3f s, costed %.3f s", t.duration(), expected));
   }
   for (const auto& g : problem.goals()) {
     for (const auto& s : g.services())
@@ -224,7 +226,8 @@ NavValidation validate_navigation_plan(const proto::NavigationProblem& problem, 
     }
   for (const auto* tr : traj)
     if (tr && !tr->points().empty()) v.makespan = std::max(v.makespan, tr->points(tr->points_size() - 1).t());
-  if (std::abs(plan.makespan() - v.makespan) > std::max(1e-3, tol)) bad(fmt("stated makespan %.3f s, recomputed %.3f s", plan.makespan(), v.makespan));
+  if (std::abs(plan.makespan() - v.makespan) > std::max(1e-3, tol))
+    bad(fmt("stated makespan %.3f s, recomputed %.3f s", plan.makespan(), v.makespan));
   v.valid = v.violations.empty();
   return v;
 }

@@ -148,7 +148,8 @@ proto::PredicateTable robot_predicates(const Scene& scene, int robot, const Dead
           auto* h = table.add_handover_reach();
           h->set_object(name), h->set_robot(robot_name), h->set_grasp(grasp.name),
               h->set_handover_point(scene.handover_points()[point].name);
-          for (const auto& q : configs) h->add_configurations()->mutable_positions()->Add(q.data(), q.data() + q.size());
+          for (const auto& q : configs)
+            h->add_configurations()->mutable_positions()->Add(q.data(), q.data() + q.size());
         }
     }
   }
@@ -227,14 +228,15 @@ proto::PredicateTable compute_predicates(const Scene& scene, const Deadline& dea
 
 std::string format_predicates(const proto::PredicateTable& t) {
   std::ostringstream out;
-  for (const auto& p : t.reachable_pick()) out << "REACHABLEPICK(" << p.object() << ", " << p.grasp() << ", " << p.robot() << ")\n";
+  for (const auto& p : t.reachable_pick())
+    out << "REACHABLEPICK(" << p.object() << ", " << p.grasp() << ", " << p.robot() << ")\n";
   for (const auto& p : t.reachable_place())
     out << "REACHABLEPLACE(" << p.object() << ", " << p.region() << ", " << p.grasp() << ", " << p.robot() << ")\n";
   for (const auto& p : t.occludes_pick())
     out << "OCCLUDESPICK(" << p.occluder() << ", " << p.object() << ", " << p.grasp() << ", " << p.robot() << ")\n";
   for (const auto& p : t.occludes_goal_place())
-    out << "OCCLUDESGOALPLACE(" << p.occluder() << ", " << p.object() << ", " << p.region() << ", " << p.grasp()
-        << ", " << p.robot() << ")\n";
+    out << "OCCLUDESGOALPLACE(" << p.occluder() << ", " << p.object() << ", " << p.region() << ", " << p.grasp() << ", "
+        << p.robot() << ")\n";
   for (const auto& p : t.enable_goal_handover())
     out << "ENABLEGOALHANDOVER(" << p.object() << ", " << p.pick_grasp() << ", " << p.place_grasp() << ", "
         << p.pick_robot() << ", " << p.place_robot() << ") at " << p.handover_point() << "\n";

@@ -34,8 +34,8 @@ Client::Client(Participant& participant)
       id_("client-" + random_id()),
       submit_(participant, topic::kSubmit, kStream),
       control_(participant, topic::kControl, kStream) {
-  reader_ = std::make_unique<Reader<Envelope>>(participant, topic::kReplies, kStream,
-                                                [this](Envelope&& e) { on_reply(e); });
+  reader_ =
+      std::make_unique<Reader<Envelope>>(participant, topic::kReplies, kStream, [this](Envelope&& e) { on_reply(e); });
 }
 
 void Client::on_reply(const Envelope& e) {

@@ -18,7 +18,8 @@ EmbeddedCluster::EmbeddedCluster(const DdsConfig& config, int predicate_workers,
       {kPredicates, predicate_workers}, {kSolver, solver_workers}, {kGrounder, grounding_workers}};
   for (const auto& [kind, count] : kinds)
     for (int i = 0; i < count; ++i)
-      workers_.push_back(std::make_unique<Worker>(*participant_, kind, std::string(kind) + "-" + tag + "-" + std::to_string(i)));
+      workers_.push_back(
+          std::make_unique<Worker>(*participant_, kind, std::string(kind) + "-" + tag + "-" + std::to_string(i)));
 }
 
 EmbeddedCluster::~EmbeddedCluster() {

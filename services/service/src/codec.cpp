@@ -89,7 +89,8 @@ GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan,
         const std::size_t i0 = at_time(p, t_from), i1 = at_time(p, t_to);
         if (i0 > 0) step.volume.append(m->sweep(robot, slice(p, 0, i0), std::nullopt));
         step.volume.append(m->sweep(robot, slice(p, i0, i1), Manipulator::carried(a.object, grasp)));
-        if (i1 + 1 < p.times.size()) step.volume.append(m->sweep(robot, slice(p, i1, p.times.size() - 1), std::nullopt));
+        if (i1 + 1 < p.times.size())
+          step.volume.append(m->sweep(robot, slice(p, i1, p.times.size() - 1), std::nullopt));
         swept[static_cast<std::size_t>(robot)] = true;
       };
       sweep_robot(a.pick_robot, a.t_pick, a.t_handover, *g_pick);

@@ -1,8 +1,8 @@
 #include "gtamp/service/daemon.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <csignal>
@@ -37,15 +37,18 @@ int run_daemon(const std::string& role, int argc, char** argv) {
   int instances = 1, max_running = kMaxRunningProblems;
   std::string id, level = "info";
   app.add_option("--domain", config.domain, "DDS domain id (default: $GTAMP_DOMAIN or 0)")->check(CLI::Range(0, 232));
-  app.add_option("--profile", config.profile, "DDS participant profile: loopback or lan (default: $GTAMP_DDS_PROFILE or loopback)")
+  app.add_option("--profile", config.profile,
+                 "DDS participant profile: loopback or lan (default: $GTAMP_DDS_PROFILE or loopback)")
       ->check(CLI::IsMember({"loopback", "lan"}));
   app.add_option("--cluster", config.cluster, "cluster name, a topic prefix (default: $GTAMP_CLUSTER or default)");
   if (role == "master")
-    app.add_option("--max-running", max_running, "problems served at the same time; later ones wait in the order they came")
+    app.add_option("--max-running", max_running,
+                   "problems served at the same time; later ones wait in the order they came")
         ->capture_default_str()
         ->check(CLI::Range(1, 1024));
   if (role != "master") {
-    app.add_option("--instances", instances, "workers in this process (each takes one job at a time)")->check(CLI::PositiveNumber);
+    app.add_option("--instances", instances, "workers in this process (each takes one job at a time)")
+        ->check(CLI::PositiveNumber);
     app.add_option("--id", id, "worker id prefix (default: <kind>-<host>-<pid>)");
   }
   app.add_option("--log", level, "log level: trace, debug, info, warn, error");
@@ -66,7 +69,8 @@ int run_daemon(const std::string& role, int argc, char** argv) {
         id = role + "-" + host + "-" + std::to_string(getpid());
       }
       for (int i = 0; i < instances; ++i)
-        workers.push_back(std::make_unique<Worker>(participant, role, instances == 1 ? id : id + "-" + std::to_string(i)));
+        workers.push_back(
+            std::make_unique<Worker>(participant, role, instances == 1 ? id : id + "-" + std::to_string(i)));
     }
     spdlog::info("gtamp-{} serving (domain {}, profile {}, cluster {}); SIGINT or SIGTERM stops", role, config.domain,
                  config.profile, config.cluster);

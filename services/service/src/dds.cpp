@@ -1,8 +1,8 @@
 #include "gtamp/service/dds.hpp"
 
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
-#include <spdlog/spdlog.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -52,7 +52,8 @@ void load_profiles_once() {
 int parse_int(const char* text, const char* name) {
   char* end = nullptr;
   const long v = std::strtol(text, &end, 10);
-  if (!end || *end || v < 0 || v > 232) throw InputError(name, "value", std::string("'") + text + "' is not a domain id 0..232");
+  if (!end || *end || v < 0 || v > 232)
+    throw InputError(name, "value", std::string("'") + text + "' is not a domain id 0..232");
   return static_cast<int>(v);
 }
 
@@ -75,7 +76,8 @@ Participant::Participant(const DdsConfig& config, const std::string& role) : con
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant_with_profile(config.domain, "gtamp_" + config.profile);
   if (!participant_)
-    throw std::runtime_error("Fast DDS refused a participant for " + role + " on domain " + std::to_string(config.domain));
+    throw std::runtime_error("Fast DDS refused a participant for " + role + " on domain " +
+                             std::to_string(config.domain));
   fdds::TypeSupport(new gtamp::dds::EnvelopePubSubType()).register_type(participant_);
   fdds::TypeSupport(new gtamp::dds::WorkerStatusPubSubType()).register_type(participant_);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -134,8 +136,8 @@ void Writer<T>::unregister(const T& key_sample) {
 template <class T>
 Reader<T>::Reader(Participant& p, const std::string& topic, const char* profile, std::function<void(T&&)> on_sample)
     : participant_(p), on_sample_(std::move(on_sample)) {
-  reader_ = p.subscriber()->create_datareader_with_profile(p.topic(topic, std::is_same_v<T, WorkerStatus>), profile,
-                                                           this);
+  reader_ =
+      p.subscriber()->create_datareader_with_profile(p.topic(topic, std::is_same_v<T, WorkerStatus>), profile, this);
   if (!reader_) throw std::runtime_error("Fast DDS refused a reader on " + topic);
 }
 

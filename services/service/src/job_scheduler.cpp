@@ -61,9 +61,9 @@ void JobScheduler::on_status(const std::string& worker, const std::string& kind,
 }
 
 std::optional<std::pair<JobCallback, JobOutcome>> JobScheduler::on_result(const std::string& job,
-                                                                         const std::string& sender, int attempt,
-                                                                         bool ok, const std::string& message,
-                                                                         const std::string& payload) {
+                                                                          const std::string& sender, int attempt,
+                                                                          bool ok, const std::string& message,
+                                                                          const std::string& payload) {
   std::lock_guard lock(mutex_);
   auto it = jobs_.find(job);
   if (it == jobs_.end()) return std::nullopt;  // a duplicate, or a cancelled job
@@ -154,7 +154,8 @@ std::vector<JobSend> JobScheduler::assign(const std::set<std::string>& reachable
     Job& job = j->second;
     if (job.attempts >= kMaxAttempts) {
       finished.push_back(
-          {std::move(job.done), {false, "", "gave up after " + std::to_string(job.attempts) + " attempts: " + job.last_error}});
+          {std::move(job.done),
+           {false, "", "gave up after " + std::to_string(job.attempts) + " attempts: " + job.last_error}});
       jobs_.erase(j);
       q = queue_.erase(q);
       continue;

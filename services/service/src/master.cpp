@@ -191,8 +191,8 @@ class DdsBackend final : public SearchBackend {
     for (const auto& job : open) dispatcher_.cancel(problem_, job);
   }
 
-  SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
-                          const Deadline& deadline, int limit) override {
+  SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded, const Deadline& deadline,
+                          int limit) override {
     proto::SkeletonJob job;
     job.mutable_targets()->Add(targets.begin(), targets.end());
     job.mutable_excluded()->Add(excluded.begin(), excluded.end());
@@ -213,7 +213,8 @@ class DdsBackend final : public SearchBackend {
       throw std::runtime_error("skeleton job " + id + " " + outcome->error);
     }
     proto::SkeletonReply reply;
-    if (!reply.ParseFromString(outcome->payload)) throw std::runtime_error("skeleton job " + id + ": reply does not parse");
+    if (!reply.ParseFromString(outcome->payload))
+      throw std::runtime_error("skeleton job " + id + ": reply does not parse");
     for (const auto& s : reply.skeletons()) {
       Skeleton sk = skeleton_from_proto(s, *batch.graph);
       if (const std::string why = check_skeleton(*batch.graph, sk); !why.empty())
@@ -426,7 +427,8 @@ class Master::Impl {
   void on_submit(Envelope&& e) {
     const auto kind = parse<SubmitKind>(e.kind());
     if (!kind) {
-      spdlog::warn("master: submission {} from {} has the unknown kind '{}'; dropped", e.problem_id(), e.sender(), e.kind());
+      spdlog::warn("master: submission {} from {} has the unknown kind '{}'; dropped", e.problem_id(), e.sender(),
+                   e.kind());
       return;
     }
     bool again = false;
@@ -455,7 +457,8 @@ class Master::Impl {
       for (const auto& [id, r] : runs_)
         if (r->finished_after >= 0) finished.push_back(id);
       if (finished.size() > 100) {
-        std::sort(finished.begin(), finished.end(), [&](const auto& a, const auto& b) { return runs_[a]->start < runs_[b]->start; });
+        std::sort(finished.begin(), finished.end(),
+                  [&](const auto& a, const auto& b) { return runs_[a]->start < runs_[b]->start; });
         for (std::size_t i = 0; i + 100 < finished.size(); ++i) runs_.erase(finished[i]);
       }
       if (*kind == SubmitKind::kNavigation)
@@ -479,7 +482,8 @@ class Master::Impl {
         if (it != runs_.end()) run = it->second;
       }
       if (!run) {
-        reply(e.problem_id(), e.sender(), ReplyKind::kCancelAck, ReplyStatus::kUnknownProblem, "no problem with id '" + e.problem_id() + "'");
+        reply(e.problem_id(), e.sender(), ReplyKind::kCancelAck, ReplyStatus::kUnknownProblem,
+              "no problem with id '" + e.problem_id() + "'");
         return;
       }
       run->cancel.cancel();
@@ -547,7 +551,8 @@ class Master::Impl {
     proto::SubmitRequest request;
     if (!request.ParseFromString(bytes)) {
       set_state(run, proto::RUN_STATE_FAILED, "the submission does not parse");
-      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kBadInput, "the submission does not parse as a SubmitRequest");
+      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kBadInput,
+            "the submission does not parse as a SubmitRequest");
       return;
     }
     set_name(run, request.problem().name());
@@ -589,7 +594,8 @@ class Master::Impl {
         const auto outcome = waits[r]->get(deadline);
         if (run.cancel.cancelled()) return finish_cancelled(run);
         if (!outcome) throw std::runtime_error("the time budget ran out while computing predicates");
-        if (!outcome->ok) throw std::runtime_error("predicates of robot " + scene->robots()[r].name + ": " + outcome->error);
+        if (!outcome->ok)
+          throw std::runtime_error("predicates of robot " + scene->robots()[r].name + ": " + outcome->error);
         if (!tables[r].ParseFromString(outcome->payload)) throw std::runtime_error("a predicate table does not parse");
       }
       const proto::PredicateTable table = merge_predicates(*scene, tables);
@@ -615,8 +621,8 @@ class Master::Impl {
           proto::SearchReport report;
           fill_report(report, r, since(run.start), predicate_s);
           set_report_state(report, proto::RUN_STATE_SEARCH);
-          reply(run.id, run.client, ReplyKind::kProgress, improved ? ReplyStatus::kImproved : ReplyStatus::kSearching, "",
-                report.SerializeAsString());
+          reply(run.id, run.client, ReplyKind::kProgress, improved ? ReplyStatus::kImproved : ReplyStatus::kSearching,
+                "", report.SerializeAsString());
         };
         result = search_plan(*scene, backend, options);
       }
@@ -648,7 +654,8 @@ class Master::Impl {
     proto::NavigationJob job;
     if (!job.ParseFromString(bytes)) {
       set_state(run, proto::RUN_STATE_FAILED, "the submission does not parse");
-      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kBadInput, "the submission does not parse as a NavigationJob");
+      reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kBadInput,
+            "the submission does not parse as a NavigationJob");
       return;
     }
     set_name(run, job.problem().name());
@@ -705,8 +712,7 @@ class Master::Impl {
   Reader<Envelope> submit_, control_;
 };
 
-Master::Master(Participant& participant, int max_running)
-    : impl_(std::make_unique<Impl>(participant, max_running)) {
+Master::Master(Participant& participant, int max_running) : impl_(std::make_unique<Impl>(participant, max_running)) {
   spdlog::info("master up on domain {} cluster {}, serving {} problems at a time", participant.config().domain,
                participant.config().cluster, max_running);
 }

@@ -21,8 +21,8 @@
 namespace gtamp::service {
 
 std::string random_id(int chars) {
-  static thread_local std::mt19937_64 rng{std::random_device{}() ^
-                                          static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count())};
+  static thread_local std::mt19937_64 rng{
+      std::random_device{}() ^ static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count())};
   static const char* hex = "0123456789abcdef";
   std::string s;
   for (int i = 0; i < chars; ++i) s += hex[rng() % 16];
@@ -137,9 +137,11 @@ Worker::Worker(Participant& participant, std::string kind, std::string id)
     while (cancelled_.size() > 1024) cancelled_.pop_front();
     std::erase_if(queue_, [&](const Job& queued) {
       const Envelope& j = queued.envelope;
-      return (!e.problem_id().empty() && j.problem_id() == e.problem_id()) || (!e.job_id().empty() && j.job_id() == e.job_id());
+      return (!e.problem_id().empty() && j.problem_id() == e.problem_id()) ||
+             (!e.job_id().empty() && j.job_id() == e.job_id());
     });
-    if ((!e.problem_id().empty() && e.problem_id() == current_problem_) || (!e.job_id().empty() && e.job_id() == current_job_))
+    if ((!e.problem_id().empty() && e.problem_id() == current_problem_) ||
+        (!e.job_id().empty() && e.job_id() == current_job_))
       current_cancel_.cancel();
   });
   thread_ = std::thread([this] { loop(); });
@@ -283,9 +285,9 @@ std::string skeletons_job(const Scene& scene, const proto::PredicateTable& table
                           const Deadline& cancel_only) {
   proto::SkeletonJob sj;
   if (!sj.ParseFromString(bytes)) throw InputError("job", "payload", "a skeletons job that does not parse");
-  const SkeletonBatch batch =
-      solve_skeleton_batch(scene, table, {sj.targets().begin(), sj.targets().end()},
-                           {sj.excluded().begin(), sj.excluded().end()}, job_deadline(sj.budget_s(), cancel_only), sj.limit());
+  const SkeletonBatch batch = solve_skeleton_batch(scene, table, {sj.targets().begin(), sj.targets().end()},
+                                                   {sj.excluded().begin(), sj.excluded().end()},
+                                                   job_deadline(sj.budget_s(), cancel_only), sj.limit());
   proto::SkeletonReply reply;
   for (const auto& s : batch.skeletons) *reply.add_skeletons() = skeleton_to_proto(s);
   return reply.SerializeAsString();
@@ -300,7 +302,8 @@ std::string ground_job(const Scene& scene, const proto::PredicateTable& table, c
   const Skeleton skeleton = skeleton_from_proto(gj.skeleton(), graph);
   Manipulator m(scene, gj.seed());
   const GroundedSequence future = sequence_from_plan(scene, gj.future(), &m);
-  const GroundingResult g = ground_skeleton(scene, graph, skeleton, future, gj.seed(), job_deadline(gj.budget_s(), cancel_only));
+  const GroundingResult g =
+      ground_skeleton(scene, graph, skeleton, future, gj.seed(), job_deadline(gj.budget_s(), cancel_only));
   proto::GroundReply reply;
   reply.set_outcome(g.outcome == GroundingResult::Outcome::kComplete  ? proto::GroundReply::COMPLETE
                     : g.outcome == GroundingResult::Outcome::kPartial ? proto::GroundReply::PARTIAL

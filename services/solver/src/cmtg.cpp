@@ -45,8 +45,8 @@ using Key5 = std::tuple<std::string, std::string, std::string, std::string, std:
 
 /// The predicate table indexed by name.
 struct Predicates {
-  std::set<Key3> pick;                               ///< (object, robot, grasp)
-  std::set<Key4> place;                              ///< (object, region, robot, grasp)
+  std::set<Key3> pick;                                      ///< (object, robot, grasp)
+  std::set<Key4> place;                                     ///< (object, region, robot, grasp)
   std::map<Key3, std::vector<std::string>> occludes_pick;   ///< (object, robot, grasp) -> occluders
   std::map<Key4, std::vector<std::string>> occludes_place;  ///< (object, region, robot, grasp) -> occluders
   std::map<Key5, std::vector<std::string>> handover;        ///< (object, R, g, R2, g2) -> points
@@ -106,7 +106,7 @@ class Builder {
 
   void add_object(int m) {
     if (excluded_.count(m) || !nodes_.insert(m).second) return;  // lines 2-3
-    graph_.objects.push_back(m);                                  // line 4
+    graph_.objects.push_back(m);                                 // line 4
     const int goal_region = scene_.goal_region(m);
     const bool goal = goal_region >= 0;
     const int region = goal ? goal_region : scene_.initial_region(m);  // lines 5-8
@@ -155,8 +155,8 @@ class Builder {
           if (goal) {
             const std::string& place_robot = robots[static_cast<std::size_t>(a.place_robot)].name;
             const auto place_it = predicates_.occludes_place.find({object, region_name, place_robot, a.place_grasp});
-            a.place_blockers = blockers(place_it == predicates_.occludes_place.end() ? nullptr : &place_it->second,
-                                        m, excluded_hit);
+            a.place_blockers =
+                blockers(place_it == predicates_.occludes_place.end() ? nullptr : &place_it->second, m, excluded_hit);
           }
           if (excluded_hit) continue;
           const std::vector<int> pick_blockers = a.pick_blockers, place_blockers = a.place_blockers;
@@ -182,14 +182,14 @@ std::string Cmtg::to_dot(const Scene& scene) const {
   std::ostringstream dot;
   dot << "digraph CMTG {\n  rankdir=LR;\n  node [fontname=\"Helvetica\"];\n";
   for (int m : objects) {
-    dot << "  o" << m << " [label=" << quoted(name_or_index(scene.objects(), m)) << ", shape=circle, style=filled, fillcolor="
-        << (target_set.count(m) ? "red" : "white") << "];\n";
+    dot << "  o" << m << " [label=" << quoted(name_or_index(scene.objects(), m))
+        << ", shape=circle, style=filled, fillcolor=" << (target_set.count(m) ? "red" : "white") << "];\n";
   }
   for (std::size_t i = 0; i < actions.size(); ++i) {
     const auto& a = actions[i];
-    const std::string label = name_or_index(scene.objects(), a.object) + " " + name_or_index(scene.robots(), a.pick_robot) +
-                              "->" + name_or_index(scene.robots(), a.place_robot) + " " + a.pick_grasp + "/" +
-                              a.place_grasp;
+    const std::string label = name_or_index(scene.objects(), a.object) + " " +
+                              name_or_index(scene.robots(), a.pick_robot) + "->" +
+                              name_or_index(scene.robots(), a.place_robot) + " " + a.pick_grasp + "/" + a.place_grasp;
     dot << "  a" << i << " [label=" << quoted(label) << ", shape=box, style=rounded];\n";
   }
   for (std::size_t i = 0; i < actions.size(); ++i) {

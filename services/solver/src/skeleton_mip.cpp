@@ -97,11 +97,11 @@ struct BlockEdge {
 
 /// The graph's incidence, shared by every T.
 struct GraphIndex {
-  std::vector<int> objects;                 ///< M: graph.objects, then objects with actions but no node
-  std::set<int> targets;                    ///< M*
-  std::map<int, std::vector<int>> actions_of;  ///< object -> its action edges
-  std::vector<BlockEdge> edges;             ///< E_B
-  std::map<int, std::vector<int>> blocked_by;  ///< object M -> block edges (a, M) into it
+  std::vector<int> objects;                       ///< M: graph.objects, then objects with actions but no node
+  std::set<int> targets;                          ///< M*
+  std::map<int, std::vector<int>> actions_of;     ///< object -> its action edges
+  std::vector<BlockEdge> edges;                   ///< E_B
+  std::map<int, std::vector<int>> blocked_by;     ///< object M -> block edges (a, M) into it
   std::map<int, std::vector<int>> robot_actions;  ///< robot -> actions it takes part in
 
   explicit GraphIndex(const Cmtg& graph) {
@@ -119,7 +119,8 @@ struct GraphIndex {
       robot_actions[a.pick_robot].push_back(i);
       if (a.place_robot != a.pick_robot) robot_actions[a.place_robot].push_back(i);
     }
-    for (int e = 0; e < static_cast<int>(edges.size()); ++e) blocked_by[edges[static_cast<std::size_t>(e)].object].push_back(e);
+    for (int e = 0; e < static_cast<int>(edges.size()); ++e)
+      blocked_by[edges[static_cast<std::size_t>(e)].object].push_back(e);
   }
   const std::vector<int>& actions(int object) const {
     static const std::vector<int> kNone;
@@ -176,8 +177,7 @@ class Mip {
     OsiClpSolverInterface lp;
     lp.messageHandler()->setLogLevel(0);
     lp.setHintParam(OsiDoReducePrint, true, OsiHintTry);
-    lp.loadProblem(matrix, col_lower.data(), col_upper.data(), objective.data(), row_lower.data(),
-                   row_upper.data());
+    lp.loadProblem(matrix, col_lower.data(), col_upper.data(), objective.data(), row_lower.data(), row_upper.data());
     lp.setObjSense(1.0);
     for (int i = 0; i < n; ++i) lp.setInteger(i);
 
@@ -390,8 +390,8 @@ namespace {
 /// the copies, CBC branches on every permutation of equivalent grasps); the copies come
 /// back as variants of each skeleton found.
 struct ActionClasses {
-  Cmtg reduced;                              ///< the graph with one action per class
-  std::vector<std::vector<int>> members;     ///< per reduced action: graph actions, first = itself
+  Cmtg reduced;                           ///< the graph with one action per class
+  std::vector<std::vector<int>> members;  ///< per reduced action: graph actions, first = itself
 
   explicit ActionClasses(const Cmtg& graph) : reduced(graph) {
     reduced.actions.clear();
@@ -470,8 +470,11 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
       const Deadline solve_deadline = options.deadline.capped(std::max(1.0, 0.2 * options.deadline.remaining()));
       const auto t0 = std::chrono::steady_clock::now();
       const auto result = mip.solve(solve_deadline, solution);
-      spdlog::debug("skeleton MIP: {} actions, {} columns, T = {}, solve {}: {} in {:.3f} s", n_actions, mip.columns(), T, found.size() + 1,
-                    result == Mip::Result::kSolved ? "solved" : result == Mip::Result::kInfeasible ? "infeasible" : "stopped",
+      spdlog::debug("skeleton MIP: {} actions, {} columns, T = {}, solve {}: {} in {:.3f} s", n_actions, mip.columns(),
+                    T, found.size() + 1,
+                    result == Mip::Result::kSolved       ? "solved"
+                    : result == Mip::Result::kInfeasible ? "infeasible"
+                                                         : "stopped",
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       if (result == Mip::Result::kInfeasible) break;
       if (result == Mip::Result::kStopped) {

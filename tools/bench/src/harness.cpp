@@ -49,7 +49,8 @@ std::string to_json_text(const google::protobuf::Message& m) {
   google::protobuf::util::JsonPrintOptions o;
   o.add_whitespace = true;
   o.preserve_proto_field_names = true;
-  if (!google::protobuf::util::MessageToJsonString(m, &out, o).ok()) throw std::runtime_error("bench: JSON output failed");
+  if (!google::protobuf::util::MessageToJsonString(m, &out, o).ok())
+    throw std::runtime_error("bench: JSON output failed");
   return out;
 }
 
@@ -119,10 +120,14 @@ TrialResult run_trial(const TrialSpec& spec, double timeout_s, bool anytime) {
   r.spec = spec;
   using Planner = SearchResult (*)(const Scene&, const proto::PredicateTable&, const SearchOptions&);
   Planner planner = nullptr;
-  if (spec.planner == "ours") planner = &search_plan;
-  else if (spec.planner == "ap1") planner = &plan_ap1;
-  else if (spec.planner == "ap2") planner = &plan_ap2;
-  else throw InputError("bench", "--planner", "unknown planner '" + spec.planner + "' (known: ours, ap1, ap2)");
+  if (spec.planner == "ours")
+    planner = &search_plan;
+  else if (spec.planner == "ap1")
+    planner = &plan_ap1;
+  else if (spec.planner == "ap2")
+    planner = &plan_ap2;
+  else
+    throw InputError("bench", "--planner", "unknown planner '" + spec.planner + "' (known: ours, ap1, ap2)");
   proto::Problem problem;
   read_json_file(spec.problem, problem);
   problem.mutable_settings()->set_seed(spec.seed);
@@ -221,7 +226,8 @@ std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& trials, const 
   std::size_t next = 0, done = 0;
   auto result_file = [&](std::size_t i) {
     const auto& t = trials[i];
-    return (fs::path(options.work_dir) / (t.instance + "_" + t.planner + "_" + std::to_string(t.trial) + ".json")).string();
+    return (fs::path(options.work_dir) / (t.instance + "_" + t.planner + "_" + std::to_string(t.trial) + ".json"))
+        .string();
   };
   auto finish = [&](const Running& run, int status) {
     const auto& spec = trials[run.index];
@@ -247,11 +253,14 @@ std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& trials, const 
     results[run.index] = r;
     ++done;
     if (options.verbose)
-      std::fprintf(stderr, "[%zu/%zu] %s %s trial %d seed %llu: %s %.2f s%s%s\n", done, trials.size(),
-                   spec.instance.c_str(), spec.planner.c_str(), spec.trial, static_cast<unsigned long long>(spec.seed),
-                   r.success ? "ok" : "FAILED", r.planning_s,
-                   r.success ? (", " + std::to_string(r.makespan) + " steps, " + std::to_string(r.motion_cost) + " moved").c_str() : "",
-                   r.success ? "" : (" (" + r.message.substr(0, 120) + ")").c_str());
+      std::fprintf(
+          stderr, "[%zu/%zu] %s %s trial %d seed %llu: %s %.2f s%s%s\n", done, trials.size(), spec.instance.c_str(),
+          spec.planner.c_str(), spec.trial, static_cast<unsigned long long>(spec.seed), r.success ? "ok" : "FAILED",
+          r.planning_s,
+          r.success
+              ? (", " + std::to_string(r.makespan) + " steps, " + std::to_string(r.motion_cost) + " moved").c_str()
+              : "",
+          r.success ? "" : (" (" + r.message.substr(0, 120) + ")").c_str());
   };
   const int jobs = std::max(1, options.jobs);
   while (done < trials.size()) {
@@ -259,10 +268,14 @@ std::vector<TrialResult> run_trials(const std::vector<TrialSpec>& trials, const 
       const auto& t = trials[next];
       const std::string file = result_file(next);
       fs::remove(file);
-      std::vector<std::string> args = {options.worker_exe, "bench-trial", "--problem", t.problem, "--instance",
-                                       t.instance, "--planner", t.planner, "--trial", std::to_string(t.trial),
-                                       "--seed", std::to_string(t.seed), "--timeout", fmt("%.3f", options.timeout_s),
-                                       "--result", file};
+      std::vector<std::string> args = {options.worker_exe, "bench-trial",
+                                       "--problem",        t.problem,
+                                       "--instance",       t.instance,
+                                       "--planner",        t.planner,
+                                       "--trial",          std::to_string(t.trial),
+                                       "--seed",           std::to_string(t.seed),
+                                       "--timeout",        fmt("%.3f", options.timeout_s),
+                                       "--result",         file};
       if (options.anytime) args.push_back("--anytime");
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
@@ -329,7 +342,8 @@ std::vector<Summary> summarize(const std::vector<TrialResult>& results) {
     row.makespan_mean = mean(spans), row.makespan_se = std_error(spans);
     row.cost_mean = mean(costs), row.cost_se = std_error(costs);
     row.root_steps_mean = mean(root_spans), row.root_moved_mean = mean(root_costs);
-    if (row.trials) row.predicate_mean = pred / row.trials, row.mip_mean = mip / row.trials, row.grounding_mean = ground / row.trials;
+    if (row.trials)
+      row.predicate_mean = pred / row.trials, row.mip_mean = mip / row.trials, row.grounding_mean = ground / row.trials;
   }
   return rows;
 }
@@ -395,15 +409,16 @@ std::string report_markdown(const std::vector<Summary>& rows, const std::string&
        << r.trials << ") | ";
     if (r.successes > 0) {
       md << fmt2("%.2f (±%.2f)", r.time_mean, r.time_se) << " | " << fmt("%.2f", r.time_median) << " | "
-         << fmt2("%.1f (±%.1f)", r.makespan_mean, r.makespan_se) << " | " << fmt2("%.1f (±%.1f)", r.cost_mean, r.cost_se);
+         << fmt2("%.1f (±%.1f)", r.makespan_mean, r.makespan_se) << " | "
+         << fmt2("%.1f (±%.1f)", r.cost_mean, r.cost_se);
     } else {
       md << "N/A | N/A | N/A | N/A";
     }
-    md << " | " << r.timeouts << "/" << r.exhausted << "/" << r.other_failures << " | " << fmt("%.2f", r.predicate_mean) << " | "
-       << fmt("%.2f", r.mip_mean) << " | " << fmt("%.2f", r.grounding_mean) << " | "
+    md << " | " << r.timeouts << "/" << r.exhausted << "/" << r.other_failures << " | " << fmt("%.2f", r.predicate_mean)
+       << " | " << fmt("%.2f", r.mip_mean) << " | " << fmt("%.2f", r.grounding_mean) << " | "
        << (r.at_root < 0 ? std::string("-")
-                         : fmt2("%.1f / %.1f", r.root_steps_mean, r.root_moved_mean) + " (" + std::to_string(r.at_root) + "/" +
-                               std::to_string(r.successes) + ")")
+                         : fmt2("%.1f / %.1f", r.root_steps_mean, r.root_moved_mean) + " (" +
+                               std::to_string(r.at_root) + "/" + std::to_string(r.successes) + ")")
        << " |\n";
   }
   return md.str();
@@ -463,7 +478,8 @@ std::string report_svg(const std::vector<Summary>& rows, const std::vector<Trial
         if (t.spec.instance != instances[i] || t.spec.planner != planners[p]) continue;
         const double jx = x + 5 + 20.0 * ((t.spec.trial * 7) % 10) / 10.0;
         if (t.success) {
-          svg << "<circle cx=\"" << jx << "\" cy=\"" << ypos(t.planning_s) << "\" r=\"2.5\" fill=\"" << color << "\"/>\n";
+          svg << "<circle cx=\"" << jx << "\" cy=\"" << ypos(t.planning_s) << "\" r=\"2.5\" fill=\"" << color
+              << "\"/>\n";
         } else {
           const double y = ty;
           svg << "<path d=\"M" << jx - 3 << " " << y - 3 << " l6 6 m0 -6 l-6 6\" stroke=\"" << color << "\"/>\n";
@@ -473,8 +489,8 @@ std::string report_svg(const std::vector<Summary>& rows, const std::vector<Trial
   }
   for (std::size_t p = 0; p < planners.size(); ++p) {
     const double y = top + 20 + 20.0 * p;
-    svg << "<rect x=\"" << width - 130 << "\" y=\"" << y - 10 << "\" width=\"12\" height=\"12\" fill=\"" << colors[p % 5]
-        << "\"/>\n<text x=\"" << width - 112 << "\" y=\"" << y << "\">" << planners[p] << "</text>\n";
+    svg << "<rect x=\"" << width - 130 << "\" y=\"" << y - 10 << "\" width=\"12\" height=\"12\" fill=\""
+        << colors[p % 5] << "\"/>\n<text x=\"" << width - 112 << "\" y=\"" << y << "\">" << planners[p] << "</text>\n";
   }
   svg << "</svg>\n";
   return svg.str();

@@ -17,8 +17,10 @@ int main(int argc, char** argv) {
   try {
     const auto scene = gtamp::Scene::load(argv[1]);
     gtamp::proto::PredicateTable table;
-    if (argc > 2) gtamp::read_json_file(argv[2], table);
-    else table = gtamp::compute_predicates(scene, gtamp::Deadline::in(300));
+    if (argc > 2)
+      gtamp::read_json_file(argv[2], table);
+    else
+      table = gtamp::compute_predicates(scene, gtamp::Deadline::in(300));
     std::vector<int> goals;
     for (const auto& [o, r] : scene.goal()) goals.push_back(o);
     const auto graph = gtamp::build_cmtg(scene, table, goals);
@@ -37,7 +39,8 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       const auto sk = gtamp::solve_skeletons(graph, o);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("T <= %d: %s in %.2f s", t, sk.empty() ? (o.deadline.expired() ? "cut by the 120 s cap" : "none") : "found", s);
+      std::printf("T <= %d: %s in %.2f s", t,
+                  sk.empty() ? (o.deadline.expired() ? "cut by the 120 s cap" : "none") : "found", s);
       if (!sk.empty()) std::printf(" (%d steps, %d objects moved)", sk[0].time_steps(), sk[0].moved_objects());
       std::printf("\n");
       std::fflush(stdout);

@@ -16,9 +16,9 @@
 #include <map>
 #include <optional>
 #include <set>
-#include <tuple>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "gtamp/core/error.hpp"
 #include "gtamp/core/rng.hpp"
@@ -28,10 +28,10 @@ namespace gtamp::instances {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
-constexpr double kTableTop = 0.8;     // packaging table top (m)
-constexpr double kCube = 0.06;        // cube edge (m)
+constexpr double kTableTop = 0.8;  // packaging table top (m)
+constexpr double kCube = 0.06;     // cube edge (m)
 constexpr double kBarLength = 0.18, kBarWidth = 0.05;
-constexpr double kObjectGap = 0.008;  // smallest gap between two movable objects (m)
+constexpr double kObjectGap = 0.008;                  // smallest gap between two movable objects (m)
 constexpr double kReachMin = 0.22, kReachMax = 0.70;  // top-grasp reach of a Kinova on the table
 
 // ---- proto builders -------------------------------------------------------------------------
@@ -98,8 +98,7 @@ struct Rect {  // an oriented rectangle in the table plane
     const double c = std::cos(yaw), s = std::sin(yaw);
     std::array<std::array<double, 2>, 4> out{};
     const double sx[4] = {1, -1, -1, 1}, sy[4] = {1, 1, -1, -1};
-    for (int i = 0; i < 4; ++i)
-      out[i] = {x + c * sx[i] * hx - s * sy[i] * hy, y + s * sx[i] * hx + c * sy[i] * hy};
+    for (int i = 0; i < 4; ++i) out[i] = {x + c * sx[i] * hx - s * sy[i] * hy, y + s * sx[i] * hx + c * sy[i] * hy};
     return out;
   }
   bool contains(double px, double py, double margin = 0.0) const {
@@ -123,17 +122,27 @@ bool overlap(const Rect& a, const Rect& b, double margin) {
       const double ax = k == 0 ? std::cos(r->yaw) : -std::sin(r->yaw);
       const double ay = k == 0 ? std::sin(r->yaw) : std::cos(r->yaw);
       double amin = 1e9, amax = -1e9, bmin = 1e9, bmax = -1e9;
-      for (const auto& p : ga.corners()) amin = std::min(amin, p[0] * ax + p[1] * ay), amax = std::max(amax, p[0] * ax + p[1] * ay);
-      for (const auto& p : gb.corners()) bmin = std::min(bmin, p[0] * ax + p[1] * ay), bmax = std::max(bmax, p[0] * ax + p[1] * ay);
+      for (const auto& p : ga.corners())
+        amin = std::min(amin, p[0] * ax + p[1] * ay), amax = std::max(amax, p[0] * ax + p[1] * ay);
+      for (const auto& p : gb.corners())
+        bmin = std::min(bmin, p[0] * ax + p[1] * ay), bmax = std::max(bmax, p[0] * ax + p[1] * ay);
       if (amax < bmin || bmax < amin) return false;
     }
   return true;
 }
 
 // ---- packaging layout -----------------------------------------------------------------------
-struct Base { double x, y, yaw; };
-struct GoalBox { Rect rect; std::vector<int> robots; };  // robots that reach its centre
-struct Handover { double x, y, yaw; int a, b; };
+struct Base {
+  double x, y, yaw;
+};
+struct GoalBox {
+  Rect rect;
+  std::vector<int> robots;
+};  // robots that reach its centre
+struct Handover {
+  double x, y, yaw;
+  int a, b;
+};
 
 struct PackagingLayout {
   std::vector<Base> bases;
@@ -170,9 +179,9 @@ PackagingLayout packaging_layout(int robots, const std::vector<double>& goal_siz
       const int a = k * robots / 3;
       const double phi = kPi + 2 * kPi * a / robots + kPi / robots;
       const double rg = r * std::cos(kPi / robots) + 0.12;
-      l.goals.push_back({{rg * std::cos(phi), rg * std::sin(phi), std::remainder(phi, 2 * kPi), goal_sizes[k] / 2,
-                          goal_sizes[k] / 2},
-                         {}});
+      l.goals.push_back(
+          {{rg * std::cos(phi), rg * std::sin(phi), std::remainder(phi, 2 * kPi), goal_sizes[k] / 2, goal_sizes[k] / 2},
+           {}});
     }
     for (int i = 0; i < robots; ++i) {
       const int j = (i + 1) % robots;
@@ -321,8 +330,10 @@ class PackagingBuilder {
     auto grasp_clear = [&](const Placed& o, const std::vector<bool>& gone, std::size_t self) {
       // Finger axes: a cube is gripped across x or across y; a bar across y at either end.
       std::vector<std::array<double, 3>> grasps;  // (centre x along o's x, axis 0 = x / 1 = y, half extent)
-      if (o.bar) grasps = {{-0.06, 1, o.rect.hy}, {0.06, 1, o.rect.hy}};
-      else grasps = {{0, 0, o.rect.hx}, {0, 1, o.rect.hy}};
+      if (o.bar)
+        grasps = {{-0.06, 1, o.rect.hy}, {0.06, 1, o.rect.hy}};
+      else
+        grasps = {{0, 0, o.rect.hx}, {0, 1, o.rect.hy}};
       const double c = std::cos(o.rect.yaw), sn = std::sin(o.rect.yaw);
       for (const auto& [cx, axis, half] : grasps) {
         bool clear = true;
@@ -360,9 +371,12 @@ class PackagingBuilder {
       case 2: lx = -(o.rect.hx + gap + h); break;
       default: ly = -(o.rect.hy + gap + h); break;
     }
-    if (o.bar && (face == 1 || face == 3)) lx = (rng_.uniform(0, 1) < 0.5 ? -1 : 1) * 0.06 + rng_.uniform(-0.01, 0.01);
-    else if (face == 0 || face == 2) ly += rng_.uniform(-0.01, 0.01);
-    else lx += rng_.uniform(-0.01, 0.01);
+    if (o.bar && (face == 1 || face == 3))
+      lx = (rng_.uniform(0, 1) < 0.5 ? -1 : 1) * 0.06 + rng_.uniform(-0.01, 0.01);
+    else if (face == 0 || face == 2)
+      ly += rng_.uniform(-0.01, 0.01);
+    else
+      lx += rng_.uniform(-0.01, 0.01);
     const double c = std::cos(o.rect.yaw), s = std::sin(o.rect.yaw);
     return {o.rect.x + c * lx - s * ly, o.rect.y + s * lx + c * ly, o.rect.yaw + rng_.uniform(-0.05, 0.05), h, h};
   }
@@ -391,8 +405,10 @@ proto::Problem packaging_problem(const PackagingSpec& spec, const PackagingLayou
     auto* m = p.add_movable_objects();
     m->set_name(o.name);
     m->set_object_class(o.bar ? "bar" : "cube");
-    if (o.bar) set_box(m, kBarLength, kBarWidth, kBarWidth);
-    else set_box(m, kCube, kCube, kCube);
+    if (o.bar)
+      set_box(m, kBarLength, kBarWidth, kBarWidth);
+    else
+      set_box(m, kCube, kCube, kCube);
     const double half = o.bar ? kBarWidth / 2 : kCube / 2;
     set_pose(m->mutable_pose(), o.rect.x, o.rect.y, kTableTop + half + 0.0015, o.rect.yaw);
   }
@@ -529,7 +545,8 @@ proto::Problem generate_box_moving(const BoxMovingSpec& spec, const std::string&
     const Rect& m = boxes[g].second;
     const double inward = m.y > 0 ? -1.0 : 1.0;
     blockers.push_back({"", {m.x - 0.5 + jitter(0.04), m.y + jitter(0.06), jitter(0.2), kBox / 2, kBox / 2}});
-    blockers.push_back({"", {m.x + jitter(0.06), m.y + inward * (0.55 + jitter(0.04)), jitter(0.2), kBox / 2, kBox / 2}});
+    blockers.push_back(
+        {"", {m.x + jitter(0.06), m.y + inward * (0.55 + jitter(0.04)), jitter(0.2), kBox / 2, kBox / 2}});
   }
   Rect o2;
   bool placed = false;
@@ -546,7 +563,8 @@ proto::Problem generate_box_moving(const BoxMovingSpec& spec, const std::string&
   boxes.push_back({"O2", o2});
   int next = 3;
   for (auto& [n, r] : blockers) {
-    if (!free_of_others(r)) throw std::runtime_error("generate bo: blockers overlap (seed " + std::to_string(spec.seed) + ")");
+    if (!free_of_others(r))
+      throw std::runtime_error("generate bo: blockers overlap (seed " + std::to_string(spec.seed) + ")");
     boxes.push_back({"O" + std::to_string(next++), r});
   }
 
@@ -597,9 +615,12 @@ proto::Problem generate_family(const std::string& family, std::uint64_t seed, co
   PackagingSpec spec;
   spec.seed = seed;
   spec.robots_dir = robots_dir;
-  if (family == "pa5") spec.others = 2;
-  else if (family == "pa7") spec.others = 4;
-  else if (family == "pa10") spec.others = 7;
+  if (family == "pa5")
+    spec.others = 2;
+  else if (family == "pa7")
+    spec.others = 4;
+  else if (family == "pa10")
+    spec.others = 7;
   else if (family.size() == 5 && family.rfind("t2_r", 0) == 0 && family[4] >= '2' && family[4] <= '6') {
     spec.goals = 5, spec.others = 13, spec.robots = family[4] - '0';
   } else {
@@ -649,7 +670,8 @@ std::vector<std::string> check_instance(const Scene& scene) {
     const auto& info = objects[o];
     ObstacleSet others = world.all_objects();
     others.remove(o);
-    if (world.shape_collides(info.shape, info.pose, others)) problems.push_back(info.name + " collides with another object");
+    if (world.shape_collides(info.shape, info.pose, others))
+      problems.push_back(info.name + " collides with another object");
     const int start = scene.initial_region(o);
     if (start < 0) problems.push_back(info.name + " lies in no region");
     for (std::size_t r = 0; r < scene.regions().size(); ++r)

@@ -25,8 +25,14 @@ namespace gtamp {
 struct ObstacleSet {
   std::vector<char> active;
   bool contains(int object) const { return object >= 0 && object < static_cast<int>(active.size()) && active[object]; }
-  ObstacleSet& add(int object) { active.at(object) = 1; return *this; }
-  ObstacleSet& remove(int object) { active.at(object) = 0; return *this; }
+  ObstacleSet& add(int object) {
+    active.at(object) = 1;
+    return *this;
+  }
+  ObstacleSet& remove(int object) {
+    active.at(object) = 0;
+    return *this;
+  }
 };
 
 /// An object carried by a robot: its pose in the robot's tool frame.

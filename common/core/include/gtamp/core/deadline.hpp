@@ -2,8 +2,8 @@
 /// Deadlines and cancellation for long computations.
 #include <atomic>
 #include <chrono>
-#include <optional>
 #include <memory>
+#include <optional>
 
 namespace gtamp {
 

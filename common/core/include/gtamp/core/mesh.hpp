@@ -12,10 +12,10 @@
 namespace gtamp {
 
 struct Mesh {
-  std::string source;                          ///< where it came from (file or URI), for messages
-  std::vector<Eigen::Vector3d> vertices;       ///< scaled, in the mesh frame (m)
+  std::string source;                     ///< where it came from (file or URI), for messages
+  std::vector<Eigen::Vector3d> vertices;  ///< scaled, in the mesh frame (m)
   std::vector<std::array<int, 3>> triangles;
-  std::vector<Eigen::Vector3d> hull_vertices;  ///< the convex hull of `vertices`
+  std::vector<Eigen::Vector3d> hull_vertices;      ///< the convex hull of `vertices`
   std::vector<std::array<int, 3>> hull_triangles;  ///< outward-facing, indices into hull_vertices
   Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();  ///< bounding box
 

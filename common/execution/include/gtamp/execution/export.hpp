@@ -51,8 +51,8 @@ std::string rapid_module(const Scene& scene, const PlanClock& clock, int robot, 
 /// Writes the files of `format` into `folder` (created when missing) and returns their paths.
 /// Throws InputError naming the path when the folder or a file cannot be written, or for
 /// rapid when no robot qualifies.
-std::vector<std::string> export_plan(const Scene& scene, const PlanClock& clock, Format format, const std::string& folder,
-                                     const ExportOptions& options = {});
+std::vector<std::string> export_plan(const Scene& scene, const PlanClock& clock, Format format,
+                                     const std::string& folder, const ExportOptions& options = {});
 
 /// A robot name as a file name: characters other than letters, digits, '.', '-', '_' become '_'.
 std::string file_stem(const std::string& name);

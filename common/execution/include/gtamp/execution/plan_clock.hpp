@@ -19,8 +19,8 @@ struct Event {
   int robot = -1;     ///< scene robot index
   EventKind kind = EventKind::kPick;
   std::string object;
-  int step = 0;       ///< 0-based
-  int action = 0;     ///< index in the step's actions
+  int step = 0;    ///< 0-based
+  int action = 0;  ///< index in the step's actions
 };
 
 struct StepTime {
@@ -71,7 +71,7 @@ class PlanClock {
 };
 
 /// Cubic Hermite interpolation on [0, h] at time s in [0, h], per coordinate.
-void hermite(const Eigen::VectorXd& p0, const Eigen::VectorXd& v0, const Eigen::VectorXd& p1,
-             const Eigen::VectorXd& v1, double h, double s, Eigen::VectorXd& q, Eigen::VectorXd& v);
+void hermite(const Eigen::VectorXd& p0, const Eigen::VectorXd& v0, const Eigen::VectorXd& p1, const Eigen::VectorXd& v1,
+             double h, double s, Eigen::VectorXd& q, Eigen::VectorXd& v);
 
 }  // namespace gtamp::execution

@@ -28,14 +28,14 @@ struct JointAxis {
 /// the opw_kinematics tables: theta_i = signs[i] * q_i - offsets[i], i.e.
 /// q_i = signs[i] * (theta_i + offsets[i]).
 struct OpwParameters {
-  double a1 = 0.0;  ///< axis 1 to axis 2, along x
-  double a2 = 0.0;  ///< elbow offset: axis 3 to the wrist centre across the forearm (x at theta = 0)
-  double b = 0.0;   ///< lateral offset of the arm plane, along axis 2
-  double c1 = 0.0;  ///< base origin to axis 2, along axis 1
-  double c2 = 0.0;  ///< axis 2 to axis 3 (upper arm), > 0
-  double c3 = 0.0;  ///< axis 3 to the wrist centre along the forearm (axis 4)
-  double c4 = 0.0;  ///< wrist centre to the flange along axis 6
-  std::array<double, 6> offsets{};             ///< rad
+  double a1 = 0.0;                  ///< axis 1 to axis 2, along x
+  double a2 = 0.0;                  ///< elbow offset: axis 3 to the wrist centre across the forearm (x at theta = 0)
+  double b = 0.0;                   ///< lateral offset of the arm plane, along axis 2
+  double c1 = 0.0;                  ///< base origin to axis 2, along axis 1
+  double c2 = 0.0;                  ///< axis 2 to axis 3 (upper arm), > 0
+  double c3 = 0.0;                  ///< axis 3 to the wrist centre along the forearm (axis 4)
+  double c4 = 0.0;                  ///< wrist centre to the flange along axis 6
+  std::array<double, 6> offsets{};  ///< rad
   std::array<int, 6> signs{1, 1, 1, 1, 1, 1};  ///< +1 or -1
 };
 

@@ -31,8 +31,8 @@ struct UrdfSource {
 /// A tool (gripper, bolter head) URDF whose root link is fixed to a link of the arm.
 struct ToolMount {
   UrdfSource urdf;
-  std::string mount_link;             ///< a link of the arm
-  Pose3 pose = Pose3::Identity();     ///< the tool's root link in the mount link's frame
+  std::string mount_link;          ///< a link of the arm
+  Pose3 pose = Pose3::Identity();  ///< the tool's root link in the mount link's frame
 };
 
 /// What a robot model is built from.
@@ -55,8 +55,8 @@ struct Joint {
   enum class Kind { kRevolute, kContinuous, kPrismatic, kPlanarX, kPlanarY, kPlanarYaw };
   std::string name;
   Kind kind = Kind::kRevolute;
-  double lower = 0.0;  ///< -inf for continuous joints and planar coordinates
-  double upper = 0.0;  ///< +inf likewise
+  double lower = 0.0;         ///< -inf for continuous joints and planar coordinates
+  double upper = 0.0;         ///< +inf likewise
   double max_velocity = 1.0;  ///< rad/s or m/s (URDF limit velocity; 1.0 when absent)
 
   bool is_angular() const { return kind != Kind::kPrismatic && kind != Kind::kPlanarX && kind != Kind::kPlanarY; }
@@ -65,21 +65,21 @@ struct Joint {
 
 /// A collision primitive rigidly attached to a link.
 struct LinkShape {
-  int link = 0;            ///< index into RobotModel::link_names()
-  Pose3 origin;            ///< shape pose in the link frame
+  int link = 0;  ///< index into RobotModel::link_names()
+  Pose3 origin;  ///< shape pose in the link frame
   Shape shape;
 };
 
 /// Options of an inverse-kinematics query.
 struct IkOptions {
-  int restarts = 24;                      ///< random seeds tried after the given seeds
-  std::vector<Eigen::VectorXd> seeds;     ///< tried first, in order (e.g. the home pose)
-  Eigen::VectorXd lower, upper;           ///< per-coordinate bounds; empty = the model's own
-  double position_tolerance = 1e-4;       ///< m
-  double rotation_tolerance = 1e-3;       ///< rad
-  double distinct_tolerance = 1e-2;       ///< solutions closer than this (max-norm) are one
-  int max_solutions = 8;                  ///< stop once this many distinct ones are found
-  bool analytic = true;                   ///< the closed form when the arm has one (OPW), else numeric
+  int restarts = 24;                   ///< random seeds tried after the given seeds
+  std::vector<Eigen::VectorXd> seeds;  ///< tried first, in order (e.g. the home pose)
+  Eigen::VectorXd lower, upper;        ///< per-coordinate bounds; empty = the model's own
+  double position_tolerance = 1e-4;    ///< m
+  double rotation_tolerance = 1e-3;    ///< rad
+  double distinct_tolerance = 1e-2;    ///< solutions closer than this (max-norm) are one
+  int max_solutions = 8;               ///< stop once this many distinct ones are found
+  bool analytic = true;                ///< the closed form when the arm has one (OPW), else numeric
 };
 
 class RobotModel {
@@ -162,18 +162,18 @@ class RobotModel {
   std::vector<Joint> joints_;
   bool planar_base_ = false;
   std::vector<std::string> link_names_;
-  std::vector<int> link_parent_;             ///< -1 for the URDF's root
+  std::vector<int> link_parent_;               ///< -1 for the URDF's root
   std::vector<std::vector<Step>> link_steps_;  ///< from the parent link to this link
-  Pose3 base_from_root_ = Pose3::Identity();  ///< the URDF root in the base link's frame
+  Pose3 base_from_root_ = Pose3::Identity();   ///< the URDF root in the base link's frame
   std::vector<LinkShape> shapes_;
   std::vector<std::pair<int, int>> adjacent_;
   std::optional<std::vector<std::pair<int, int>>> srdf_disabled_;
   std::uint64_t content_hash_ = 0;
   std::string base_link_name_;
   int tool_link_ = -1;
-  std::vector<Step> chain_steps_;      ///< base -> tool: movable steps with fixed ones folded in, for IK
+  std::vector<Step> chain_steps_;           ///< base -> tool: movable steps with fixed ones folded in, for IK
   Pose3 chain_prefix_ = Pose3::Identity();  ///< fixed steps before the first movable one
-  std::optional<OpwSolver> opw_;       ///< closed-form IK when the chain is an OPW arm
+  std::optional<OpwSolver> opw_;            ///< closed-form IK when the chain is an OPW arm
   Eigen::Vector3d reach_center_ = Eigen::Vector3d::Zero();
   double reach_radius_ = std::numeric_limits<double>::infinity();
 };

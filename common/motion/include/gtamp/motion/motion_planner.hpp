@@ -22,8 +22,8 @@ struct MotionRequest {
   int grasp_target = -1;  ///< object only the gripper may touch (see CollisionWorld::robot_collides)
   /// Other robots standing still at the given configurations (obstacles too).
   std::vector<std::pair<int, Eigen::VectorXd>> static_robots;
-  Eigen::VectorXd lower, upper;        ///< search bounds per coordinate (finite)
-  double resolution = 0.01;            ///< largest coordinate step between checked states
+  Eigen::VectorXd lower, upper;  ///< search bounds per coordinate (finite)
+  double resolution = 0.01;      ///< largest coordinate step between checked states
   Deadline deadline = Deadline::in(1.0);
   /// Collision checks the search may spend (0 = no limit). Unlike the deadline, this bound
   /// makes the outcome independent of machine load: same seed, same answer.
@@ -35,8 +35,8 @@ struct MotionRequest {
 struct MotionResult {
   enum class Status { kSolved, kStartInCollision, kNoValidGoal, kNoPath };
   Status status = Status::kNoPath;
-  JointPath path;      ///< start .. goal, sparse waypoints; angles unwrapped along the path
-  int goal_index = -1; ///< which goal was reached
+  JointPath path;       ///< start .. goal, sparse waypoints; angles unwrapped along the path
+  int goal_index = -1;  ///< which goal was reached
   bool solved() const { return status == Status::kSolved; }
 };
 

@@ -15,7 +15,7 @@
 namespace gtamp {
 
 struct GraspInfo {
-  std::string name;           ///< unique per robot
+  std::string name;  ///< unique per robot
   Pose3 tool_in_object;
 };
 
@@ -24,7 +24,7 @@ struct RobotInstance {
   std::shared_ptr<const RobotModel> model;
   Pose3 base;
   Eigen::VectorXd home;
-  Eigen::VectorXd lower, upper;  ///< finite search bounds (planar x/y from the workspace)
+  Eigen::VectorXd lower, upper;      ///< finite search bounds (planar x/y from the workspace)
   Eigen::VectorXd max_velocity;      ///< per joint (URDF limit), rad/s or m/s
   Eigen::VectorXd max_acceleration;  ///< per joint (problem file, or 2/s times max_velocity)
   std::map<std::string, std::vector<GraspInfo>> grasps_by_class;
@@ -42,7 +42,7 @@ struct ObjectInfo {
   std::string name;
   std::string object_class;
   Shape shape;
-  Pose3 pose;   ///< initial pose
+  Pose3 pose;  ///< initial pose
   bool movable = false;
 };
 

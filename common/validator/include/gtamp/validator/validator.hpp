@@ -12,9 +12,9 @@
 namespace gtamp {
 
 struct Violation {
-  int step = -1;         ///< 1-based time step, 0 for the end state
-  double time = 0.0;     ///< s into the step
-  std::string kind;      ///< short tag: "collision", "grasp", "moved-twice", "goal", "format", ...
+  int step = -1;      ///< 1-based time step, 0 for the end state
+  double time = 0.0;  ///< s into the step
+  std::string kind;   ///< short tag: "collision", "grasp", "moved-twice", "goal", "format", ...
   std::vector<std::string> robots;
   std::vector<std::string> objects;
   std::string message;
@@ -28,15 +28,15 @@ struct ValidationReport {
   int steps = 0;
   int objects_moved = 0;
   int samples_checked = 0;
-  bool timed = false;        ///< every trajectory gives velocities (acceleration limits checked)
-  double duration_s = 0.0;   ///< execution time on the plan clock
+  bool timed = false;       ///< every trajectory gives velocities (acceleration limits checked)
+  double duration_s = 0.0;  ///< execution time on the plan clock
 };
 
 struct ValidatorOptions {
   /// Largest change of any coordinate between replayed samples (rad or m).
   double resolution = 0.0025;
-  double position_tolerance = 2e-3;   ///< m, for grasp and placement poses
-  double rotation_tolerance = 2e-2;   ///< rad
+  double position_tolerance = 2e-3;  ///< m, for grasp and placement poses
+  double rotation_tolerance = 2e-2;  ///< rad
   /// Relative slack on joint velocity and acceleration limits (URDF velocity, problem acceleration).
   double limit_tolerance = 1e-4;
   bool stop_at_first = true;

@@ -78,10 +78,10 @@ std::optional<GroundedStep> ground_forward(const Scene& scene, Manipulator& m, c
                                            int* failed = nullptr);
 
 /// Learns from a failure of catalogue action `action` in the world state of `m`: plans it
-/// again alone (up to 3 times, fresh samples each) with the movable objects not moved yet (`moved[o]` false) left out, and returns
-/// those of them that the motion and the placed object run through, ascending. Empty when it
-/// fails even so (the failure is not explained by objects that can still be moved) or when
-/// nothing unmoved is in the way. The world is left unchanged.
+/// again alone (up to 3 times, fresh samples each) with the movable objects not moved yet (`moved[o]` false) left out,
+/// and returns those of them that the motion and the placed object run through, ascending. Empty when it fails even so
+/// (the failure is not explained by objects that can still be moved) or when nothing unmoved is in the way. The world
+/// is left unchanged.
 std::vector<int> learn_blockers(const Scene& scene, Manipulator& m, const ActionCatalogue& catalogue, int action,
                                 const std::vector<char>& moved, const Deadline& deadline);
 

@@ -55,7 +55,9 @@ struct TimelineAction {
 /// The timed motions of one step, and the event times of its actions in the order added.
 struct StepTiming {
   std::vector<TimedPath> motions;  ///< per robot
-  struct Events { double pick = 0, handover = 0, place = 0; };
+  struct Events {
+    double pick = 0, handover = 0, place = 0;
+  };
   std::vector<Events> events;
 };
 
@@ -71,7 +73,7 @@ class Timeline {
     int robot = -1;
     JointPath path;
     std::optional<Carried> carried;
-    std::vector<int> after;  ///< phases that must have ended before this one starts
+    std::vector<int> after;         ///< phases that must have ended before this one starts
     std::vector<int> finish_after;  ///< phases that must have ended before this one ends
   };
 
@@ -107,11 +109,11 @@ using GroundedSequence = std::vector<GroundedStep>;
 struct GroundingResult {
   enum class Outcome { kFailure, kPartial, kComplete };
   Outcome outcome = Outcome::kFailure;
-  GroundedSequence sequence;      ///< S* (complete) or S' (partial); both include the future
-  std::vector<int> to_relocate;   ///< M* for a partial result
-  std::string reason;             ///< why it failed or stopped, for reports
+  GroundedSequence sequence;     ///< S* (complete) or S' (partial); both include the future
+  std::vector<int> to_relocate;  ///< M* for a partial result
+  std::string reason;            ///< why it failed or stopped, for reports
   int steps_grounded = 0;
-  int passes = 1;                 ///< reverse passes made over the skeleton
+  int passes = 1;  ///< reverse passes made over the skeleton
 };
 
 /// Reverse passes over a skeleton that `ground_skeleton` makes at most.

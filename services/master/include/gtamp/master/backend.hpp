@@ -68,8 +68,8 @@ class LocalBackend final : public SearchBackend {
   LocalBackend(const LocalBackend&) = delete;
   LocalBackend& operator=(const LocalBackend&) = delete;
 
-  SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
-                          const Deadline& deadline, int limit) override;
+  SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded, const Deadline& deadline,
+                          int limit) override;
   int capacity() const override { return threads_; }
   void start(int ticket, GroundingJob job, const Deadline& deadline) override;
   std::optional<GroundingDone> wait(const Deadline& deadline) override;

@@ -21,7 +21,7 @@ struct SearchStats {
 
 struct SearchResult {
   bool found = false;
-  proto::Plan plan;      ///< the best validated plan (fewest time steps, then fewest moved)
+  proto::Plan plan;  ///< the best validated plan (fewest time steps, then fewest moved)
   int time_steps = 0, moved_objects = 0;
   double seconds_to_first = 0, seconds_to_best = 0;
   bool exhausted = false;  ///< every branch was tried (in the last round)
@@ -33,7 +33,7 @@ struct SearchResult {
   SearchStats stats;
   /// Why nothing was found (NO_PLAN_REASON_NONE when a plan was); `message` explains it.
   proto::NoPlanReason no_plan_reason = proto::NO_PLAN_REASON_NONE;
-  std::string message;     ///< a summary of what was tried when nothing was found
+  std::string message;  ///< a summary of what was tried when nothing was found
 };
 
 /// The reason of a search that ended without a plan: every branch tried (`exhausted`),

@@ -14,19 +14,19 @@
 namespace gtamp::nav {
 
 struct NavigationOptions {
-  std::uint64_t seed = 1;        ///< roadmap sampling and region picks; same seed, same plan
-  int max_iterations = 15;       ///< Alg. 3 iteration limit per domain variant (paper: 15)
+  std::uint64_t seed = 1;   ///< roadmap sampling and region picks; same seed, same plan
+  int max_iterations = 15;  ///< Alg. 3 iteration limit per domain variant (paper: 15)
   /// Stops the run (anytime: the best conflict-free plan so far is returned); its token
   /// cancels from another thread.
   Deadline deadline = Deadline::never();
-  bool early_release = true;     ///< run the early-release domain variant
-  bool late_release = true;      ///< run the late-release domain variant
+  bool early_release = true;  ///< run the early-release domain variant
+  bool late_release = true;   ///< run the late-release domain variant
   /// Branch-and-bound nodes per task-planning call (the search is exact below this).
   long task_node_limit = 20000;
-  int neighbours = 10;           ///< k of the PRM
+  int neighbours = 10;                    ///< k of the PRM
   double sampling_distance_factor = 0.5;  ///< sd = factor * robot radius
   double casting_distance_factor = 6.0;   ///< cd = factor * robot radius
-  double bridge_fraction = 0.5;  ///< share of bridge-test samples in the roadmap
+  double bridge_fraction = 0.5;           ///< share of bridge-test samples in the roadmap
   /// Fresh roadmaps tried when no variant ends conflict-free (stalled: a conflict that adds no
   /// new collision region, or the iteration limit).
   int restarts = 2;
@@ -37,7 +37,7 @@ struct NavigationOptions {
   int min_roadmaps = 3;
   /// Conflicts turned into regions per iteration; 0: max(1, robots / 2). The paper takes one.
   int regions_per_iteration = 0;
-  double safety_margin = 0.02;   ///< m added to the sum of radii in conflict detection
+  double safety_margin = 0.02;  ///< m added to the sum of radii in conflict detection
   /// Lanes per wide collision region (its capacity): a head-on or following conflict in a
   /// region that is not narrow gets up to this many parallel lanes, one token each, 2 r + 0.1 m
   /// apart. 0 or 1: every region is one token (a mutex).
@@ -52,12 +52,12 @@ struct NavigationTimings {
 };
 
 struct NavigationResult {
-  bool found = false;            ///< a conflict-free plan exists in `plan`
+  bool found = false;                                       ///< a conflict-free plan exists in `plan`
   proto::NoPlanReason reason = proto::NO_PLAN_REASON_NONE;  ///< why not, when !found
-  std::string message;           ///< the explanation, when !found
-  proto::NavigationPlan plan;    ///< best (smallest makespan) conflict-free plan
+  std::string message;                                      ///< the explanation, when !found
+  proto::NavigationPlan plan;                               ///< best (smallest makespan) conflict-free plan
   NavigationTimings timings;
-  int iterations = 0;            ///< task-planning calls made
+  int iterations = 0;  ///< task-planning calls made
   int roadmap_nodes = 0;
 };
 

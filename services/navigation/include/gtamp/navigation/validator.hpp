@@ -11,8 +11,8 @@ namespace gtamp::nav {
 struct NavValidation {
   bool valid = false;
   std::vector<std::string> violations;
-  double makespan = 0;       ///< s, recomputed from the tasks and trajectories
-  double min_separation = 0; ///< m, smallest (distance - sum of radii) over all pairs and times
+  double makespan = 0;        ///< s, recomputed from the tasks and trajectories
+  double min_separation = 0;  ///< m, smallest (distance - sum of radii) over all pairs and times
 };
 
 /// Checks: every robot has a trajectory starting at its start with nondecreasing times and

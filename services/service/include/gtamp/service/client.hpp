@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "gtamp.pb.h"
-#include "navigation.pb.h"
 #include "gtamp/service/dds.hpp"
 #include "gtamp/service/protocol.hpp"
+#include "navigation.pb.h"
 
 namespace gtamp::service {
 

@@ -25,8 +25,8 @@ namespace gtamp::service {
 /// Where a process joins: DDS domain, participant profile and cluster (a topic prefix, so
 /// that several clusters, e.g. embedded runs, can share a domain without seeing each other).
 struct DdsConfig {
-  int domain = 0;                   ///< 0..232 (Fast DDS port arithmetic)
-  std::string profile = "loopback"; ///< "loopback" or "lan" (participant profile gtamp_<profile>)
+  int domain = 0;                    ///< 0..232 (Fast DDS port arithmetic)
+  std::string profile = "loopback";  ///< "loopback" or "lan" (participant profile gtamp_<profile>)
   std::string cluster = "default";
 };
 

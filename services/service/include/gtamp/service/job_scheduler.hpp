@@ -92,7 +92,7 @@ class JobScheduler {
   };
   double since(Clock::time_point t) const;
   void requeue_job(const std::string& id, const std::string& why);  // mutex_ held
-  void requeue(WorkerInfo& w, const std::string& why);             // mutex_ held
+  void requeue(WorkerInfo& w, const std::string& why);              // mutex_ held
 
   Now now_;
   mutable std::mutex mutex_;

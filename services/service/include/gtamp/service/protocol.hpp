@@ -46,7 +46,18 @@ enum class ReplyKind { kAccepted, kProgress, kPlan, kNoPlan, kError, kCancelled,
 /// The status of a reply: kOk for accepted, plan, status and cancel_ack; for progress the
 /// phase (kPredicates, kImproved, kSearching); kNavigation for the plan and no_plan of a
 /// navigation problem; kNoPlan, kBadInput, kFailed, kCancelled, kUnknownProblem otherwise.
-enum class ReplyStatus { kOk, kPredicates, kImproved, kSearching, kNavigation, kNoPlan, kBadInput, kFailed, kCancelled, kUnknownProblem };
+enum class ReplyStatus {
+  kOk,
+  kPredicates,
+  kImproved,
+  kSearching,
+  kNavigation,
+  kNoPlan,
+  kBadInput,
+  kFailed,
+  kCancelled,
+  kUnknownProblem
+};
 /// Jobs sent to workers; a result repeats its job's kind.
 enum class JobKind { kPredicates, kSkeletons, kGround, kNavigate };
 /// The status of a result.
@@ -71,13 +82,14 @@ struct EnumText<BroadcastKind> {
 };
 template <>
 struct EnumText<ReplyKind> {
-  static constexpr std::array<std::string_view, 8> texts{"accepted",  "progress", "plan",   "no_plan",
-                                                         "error",     "cancelled", "status", "cancel_ack"};
+  static constexpr std::array<std::string_view, 8> texts{"accepted", "progress",  "plan",   "no_plan",
+                                                         "error",    "cancelled", "status", "cancel_ack"};
 };
 template <>
 struct EnumText<ReplyStatus> {
-  static constexpr std::array<std::string_view, 10> texts{"ok",      "predicates", "improved",  "searching", "navigation",
-                                                          "no_plan", "bad_input",  "failed",    "cancelled", "unknown_problem"};
+  static constexpr std::array<std::string_view, 10> texts{"ok",         "predicates",     "improved",  "searching",
+                                                          "navigation", "no_plan",        "bad_input", "failed",
+                                                          "cancelled",  "unknown_problem"};
 };
 template <>
 struct EnumText<JobKind> {
@@ -102,7 +114,9 @@ struct EnumText<proto::NoPlanReason> {
 };
 
 template <class E>
-concept TextEnum = requires { EnumText<E>::texts; };
+concept TextEnum = requires {
+  EnumText<E>::texts;
+};
 
 /// The text of `value` ("unknown <n>" for a value out of range).
 template <TextEnum E>

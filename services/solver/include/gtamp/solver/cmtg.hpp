@@ -13,11 +13,11 @@ namespace gtamp {
 /// A partially grounded pick-and-place action <M, Re, R_pick, R_place, g_pick, g_place>.
 /// The action edge is (object -> this action); the blockers are its block edges.
 struct CmtgAction {
-  int object = -1;            ///< scene object index
-  int region = -1;            ///< scene region index
+  int object = -1;  ///< scene object index
+  int region = -1;  ///< scene region index
   int pick_robot = -1, place_robot = -1;
   std::string pick_grasp, place_grasp;
-  int handover_point = -1;    ///< scene handover index, for handovers
+  int handover_point = -1;          ///< scene handover index, for handovers
   std::vector<int> pick_blockers;   ///< block-pick edges (scene object indices)
   std::vector<int> place_blockers;  ///< block-place edges (goal objects only)
   bool handover() const { return pick_robot != place_robot; }

@@ -18,8 +18,8 @@ struct Skeleton {
 };
 
 struct SkeletonOptions {
-  int max_time_steps = 6;   ///< T is raised from 1 to this
-  int max_skeletons = 5;    ///< distinct skeletons to collect over all T
+  int max_time_steps = 6;  ///< T is raised from 1 to this
+  int max_skeletons = 5;   ///< distinct skeletons to collect over all T
   Deadline deadline = Deadline::never();
 };
 

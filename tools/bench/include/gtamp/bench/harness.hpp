@@ -12,11 +12,11 @@ namespace gtamp::bench {
 const std::vector<std::string>& planner_names();
 
 struct TrialSpec {
-  std::string instance;   ///< short name used in tables (e.g. "pa5")
-  std::string problem;    ///< problem JSON path
-  std::string planner;    ///< one of planner_names()
-  int trial = 0;          ///< 0-based index within (instance, planner)
-  std::uint64_t seed = 0; ///< planner seed, written into settings.seed
+  std::string instance;    ///< short name used in tables (e.g. "pa5")
+  std::string problem;     ///< problem JSON path
+  std::string planner;     ///< one of planner_names()
+  int trial = 0;           ///< 0-based index within (instance, planner)
+  std::uint64_t seed = 0;  ///< planner seed, written into settings.seed
 };
 
 struct TrialResult {
@@ -27,11 +27,11 @@ struct TrialResult {
   bool crashed = false;    ///< the child process failed (exit code, signal, no result file)
   double planning_s = 0;   ///< predicates + search up to the plan reported (s); wall time when failed
   double predicate_s = 0, mip_s = 0, grounding_s = 0, validation_s = 0;
-  int makespan = 0;        ///< time steps of the plan
-  int motion_cost = 0;     ///< objects moved by the plan
+  int makespan = 0;     ///< time steps of the plan
+  int motion_cost = 0;  ///< objects moved by the plan
   /// Ours only: the root's shortest skeleton (time steps, objects moved), 0 when unknown.
   int root_steps = 0, root_moved = 0;
-  std::string message;     ///< why it failed, or empty
+  std::string message;  ///< why it failed, or empty
 };
 
 /// Runs one trial in this process: Scene from the file with settings.seed = spec.seed,
@@ -48,10 +48,10 @@ struct RunOptions {
   std::string worker_exe;  ///< an executable that understands `bench-trial` (usually /proc/self/exe)
   std::string work_dir;    ///< where the children write their result files
   double timeout_s = 120;
-  double grace_s = 10;     ///< a child still running at timeout + grace is killed (SIGKILL)
-  int jobs = 1;            ///< children at once
+  double grace_s = 10;  ///< a child still running at timeout + grace is killed (SIGKILL)
+  int jobs = 1;         ///< children at once
   bool anytime = false;
-  bool verbose = true;     ///< one line per finished trial on stderr
+  bool verbose = true;  ///< one line per finished trial on stderr
 };
 
 /// Runs every trial as a child `worker_exe bench-trial ...`, at most `jobs` at once.
@@ -64,7 +64,7 @@ struct Summary {
   /// Failures: no plan by the deadline; every task plan tried; anything else (the child
   /// crashed, the planner gave up early, or the validator rejected its plan).
   int timeouts = 0, exhausted = 0, other_failures = 0;
-  double success_rate = 0;                          ///< percent
+  double success_rate = 0;                             ///< percent
   double time_mean = 0, time_se = 0, time_median = 0;  ///< over successful trials (s)
   double makespan_mean = 0, makespan_se = 0;
   double cost_mean = 0, cost_se = 0;
