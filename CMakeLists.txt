@@ -25,6 +25,15 @@ if(GTAMP_SANITIZE)
   add_link_options(-fsanitize=${GTAMP_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 endif()
 
+# libFuzzer targets (tests/fuzz): clang only; every target gets coverage instrumentation.
+option(GTAMP_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(GTAMP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GTAMP_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)

@@ -16,3 +16,6 @@ foreach(dir core kinematics collision motion problem validator execution predica
     add_subdirectory(${dir})
   endif()
 endforeach()
+if(GTAMP_FUZZ)
+  add_subdirectory(fuzz)
+endif()

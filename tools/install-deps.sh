@@ -11,6 +11,7 @@ packages=(
   libspdlog-dev libfmt-dev libcli11-dev libyaml-cpp-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev clang-format
   nodejs chromium librsvg2-bin fonts-dejavu-core
 )
 # The viewer's build (npm ci + esbuild) needs npm; a node from elsewhere (NodeSource) brings its own.

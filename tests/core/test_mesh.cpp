@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -146,6 +147,36 @@ TEST(Mesh, InflatedHullContainsTheGrownShape) {
   EXPECT_EQ(s.mesh, grown);
   EXPECT_EQ(Shape::from_mesh(m).hull_points().size(), 8u);
   EXPECT_NEAR(Shape::from_mesh(m).half_height(), 0.5, 1e-12);
+}
+
+TEST(Mesh, PolygonsBecomeFansAndPointsAndLinesAreDropped) {
+  // A unit square as one quad, plus a line and a point: two triangles, four vertices.
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nf 1 2 3 4\nl 1 5\np 5\n";
+  const auto m = Mesh::parse(obj, "square.obj");
+  EXPECT_EQ(m->triangles.size(), 2u);
+  EXPECT_NEAR((m->max - m->min).head<2>().minCoeff(), 1.0, 1e-12);
+  // An STL repeats every corner per triangle: corners at one position are one vertex.
+  EXPECT_EQ(Mesh::parse(cube_stl(), "cube.stl")->vertices.size(), 8u);
+  const std::string lines_only = "v 0 0 0\nv 1 0 0\nl 1 2\n";
+  EXPECT_THROW(Mesh::parse(lines_only, "lines.obj"), InputError);
+}
+
+// Inputs that once crashed or aborted a reader (tests/fuzz/regressions/fuzz_mesh; the first
+// byte picks the format as in fuzz_mesh.cpp): each is now a mesh or an InputError.
+TEST(Mesh, FuzzRegressionsAreMeshesOrInputErrors) {
+  const char* const names[] = {"fuzz.stl", "fuzz.obj", "fuzz.ply", "fuzz.dae"};
+  int seen = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(GTAMP_SOURCE_DIR) + "/tests/fuzz/regressions/fuzz_mesh")) {
+    const std::string bytes = read(e.path().string());
+    ASSERT_FALSE(bytes.empty()) << e.path();
+    ++seen;
+    try {
+      (void)Mesh::parse(bytes.substr(1), names[static_cast<unsigned char>(bytes[0]) % 4]);
+    } catch (const InputError&) {
+    }
+  }
+  EXPECT_GE(seen, 1);
 }
 
 }  // namespace

@@ -525,6 +525,30 @@ TEST(RobotModelErrors, UnsupportedJointType) {
 }
 
 }  // namespace
+// urdfdom links a child into its parent before it checks the tree: these graphs are refused
+// first, by name, and leave nothing behind (the sanitizer build checks for leaks).
+TEST(RobotModel, JointGraphsThatAreNotTreesAreRefusedByName) {
+  auto arm = [](const std::string& second_joint) {
+    return "<robot name='x'><link name='base_link'/><link name='a'/><link name='tool0'/>"
+           "<joint name='j1' type='fixed'><parent link='base_link'/><child link='a'/></joint>"
+           "<joint name='j2' type='fixed'><parent link='a'/><child link='tool0'/></joint>" +
+           second_joint + "</robot>";
+  };
+  std::string what =
+      input_error_of(arm("<joint name='j3' type='fixed'><parent link='base_link'/><child link='tool0'/></joint>"),
+                     "two_parents.urdf", "tool0");
+  EXPECT_NE(what.find("link 'tool0' is the child of two joints ('j2' and 'j3')"), std::string::npos) << what;
+  what = input_error_of(arm("<joint name='j3' type='fixed'><parent link='a'/><child link='a'/></joint>"), "self.urdf",
+                        "tool0");
+  EXPECT_NE(what.find("joint 'j3' has link 'a' as its parent and its child"), std::string::npos) << what;
+  what = input_error_of(
+      "<robot name='x'><link name='a'/><link name='b'/>"
+      "<joint name='j1' type='fixed'><parent link='a'/><child link='b'/></joint>"
+      "<joint name='j2' type='fixed'><parent link='b'/><child link='a'/></joint></robot>",
+      "cycle.urdf", "b");
+  EXPECT_NE(what.find("cycle"), std::string::npos) << what;
+}
+
 }  // namespace gtamp
 
 // Regression: KDL::Joint::pose() caches its last result in mutable members, so two robots

@@ -2,6 +2,7 @@
 // every kind of bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -88,7 +89,7 @@ TEST_F(SceneFiles, LoadsAndFillsDefaults) {
   EXPECT_EQ(scene.grasps(0, 1).size(), 4u);  // one grasp, four-fold symmetric
   EXPECT_NE(scene.find_grasp(0, 1, "top@3"), nullptr);
   EXPECT_EQ(scene.settings().max_time_steps, 6);
-  EXPECT_EQ(scene.settings().motion_mode, gtamp::proto::TRAJECTORIES);
+  EXPECT_EQ(scene.settings().motion_mode, gtamp::MotionMode::kTrajectories);
   auto world = scene.make_world(0.0);
   EXPECT_EQ(world.object_count(), 2);
   EXPECT_EQ(world.robot_count(), 1);
@@ -202,6 +203,75 @@ TEST_F(SceneFiles, NegativeSetting) {
   const std::string e =
       error_of(variant("\"name\": \"tiny\"", "\"name\": \"tiny\", \"settings\": {\"time_budget_s\": -1}"));
   EXPECT_NE(e.find("settings.time_budget_s"), std::string::npos) << e;
+}
+
+TEST_F(SceneFiles, SettingsOutOfRangeAreNamed) {
+  // NaN cannot be written in JSON; a received submission can carry it (SettingsFromTheWire).
+  for (const std::string& setting :
+       {"\"time_budget_s\": -5", "\"time_budget_s\": 1e300", "\"motion_timeout_s\": 1e9", "\"max_time_steps\": 1000",
+        "\"ik_seeds\": 100000000", "\"collision_margin\": 5"}) {
+    const std::string field = setting.substr(1, setting.find('"', 1) - 1);
+    const std::string e =
+        error_of(variant("\"name\": \"tiny\"", "\"name\": \"tiny\", \"settings\": {" + setting + "}"));
+    EXPECT_NE(e.find("settings." + field), std::string::npos) << setting << ": " << e;
+  }
+}
+
+TEST_F(SceneFiles, SettingsFromTheWire) {
+  gtamp::proto::Problem problem;
+  gtamp::parse_json(kProblem, problem, "tiny");
+  gtamp::inline_files(problem, dir_.string());
+  for (double bad : {std::nan(""), -5.0, 1e300}) {
+    gtamp::proto::Problem p = problem;
+    p.mutable_settings()->set_time_budget_s(bad);
+    try {
+      gtamp::Scene::from_received(p, "submission");
+      ADD_FAILURE() << "time budget " << bad << " accepted";
+    } catch (const gtamp::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("settings.time_budget_s"), std::string::npos) << e.what();
+    }
+  }
+  gtamp::proto::Problem p = problem;
+  p.mutable_settings()->set_motion_mode(static_cast<gtamp::proto::MotionMode>(77));
+  EXPECT_THROW(gtamp::Scene::from_received(p, "submission"), gtamp::InputError);
+  p.mutable_settings()->set_motion_mode(gtamp::proto::CONFIGURATIONS);
+  EXPECT_EQ(gtamp::Scene::from_received(p, "submission").settings().motion_mode, gtamp::MotionMode::kConfigurations);
+}
+
+// A daemon resolves a received problem from what came with it only: a file path alone is an
+// error naming the field, never a read of the daemon's own disk.
+TEST_F(SceneFiles, ReceivedProblemsReadNoFiles) {
+  gtamp::proto::Problem problem;
+  gtamp::parse_json(kProblem, problem, "tiny");
+  std::string e;
+  try {
+    gtamp::Scene::from_received(problem, "submission");
+  } catch (const gtamp::InputError& ex) {
+    e = ex.what();
+  }
+  EXPECT_NE(e.find("robots[0].urdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("arm.urdf"), std::string::npos) << e;
+  EXPECT_NE(e.find("did not come with the problem"), std::string::npos) << e;
+
+  gtamp::inline_files(problem, dir_.string());
+  const gtamp::Scene scene = gtamp::Scene::from_received(problem, "submission");
+  EXPECT_EQ(scene.robots().size(), 1u);
+  EXPECT_EQ(scene.name(), "tiny");
+
+  gtamp::proto::Problem with_srdf = problem;
+  with_srdf.mutable_robots(0)->set_srdf((dir_ / "arm.srdf").string());
+  write("arm.srdf", "<robot name=\"arm2\"/>");
+  EXPECT_THROW(gtamp::Scene::from_received(with_srdf, "submission"), gtamp::InputError);
+
+  gtamp::proto::Problem with_mesh = problem;
+  with_mesh.mutable_fixed_objects(0)->mutable_shape()->mutable_mesh()->set_path((dir_ / "table.stl").string());
+  write("table.stl", "solid t\nendsolid t\n");
+  try {
+    gtamp::Scene::from_received(with_mesh, "submission");
+    ADD_FAILURE() << "an object mesh path was read";
+  } catch (const gtamp::InputError& ex) {
+    EXPECT_NE(std::string(ex.what()).find("fixed_objects[0].shape.mesh.path"), std::string::npos) << ex.what();
+  }
 }
 
 TEST(Region, ContainsChecksEveryHullPoint) {

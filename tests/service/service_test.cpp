@@ -1,7 +1,9 @@
 // The planning service in one process: the codec, then an embedded cluster on its own DDS
 // domain serving good and bad problems, and cancel.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include <cmath>
 
 #include <atomic>
 #include <chrono>
@@ -77,6 +79,51 @@ TEST(Codec, UnknownNamesInAPlanAreInputErrors) {
   proto::Plan plan;
   plan.add_steps()->add_motions()->set_robot("R9");
   EXPECT_THROW(sequence_from_plan(scene, plan, nullptr), InputError);
+}
+
+// A waypoint far outside a robot's bounds once made sweeping the path overflow (fuzz
+// regression ground-job-huge-waypoint): it is an input error naming the robot.
+TEST(Codec, WaypointsOutsideTheBoundsOrTimesGoingBackAreInputErrors) {
+  const Scene scene = Scene::load(kExamples + "tiny.json");
+  Manipulator m(scene, 1);
+  const RobotInstance& robot = scene.robots().front();
+  auto plan_with = [&](double q0, double t1) {
+    proto::Plan plan;
+    auto* motion = plan.add_steps()->add_motions();
+    motion->set_robot(robot.name);
+    for (double t : {0.0, t1}) {
+      auto* wp = motion->mutable_trajectory()->add_waypoints();
+      wp->set_time(t);
+      for (int j = 0; j < robot.model->dof(); ++j) wp->add_positions(j == 0 && t > 0 ? q0 : robot.home[j]);
+    }
+    return plan;
+  };
+  EXPECT_EQ(sequence_from_plan(scene, plan_with(robot.home[0], 1.0), &m).size(), 1u);
+  for (double bad : {5.7e233, -1e9, std::nan("")}) {
+    try {
+      sequence_from_plan(scene, plan_with(bad, 1.0), &m);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(robot.name), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(sequence_from_plan(scene, plan_with(robot.home[0], -1.0), &m), InputError);
+}
+
+TEST(Codec, AGroundingReplyNamingAnObjectThatIsNotMovableIsAnInputError) {
+  const Scene scene = Scene::load(kExamples + "tiny.json");
+  GroundingResult g;
+  g.outcome = GroundingResult::Outcome::kPartial;
+  g.to_relocate = {scene.movable_objects().front()};
+  const GroundingResult back = grounding_from_proto(scene, grounding_to_proto(scene, g));
+  EXPECT_EQ(back.outcome, GroundingResult::Outcome::kPartial);
+  EXPECT_EQ(back.to_relocate, g.to_relocate);
+  for (int bad : {-1, static_cast<int>(scene.objects().size()), 0}) {
+    if (bad == 0 && scene.objects()[0].movable) continue;  // object 0 is fixed when the scene has a fixed object
+    proto::GroundReply reply = grounding_to_proto(scene, g);
+    reply.set_to_relocate(0, bad);
+    EXPECT_THROW(grounding_from_proto(scene, reply), InputError) << bad;
+  }
 }
 
 class EmbeddedService : public ::testing::Test {

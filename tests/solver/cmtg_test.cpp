@@ -12,6 +12,7 @@
 
 #include <algorithm>
 
+#include "gtamp/core/error.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/solver/cmtg.hpp"
 #include "gtamp/solver/skeleton_mip.hpp"
@@ -157,3 +158,15 @@ TEST_F(PlanarCmtg, ActionsBlockedByExcludedObjectsAreLeftOut) {
 }
 
 }  // namespace
+
+// Targets and excluded objects arrive in jobs over the wire: an index that is not a movable
+// object of the problem is an input error, not a read past the scene's objects.
+TEST_F(PlanarCmtg, IndicesThatAreNotMovableObjectsAreInputErrors) {
+  const int n = static_cast<int>(scene_->objects().size());
+  int fixed = -1;
+  for (int i = 0; i < n; ++i)
+    if (!scene_->objects()[static_cast<std::size_t>(i)].movable) fixed = i;
+  for (int bad : {-1, n, n + 1000}) EXPECT_THROW(gtamp::build_cmtg(*scene_, *table_, {bad}), gtamp::InputError) << bad;
+  EXPECT_THROW(gtamp::build_cmtg(*scene_, *table_, {object("M1")}, {n}), gtamp::InputError);
+  if (fixed >= 0) EXPECT_THROW(gtamp::build_cmtg(*scene_, *table_, {fixed}), gtamp::InputError);
+}

@@ -24,7 +24,7 @@ using gtamp::cli::kRejected;
 int run_check(const std::string& problem_path) {
   const gtamp::Scene scene = gtamp::Scene::load(problem_path);
   std::printf("%s: problem '%s' is well formed: %zu robots, %zu objects (%zu movable), %zu regions, %zu goal terms\n",
-              problem_path.c_str(), scene.problem().name().c_str(), scene.robots().size(), scene.objects().size(),
+              problem_path.c_str(), scene.name().c_str(), scene.robots().size(), scene.objects().size(),
               scene.movable_objects().size(), scene.regions().size(), scene.goal().size());
   for (const auto& r : scene.robots()) {
     const auto& m = *r.model;
@@ -47,8 +47,8 @@ int run_predicates(const std::string& problem_path, const std::string& json_out,
   const auto start = std::chrono::steady_clock::now();
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(scene.settings().time_budget_s), threads);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("# predicate table of '%s' (%zu robots, seed %llu)\n", scene.problem().name().c_str(),
-              scene.robots().size(), static_cast<unsigned long long>(scene.settings().seed));
+  std::printf("# predicate table of '%s' (%zu robots, seed %llu)\n", scene.name().c_str(), scene.robots().size(),
+              static_cast<unsigned long long>(scene.settings().seed));
   std::fputs(gtamp::format_predicates(table).c_str(), stdout);
   for (const auto& [robot, s] : table.robot_seconds()) std::printf("# robot %s: %.3f s\n", robot.c_str(), s);
   std::printf("# wall time %.3f s\n", seconds);

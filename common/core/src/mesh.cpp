@@ -142,11 +142,10 @@ std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::stri
   if (!scale.allFinite() || (scale.array() == 0.0).any())
     throw InputError(name, "scale", "scale must be finite and non-zero");
   Assimp::Importer importer;
-  // Points and lines are dropped; a file with only those has no triangles (error below).
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFileFromMemory(
-      data.data(), data.size(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType,
-      extension_of(name).c_str());
+  // No assimp post-processing but PreTransformVertices: Debian's assimp keeps its internal
+  // asserts, and its Triangulate step aborts the process on some malformed files. Faces are
+  // triangulated and vertices joined below instead.
+  const aiScene* scene = importer.ReadFileFromMemory(data.data(), data.size(), 0, extension_of(name).c_str());
   if (!scene || !scene->mRootNode)
     throw InputError(name, "", std::string("not a mesh that can be read: ") + importer.GetErrorString());
   // Assimp turns Z-up files (COLLADA) to Y-up through the root node; ROS keeps z up, so
@@ -158,20 +157,32 @@ std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::stri
   scene = importer.ApplyPostProcessing(aiProcess_PreTransformVertices);
   if (!scene) throw InputError(name, "", std::string("not a mesh that can be read: ") + importer.GetErrorString());
 
+  // Vertices at the same position are one (as STL repeats them per triangle); faces of more
+  // than three corners become fans, points and lines are dropped (a file with only those has
+  // no triangles: error below).
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> triangles;
+  std::map<std::array<float, 3>, int> vertex_index;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
-    const int offset = static_cast<int>(vertices.size());
+    if (!mesh->mVertices) continue;
+    std::vector<int> index(mesh->mNumVertices);
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
-      vertices.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw InputError(name, "", "the mesh has a vertex that is not a finite number");
+      const auto [it, added] = vertex_index.try_emplace({p.x, p.y, p.z}, static_cast<int>(vertices.size()));
+      if (added) vertices.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
+      index[v] = it->second;
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      triangles.push_back({offset + static_cast<int>(face.mIndices[0]), offset + static_cast<int>(face.mIndices[1]),
-                           offset + static_cast<int>(face.mIndices[2])});
+      if (face.mNumIndices < 3 || !face.mIndices) continue;
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= mesh->mNumVertices) throw InputError(name, "", "a face names a missing vertex");
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k)
+        triangles.push_back({index[face.mIndices[0]], index[face.mIndices[k]], index[face.mIndices[k + 1]]});
+      if (triangles.size() > kMaxTriangles) break;
     }
   }
   // Negative scales mirror the mesh; keep its faces outward.

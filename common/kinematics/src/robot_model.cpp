@@ -63,7 +63,42 @@ class CapturingHandler : public console_bridge::OutputHandler {
   std::string messages;
 };
 
+/// Rejects joint graphs that are not trees before urdfdom sees them: urdfdom links a child
+/// into its parent before it checks the tree, so a link with two parent joints, a joint from
+/// a link to itself or a cycle leaves shared_ptr cycles that are never freed.
+void check_joint_tree(const UrdfSource& source) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(source.xml.c_str(), source.xml.size()) != tinyxml2::XML_SUCCESS) return;  // urdfdom reports it
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return;
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child link -> (parent link, joint)
+  for (const auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const auto* parent = j->FirstChildElement("parent");
+    const auto* child = j->FirstChildElement("child");
+    const char* p = parent ? parent->Attribute("link") : nullptr;
+    const char* c = child ? child->Attribute("link") : nullptr;
+    if (!p || !c) continue;  // urdfdom reports the missing element
+    const std::string joint = j->Attribute("name") ? j->Attribute("name") : "?";
+    if (std::string(p) == c)
+      throw InputError(source.name, "joint", "joint '" + joint + "' has link '" + c + "' as its parent and its child");
+    const auto [it, added] = parent_of.try_emplace(c, p, joint);
+    if (!added)
+      throw InputError(
+          source.name, "joint",
+          "link '" + std::string(c) + "' is the child of two joints ('" + it->second.second + "' and '" + joint + "')");
+  }
+  for (const auto& [start, unused] : parent_of) {
+    std::string link = start;
+    for (std::size_t steps = 0; parent_of.count(link); ++steps) {
+      if (steps > parent_of.size())
+        throw InputError(source.name, "joint", "the joints form a cycle through link '" + start + "'");
+      link = parent_of.at(link).first;
+    }
+  }
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const UrdfSource& source) {
+  check_joint_tree(source);
   static std::mutex mutex;  // console_bridge's handler is global
   std::lock_guard lock(mutex);
   CapturingHandler handler;

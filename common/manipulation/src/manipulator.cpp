@@ -67,7 +67,7 @@ MotionResult Manipulator::move(int robot, const Eigen::VectorXd& start, const st
   request.check_budget =
       static_cast<long>(scene_->settings().motion_check_budget * (kPlannerResolution / request.resolution));
   request.seed = rng_.fork();
-  if (scene_->settings().motion_mode != proto::CONFIGURATIONS) return plan_motion(world_, request);
+  if (scene_->settings().motion_mode != MotionMode::kConfigurations) return plan_motion(world_, request);
 
   MotionResult result;
   result.status = MotionResult::Status::kNoValidGoal;
@@ -134,7 +134,7 @@ double Manipulator::resolution(int robot) const {
 
 SweptVolume Manipulator::sweep(int robot, const JointPath& path, const std::optional<Carried>& carried) {
   if (path.empty()) return {};
-  if (scene_->settings().motion_mode == proto::CONFIGURATIONS) return world_.sweep(robot, {path.back()}, carried);
+  if (scene_->settings().motion_mode == MotionMode::kConfigurations) return world_.sweep(robot, {path.back()}, carried);
   return world_.sweep(robot, densify(path, resolution(robot)), carried);
 }
 

@@ -19,6 +19,8 @@ namespace fs = std::filesystem;
 
 /// The largest coordinate, size or angle a problem may hold (metres, radians).
 constexpr double kMaxMagnitude = 10000;
+/// The longest time budget a problem may set (s): about 11.5 days.
+constexpr double kMaxSeconds = 1e6;
 
 std::string indexed(const std::string& field, int i) { return field + "[" + std::to_string(i) + "]"; }
 
@@ -53,6 +55,16 @@ std::string read_file_bytes(const std::string& path, const std::string& source, 
 struct FileContext {
   std::string base_dir;
   std::vector<std::string> package_path;
+  bool disk = true;  ///< false: only inlined contents may be used (a problem received over the wire)
+
+  /// Throws unless files may be read from disk.
+  void require_disk(const std::string& source, const std::string& field, const std::string& path) const {
+    if (!disk)
+      throw InputError(source, field,
+                       "'" + path +
+                           "' did not come with the problem, and a daemon reads no file a submission names: "
+                           "submit with `gtamp submit`, which sends the contents of every file");
+  }
 };
 
 Shape mesh_from_proto(const proto::MeshShape& m, const FileContext& files, const std::string& source,
@@ -63,6 +75,7 @@ Shape mesh_from_proto(const proto::MeshShape& m, const FileContext& files, const
   if ((scale.array() == 0.0).any()) throw InputError(source, field + ".scale", "scale factors must be non-zero");
   std::string data = m.data();
   if (data.empty()) {
+    files.require_disk(source, field + ".path", m.path());
     try {
       data = file_reader(files.base_dir, files.package_path)(m.path());
     } catch (const InputError& e) {
@@ -111,29 +124,42 @@ void check_unique(const std::set<std::string>& seen, const std::string& name, co
 
 Settings settings_from_proto(const proto::PlannerSettings& s, const std::string& source) {
   Settings out;
-  auto positive_or_default = [&](double v, double& target, const std::string& field) {
-    if (v < 0.0 || !std::isfinite(v))
-      throw InputError(source, "settings." + field, "must be >= 0, got " + std::to_string(v));
+  // Upper limits keep a submission from asking for days of planning or unbounded memory.
+  auto positive_or_default = [&](double v, double& target, const std::string& field, double max) {
+    if (v < 0.0 || !std::isfinite(v) || v > max)
+      throw InputError(source, "settings." + field,
+                       "must be in [0, " + std::to_string(max) + "] (0: default), got " + std::to_string(v));
     if (v > 0.0) target = v;
   };
-  auto count_or_default = [&](int v, int& target, const std::string& field) {
-    if (v < 0) throw InputError(source, "settings." + field, "must be >= 0, got " + std::to_string(v));
-    if (v > 0) target = v;
+  auto count_or_default = [&](long v, auto& target, const std::string& field, long max) {
+    if (v < 0 || v > max)
+      throw InputError(source, "settings." + field,
+                       "must be in [0, " + std::to_string(max) + "] (0: default), got " + std::to_string(v));
+    if (v > 0) target = static_cast<std::remove_reference_t<decltype(target)>>(v);
   };
   out.seed = s.seed();
-  positive_or_default(s.time_budget_s(), out.time_budget_s, "time_budget_s");
-  count_or_default(s.max_time_steps(), out.max_time_steps, "max_time_steps");
-  count_or_default(s.max_skeletons(), out.max_skeletons, "max_skeletons");
-  positive_or_default(s.mcts_c(), out.mcts_c, "mcts_c");
-  positive_or_default(s.mcts_alpha(), out.mcts_alpha, "mcts_alpha");
-  if (s.motion_mode() != proto::MOTION_MODE_UNSPECIFIED) out.motion_mode = s.motion_mode();
-  positive_or_default(s.motion_timeout_s(), out.motion_timeout_s, "motion_timeout_s");
-  if (s.motion_check_budget() < 0) throw InputError(source, "settings.motion_check_budget", "must be >= 0");
-  if (s.motion_check_budget() > 0) out.motion_check_budget = s.motion_check_budget();
-  count_or_default(s.ik_seeds(), out.ik_seeds, "ik_seeds");
-  positive_or_default(s.collision_margin(), out.collision_margin, "collision_margin");
-  count_or_default(s.placement_samples(), out.placement_samples, "placement_samples");
-  if (s.execution() != proto::EXECUTION_UNSPECIFIED) out.execution = s.execution();
+  positive_or_default(s.time_budget_s(), out.time_budget_s, "time_budget_s", kMaxSeconds);
+  count_or_default(s.max_time_steps(), out.max_time_steps, "max_time_steps", 32);
+  count_or_default(s.max_skeletons(), out.max_skeletons, "max_skeletons", 1000);
+  positive_or_default(s.mcts_c(), out.mcts_c, "mcts_c", 1e6);
+  positive_or_default(s.mcts_alpha(), out.mcts_alpha, "mcts_alpha", 1e6);
+  switch (s.motion_mode()) {
+    case proto::CONFIGURATIONS: out.motion_mode = MotionMode::kConfigurations; break;
+    case proto::TRAJECTORIES:
+    case proto::MOTION_MODE_UNSPECIFIED: out.motion_mode = MotionMode::kTrajectories; break;
+    default: throw InputError(source, "settings.motion_mode", "unknown motion mode " + std::to_string(s.motion_mode()));
+  }
+  positive_or_default(s.motion_timeout_s(), out.motion_timeout_s, "motion_timeout_s", kMaxSeconds);
+  count_or_default(s.motion_check_budget(), out.motion_check_budget, "motion_check_budget", 1'000'000'000);
+  count_or_default(s.ik_seeds(), out.ik_seeds, "ik_seeds", 10000);
+  positive_or_default(s.collision_margin(), out.collision_margin, "collision_margin", 1.0);
+  count_or_default(s.placement_samples(), out.placement_samples, "placement_samples", 100000);
+  switch (s.execution()) {
+    case proto::SEQUENTIAL: out.execution = Execution::kSequential; break;
+    case proto::CONCURRENT:
+    case proto::EXECUTION_UNSPECIFIED: out.execution = Execution::kConcurrent; break;
+    default: throw InputError(source, "settings.execution", "unknown execution " + std::to_string(s.execution()));
+  }
   return out;
 }
 
@@ -172,6 +198,14 @@ Pose3 pose_from_proto(const proto::Pose& pose, const std::string& source, const 
   return make_pose(vec3(pose.xyz(), source, field + ".xyz", true), vec3(pose.rpy(), source, field + ".rpy", true));
 }
 
+proto::MotionMode to_proto(MotionMode mode) {
+  return mode == MotionMode::kConfigurations ? proto::CONFIGURATIONS : proto::TRAJECTORIES;
+}
+
+proto::Execution to_proto(Execution execution) {
+  return execution == Execution::kSequential ? proto::SEQUENTIAL : proto::CONCURRENT;
+}
+
 proto::Pose pose_to_proto(const Pose3& pose) {
   proto::Pose out;
   for (int i = 0; i < 3; ++i) out.add_xyz(pose.translation()[i]);
@@ -180,16 +214,20 @@ proto::Pose pose_to_proto(const Pose3& pose) {
   return out;
 }
 
+void parse_json(const std::string& text, google::protobuf::Message& message, const std::string& source) {
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const auto status = google::protobuf::util::JsonStringToMessage(text, &message, options);
+  if (!status.ok())
+    throw InputError(source, "", "not a valid " + message.GetTypeName() + " JSON: " + std::string(status.message()));
+}
+
 void read_json_file(const std::string& path, google::protobuf::Message& message) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  google::protobuf::util::JsonParseOptions options;
-  options.ignore_unknown_fields = false;
-  const auto status = google::protobuf::util::JsonStringToMessage(buffer.str(), &message, options);
-  if (!status.ok())
-    throw InputError(path, "", "not a valid " + message.GetTypeName() + " JSON: " + std::string(status.message()));
+  parse_json(buffer.str(), message, path);
 }
 
 std::string to_json(const google::protobuf::Message& message) {
@@ -237,6 +275,7 @@ UrdfSource urdf_source(const std::string& path, const std::string& xml,
     return {xml, path.empty() ? field : path, inline_reader(std::move(contents))};
   }
   if (path.empty()) throw InputError(source, field + ".urdf", "missing URDF path");
+  files.require_disk(source, field + ".urdf", path);
   fs::path urdf = path;
   if (urdf.is_relative()) urdf = fs::path(files.base_dir) / urdf;
   if (!fs::exists(urdf)) throw InputError(source, field + ".urdf", "URDF file '" + urdf.string() + "' does not exist");
@@ -264,6 +303,7 @@ RobotSpec robot_spec(const proto::Robot& r, const FileContext& files, const std:
     spec.srdf_xml = r.srdf_xml();
     spec.srdf_name = r.srdf().empty() ? "SRDF" : r.srdf();
   } else if (!r.srdf().empty()) {
+    files.require_disk(source, field + ".srdf", r.srdf());
     fs::path srdf = r.srdf();
     if (srdf.is_relative()) srdf = fs::path(files.base_dir) / srdf;
     spec.srdf_xml = read_file_bytes(srdf.string(), source, field + ".srdf");
@@ -360,6 +400,15 @@ void inline_files(proto::Problem& problem, const std::string& base_dir) {
 }
 
 Scene Scene::from_proto(const proto::Problem& problem, const std::string& source, const std::string& base_dir) {
+  return resolve(problem, source, base_dir);
+}
+
+Scene Scene::from_received(const proto::Problem& problem, const std::string& source) {
+  return resolve(problem, source, std::nullopt);
+}
+
+Scene Scene::resolve(const proto::Problem& problem, const std::string& source,
+                     const std::optional<std::string>& base_dir) {
   Scene scene;
   scene.problem_ = problem;
   scene.source_ = source;
@@ -372,7 +421,12 @@ Scene Scene::from_proto(const proto::Problem& problem, const std::string& source
     if ((ws_max - ws_min).minCoeff() <= 0.0) throw InputError(source, "workspace", "max must exceed min on every axis");
   }
 
-  const FileContext files = file_context(problem, base_dir);
+  FileContext files{};
+  if (base_dir) {
+    files = file_context(problem, *base_dir);
+  } else {
+    files.disk = false;
+  }
 
   // Objects: fixed first, then movable.
   std::set<std::string> names;

@@ -73,8 +73,8 @@ class Replay {
     for (const auto& o : scene.objects()) pose_.push_back(o.pose);
     moved_.assign(scene.objects().size(), 0);
     configurations_only_ =
-        (plan.motion_mode() == proto::CONFIGURATIONS) ||
-        (plan.motion_mode() == proto::MOTION_MODE_UNSPECIFIED && scene.settings().motion_mode == proto::CONFIGURATIONS);
+        (plan.motion_mode() == proto::CONFIGURATIONS) || (plan.motion_mode() == proto::MOTION_MODE_UNSPECIFIED &&
+                                                          scene.settings().motion_mode == MotionMode::kConfigurations);
   }
 
   ValidationReport run() {

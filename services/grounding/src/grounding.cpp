@@ -363,9 +363,9 @@ GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Ske
 
 proto::Plan to_plan(const Scene& scene, const GroundedSequence& sequence) {
   proto::Plan plan;
-  plan.set_problem(scene.problem().name());
-  plan.set_motion_mode(scene.settings().motion_mode);
-  plan.set_execution(scene.settings().execution);
+  plan.set_problem(scene.name());
+  plan.set_motion_mode(to_proto(scene.settings().motion_mode));
+  plan.set_execution(to_proto(scene.settings().execution));
   double clock = 0.0;
   for (const auto& step : sequence) {
     auto* ps = plan.add_steps();

@@ -34,7 +34,7 @@ class Scheduler {
         phases_(phases),
         actions_(actions),
         n_robots_(static_cast<int>(scene.robots().size())) {
-    const bool vertices = scene.settings().motion_mode == proto::CONFIGURATIONS;
+    const bool vertices = scene.settings().motion_mode == MotionMode::kConfigurations;
     for (const auto& p : phases) {
       const RobotInstance& robot = scene.robots()[static_cast<std::size_t>(p.robot)];
       timed_.push_back({time_parameterize(p.path, robot.max_velocity, robot.max_acceleration,
@@ -51,7 +51,7 @@ class Scheduler {
   }
 
   StepTiming run() {
-    const bool sequential = scene_.settings().execution == proto::SEQUENTIAL;
+    const bool sequential = scene_.settings().execution == Execution::kSequential;
     for (std::size_t p = 0; p < phases_.size(); ++p) {
       const int r = phases_[p].robot;
       double earliest = 0.0, others_end = 0.0, all_end = 0.0;
@@ -108,7 +108,7 @@ class Scheduler {
   /// carries or places. With configurations only, every robot at the instants the plan
   /// lists, since those are the only ones checked (the motion between them is not).
   bool clear(std::size_t p, double from, double until, double resolution) {
-    const bool vertices = scene_.settings().motion_mode == proto::CONFIGURATIONS;
+    const bool vertices = scene_.settings().motion_mode == MotionMode::kConfigurations;
     const std::vector<double> instants = vertices ? knots(p, from, until) : samples(p, from, until, resolution);
     const int r = phases_[p].robot;
     for (double t : instants) {

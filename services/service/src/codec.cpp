@@ -1,5 +1,6 @@
 #include "gtamp/service/codec.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -32,6 +33,25 @@ int lookup(int index, const std::string& kind, const std::string& name) {
   return index;
 }
 
+/// A waypoint the planner could have written: finite, times not going back, and every
+/// coordinate near the robot's search bounds (a whole turn of slack for joints that wrap).
+/// Anything else would make sweeping the path take unbounded time.
+void check_waypoint(const RobotInstance& robot, const proto::Waypoint& wp, double previous_time) {
+  constexpr double kSlack = 2.0 * 3.14159265358979323846;
+  if (!std::isfinite(wp.time()) || wp.time() < previous_time - 1e-9 || wp.time() > 1e6)
+    throw InputError("plan", "waypoints.time",
+                     "times must be finite and non-decreasing, got " + std::to_string(wp.time()));
+  for (int j = 0; j < wp.positions_size(); ++j) {
+    const double q = wp.positions(j);
+    if (!std::isfinite(q) || q < robot.lower[j] - kSlack || q > robot.upper[j] + kSlack)
+      throw InputError("plan", "waypoints.positions",
+                       "coordinate " + std::to_string(j) + " of robot '" + robot.name + "' is " + std::to_string(q) +
+                           ", outside its bounds");
+  }
+  for (double v : wp.velocities())
+    if (!std::isfinite(v)) throw InputError("plan", "waypoints.velocities", "velocities must be finite");
+}
+
 /// Index of the first waypoint at or after time t.
 std::size_t at_time(const TimedPath& p, double t) {
   std::size_t k = 0;
@@ -53,9 +73,11 @@ GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan,
     for (const auto& motion : ps.motions()) {
       const int r = lookup(scene.find_robot(motion.robot()), "robot", motion.robot());
       TimedPath& path = step.motions[static_cast<std::size_t>(r)];
+      const RobotInstance& robot = scene.robots()[static_cast<std::size_t>(r)];
       for (const auto& wp : motion.trajectory().waypoints()) {
-        if (wp.positions_size() != scene.robots()[static_cast<std::size_t>(r)].model->dof())
+        if (wp.positions_size() != robot.model->dof())
           throw InputError("plan", "waypoints", "wrong number of coordinates for robot '" + motion.robot() + "'");
+        check_waypoint(robot, wp, path.times.empty() ? 0.0 : path.times.back());
         path.times.push_back(wp.time());
         path.configs.emplace_back(Eigen::Map<const Eigen::VectorXd>(wp.positions().data(), wp.positions_size()));
         if (wp.velocities_size() == wp.positions_size())
@@ -104,6 +126,34 @@ GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan,
     seq.push_back(std::move(step));
   }
   return seq;
+}
+
+proto::GroundReply grounding_to_proto(const Scene& scene, const GroundingResult& g) {
+  proto::GroundReply reply;
+  reply.set_outcome(g.outcome == GroundingResult::Outcome::kComplete  ? proto::GroundReply::COMPLETE
+                    : g.outcome == GroundingResult::Outcome::kPartial ? proto::GroundReply::PARTIAL
+                                                                      : proto::GroundReply::FAILURE);
+  *reply.mutable_sequence() = to_plan(scene, g.sequence);
+  reply.mutable_to_relocate()->Add(g.to_relocate.begin(), g.to_relocate.end());
+  reply.set_reason(g.reason);
+  reply.set_steps_grounded(g.steps_grounded);
+  return reply;
+}
+
+GroundingResult grounding_from_proto(const Scene& scene, const proto::GroundReply& reply) {
+  GroundingResult g;
+  g.outcome = reply.outcome() == proto::GroundReply::COMPLETE  ? GroundingResult::Outcome::kComplete
+              : reply.outcome() == proto::GroundReply::PARTIAL ? GroundingResult::Outcome::kPartial
+                                                               : GroundingResult::Outcome::kFailure;
+  g.sequence = sequence_from_plan(scene, reply.sequence(), nullptr);
+  for (int m : reply.to_relocate()) {
+    if (m < 0 || m >= static_cast<int>(scene.objects().size()) || !scene.objects()[static_cast<std::size_t>(m)].movable)
+      throw InputError("grounding reply", "to_relocate", "object " + std::to_string(m) + " is not a movable object");
+    g.to_relocate.push_back(m);
+  }
+  g.reason = reply.reason();
+  g.steps_grounded = reply.steps_grounded();
+  return g;
 }
 
 proto::SubmitRequest read_submission(const std::string& problem_path, double budget_s, bool first) {

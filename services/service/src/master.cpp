@@ -264,13 +264,7 @@ class DdsBackend final : public SearchBackend {
     }
     proto::GroundReply reply;
     if (!reply.ParseFromString(outcome.payload)) throw std::runtime_error("a grounding reply does not parse");
-    d.result.outcome = reply.outcome() == proto::GroundReply::COMPLETE  ? GroundingResult::Outcome::kComplete
-                       : reply.outcome() == proto::GroundReply::PARTIAL ? GroundingResult::Outcome::kPartial
-                                                                        : GroundingResult::Outcome::kFailure;
-    d.result.sequence = sequence_from_plan(scene_, reply.sequence(), nullptr);
-    d.result.to_relocate.assign(reply.to_relocate().begin(), reply.to_relocate().end());
-    d.result.reason = reply.reason();
-    d.result.steps_grounded = reply.steps_grounded();
+    d.result = grounding_from_proto(scene_, reply);
     return d;
   }
 
@@ -375,8 +369,7 @@ class RunPool {
 class Master::Impl {
  public:
   Impl(Participant& p, int max_running)
-      : participant_(p),
-        dispatcher_(p),
+      : dispatcher_(p),
         replies_(p, topic::kReplies, kStream),
         problems_(p, topic::kProblems, kState),
         pool_(max_running),
@@ -558,7 +551,7 @@ class Master::Impl {
     set_name(run, request.problem().name());
     std::unique_ptr<Scene> scene;
     try {
-      scene = std::make_unique<Scene>(Scene::from_proto(request.problem(), "problem '" + run.name + "'", "."));
+      scene = std::make_unique<Scene>(Scene::from_received(request.problem(), "problem '" + run.name + "'"));
     } catch (const std::exception& ex) {
       set_state(run, proto::RUN_STATE_FAILED, ex.what());
       reply(run.id, run.client, ReplyKind::kError, ReplyStatus::kBadInput, ex.what());
@@ -702,7 +695,6 @@ class Master::Impl {
     reply(run.id, run.client, ReplyKind::kCancelled, ReplyStatus::kCancelled, "cancelled by a client");
   }
 
-  Participant& participant_;
   Dispatcher dispatcher_;
   Writer<Envelope> replies_, problems_;
   std::mutex mutex_;

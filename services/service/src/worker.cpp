@@ -84,7 +84,7 @@ class ProblemCache {
       return entry;
     }
     try {
-      entry.scene = std::make_shared<const Scene>(Scene::from_proto(bundle.problem(), "problem " + id, "."));
+      entry.scene = std::make_shared<const Scene>(Scene::from_received(bundle.problem(), "problem " + id));
       entry.predicates = bundle.predicates();
       entry.has_predicates = bundle.predicates_known();
     } catch (const std::exception& ex) {
@@ -115,8 +115,7 @@ class ProblemCache {
 };
 
 Worker::Worker(Participant& participant, std::string kind, std::string id)
-    : participant_(participant),
-      kind_(std::move(kind)),
+    : kind_(std::move(kind)),
       id_(std::move(id)),
       problems_(std::make_unique<ProblemCache>(participant)),
       results_(participant, topic::kResults, kStream),
@@ -304,15 +303,7 @@ std::string ground_job(const Scene& scene, const proto::PredicateTable& table, c
   const GroundedSequence future = sequence_from_plan(scene, gj.future(), &m);
   const GroundingResult g =
       ground_skeleton(scene, graph, skeleton, future, gj.seed(), job_deadline(gj.budget_s(), cancel_only));
-  proto::GroundReply reply;
-  reply.set_outcome(g.outcome == GroundingResult::Outcome::kComplete  ? proto::GroundReply::COMPLETE
-                    : g.outcome == GroundingResult::Outcome::kPartial ? proto::GroundReply::PARTIAL
-                                                                      : proto::GroundReply::FAILURE);
-  *reply.mutable_sequence() = to_plan(scene, g.sequence);
-  reply.mutable_to_relocate()->Add(g.to_relocate.begin(), g.to_relocate.end());
-  reply.set_reason(g.reason);
-  reply.set_steps_grounded(g.steps_grounded);
-  return reply.SerializeAsString();
+  return grounding_to_proto(scene, g).SerializeAsString();
 }
 
 }  // namespace

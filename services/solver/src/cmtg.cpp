@@ -13,6 +13,8 @@
 #include <sstream>
 #include <tuple>
 
+#include "gtamp/core/error.hpp"
+
 namespace gtamp {
 
 std::vector<int> Cmtg::actions_of(int object) const {
@@ -204,6 +206,12 @@ std::string Cmtg::to_dot(const Scene& scene) const {
 
 Cmtg build_cmtg(const Scene& scene, const proto::PredicateTable& predicates, const std::vector<int>& targets,
                 const std::vector<int>& excluded) {
+  for (const auto* list : {&targets, &excluded})
+    for (int m : *list)
+      if (m < 0 || m >= static_cast<int>(scene.objects().size()) ||
+          !scene.objects()[static_cast<std::size_t>(m)].movable)
+        throw InputError(scene.source(), list == &targets ? "targets" : "excluded",
+                         "object " + std::to_string(m) + " is not a movable object of the problem");
   Builder builder(scene, predicates, excluded);
   for (int m : targets) builder.add_target(m);
   return builder.take();

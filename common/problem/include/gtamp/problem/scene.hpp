@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,19 @@ struct HandoverInfo {
   std::vector<std::string> object_classes;  ///< empty: any
 };
 
+/// How motions are planned and checked.
+enum class MotionMode {
+  kTrajectories,    ///< full joint trajectories, swept and checked (box moving, roof bolting)
+  kConfigurations,  ///< only the pick, handover and place configurations (the paper's packaging runs)
+};
+/// How the robots of one plan step move.
+enum class Execution {
+  kConcurrent,  ///< at the same time, waiting only where they would collide or for a handover partner
+  kSequential,  ///< one robot at a time, in the order grounded
+};
+proto::MotionMode to_proto(MotionMode mode);
+proto::Execution to_proto(Execution execution);
+
 /// Planner settings with every default filled in.
 struct Settings {
   std::uint64_t seed = 0;
@@ -60,13 +74,13 @@ struct Settings {
   int max_skeletons = 5;
   double mcts_c = 1.0;
   double mcts_alpha = 1.0;
-  proto::MotionMode motion_mode = proto::TRAJECTORIES;
+  MotionMode motion_mode = MotionMode::kTrajectories;
   double motion_timeout_s = 1.0;
   long motion_check_budget = 20000;
   int ik_seeds = 24;
   double collision_margin = 0.005;
   int placement_samples = 50;
-  proto::Execution execution = proto::CONCURRENT;
+  Execution execution = Execution::kConcurrent;
 };
 
 class Scene {
@@ -76,8 +90,15 @@ class Scene {
   static Scene load(const std::string& path);
   /// Resolves a parsed problem; URDF paths relative to `base_dir`; `source` names it in errors.
   static Scene from_proto(const proto::Problem& problem, const std::string& source, const std::string& base_dir);
+  /// Resolves a problem that came over the wire: every file it needs (URDFs and the meshes
+  /// they name, tool URDFs, SRDFs, object meshes) must have come inlined with it, as
+  /// inline_files() puts them. Reads nothing from disk: a path alone is an InputError.
+  static Scene from_received(const proto::Problem& problem, const std::string& source);
 
+  /// The problem as it was read, kept for sending it on (to workers, to the viewer); the
+  /// planning layers use the resolved members below.
   const proto::Problem& problem() const { return problem_; }
+  const std::string& name() const { return problem_.name(); }
   const std::string& source() const { return source_; }
   const Settings& settings() const { return settings_; }
   const std::vector<RobotInstance>& robots() const { return robots_; }
@@ -109,6 +130,10 @@ class Scene {
   CollisionWorld make_world(double link_padding, MeshGeometry meshes = MeshGeometry::kConvexHull) const;
 
  private:
+  /// from_proto() with `base_dir`, from_received() without (no disk).
+  static Scene resolve(const proto::Problem& problem, const std::string& source,
+                       const std::optional<std::string>& base_dir);
+
   proto::Problem problem_;
   std::string source_;
   Settings settings_;
@@ -130,6 +155,8 @@ void inline_files(proto::Problem& problem, const std::string& base_dir);
 Pose3 pose_from_proto(const proto::Pose& pose, const std::string& source, const std::string& field);
 proto::Pose pose_to_proto(const Pose3& pose);
 
+/// Parses JSON text into a message; throws InputError naming `source` and the problem.
+void parse_json(const std::string& text, google::protobuf::Message& message, const std::string& source);
 /// Parses a JSON file into a message; throws InputError naming the file and the problem.
 void read_json_file(const std::string& path, google::protobuf::Message& message);
 /// Writes a message as indented JSON; throws InputError when the file cannot be written.

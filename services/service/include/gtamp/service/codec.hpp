@@ -17,6 +17,12 @@ Skeleton skeleton_from_proto(const proto::SkeletonMsg& m, const Cmtg& graph);
 /// region or grasp.
 GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan, Manipulator* m);
 
+/// A grounding result as a worker sends it / as the master reads it back (without swept
+/// volumes). Throws InputError for an object to relocate that is not a movable object, or
+/// what sequence_from_plan() throws.
+proto::GroundReply grounding_to_proto(const Scene& scene, const GroundingResult& g);
+GroundingResult grounding_from_proto(const Scene& scene, const proto::GroundReply& reply);
+
 /// A problem file as a submission, checked locally first (throws InputError naming file,
 /// field and value) and with its URDFs inlined.
 proto::SubmitRequest read_submission(const std::string& problem_path, double budget_s, bool first);

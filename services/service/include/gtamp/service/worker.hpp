@@ -45,7 +45,6 @@ class Worker {
   /// The result payload of a job of a known kind; throws what the job throws.
   std::string compute(JobKind kind, const Envelope& job, const Deadline& cancel_only);
 
-  Participant& participant_;
   std::string kind_, id_;
   std::unique_ptr<ProblemCache> problems_;
   std::mutex mutex_;

@@ -40,6 +40,7 @@ struct Cmtg {
 /// and no edge: the problem is monotone. They stand in place until S' runs, so an action
 /// they block (pick or place) gets no node either. A non-goal object is relocated within the region
 /// that holds it at the start (no handover); an object with no such region gets no action.
+/// Throws InputError when a target or excluded index is not a movable object.
 Cmtg build_cmtg(const Scene& scene, const proto::PredicateTable& predicates, const std::vector<int>& targets,
                 const std::vector<int>& excluded = {});
 
