@@ -12,6 +12,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   nodejs chromium librsvg2-bin fonts-dejavu-core
+  openssl iproute2
 )
 # The viewer's build (npm ci + esbuild) needs npm; a node from elsewhere (NodeSource) brings its own.
 command -v npm >/dev/null 2>&1 || packages+=(npm)

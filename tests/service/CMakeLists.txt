@@ -12,3 +12,11 @@ add_dependencies(cluster_test gtamp gtamp-master gtamp-predicates gtamp-solver g
 
 # The master's job scheduling on a fake clock, and the texts of the protocol's enums (no DDS).
 gtamp_add_test(scheduler_test SOURCES scheduler_test.cpp LIBS gtamp_service)
+
+# DDS-Security (profile secure-loopback): daemons with identities made by deploy/security/gtamp-certs.
+gtamp_add_test(secure_test SOURCES secure_test.cpp LIBS gtamp_service TIMEOUT 600)
+target_compile_definitions(secure_test PRIVATE
+  GTAMP_BIN="$<TARGET_FILE:gtamp>"
+  GTAMP_MASTER_BIN="$<TARGET_FILE:gtamp-master>"
+  GTAMP_SERVICE_DIR="$<TARGET_FILE_DIR:gtamp-master>")
+add_dependencies(secure_test gtamp gtamp-master gtamp-predicates gtamp-solver gtamp-grounder)

@@ -30,8 +30,11 @@ struct Connection {
 
 void add_connection_options(CLI::App* sub, Connection& c) {
   sub->add_option("--domain", c.dds.domain, "DDS domain id (default: $GTAMP_DOMAIN or 0)")->check(CLI::Range(0, 232));
-  sub->add_option("--profile", c.dds.profile, "DDS profile: loopback or lan (default: $GTAMP_DDS_PROFILE or loopback)")
-      ->check(CLI::IsMember({"loopback", "lan"}));
+  sub->add_option("--profile", c.dds.profile,
+                  "DDS profile: loopback, lan, secure or secure-loopback (default: $GTAMP_DDS_PROFILE or loopback)")
+      ->check(CLI::IsMember(svc::kProfiles));
+  sub->add_option("--security", c.dds.security_dir,
+                  "DDS-Security directory for the secure profiles (default: $GTAMP_SECURITY_DIR)");
   sub->add_option("--cluster", c.dds.cluster, "cluster name (default: $GTAMP_CLUSTER or default)");
   sub->add_option("--connect-timeout", c.connect_s, "seconds to wait for a master");
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gtamp/core/error.hpp"
+#include "gtamp/service/dds.hpp"
 #include "gtamp/service/master.hpp"
 #include "gtamp/service/protocol.hpp"
 #include "gtamp/service/worker.hpp"
@@ -38,8 +39,12 @@ int run_daemon(const std::string& role, int argc, char** argv) {
   std::string id, level = "info";
   app.add_option("--domain", config.domain, "DDS domain id (default: $GTAMP_DOMAIN or 0)")->check(CLI::Range(0, 232));
   app.add_option("--profile", config.profile,
-                 "DDS participant profile: loopback or lan (default: $GTAMP_DDS_PROFILE or loopback)")
-      ->check(CLI::IsMember({"loopback", "lan"}));
+                 "DDS participant profile: loopback, lan, secure or secure-loopback (default: $GTAMP_DDS_PROFILE or "
+                 "loopback)")
+      ->check(CLI::IsMember(kProfiles));
+  app.add_option("--security", config.security_dir,
+                 "DDS-Security directory of this process for the secure profiles: ca.pem, cert.pem, key.pem, "
+                 "governance.p7s, permissions.p7s (default: $GTAMP_SECURITY_DIR)");
   app.add_option("--cluster", config.cluster, "cluster name, a topic prefix (default: $GTAMP_CLUSTER or default)");
   if (role == "master")
     app.add_option("--max-running", max_running,

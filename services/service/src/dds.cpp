@@ -4,7 +4,9 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 
+#include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -57,13 +59,50 @@ int parse_int(const char* text, const char* name) {
   return static_cast<int>(v);
 }
 
+/// Checks that every file of the security directory is readable and adds the DDS-Security
+/// properties (builtin PKI-DH, Access-Permissions, AES-GCM-GMAC) to `qos`.
+void add_security(fdds::DomainParticipantQos& qos, const DdsConfig& config) {
+  namespace fs = std::filesystem;
+  if (config.security_dir.empty())
+    throw InputError(
+        "dds", "security",
+        "profile '" + config.profile +
+            "' needs a security directory (--security DIR or GTAMP_SECURITY_DIR) holding ca.pem, "
+            "cert.pem, key.pem, governance.p7s and permissions.p7s (deploy/security/gtamp-certs makes it)");
+  std::error_code ec;
+  const fs::path dir = fs::absolute(config.security_dir, ec);
+  if (ec || !fs::is_directory(dir)) throw InputError(config.security_dir, "security", "is not a directory");
+  std::vector<std::string> uri;
+  for (const auto& name : kSecurityFiles) {
+    const fs::path f = dir / name;
+    if (!fs::is_regular_file(f))
+      throw InputError(f.string(), "security", "missing: the security directory needs " + name);
+    if (!std::ifstream(f)) throw InputError(f.string(), "security", "cannot be read (permissions?)");
+    uri.push_back("file://" + f.lexically_normal().string());
+  }
+  auto& props = qos.properties().properties();
+  auto set = [&](const std::string& name, const std::string& value) { props.emplace_back(name, value); };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", uri[0]);
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri[1]);
+  set("dds.sec.auth.builtin.PKI-DH.private_key", uri[2]);
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri[0]);
+  set("dds.sec.access.builtin.Access-Permissions.governance", uri[3]);
+  set("dds.sec.access.builtin.Access-Permissions.permissions", uri[4]);
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
+
+bool is_secure(const std::string& profile) { return profile == "secure" || profile == "secure-loopback"; }
 
 DdsConfig config_from_environment() {
   DdsConfig c;
   if (const char* d = std::getenv("GTAMP_DOMAIN")) c.domain = parse_int(d, "GTAMP_DOMAIN");
   if (const char* p = std::getenv("GTAMP_DDS_PROFILE")) c.profile = p;
   if (const char* k = std::getenv("GTAMP_CLUSTER")) c.cluster = k;
+  if (const char* s = std::getenv("GTAMP_SECURITY_DIR")) c.security_dir = s;
   return c;
 }
 
@@ -71,13 +110,34 @@ Participant::Participant(const DdsConfig& config, const std::string& role) : con
   load_profiles_once();
   if (config.domain < 0 || config.domain > 232)
     throw InputError("dds", "domain", std::to_string(config.domain) + " is not a domain id 0..232");
-  if (config.profile != "loopback" && config.profile != "lan")
-    throw InputError("dds", "profile", "'" + config.profile + "' is not a profile (loopback, lan)");
+  if (std::find(kProfiles.begin(), kProfiles.end(), config.profile) == kProfiles.end())
+    throw InputError("dds", "profile",
+                     "'" + config.profile + "' is not a profile (loopback, lan, secure, secure-loopback)");
+  const bool secure = is_secure(config.profile);
+  if (!secure && !config.security_dir.empty())
+    throw InputError(config.security_dir, "security",
+                     "a security directory is given but profile '" + config.profile +
+                         "' has no security (use secure or secure-loopback, or unset GTAMP_SECURITY_DIR)");
+  // The secure profiles are the plain ones (transport, discovery, leases) plus the security plugins.
+  const std::string base = config.profile == "secure"            ? "lan"
+                           : config.profile == "secure-loopback" ? "loopback"
+                                                                 : config.profile;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  participant_ = factory->create_participant_with_profile(config.domain, "gtamp_" + config.profile);
-  if (!participant_)
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile("gtamp_" + base, qos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("the DDS profiles have no participant profile gtamp_" + base);
+  if (secure) add_security(qos, config);
+  participant_ = factory->create_participant(config.domain, qos);
+  if (!participant_) {
+    fdds::Log::Flush();  // Fast DDS's reasons (e.g. a certificate check) first
     throw std::runtime_error("Fast DDS refused a participant for " + role + " on domain " +
-                             std::to_string(config.domain));
+                             std::to_string(config.domain) +
+                             (secure ? " with the security files of " + config.security_dir +
+                                           " (the [dds] lines above say why: a certificate not signed by ca.pem, "
+                                           "out of its validity dates, a governance or permissions document not "
+                                           "signed by ca.pem, or no grant whose subject_name is the certificate's)"
+                                     : ""));
+  }
   fdds::TypeSupport(new gtamp::dds::EnvelopePubSubType()).register_type(participant_);
   fdds::TypeSupport(new gtamp::dds::WorkerStatusPubSubType()).register_type(participant_);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -98,7 +158,9 @@ fdds::Topic* Participant::topic(const std::string& name, bool status) {
   if (!t) {
     t = participant_->create_topic(full, status ? "gtamp::dds::WorkerStatus" : "gtamp::dds::Envelope",
                                    fdds::TOPIC_QOS_DEFAULT);
-    if (!t) throw std::runtime_error("Fast DDS refused the topic " + full);
+    if (!t)
+      throw std::runtime_error("Fast DDS refused the topic " + full +
+                               (is_secure(config_.profile) ? " (this identity's permissions do not name it)" : ""));
   }
   return t;
 }
@@ -106,7 +168,10 @@ fdds::Topic* Participant::topic(const std::string& name, bool status) {
 template <class T>
 Writer<T>::Writer(Participant& p, const std::string& topic, const char* profile) : participant_(p) {
   writer_ = p.publisher()->create_datawriter_with_profile(p.topic(topic, std::is_same_v<T, WorkerStatus>), profile);
-  if (!writer_) throw std::runtime_error("Fast DDS refused a writer on " + topic);
+  if (!writer_)
+    throw std::runtime_error(
+        "Fast DDS refused a writer on " + topic +
+        (is_secure(p.config().profile) ? " (this identity's permissions do not allow publishing it)" : ""));
 }
 
 template <class T>
@@ -138,7 +203,10 @@ Reader<T>::Reader(Participant& p, const std::string& topic, const char* profile,
     : participant_(p), on_sample_(std::move(on_sample)) {
   reader_ =
       p.subscriber()->create_datareader_with_profile(p.topic(topic, std::is_same_v<T, WorkerStatus>), profile, this);
-  if (!reader_) throw std::runtime_error("Fast DDS refused a reader on " + topic);
+  if (!reader_)
+    throw std::runtime_error(
+        "Fast DDS refused a reader on " + topic +
+        (is_secure(p.config().profile) ? " (this identity's permissions do not allow subscribing to it)" : ""));
 }
 
 template <class T>

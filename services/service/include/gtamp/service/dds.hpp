@@ -17,6 +17,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "gtamp_ddsPubSubTypes.h"
 
@@ -26,12 +27,27 @@ namespace gtamp::service {
 /// that several clusters, e.g. embedded runs, can share a domain without seeing each other).
 struct DdsConfig {
   int domain = 0;                    ///< 0..232 (Fast DDS port arithmetic)
-  std::string profile = "loopback";  ///< "loopback" or "lan" (participant profile gtamp_<profile>)
+  std::string profile = "loopback";  ///< one of kProfiles
   std::string cluster = "default";
+  /// The process's DDS-Security identity (kSecurityFiles), for the secure profiles only.
+  std::string security_dir;
 };
 
+/// The participant profiles: "loopback" (127.0.0.1 only), "lan" (every interface), and with
+/// DDS-Security (authentication, access control, encryption; needs DdsConfig::security_dir)
+/// "secure" (the lan transport) and "secure-loopback" (the loopback transport).
+inline const std::vector<std::string> kProfiles = {"loopback", "lan", "secure", "secure-loopback"};
+/// True for "secure" and "secure-loopback".
+bool is_secure(const std::string& profile);
+/// The files of a security directory, in this order: the CA certificate (identity and
+/// permissions CA), the process's certificate, its private key, the signed governance and
+/// the signed permissions documents.
+inline const std::vector<std::string> kSecurityFiles = {"ca.pem", "cert.pem", "key.pem", "governance.p7s",
+                                                        "permissions.p7s"};
+
 /// Domain from $GTAMP_DOMAIN, profile from $GTAMP_DDS_PROFILE, cluster from $GTAMP_CLUSTER,
-/// each overriding the defaults above. Throws InputError for a bad value.
+/// security directory from $GTAMP_SECURITY_DIR, each overriding the defaults above. Throws
+/// InputError for a bad value.
 DdsConfig config_from_environment();
 
 /// QoS profile names of deploy/profiles/gtamp.xml.
@@ -42,7 +58,10 @@ namespace fdds = eprosima::fastdds::dds;
 
 class Participant {
  public:
-  /// Throws std::runtime_error when Fast DDS refuses the participant (bad profile, domain).
+  /// Throws InputError for a bad profile or domain, a secure profile without a security
+  /// directory or with a file of it missing, and a security directory given to a profile
+  /// without security; std::runtime_error when Fast DDS refuses the participant (e.g. a
+  /// certificate not signed by the CA, expired, or without a grant in the permissions).
   Participant(const DdsConfig& config, const std::string& role);
   ~Participant();
   Participant(const Participant&) = delete;
