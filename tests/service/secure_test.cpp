@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <set>
 
 #include "gtamp/core/error.hpp"
 #include "gtamp/service/client.hpp"
@@ -30,17 +31,35 @@ const std::string kCerts = std::string(GTAMP_SOURCE_DIR) + "/deploy/security/gta
 
 bool have_openssl() { return std::system("openssl version >/dev/null 2>&1") == 0; }
 
-/// Samples of every kind heard on the cluster's topics, by a participant that should hear none.
+/// Samples heard on the cluster's topics by a participant that should hear none (those its own
+/// side wrote, senders in `own`, aside). A reader its own permissions refuse (a forged identity's
+/// own grant) is left out; `listening` counts the others.
 struct Eavesdropper {
-  Eavesdropper(Participant& p, const std::vector<std::string>& worker_ids)
-      : workers(p, topic::kWorkers, kState, [this](WorkerStatus&&) { ++heard; }) {
-    for (const char* t : {topic::kReplies, topic::kProblems, topic::kCancel, topic::kSubmit, topic::kResults})
-      readers.push_back(std::make_unique<Reader<Envelope>>(p, t, kStream, [this](Envelope&&) { ++heard; }));
-    for (const auto& id : worker_ids)
-      readers.push_back(std::make_unique<Reader<Envelope>>(p, topic::jobs(id), kStream, [this](Envelope&&) { ++heard; }));
+  Eavesdropper(Participant& p, const std::vector<std::string>& worker_ids, std::set<std::string> own)
+      : own_senders(std::move(own)) {
+    try {
+      status = std::make_unique<Reader<WorkerStatus>>(p, topic::kWorkers, kState, [this](WorkerStatus&&) { ++heard; });
+      ++listening;
+    } catch (const std::runtime_error&) {
+    }
+    std::vector<std::string> topics = {topic::kReplies, topic::kProblems, topic::kCancel,
+                                       topic::kSubmit,  topic::kControl,  topic::kResults};
+    for (const auto& id : worker_ids) topics.push_back(topic::jobs(id));
+    for (const auto& t : topics) {
+      try {
+        readers.push_back(
+            std::make_unique<Reader<Envelope>>(p, t, t == topic::kProblems ? kState : kStream, [this](Envelope&& e) {
+              if (!own_senders.count(e.sender())) ++heard;
+            }));
+        ++listening;
+      } catch (const std::runtime_error&) {
+      }
+    }
   }
+  std::set<std::string> own_senders;
   std::atomic<int> heard{0};
-  Reader<WorkerStatus> workers;
+  int listening = 0;
+  std::unique_ptr<Reader<WorkerStatus>> status;
   std::vector<std::unique_ptr<Reader<Envelope>>> readers;
 };
 
@@ -58,9 +77,11 @@ class Secure : public ::testing::Test {
     for (const auto& [role, name] : std::vector<std::pair<std::string, std::string>>{
              {"master", "master"}, {"worker", "worker"}, {"client", "alice"}})
       ASSERT_EQ(certs("add", certs_, role, name), 0);
-    // Another CA that issues a client with the very subject of a real one.
+    // Another CA that issues identities with the very subjects of the real ones.
     ASSERT_EQ(certs("init", other_), 0);
-    ASSERT_EQ(certs("add", other_, "client", "alice"), 0);
+    for (const auto& [role, name] : std::vector<std::pair<std::string, std::string>>{
+             {"master", "master"}, {"worker", "worker"}, {"client", "alice"}})
+      ASSERT_EQ(certs("add", other_, role, name), 0);
     daemons_.push_back(spawn({GTAMP_MASTER_BIN}, env("master"), log("master")));
     for (const char* kind : {"predicates", "solver", "grounder"}) {
       const std::string bin = std::string(GTAMP_SERVICE_DIR) + "/gtamp-" + kind;
@@ -134,12 +155,23 @@ TEST_F(Secure, TinyPlansThroughTheSecureClusterAndValidates) {
 TEST_F(Secure, StrangersHearNothingAndCannotSubmitOrCancel) {
   const std::vector<std::string> workers = {"predicates-0", "solver-0", "grounder-0"};
   Participant plain(config("", "loopback"), "stranger");
-  Participant forged(config(identity("alice", other_)), "forger");
-  Eavesdropper plain_ears(plain, workers), forged_ears(forged, workers);
-  Client plain_client(plain), forged_client(forged);
+  std::vector<std::unique_ptr<Participant>> forged;
+  for (const char* name : {"alice", "worker", "master"})
+    forged.push_back(std::make_unique<Participant>(config(identity(name, other_)), std::string("forged ") + name));
+  Client plain_client(plain), forged_client(*forged[0]);
+  const std::set<std::string> own = {plain_client.id(), forged_client.id()};
+  std::vector<std::unique_ptr<Eavesdropper>> ears;
+  ears.push_back(std::make_unique<Eavesdropper>(plain, workers, own));
+  EXPECT_EQ(ears.back()->listening, 10);
+  int forged_listening = 0;
+  for (auto& f : forged) {
+    ears.push_back(std::make_unique<Eavesdropper>(*f, workers, own));
+    forged_listening += ears.back()->listening;
+  }
+  EXPECT_EQ(forged_listening, 11);  // every topic, the workers' status twice (client and master grants)
 
   // A problem with minutes of work: it is still running when the strangers try to cancel it.
-  const std::string slow = client_->submit(read_submission(kExamples + "generated/t2_r3.json", 200, false));
+  const std::string slow = client_->submit(read_submission(kExamples + "generated/t2_r4.json", 300, false));
   const auto t0 = Clock::now();
   bool busy = false;
   while (!busy && since(t0) < 60)
@@ -153,8 +185,8 @@ TEST_F(Secure, StrangersHearNothingAndCannotSubmitOrCancel) {
     EXPECT_FALSE(c->status("", 2));
   }
   // Their submissions never reach the master.
-  for (const auto& [who, name, dir] : std::vector<std::tuple<std::string, std::string, fs::path>>{
-           {"plain", "", {}}, {"forged", "alice", other_}}) {
+  for (const auto& [who, name, dir] :
+       std::vector<std::tuple<std::string, std::string, fs::path>>{{"plain", "", {}}, {"forged", "alice", other_}}) {
     std::vector<std::string> args = {GTAMP_BIN, "submit", kExamples + "tiny.json", "--connect-timeout", "5"};
     EXPECT_EQ(run(args, env(name, dir), log("submit-" + who), 60), 4) << read_file(log("submit-" + who));
   }
@@ -164,14 +196,15 @@ TEST_F(Secure, StrangersHearNothingAndCannotSubmitOrCancel) {
   ASSERT_EQ(st->problems_size(), 1) << st->DebugString();
   EXPECT_EQ(st->problems(0).problem_id(), slow);
   EXPECT_NE(st->problems(0).run_state(), proto::RUN_STATE_CANCELLED) << st->DebugString();
-  auto ack = client_->cancel(slow, 20);
-  ASSERT_TRUE(ack);
-  EXPECT_EQ(ack->status, ReplyStatus::kOk);
-  auto r = client_->wait(slow, 60);
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->kind, ReplyKind::kCancelled);
-  EXPECT_EQ(plain_ears.heard, 0);
-  EXPECT_EQ(forged_ears.heard, 0);
+  if (st->problems(0).run_state() == proto::RUN_STATE_SEARCH) {  // still running: the real client's cancel works
+    auto ack = client_->cancel(slow, 20);
+    ASSERT_TRUE(ack);
+    EXPECT_EQ(ack->status, ReplyStatus::kOk);
+    auto r = client_->wait(slow, 60);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->kind, ReplyKind::kCancelled);
+  }
+  for (const auto& e : ears) EXPECT_EQ(e->heard, 0);
 }
 
 // A client identity may publish submissions and controls and read replies and worker status,
