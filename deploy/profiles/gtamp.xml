@@ -3,7 +3,8 @@
      copy of this file to change them without rebuilding (keep the profile names).
      Participant profiles: gtamp_loopback (tests, one host, 127.0.0.1 only) and gtamp_lan
      (simple multicast discovery on the LAN; with ROS_DISCOVERY_SERVER=host:port it uses a
-     Discovery Server instead, see deploy/README.md). Entity profiles: gtamp_stream
+     Discovery Server instead, see deploy/README.md; the server itself runs with
+     discovery-server.xml). Entity profiles: gtamp_stream
      (reliable, volatile, keep-all: jobs, results, submissions, replies, control) and
      gtamp_state (reliable, transient-local, last value per key: problems, worker status). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -35,6 +36,9 @@
           <discovery_config>
             <leaseDuration><sec>3</sec></leaseDuration>
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <!-- Only as a Discovery Server client (ROS_DISCOVERY_SERVER): the period of the
+                 pings to a server not (or no longer) heard. -->
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>250000000</nanosec></clientAnnouncementPeriod>
           </discovery_config>
           <initialPeersList>
             <locator>
@@ -55,6 +59,9 @@
           <discovery_config>
             <leaseDuration><sec>3</sec></leaseDuration>
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <!-- Only as a Discovery Server client (ROS_DISCOVERY_SERVER): the period of the
+                 pings to a server not (or no longer) heard. -->
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>250000000</nanosec></clientAnnouncementPeriod>
           </discovery_config>
         </builtin>
       </rtps>

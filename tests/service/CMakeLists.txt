@@ -20,3 +20,13 @@ target_compile_definitions(secure_test PRIVATE
   GTAMP_MASTER_BIN="$<TARGET_FILE:gtamp-master>"
   GTAMP_SERVICE_DIR="$<TARGET_FILE_DIR:gtamp-master>")
 add_dependencies(secure_test gtamp gtamp-master gtamp-predicates gtamp-solver gtamp-grounder)
+
+# A Discovery Server killed or restarted under a running cluster (deploy/profiles/discovery-server.xml).
+gtamp_add_test(discovery_test SOURCES discovery_test.cpp LIBS gtamp_service TIMEOUT 300)
+target_compile_definitions(discovery_test PRIVATE
+  GTAMP_BIN="$<TARGET_FILE:gtamp>"
+  GTAMP_MASTER_BIN="$<TARGET_FILE:gtamp-master>"
+  GTAMP_PREDICATES_BIN="$<TARGET_FILE:gtamp-predicates>"
+  GTAMP_SOLVER_BIN="$<TARGET_FILE:gtamp-solver>"
+  GTAMP_GROUNDER_BIN="$<TARGET_FILE:gtamp-grounder>")
+add_dependencies(discovery_test gtamp gtamp-master gtamp-predicates gtamp-solver gtamp-grounder)
