@@ -30,3 +30,11 @@ target_compile_definitions(discovery_test PRIVATE
   GTAMP_SOLVER_BIN="$<TARGET_FILE:gtamp-solver>"
   GTAMP_GROUNDER_BIN="$<TARGET_FILE:gtamp-grounder>")
 add_dependencies(discovery_test gtamp gtamp-master gtamp-predicates gtamp-solver gtamp-grounder)
+
+# Three network namespaces as three hosts (needs root; skipped otherwise): lan, Discovery Server, secure.
+gtamp_add_test(netns_test SOURCES netns_test.cpp LIBS gtamp_service TIMEOUT 300)
+target_compile_definitions(netns_test PRIVATE
+  GTAMP_BIN="$<TARGET_FILE:gtamp>"
+  GTAMP_MASTER_BIN="$<TARGET_FILE:gtamp-master>"
+  GTAMP_SERVICE_DIR="$<TARGET_FILE_DIR:gtamp-master>")
+add_dependencies(netns_test gtamp gtamp-master gtamp-predicates gtamp-solver gtamp-grounder)
