@@ -98,10 +98,10 @@ TEST_P(ThreeHosts, MasterWorkersAndClientOnThreeHostsPlanTiny) {
     client_id = "GTAMP_SECURITY_DIR=" + certs + "/identities/client-h2";
   }
   if (mode == "discovery-server") {
-    server_ = spawn(on(host(0),
-                       {"/usr/bin/fast-discovery-server", "-x", kSource + "/deploy/profiles/discovery-server.xml", "-i",
-                        "0", "-l", address(0), "-p", "11811"}),
-                    {}, log("server"));
+    server_ =
+        spawn(on(host(0), {"/usr/bin/fast-discovery-server", "-x", kSource + "/deploy/profiles/discovery-server.xml",
+                           "-i", "0", "-l", address(0), "-p", "11811"}),
+              {}, log("server"));
     ASSERT_GT(server_.pid, 0);
     env.push_back("ROS_DISCOVERY_SERVER=" + address(0) + ":11811");
   }
@@ -116,9 +116,8 @@ TEST_P(ThreeHosts, MasterWorkersAndClientOnThreeHostsPlanTiny) {
                              with(worker_id), log(kind)));
   for (const auto& d : daemons_) ASSERT_GT(d.pid, 0);
   const std::string plan = (dir_ / "tiny_plan.json").string();
-  const int rc = run(on(host(2),
-                        {GTAMP_BIN, "submit", kSource + "/examples/tiny.json", "--wait", "--first", "-o", plan,
-                         "--connect-timeout", "60"}),
+  const int rc = run(on(host(2), {GTAMP_BIN, "submit", kSource + "/examples/tiny.json", "--wait", "--first", "-o", plan,
+                                  "--connect-timeout", "60"}),
                      with(client_id), log("submit"), 240);
   ASSERT_EQ(rc, 0) << read_file(log("submit")) << read_file(log("master"));
   EXPECT_EQ(run({GTAMP_BIN, "validate", kSource + "/examples/tiny.json", plan}, {}, log("validate"), 60), 0)
@@ -130,8 +129,9 @@ TEST_P(ThreeHosts, MasterWorkersAndClientOnThreeHostsPlanTiny) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Profiles, ThreeHosts, ::testing::Values("lan", "discovery-server", "secure"),
-                         [](const auto& p) { return std::string(p.param) == "discovery-server" ? std::string("ds")
-                                                                                                 : std::string(p.param); });
+                         [](const auto& p) {
+                           return std::string(p.param) == "discovery-server" ? std::string("ds") : std::string(p.param);
+                         });
 
 }  // namespace
 }  // namespace gtamp::service
