@@ -267,6 +267,11 @@ TEST(SecureProfile, AMissingFileIsNamedAndTheDaemonExitsWithBadInput) {
   const std::string l = (dir / "master.log").string();
   EXPECT_EQ(run({GTAMP_MASTER_BIN, "--profile", "secure", "--security", id.string()}, {}, l, 30), 2) << read_file(l);
   EXPECT_NE(read_file(l).find("key.pem"), std::string::npos) << read_file(l);
+  // A Discovery Server is refused (Fast DDS 2.9 aborts with security as its client), not a crash.
+  const std::string ds = (dir / "master-ds.log").string();
+  EXPECT_EQ(run({GTAMP_MASTER_BIN, "--profile", "secure"}, {"ROS_DISCOVERY_SERVER=127.0.0.1:11811"}, ds, 30), 2)
+      << read_file(ds);
+  EXPECT_NE(read_file(ds).find("ROS_DISCOVERY_SERVER"), std::string::npos) << read_file(ds);
   fs::remove_all(dir);
 }
 

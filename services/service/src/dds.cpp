@@ -118,6 +118,13 @@ Participant::Participant(const DdsConfig& config, const std::string& role) : con
     throw InputError(config.security_dir, "security",
                      "a security directory is given but profile '" + config.profile +
                          "' has no security (use secure or secure-loopback, or unset GTAMP_SECURITY_DIR)");
+  // Fast DDS 2.9 aborts (an assertion in SecurityManager::encode_rtps_message) when a Discovery
+  // Server client has DDS-Security: refuse the combination instead.
+  if (const char* ds = std::getenv("ROS_DISCOVERY_SERVER"); secure && ds && *ds)
+    throw InputError("ROS_DISCOVERY_SERVER", "environment",
+                     "profile '" + config.profile + "' cannot use a Discovery Server ('" + ds +
+                         "'): Fast DDS 2.9 aborts with DDS-Security as a Discovery Server client; unset it (the "
+                         "secure profiles discover by multicast, or over 127.0.0.1 for secure-loopback)");
   // The secure profiles are the plain ones (transport, discovery, leases) plus the security plugins.
   const std::string base = config.profile == "secure"            ? "lan"
                            : config.profile == "secure-loopback" ? "loopback"
