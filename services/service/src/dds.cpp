@@ -140,9 +140,10 @@ Participant::Participant(const DdsConfig& config, const std::string& role) : con
     throw std::runtime_error("Fast DDS refused a participant for " + role + " on domain " +
                              std::to_string(config.domain) +
                              (secure ? " with the security files of " + config.security_dir +
-                                           " (the [dds] lines above say why: a certificate not signed by ca.pem, "
-                                           "out of its validity dates, a governance or permissions document not "
-                                           "signed by ca.pem, or no grant whose subject_name is the certificate's)"
+                                           " (Fast DDS does not say which check failed: cert.pem must be signed by "
+                                           "ca.pem and within its dates, governance.p7s and permissions.p7s S/MIME "
+                                           "documents signed by ca.pem, and permissions.p7s must hold a grant whose "
+                                           "subject_name is cert.pem's subject; see deploy/README.md)"
                                      : ""));
   }
   fdds::TypeSupport(new gtamp::dds::EnvelopePubSubType()).register_type(participant_);
