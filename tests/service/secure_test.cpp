@@ -239,8 +239,9 @@ TEST_F(Secure, AClientIdentityCannotActAsWorkerOrMaster) {
   EXPECT_EQ(r->kind, ReplyKind::kPlan) << r->message;
 }
 
-// No fixture: the error of a secure profile whose directory lacks a file names the file.
-TEST(SecureProfile, AMissingFileIsNamedAndTheDaemonExitsWithBadInput) {
+// No fixture: a missing file, no directory, a subject without a grant and a Discovery Server
+// each get an error that names the problem; the daemon exits 2 (bad input), it does not crash.
+TEST(SecureProfile, BadSetupsAreRefusedWithNamedErrorsNotCrashes) {
   if (!have_openssl()) GTEST_SKIP() << "openssl is not installed (tools/install-deps.sh installs it)";
   const fs::path dir = fs::temp_directory_path() / ("gtamp-ctest-secfiles-" + random_id());
   ASSERT_EQ(run({"/bin/bash", kCerts, "init", dir.string()}, {}, "/dev/null", 60), 0);
@@ -267,6 +268,19 @@ TEST(SecureProfile, AMissingFileIsNamedAndTheDaemonExitsWithBadInput) {
   const std::string l = (dir / "master.log").string();
   EXPECT_EQ(run({GTAMP_MASTER_BIN, "--profile", "secure", "--security", id.string()}, {}, l, 30), 2) << read_file(l);
   EXPECT_NE(read_file(l).find("key.pem"), std::string::npos) << read_file(l);
+  // A certificate of the CA whose subject has no grant in the permissions (a document made
+  // before that identity was added) is refused at start, and the error lists the checks.
+  const fs::path before = dir / "permissions-before.p7s";
+  fs::copy_file(dir / "permissions.p7s", before);
+  ASSERT_EQ(run({"/bin/bash", kCerts, "add", dir.string(), "--role", "client", "late"}, {}, "/dev/null", 60), 0);
+  fs::copy_file(before, dir / "identities" / "late" / "permissions.p7s", fs::copy_options::overwrite_existing);
+  c.security_dir = (dir / "identities" / "late").string();
+  try {
+    Participant p(c, "test");
+    ADD_FAILURE() << "a participant without a grant";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("subject_name"), std::string::npos) << e.what();
+  }
   // A Discovery Server is refused (Fast DDS 2.9 aborts with security as its client), not a crash.
   const std::string ds = (dir / "master-ds.log").string();
   EXPECT_EQ(run({GTAMP_MASTER_BIN, "--profile", "secure"}, {"ROS_DISCOVERY_SERVER=127.0.0.1:11811"}, ds, 30), 2)
