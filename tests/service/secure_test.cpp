@@ -240,7 +240,7 @@ TEST_F(Secure, AClientIdentityCannotActAsWorkerOrMaster) {
 }
 
 // No fixture: a missing file, no directory, a subject without a grant and a Discovery Server
-// each get an error that names the problem; the daemon exits 2 (bad input), it does not crash.
+// each get an error that names the problem, not a crash (the daemon exits 2 for bad input).
 TEST(SecureProfile, BadSetupsAreRefusedWithNamedErrorsNotCrashes) {
   if (!have_openssl()) GTEST_SKIP() << "openssl is not installed (tools/install-deps.sh installs it)";
   const fs::path dir = fs::temp_directory_path() / ("gtamp-ctest-secfiles-" + random_id());
