@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-format
   nodejs chromium librsvg2-bin fonts-dejavu-core
+  openssl iproute2
 )
 # The viewer's build (npm ci + esbuild) needs npm; a node from elsewhere (NodeSource) brings its own.
 command -v npm >/dev/null 2>&1 || packages+=(npm)
