@@ -45,15 +45,16 @@ void decode(std::uint8_t kind, const std::string& bytes) {
     }
     case 2: {  // worker: a skeleton job (its graph; the MIP is not run)
       proto::SkeletonJob m;
-      if (parse(m, bytes)) (void)build_cmtg(fx.scene, fx.table, {m.targets().begin(), m.targets().end()},
-                                            {m.excluded().begin(), m.excluded().end()});
+      if (parse(m, bytes))
+        (void)build_cmtg(fx.scene, fx.table, {m.targets().begin(), m.targets().end()},
+                         {m.excluded().begin(), m.excluded().end()});
       break;
     }
     case 3: {  // worker: a grounding job (graph, skeleton, future sequence; not grounded)
       proto::GroundJob m;
       if (!parse(m, bytes)) break;
-      const Cmtg graph =
-          build_cmtg(fx.scene, fx.table, {m.targets().begin(), m.targets().end()}, {m.excluded().begin(), m.excluded().end()});
+      const Cmtg graph = build_cmtg(fx.scene, fx.table, {m.targets().begin(), m.targets().end()},
+                                    {m.excluded().begin(), m.excluded().end()});
       (void)service::skeleton_from_proto(m.skeleton(), graph);
       Manipulator manipulator(fx.scene, m.seed());
       (void)service::sequence_from_plan(fx.scene, m.future(), &manipulator);

@@ -46,22 +46,33 @@ void copy_files(const fs::path& from, const std::string& ext, const fs::path& to
 
 /// A unit cube in each format the mesh target picks by its first byte.
 void mesh_seeds(const fs::path& dir) {
-  const auto cube = Mesh::from_triangles(
-      {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
-      {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4}, {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6},
-       {3, 0, 4}, {3, 4, 7}},
-      "cube");
+  const auto cube =
+      Mesh::from_triangles({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
+                           {{0, 2, 1},
+                            {0, 3, 2},
+                            {4, 5, 6},
+                            {4, 6, 7},
+                            {0, 1, 5},
+                            {0, 5, 4},
+                            {1, 2, 6},
+                            {1, 6, 5},
+                            {2, 3, 7},
+                            {2, 7, 6},
+                            {3, 0, 4},
+                            {3, 4, 7}},
+                           "cube");
   aiScene scene;
   scene.mRootNode = new aiNode();
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
   scene.mNumMaterials = 1;
   auto* mesh = new aiMesh();
   mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
   mesh->mNumVertices = static_cast<unsigned>(cube->vertices.size());
   mesh->mVertices = new aiVector3D[mesh->mNumVertices];
   for (unsigned i = 0; i < mesh->mNumVertices; ++i)
-    mesh->mVertices[i] = aiVector3D(static_cast<float>(cube->vertices[i].x()), static_cast<float>(cube->vertices[i].y()),
-                                    static_cast<float>(cube->vertices[i].z()));
+    mesh->mVertices[i] =
+        aiVector3D(static_cast<float>(cube->vertices[i].x()), static_cast<float>(cube->vertices[i].y()),
+                   static_cast<float>(cube->vertices[i].z()));
   mesh->mNumFaces = static_cast<unsigned>(cube->triangles.size());
   mesh->mFaces = new aiFace[mesh->mNumFaces];
   for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
@@ -69,12 +80,13 @@ void mesh_seeds(const fs::path& dir) {
     mesh->mFaces[f].mIndices = new unsigned[3];
     for (int k = 0; k < 3; ++k) mesh->mFaces[f].mIndices[k] = static_cast<unsigned>(cube->triangles[f][k]);
   }
-  scene.mMeshes = new aiMesh*[1]{mesh};
+  scene.mMeshes = new aiMesh* [1] { mesh };
   scene.mNumMeshes = 1;
   scene.mRootNode->mMeshes = new unsigned[1]{0};
   scene.mRootNode->mNumMeshes = 1;
   // Byte 0 picks the format: 0 STL, 1 OBJ, 2 PLY, 3 DAE (fuzz_mesh.cpp).
-  const std::pair<const char*, char> formats[] = {{"stl", 0}, {"stlb", 0}, {"obj", 1}, {"ply", 2}, {"plyb", 2}, {"collada", 3}};
+  const std::pair<const char*, char> formats[] = {{"stl", 0}, {"stlb", 0}, {"obj", 1},
+                                                  {"ply", 2}, {"plyb", 2}, {"collada", 3}};
   Assimp::Exporter exporter;
   for (const auto& [id, byte] : formats) {
     const aiExportDataBlob* blob = exporter.ExportToBlob(&scene, id);
@@ -82,11 +94,14 @@ void mesh_seeds(const fs::path& dir) {
       std::fprintf(stderr, "fuzz_seeds: assimp cannot export %s: %s\n", id, exporter.GetErrorString());
       continue;
     }
-    write(dir, std::string("cube_") + id, std::string(1, byte) + std::string(static_cast<const char*>(blob->data), blob->size));
+    write(dir, std::string("cube_") + id,
+          std::string(1, byte) + std::string(static_cast<const char*>(blob->data), blob->size));
   }
 }
 
-std::string tagged(char kind, const google::protobuf::Message& m) { return std::string(1, kind) + m.SerializeAsString(); }
+std::string tagged(char kind, const google::protobuf::Message& m) {
+  return std::string(1, kind) + m.SerializeAsString();
+}
 
 void payload_seeds(const fs::path& dir) {
   const std::string tiny = (kSource / "examples/tiny.json").string();
@@ -120,7 +135,8 @@ void payload_seeds(const fs::path& dir) {
     write(dir, "ground_reply", tagged(5, service::grounding_to_proto(scene, g)));
   }
   proto::NavigationJob nj;
-  *nj.mutable_problem() = nav::load_navigation_problem((kSource / "examples/navigation/scenario1_short_cheap.yaml").string(), 1);
+  *nj.mutable_problem() =
+      nav::load_navigation_problem((kSource / "examples/navigation/scenario1_short_cheap.yaml").string(), 1);
   write(dir, "navigation_job", tagged(6, nj));
   write(dir, "predicate_table", tagged(7, table));
 }

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
-#include <thread>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
+#include <thread>
 
 #include "gtamp/core/error.hpp"
 #include "gtamp/kinematics/robot_model.hpp"
@@ -547,6 +550,21 @@ TEST(RobotModel, JointGraphsThatAreNotTreesAreRefusedByName) {
       "<joint name='j2' type='fixed'><parent link='b'/><child link='a'/></joint></robot>",
       "cycle.urdf", "b");
   EXPECT_NE(what.find("cycle"), std::string::npos) << what;
+}
+
+// URDFs that once leaked inside urdfdom (tests/fuzz/regressions/fuzz_urdf) are input errors.
+TEST(RobotModel, FuzzRegressionsAreInputErrors) {
+  int seen = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(GTAMP_SOURCE_DIR) + "/tests/fuzz/regressions/fuzz_urdf")) {
+    std::ifstream in(e.path(), std::ios::binary);
+    const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ++seen;
+    EXPECT_NE(input_error_of(xml, e.path().filename().string(), "tool0"), "") << e.path();
+  }
+  EXPECT_GE(seen, 2);
+  EXPECT_NE(input_error_of("<robot name='x'><link name='a'/></robot><junk", "junk.urdf", "a").find("well-formed"),
+            std::string::npos);
 }
 
 }  // namespace gtamp

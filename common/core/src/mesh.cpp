@@ -10,9 +10,17 @@ extern "C" {
 
 #include <Eigen/Geometry>
 
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -132,15 +140,15 @@ std::shared_ptr<const Mesh> Mesh::from_triangles(std::vector<Eigen::Vector3d> ve
   return mesh;
 }
 
-std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::string& name,
-                                        const Eigen::Vector3d& scale) {
-  if (data.empty()) throw InputError(name, "", "the mesh file is empty");
-  if (data.size() > kMaxFileBytes)
-    throw InputError(name, "",
-                     "the mesh file has " + std::to_string(data.size() >> 20) + " MB; at most " +
-                         std::to_string(kMaxFileBytes >> 20) + " MB are accepted (decimate it)");
-  if (!scale.allFinite() || (scale.array() == 0.0).any())
-    throw InputError(name, "scale", "scale must be finite and non-zero");
+namespace {
+
+/// Triangles and vertices (unscaled) as a mesh file gives them.
+struct RawMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+RawMesh read_with_assimp(const std::string& data, const std::string& name) {
   Assimp::Importer importer;
   // No assimp post-processing but PreTransformVertices: Debian's assimp keeps its internal
   // asserts, and its Triangulate step aborts the process on some malformed files. Faces are
@@ -159,9 +167,8 @@ std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::stri
 
   // Vertices at the same position are one (as STL repeats them per triangle); faces of more
   // than three corners become fans, points and lines are dropped (a file with only those has
-  // no triangles: error below).
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<std::array<int, 3>> triangles;
+  // no triangles: error later).
+  RawMesh out;
   std::map<std::array<float, 3>, int> vertex_index;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
@@ -171,8 +178,8 @@ std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::stri
       const aiVector3D& p = mesh->mVertices[v];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         throw InputError(name, "", "the mesh has a vertex that is not a finite number");
-      const auto [it, added] = vertex_index.try_emplace({p.x, p.y, p.z}, static_cast<int>(vertices.size()));
-      if (added) vertices.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
+      const auto [it, added] = vertex_index.try_emplace({p.x, p.y, p.z}, static_cast<int>(out.vertices.size()));
+      if (added) out.vertices.emplace_back(p.x, p.y, p.z);
       index[v] = it->second;
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
@@ -181,14 +188,126 @@ std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::stri
       for (unsigned k = 0; k < face.mNumIndices; ++k)
         if (face.mIndices[k] >= mesh->mNumVertices) throw InputError(name, "", "a face names a missing vertex");
       for (unsigned k = 1; k + 1 < face.mNumIndices; ++k)
-        triangles.push_back({index[face.mIndices[0]], index[face.mIndices[k]], index[face.mIndices[k + 1]]});
-      if (triangles.size() > kMaxTriangles) break;
+        out.triangles.push_back({index[face.mIndices[0]], index[face.mIndices[k]], index[face.mIndices[k + 1]]});
+      if (out.triangles.size() > Mesh::kMaxTriangles) break;
     }
   }
+  return out;
+}
+
+/// How long a mesh reader child may take before it is killed.
+constexpr int kReaderTimeoutMs = 60'000;
+
+void write_all(int fd, const void* bytes, std::size_t size) {
+  const char* p = static_cast<const char*>(bytes);
+  while (size > 0) {
+    const ssize_t n = ::write(fd, p, size);
+    if (n <= 0) {
+      if (n < 0 && errno == EINTR) continue;
+      ::_exit(3);
+    }
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+/// read_with_assimp() in a child process: assimp 5.2 crashes, aborts on assertions or loops
+/// on some malformed files, and a mesh may come from any client. A child that dies or takes
+/// over a minute costs only itself; the caller gets an InputError. The child writes a status
+/// byte (0: mesh, 1: error text), then the counts and the arrays.
+RawMesh read_in_child(const std::string& data, const std::string& name) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("mesh reader: pipe failed");
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw std::runtime_error("mesh reader: fork failed");
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    try {
+      const RawMesh m = read_with_assimp(data, name);
+      const std::uint64_t counts[2] = {m.vertices.size(), m.triangles.size()};
+      write_all(fds[1], "\0", 1);
+      write_all(fds[1], counts, sizeof counts);
+      write_all(fds[1], m.vertices.data(), m.vertices.size() * sizeof(Eigen::Vector3d));
+      write_all(fds[1], m.triangles.data(), m.triangles.size() * sizeof(std::array<int, 3>));
+    } catch (const std::exception& e) {
+      write_all(fds[1], "\1", 1);
+      write_all(fds[1], e.what(), std::strlen(e.what()));
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string bytes;
+  bool timed_out = false;
+  char buffer[1 << 16];
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(kReaderTimeoutMs);
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+    pollfd pfd{fds[0], POLLIN, 0};
+    const int ready = ::poll(&pfd, 1, static_cast<int>(std::max<long>(0, left.count())));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) {
+      timed_out = true;
+      break;
+    }
+    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out)
+    throw InputError(name, "", "the mesh reader took over " + std::to_string(kReaderTimeoutMs / 1000) + " s");
+  if (WIFSIGNALED(status))
+    throw InputError(
+        name, "",
+        "not a mesh that can be read: the reader crashed on it (signal " + std::to_string(WTERMSIG(status)) + ")");
+  if (bytes.empty() || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError(name, "", "not a mesh that can be read: the reader stopped without a result");
+  if (bytes[0] == 1) {  // the child's InputError(name, "", message): its text is "name: message"
+    std::string message = bytes.substr(1);
+    if (message.rfind(name + ": ", 0) == 0) message.erase(0, name.size() + 2);
+    throw InputError(name, "", message);
+  }
+  RawMesh m;
+  std::uint64_t counts[2];
+  if (bytes.size() < 1 + sizeof counts) throw std::runtime_error("mesh reader: short reply");
+  std::memcpy(counts, bytes.data() + 1, sizeof counts);
+  const std::size_t vertex_bytes = counts[0] * sizeof(Eigen::Vector3d);
+  const std::size_t triangle_bytes = counts[1] * sizeof(std::array<int, 3>);
+  if (bytes.size() != 1 + sizeof counts + vertex_bytes + triangle_bytes)
+    throw std::runtime_error("mesh reader: reply of the wrong size");
+  m.vertices.resize(counts[0]);
+  m.triangles.resize(counts[1]);
+  std::memcpy(m.vertices.data(), bytes.data() + 1 + sizeof counts, vertex_bytes);
+  std::memcpy(m.triangles.data(), bytes.data() + 1 + sizeof counts + vertex_bytes, triangle_bytes);
+  return m;
+}
+
+}  // namespace
+
+std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::string& name,
+                                        const Eigen::Vector3d& scale) {
+  if (data.empty()) throw InputError(name, "", "the mesh file is empty");
+  if (data.size() > kMaxFileBytes)
+    throw InputError(name, "",
+                     "the mesh file has " + std::to_string(data.size() >> 20) + " MB; at most " +
+                         std::to_string(kMaxFileBytes >> 20) + " MB are accepted (decimate it)");
+  if (!scale.allFinite() || (scale.array() == 0.0).any())
+    throw InputError(name, "scale", "scale must be finite and non-zero");
+  RawMesh raw = read_in_child(data, name);
+  for (auto& v : raw.vertices) v = v.cwiseProduct(scale);
   // Negative scales mirror the mesh; keep its faces outward.
   if (scale.prod() < 0)
-    for (auto& t : triangles) std::swap(t[1], t[2]);
-  return from_triangles(std::move(vertices), std::move(triangles), name);
+    for (auto& t : raw.triangles) std::swap(t[1], t[2]);
+  return from_triangles(std::move(raw.vertices), std::move(raw.triangles), name);
 }
 
 std::shared_ptr<const Mesh> Mesh::inflated_hull(double margin) const {

@@ -68,7 +68,8 @@ class CapturingHandler : public console_bridge::OutputHandler {
 /// a link to itself or a cycle leaves shared_ptr cycles that are never freed.
 void check_joint_tree(const UrdfSource& source) {
   tinyxml2::XMLDocument doc;
-  if (doc.Parse(source.xml.c_str(), source.xml.size()) != tinyxml2::XML_SUCCESS) return;  // urdfdom reports it
+  if (doc.Parse(source.xml.c_str(), source.xml.size()) != tinyxml2::XML_SUCCESS)
+    throw InputError(source.name, "", std::string("URDF is not well-formed XML: ") + doc.ErrorStr());
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) return;
   std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child link -> (parent link, joint)
