@@ -101,7 +101,9 @@ TEST(PlanErrors, UnreachableGoalSaysNoPlanWithWhatWasTried) {
   const auto result = gtamp::search_plan(scene, table, options);
   EXPECT_FALSE(result.found);
   EXPECT_TRUE(result.exhausted);
-  EXPECT_EQ(result.no_plan_reason, gtamp::proto::NO_PLAN_NO_SKELETON) << result.message;
+  // The predicates show why before any MIP runs: no robot reaches the box in its goal region.
+  EXPECT_EQ(result.no_plan_reason, gtamp::proto::NO_PLAN_GOAL_OUT_OF_REACH) << result.message;
+  EXPECT_NE(result.message.find("B1"), std::string::npos) << result.message;
   EXPECT_EQ(result.stats.groundings, 0);
 }
 

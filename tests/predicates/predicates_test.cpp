@@ -123,4 +123,19 @@ TEST_F(PlanarPredicates, ExpiredDeadlineStopsEarly) {
   EXPECT_EQ(t.reachable_pick_size(), 0);
 }
 
+// Only movable objects can be moved out of the way: fixed ones (the floor under the goal region
+// of box moving, which sweeps of the transfers graze) are never occluders.
+TEST(FixedObjects, AreNeverOccluders) {
+  const auto scene = gtamp::Scene::load(std::string(GTAMP_SOURCE_DIR) + "/examples/box_moving.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(120));
+  auto movable = [&](const std::string& name) {
+    const int o = scene.find_object(name);
+    return o >= 0 && scene.objects()[o].movable;
+  };
+  EXPECT_GT(table.occludes_pick_size() + table.occludes_goal_place_size(), 0);
+  for (const auto& p : table.occludes_pick()) EXPECT_TRUE(movable(p.occluder())) << p.ShortDebugString();
+  for (const auto& p : table.occludes_goal_place()) EXPECT_TRUE(movable(p.occluder())) << p.ShortDebugString();
+  EXPECT_EQ(gtamp::format_predicates(table).find("(floor,"), std::string::npos);
+}
+
 }  // namespace

@@ -56,13 +56,14 @@ int main(int argc, char** argv) {
       gtamp::SearchOptions options;
       options.deadline = deadline;
       options.stop_at_first = true;
+      options.started = t0;  // seconds_to_first counts the predicates
       const auto result = gtamp::search_plan(scene, table, options);
       const double total = std::chrono::duration<double>(Clock::now() - t0).count();
       t_pred += pred, t_mip += result.stats.mip_seconds, t_ground += result.stats.grounding_seconds, t_total += total;
       // Count only plans the validator accepts (search_plan validated them already; check again).
       if (result.found && gtamp::validate_plan(scene, result.plan).valid) {
         ++ok;
-        times.push_back(pred + result.seconds_to_first);
+        times.push_back(result.seconds_to_first);
         makespans.push_back(result.time_steps);
         costs.push_back(result.moved_objects);
       }

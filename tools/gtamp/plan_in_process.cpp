@@ -8,6 +8,7 @@
 #include "gtamp/master/mcts.hpp"
 #include "gtamp/predicates/predicates.hpp"
 #include "gtamp/problem/scene.hpp"
+#include "gtamp/service/protocol.hpp"
 
 namespace gtamp::cli {
 
@@ -28,6 +29,7 @@ int run_plan_in_process(const std::string& problem_path, const std::string& plan
   options.deadline = deadline;
   options.stop_at_first = first;
   options.grounding_threads = std::max(1, grounding_threads);
+  options.started = start;  // "first plan after" counts the predicates too
   int last_report = -1;
   options.progress = [&](const gtamp::SearchResult& r, bool improved) {
     if (quiet) return;
@@ -46,8 +48,8 @@ int run_plan_in_process(const std::string& problem_path, const std::string& plan
                                          : gtamp::search_plan(scene, table, options);
   const double seconds = elapsed();
   if (!result.found) {
-    std::printf("no plan found for '%s' in %.2f s: %s\n", scene.problem().name().c_str(), seconds,
-                result.message.c_str());
+    std::printf("no plan found for '%s' in %.2f s (%s): %s\n", scene.problem().name().c_str(), seconds,
+                gtamp::service::to_string(result.no_plan_reason).c_str(), result.message.c_str());
     return kRejected;
   }
   if (!plan_out.empty()) gtamp::write_json_file(plan_out, result.plan);

@@ -106,7 +106,8 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
     return kRejected;
   }
   if (final->kind == svc::ReplyKind::kNoPlan) {
-    std::printf("no plan found for %s in %.2f s: %s\n", id.c_str(), r.elapsed_s(), final->message.c_str());
+    std::printf("no plan found for %s in %.2f s (%s): %s\n", id.c_str(), r.elapsed_s(),
+                svc::to_string(r.no_plan_reason()).c_str(), final->message.c_str());
     return kRejected;
   }
   if (!plan_out.empty()) write_json_file(plan_out, r.plan());

@@ -60,7 +60,7 @@ std::vector<std::vector<int>> joint_actions(const ActionCatalogue& catalogue, co
 }
 
 ResultKeeper::ResultKeeper(const Scene& scene, const SearchOptions& options)
-    : scene_(scene), options_(options), start_(std::chrono::steady_clock::now()) {}
+    : scene_(scene), options_(options), start_(options.started.value_or(std::chrono::steady_clock::now())) {}
 
 double ResultKeeper::elapsed() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

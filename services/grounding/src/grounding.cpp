@@ -33,6 +33,8 @@ class StepGrounder {
   /// it could reach (the placements of the later steps, in V_fut, may have taken it), or an
   /// action failed after the step's earlier actions had placed their objects.
   bool out_of_room() const { return out_of_room_; }
+  /// What stopped the last ground() that failed: the action and its cause, for reports.
+  const std::string& failure() const { return failure_; }
 
   StepGrounder(const Scene& scene, Manipulator& m, const Deadline& deadline)
       : scene_(scene), m_(m), world_(m.world()), deadline_(deadline) {}
@@ -43,12 +45,20 @@ class StepGrounder {
   std::optional<GroundedStep> ground(const Cmtg& graph, const std::vector<int>& actions, const ObstacleSet& obstacles,
                                      const SweptVolume& v_fut) {
     out_of_room_ = false;
+    failure_.clear();
     Timeline timeline(scene_);
     GroundedStep step;
     std::vector<int> placed;
     bool ok = true;
     for (int index : actions) {
+      cause_.clear();
       if (deadline_.expired() || !ground_action(graph.actions[index], obstacles, v_fut, timeline, step)) {
+        const CmtgAction& a = graph.actions[index];
+        failure_ = scene_.objects()[a.object].name + " " + scene_.robots()[a.pick_robot].name + "->" +
+                   scene_.robots()[a.place_robot].name + ": " +
+                   (deadline_.expired() ? "the deadline"
+                    : cause_.empty()    ? "no grasp of it"
+                                        : cause_);
         // The objects this step has placed may stand where this action's grasp must go:
         // other placements (another pass) may leave it room.
         if (!placed.empty()) out_of_room_ = true;
@@ -95,6 +105,7 @@ class StepGrounder {
                      std::vector<int> finish_after = {}) -> bool {
       ++phase_index;
       if (goals.empty()) {
+        cause_ = "no collision-free grasp configuration of " + scene_.robots()[robot].name;
         spdlog::debug("grounding {}: phase {} of {}: no collision-free grasp configuration", scene_.objects()[m].name,
                       phase_index, scene_.robots()[robot].name);
         return false;
@@ -102,6 +113,16 @@ class StepGrounder {
       const MotionResult r =
           m_.move(robot, timeline.at(robot), goals, obstacles, carried, deadline_, timeline.others(robot), target);
       if (!r.solved()) {
+        // RRT-Connect cannot prove that no path exists: a query without a path used up its
+        // budget (motion_check_budget collision checks, or motion_timeout_s).
+        const std::string& who = scene_.robots()[robot].name;
+        if (r.status == MotionResult::Status::kNoPath)
+          cause_ = "motion queries of " + who + " ran out of their budget (" + std::to_string(++budget_hits_) +
+                   " in this grounding)";
+        else if (r.status == MotionResult::Status::kStartInCollision)
+          cause_ = "a motion of " + who + " starts in collision";
+        else
+          cause_ = "no goal configuration of " + who + " is valid";
         spdlog::debug("grounding {}: phase {} of {}: motion failed (status {}, {} goals)", scene_.objects()[m].name,
                       phase_index, scene_.robots()[robot].name, static_cast<int>(r.status), goals.size());
         return false;
@@ -187,6 +208,9 @@ class StepGrounder {
       tried += more.size();
     }
     spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[m].name, tried);
+    cause_ = tried == 0 ? "no free placement in " + scene_.regions()[a.region].name
+                        : "none of " + std::to_string(tried) + " placements in " + scene_.regions()[a.region].name +
+                              " worked" + (cause_.empty() ? "" : " (last: " + cause_ + ")");
     out_of_room_ = true;
     restore();
     return false;
@@ -197,6 +221,9 @@ class StepGrounder {
   CollisionWorld& world_;
   Deadline deadline_;
   bool out_of_room_ = false;
+  std::string cause_;    ///< why the action being grounded failed
+  std::string failure_;  ///< the failed action and its cause
+  int budget_hits_ = 0;  ///< motion queries that used up their budget, over this grounder's life
 };
 
 }  // namespace
@@ -249,7 +276,7 @@ GroundingResult ground_once(const Scene& scene, Manipulator& m, const Cmtg& grap
     std::set<int> moved;
     for (int o : objects_moved(seq)) moved.insert(o);
     std::vector<int> out;
-    for (const auto& [o, r] : scene.goal())
+    for (int o : open_goal_objects(scene))  // a goal object in place at the start stays there
       if (!moved.count(o)) out.push_back(o);
     return out;
   };
@@ -276,7 +303,7 @@ GroundingResult ground_once(const Scene& scene, Manipulator& m, const Cmtg& grap
       // Relaxation (Alg. 2 lines 10-29): placements and trajectories may hit M_out.
       step = grounder.ground(graph, actions, relaxed, v_fut);
       if (!step) {
-        result.reason = "step " + std::to_string(t + 1) + " could not be grounded";
+        result.reason = "step " + std::to_string(t + 1) + " could not be grounded (" + grounder.failure() + ")";
         return result;
       }
       relaxed_step = true;

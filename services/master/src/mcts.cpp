@@ -13,6 +13,7 @@
 
 #include "gtamp/master/backend.hpp"
 #include "gtamp/solver/cmtg.hpp"
+#include "gtamp/solver/diagnosis.hpp"
 #include "gtamp/validator/validator.hpp"
 
 namespace gtamp {
@@ -66,21 +67,43 @@ int moved_count(const GroundedSequence& s) { return static_cast<int>(objects_mov
 
 class Search {
  public:
-  /// `round` > 0 grounds with other seeds (a restart); `start` is when the first round began.
-  Search(const Scene& scene, SearchBackend& backend, const SearchOptions& options, int round, Clock::time_point start)
+  /// `round` > 0 grounds with other seeds (a restart); `start` is when planning began; the
+  /// counts start from `before`, those of the rounds run so far, so that they only grow.
+  Search(const Scene& scene, SearchBackend& backend, const SearchOptions& options, int round, Clock::time_point start,
+         const SearchStats& before = {})
       : scene_(scene),
         backend_(backend),
         options_(options),
         start_(start),
         round_(round),
-        job_deadline_(options.deadline.also_cancelled_by(stop_jobs_)) {}
+        job_deadline_(options.deadline.also_cancelled_by(stop_jobs_)) {
+    result_.stats = before;
+    result_.restarts = round;
+  }
   // Pending expansions end (their futures join) once their deadline is cancelled.
   ~Search() { stop_jobs_.cancel(); }
 
   SearchResult run() {
     nodes_.push_back({std::make_shared<GroundedSequence>(), {}, 0, false});
-    std::vector<int> goals;
-    for (const auto& [o, r] : scene_.goal()) goals.push_back(o);
+    // Goal objects already in their goal region are no targets (they move only as blockers).
+    const std::vector<int> goals = open_goal_objects(scene_);
+    if (goals.empty()) {
+      // Nothing to move: the empty plan, which the validator checks like any other.
+      accept(*nodes_[0].sequence);
+      if (!result_.found) result_.message = "the goal is met at the start, but the empty plan " + last_rejection_;
+      result_.exhausted = !result_.found;
+      return finish();
+    }
+    // A goal object that the predicates leave no way to move has no skeleton: say why at once.
+    if (const proto::PredicateTable* table = backend_.predicate_table()) {
+      GoalDiagnosis why = diagnose_goals(scene_, *table, goals);
+      if (why.reason != proto::NO_PLAN_REASON_NONE) {
+        result_.exhausted = true;
+        result_.no_plan_reason = why.reason;
+        result_.message = std::move(why.message);
+        return result_;  // nothing was tried: the cause is the whole message
+      }
+    }
     expand(0, goals);
     if (nodes_[0].edges.empty()) {
       // An empty root is proof of no plan only when the MIP was not cut short.
@@ -204,7 +227,7 @@ class Search {
         continue;
       }
       nodes_[x.node].expanding = false;
-      const double reward = partial_reward(x.node, x.edge, steps, moved);
+      const double reward = partial_reward(x.node, x.edge, steps, moved, x.objects);
       for (int e : x.path.path_edges) edges_[e].value += reward;
       if (x.first_only && !batch.skeletons.empty()) start_expansion(x.node, -1, {}, x.objects, false);
     }
@@ -340,6 +363,7 @@ class Search {
     switch (g.outcome) {
       case GroundingResult::Outcome::kFailure:
         ++result_.stats.grounding_failures;
+        note_stuck(edge_index, g.reason.empty() ? "the grounding failed" : g.reason);
         nodes_[head].terminal = true;
         edges_[edge_index].closed = true;
         return 0.0;
@@ -359,7 +383,7 @@ class Search {
           return std::nullopt;
         }
         const auto [steps, moved] = expand(head, g.to_relocate);
-        return partial_reward(head, edge_index, steps, moved);
+        return partial_reward(head, edge_index, steps, moved, g.to_relocate);
       }
     }
     return 0.0;
@@ -367,8 +391,11 @@ class Search {
 
   /// Reward of a partial grounding whose node's shortest skeleton has `steps` time steps
   /// and moves `moved` objects; with no skeleton the node is a dead end.
-  double partial_reward(int node, int edge, int steps, int moved) {
+  double partial_reward(int node, int edge, int steps, int moved, const std::vector<int>& to_relocate) {
     if (steps == 0) {
+      std::string names;
+      for (int o : to_relocate) names += (names.empty() ? "" : ", ") + scene_.objects()[o].name;
+      note_stuck(edge, "its partial grounding left " + names + " to relocate, and no skeleton moves them");
       nodes_[node].terminal = true;
       edges_[edge].closed = true;
       return 0.0;
@@ -376,6 +403,31 @@ class Search {
     const GroundedSequence& s = *nodes_[node].sequence;
     const double len = static_cast<double>(s.size());
     return len / (len + steps) + scene_.settings().mcts_alpha / (moved_count(s) + moved);
+  }
+
+  /// The actions of a skeleton, step by step: "[M3 R1 | M4 R1 | M1 R1->R2]".
+  std::string describe(const Edge& e) const {
+    std::string out = "[";
+    for (std::size_t t = 0; t < e.skeleton.steps.size(); ++t) {
+      if (t > 0) out += " | ";
+      for (std::size_t k = 0; k < e.skeleton.steps[t].size(); ++k) {
+        const CmtgAction& a = e.graph->actions[static_cast<std::size_t>(e.skeleton.steps[t][k])];
+        out += (k > 0 ? ", " : "") + scene_.objects()[a.object].name + " " + scene_.robots()[a.pick_robot].name;
+        if (a.handover()) out += "->" + scene_.robots()[a.place_robot].name;
+      }
+    }
+    return out + "]";
+  }
+
+  /// Records what stopped the grounding of `edge` (for the report of a search that runs out of time).
+  void note_stuck(int edge, const std::string& what) { ++stuck_["skeleton " + describe(edges_[edge]) + ": " + what]; }
+
+  /// The most frequent of the recorded stops, with its count, or "".
+  std::string stuck_on() const {
+    const auto it = std::max_element(stuck_.begin(), stuck_.end(),
+                                     [](const auto& a, const auto& b) { return a.second < b.second; });
+    if (it == stuck_.end()) return "";
+    return it->first + " (" + std::to_string(it->second) + (it->second == 1 ? " time)" : " times)");
   }
 
   /// Validates a complete plan independently and keeps it when it beats the best one.
@@ -426,6 +478,7 @@ class Search {
                         std::to_string(st.grounding_complete) + " complete, " +
                         std::to_string(st.plans_rejected_by_validator) + " rejected by the validator)" +
                         (result_.exhausted ? "; every branch was tried" : "; the time budget ran out") +
+                        (stuck_.empty() ? "" : "; most often stuck on " + stuck_on()) +
                         (last_rejection_.empty() ? "" : "; last rejection: " + last_rejection_) +
                         (last_error_.empty() ? "" : "; last worker error: " + last_error_);
     }
@@ -447,6 +500,7 @@ class Search {
   std::vector<Edge> edges_;
   std::pair<int, int> root_bound_{0, 0};
   std::string last_rejection_;
+  std::map<std::string, int> stuck_;  ///< what stopped groundings (skeleton, step, cause) -> times
   SearchResult result_;
 };
 
@@ -494,6 +548,7 @@ class BatchCache final : public SearchBackend {
     inner_.start(ticket, std::move(job), deadline);
   }
   std::optional<GroundingDone> wait(const Deadline& deadline) override { return inner_.wait(deadline); }
+  const proto::PredicateTable* predicate_table() const override { return inner_.predicate_table(); }
 
  private:
   struct Kept {
@@ -516,7 +571,7 @@ proto::NoPlanReason no_plan_reason(bool exhausted, const Deadline& deadline) {
 }
 
 SearchResult search_plan(const Scene& scene, SearchBackend& inner, const SearchOptions& options) {
-  const auto start = Clock::now();
+  const auto start = options.started.value_or(Clock::now());
   BatchCache backend(inner);
   SearchResult result = Search(scene, backend, options, 0, start).run();
   // Groundings sample placements and motions at random, so skeletons that all failed may
@@ -526,20 +581,11 @@ SearchResult search_plan(const Scene& scene, SearchBackend& inner, const SearchO
   for (int round = 1; round <= options.max_restarts && !result.found && result.exhausted &&
                       result.stats.skeletons_generated > 0 && !options.deadline.expired();
        ++round) {
-    SearchResult next = Search(scene, backend, options, round, start).run();
-    SearchStats& a = next.stats;
-    const SearchStats& b = result.stats;
-    a.iterations += b.iterations, a.skeletons_generated += b.skeletons_generated, a.groundings += b.groundings;
-    a.grounding_failures += b.grounding_failures, a.grounding_partial += b.grounding_partial;
-    a.grounding_complete += b.grounding_complete, a.plans_rejected_by_validator += b.plans_rejected_by_validator;
-    a.mip_seconds += b.mip_seconds, a.grounding_seconds += b.grounding_seconds;
-    a.validation_seconds += b.validation_seconds;
-    next.restarts = round;
-    result = std::move(next);
+    result = Search(scene, backend, options, round, start, result.stats).run();
   }
   if (!result.found && result.restarts > 0)
     result.message +=
-        "; " + std::to_string(result.restarts + 1) + " rounds with new grounding seeds (counts above: the last)";
+        "; " + std::to_string(result.restarts + 1) + " rounds with new grounding seeds (counts above: all rounds)";
   return result;
 }
 

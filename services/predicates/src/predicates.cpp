@@ -122,6 +122,7 @@ proto::PredicateTable robot_predicates(const Scene& scene, int robot, const Dead
         auto* p = table.add_reachable_pick();
         p->set_object(name), p->set_robot(robot_name), p->set_grasp(grasp.name);
         for (int o : pick.occluders) {
+          if (!scene.objects()[o].movable) continue;  // only movable objects can be moved out of the way
           auto* occ = table.add_occludes_pick();
           occ->set_occluder(scene.objects()[o].name), occ->set_object(name), occ->set_robot(robot_name),
               occ->set_grasp(grasp.name);
@@ -135,6 +136,7 @@ proto::PredicateTable robot_predicates(const Scene& scene, int robot, const Dead
               p->set_grasp(grasp.name);
           // Place occlusions are only computed for goal pairs (Sec. 4.1).
           for (int o : goal_region >= 0 ? place.occluders : std::vector<int>{}) {
+            if (!scene.objects()[o].movable) continue;
             auto* occ = table.add_occludes_goal_place();
             occ->set_occluder(scene.objects()[o].name), occ->set_object(name),
                 occ->set_region(scene.regions()[region].name), occ->set_robot(robot_name), occ->set_grasp(grasp.name);

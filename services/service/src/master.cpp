@@ -273,6 +273,7 @@ class DdsBackend final : public SearchBackend {
     d.result.steps_grounded = reply.steps_grounded();
     return d;
   }
+  const proto::PredicateTable* predicate_table() const override { return &table_; }
 
  private:
   Dispatcher& dispatcher_;
@@ -610,6 +611,7 @@ class Master::Impl {
         SearchOptions options;
         options.deadline = deadline;
         options.stop_at_first = request.first();
+        options.started = run.start;  // the reported plan times count the predicates too
         auto last = Clock::now() - std::chrono::seconds(1);
         options.progress = [&](const SearchResult& r, bool improved) {
           if (!improved && since(last) < 0.5) return;

@@ -202,6 +202,20 @@ std::string Cmtg::to_dot(const Scene& scene) const {
   return dot.str();
 }
 
+bool goal_met_at_start(const Scene& scene, int object) {
+  const int region = scene.goal_region(object);
+  if (region < 0) return false;
+  const ObjectInfo& o = scene.objects()[static_cast<std::size_t>(object)];
+  return scene.regions()[static_cast<std::size_t>(region)].contains(o.shape, o.pose);
+}
+
+std::vector<int> open_goal_objects(const Scene& scene) {
+  std::vector<int> out;
+  for (const auto& [o, r] : scene.goal())
+    if (!goal_met_at_start(scene, o) && std::find(out.begin(), out.end(), o) == out.end()) out.push_back(o);
+  return out;
+}
+
 Cmtg build_cmtg(const Scene& scene, const proto::PredicateTable& predicates, const std::vector<int>& targets,
                 const std::vector<int>& excluded) {
   Builder builder(scene, predicates, excluded);

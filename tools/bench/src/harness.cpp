@@ -141,6 +141,7 @@ TrialResult run_trial(const TrialSpec& spec, double timeout_s, bool anytime) {
   SearchOptions options;
   options.deadline = deadline;
   options.stop_at_first = !anytime;
+  options.started = start;  // the result's plan times count the predicates
   const SearchResult result = planner(scene, table, options);
   const double search_s = since(start) - r.predicate_s;
   r.mip_s = result.stats.mip_seconds;
@@ -151,7 +152,7 @@ TrialResult run_trial(const TrialSpec& spec, double timeout_s, bool anytime) {
   if (result.found) {
     // With stop_at_first the search returns at its first plan; anytime runs report the time
     // at which the best plan was found.
-    r.planning_s = r.predicate_s + (anytime && result.seconds_to_best > 0 ? result.seconds_to_best : search_s);
+    r.planning_s = anytime && result.seconds_to_best > 0 ? result.seconds_to_best : r.predicate_s + search_s;
     // Only plans the independent validator accepts count, whatever the planner says.
     const auto report = validate_plan(scene, result.plan);
     if (!report.valid) {

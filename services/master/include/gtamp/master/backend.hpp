@@ -57,6 +57,9 @@ class SearchBackend {
   virtual void start(int ticket, GroundingJob job, const Deadline& deadline) = 0;
   /// One finished grounding, or nothing when `deadline` expired first.
   virtual std::optional<GroundingDone> wait(const Deadline& deadline) = 0;
+  /// The merged predicate table the skeletons come from, when this backend holds it (the
+  /// search then names the cause of a goal object without skeletons before any MIP runs).
+  virtual const proto::PredicateTable* predicate_table() const { return nullptr; }
 };
 
 /// Everything in this process: the MIP on the caller's thread, groundings on `threads`
@@ -73,6 +76,7 @@ class LocalBackend final : public SearchBackend {
   int capacity() const override { return threads_; }
   void start(int ticket, GroundingJob job, const Deadline& deadline) override;
   std::optional<GroundingDone> wait(const Deadline& deadline) override;
+  const proto::PredicateTable* predicate_table() const override { return &predicates_; }
 
  private:
   struct Pending {

@@ -1,7 +1,9 @@
 #pragma once
 /// The MR-GTAMP search (Sec. 4.2): an MCTS whose edges hold task skeletons from the MIP and
 /// are evaluated by reverse-search grounding; anytime, with a deadline and cancellation.
+#include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "gtamp.pb.h"
@@ -23,6 +25,8 @@ struct SearchResult {
   bool found = false;
   proto::Plan plan;  ///< the best validated plan (fewest time steps, then fewest moved)
   int time_steps = 0, moved_objects = 0;
+  /// From `SearchOptions::started` (the start of planning, predicates included, where the
+  /// caller sets it) to the first and to the best validated plan.
   double seconds_to_first = 0, seconds_to_best = 0;
   bool exhausted = false;  ///< every branch was tried (in the last round)
   int restarts = 0;        ///< rounds run again with new grounding seeds after every branch failed
@@ -30,7 +34,7 @@ struct SearchResult {
   /// task graph of the predicates allows at best, so a plan that matches it is optimal for
   /// the search (a plan assembled from partial groundings is normally longer).
   int root_skeleton_steps = 0, root_skeleton_moved = 0;
-  SearchStats stats;
+  SearchStats stats;  ///< totals over every round (they only grow while the search runs)
   /// Why nothing was found (NO_PLAN_REASON_NONE when a plan was); `message` explains it.
   proto::NoPlanReason no_plan_reason = proto::NO_PLAN_REASON_NONE;
   std::string message;  ///< a summary of what was tried when nothing was found
@@ -48,6 +52,9 @@ struct SearchOptions {
   /// When every branch failed and time is left, the search runs again with new grounding
   /// seeds, at most this many times (0: report "exhausted" at once).
   int max_restarts = 1000;
+  /// When planning began (before the predicates): `seconds_to_first` and `seconds_to_best`
+  /// count from it. Unset: from the call of `search_plan`.
+  std::optional<std::chrono::steady_clock::time_point> started;
   /// Called for every improvement of the best plan and about once per iteration.
   std::function<void(const SearchResult& progress, bool improved)> progress;
 };

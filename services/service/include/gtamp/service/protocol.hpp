@@ -107,9 +107,17 @@ struct EnumText<proto::RunState> {
 };
 template <>
 struct EnumText<proto::NoPlanReason> {
-  static constexpr std::array<std::string_view, 8> texts{
-      "none",      "no task skeleton",         "every branch tried",    "time budget ran out",
-      "cancelled", "roadmap does not connect", "no conflict-free plan", "goal cut off from its robots"};
+  static constexpr std::array<std::string_view, 11> texts{"none",
+                                                          "no task skeleton",
+                                                          "every branch tried",
+                                                          "time budget ran out",
+                                                          "cancelled",
+                                                          "roadmap does not connect",
+                                                          "no conflict-free plan",
+                                                          "goal cut off from its robots",
+                                                          "goal object out of reach",
+                                                          "no working handover",
+                                                          "blocked by an object no robot can move"};
   static_assert(texts.size() == proto::NoPlanReason_ARRAYSIZE);
 };
 

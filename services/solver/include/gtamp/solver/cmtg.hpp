@@ -35,6 +35,14 @@ struct Cmtg {
   std::string to_dot(const Scene& scene) const;
 };
 
+/// True when goal object `object` stands in its goal region at its initial pose, by the
+/// containment rule of the validator's goal check; false for an object the goal does not name.
+bool goal_met_at_start(const Scene& scene, int object);
+
+/// The goal objects not yet in their goal region at the start, in goal order: the M* of the
+/// search's root. An object already in place is no target; it is moved only as a blocker.
+std::vector<int> open_goal_objects(const Scene& scene);
+
 /// Builds the CMTG for moving `targets` (M*) by adding each with Alg. 1, recursing into
 /// blockers. Objects in `excluded` (moved by the already grounded sequence S') get no node
 /// and no edge: the problem is monotone. They stand in place until S' runs, so an action
