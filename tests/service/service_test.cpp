@@ -102,6 +102,42 @@ TEST_F(EmbeddedService, PlansTinyAndThePlanValidates) {
   EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations.front().to_string());
 }
 
+TEST_F(EmbeddedService, AnAlreadySolvedProblemGetsTheEmptyPlanWithTimesFromTheStart) {
+  const std::string id = client_->submit(submission("already_solved.json", 60, false));
+  const auto reply = client_->wait(id, 90);
+  ASSERT_TRUE(reply);
+  ASSERT_EQ(reply->kind, ReplyKind::kPlan) << reply->message;
+  proto::SearchReport report;
+  ASSERT_TRUE(report.ParseFromString(reply->payload));
+  EXPECT_EQ(report.time_steps(), 0);
+  EXPECT_EQ(report.plan().steps_size(), 0);
+  EXPECT_EQ(report.groundings(), 0);
+  // The plan times count from the start of the run, the predicates included.
+  EXPECT_GE(report.seconds_to_first(), report.predicate_seconds());
+  EXPECT_LE(report.seconds_to_first(), report.elapsed_s());
+  const Scene scene = Scene::load(kExamples + "already_solved.json");
+  EXPECT_TRUE(validate_plan(scene, report.plan()).valid);
+}
+
+TEST_F(EmbeddedService, NoPlanBecauseOfAnImmovableBlockerSaysSoInTheReport) {
+  proto::SubmitRequest request = submission("tiny.json", 60, false);
+  auto* crate = request.mutable_problem()->add_movable_objects();  // on the box, of a class no robot grasps
+  crate->set_name("crate");
+  crate->set_object_class("crate");
+  for (double s : {0.3, 0.3, 0.1}) crate->mutable_shape()->mutable_box()->add_size(s);
+  for (double v : {1.5, 0.0, 0.2015 + 0.0015 + 0.05}) crate->mutable_pose()->add_xyz(v);
+  const std::string id = client_->submit(request);
+  const auto reply = client_->wait(id, 90);
+  ASSERT_TRUE(reply);
+  ASSERT_EQ(reply->kind, ReplyKind::kNoPlan) << reply->message;
+  proto::SearchReport report;
+  ASSERT_TRUE(report.ParseFromString(reply->payload));
+  EXPECT_EQ(report.no_plan_reason(), proto::NO_PLAN_BLOCKED_BY_IMMOVABLE) << reply->message;
+  EXPECT_NE(reply->message.find("goal object B1"), std::string::npos) << reply->message;
+  EXPECT_NE(reply->message.find("crate"), std::string::npos) << reply->message;
+  EXPECT_LT(report.elapsed_s(), 30.0);
+}
+
 TEST_F(EmbeddedService, BadProblemsGetErrorsThatNameTheCauseAndServiceGoesOn) {
   // A URDF path that does not exist on the master's host.
   proto::SubmitRequest missing = submission("tiny.json", 30, true);

@@ -117,8 +117,7 @@ class StepGrounder {
         // budget (motion_check_budget collision checks, or motion_timeout_s).
         const std::string& who = scene_.robots()[robot].name;
         if (r.status == MotionResult::Status::kNoPath)
-          cause_ = "motion queries of " + who + " ran out of their budget (" + std::to_string(++budget_hits_) +
-                   " in this grounding)";
+          cause_ = "a motion query of " + who + " ran out of its budget";
         else if (r.status == MotionResult::Status::kStartInCollision)
           cause_ = "a motion of " + who + " starts in collision";
         else
@@ -223,7 +222,6 @@ class StepGrounder {
   bool out_of_room_ = false;
   std::string cause_;    ///< why the action being grounded failed
   std::string failure_;  ///< the failed action and its cause
-  int budget_hits_ = 0;  ///< motion queries that used up their budget, over this grounder's life
 };
 
 }  // namespace
