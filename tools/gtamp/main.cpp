@@ -83,8 +83,7 @@ int run_cmtg(const std::string& problem_path, const std::vector<std::string>& ob
     if (o < 0) throw gtamp::InputError(problem_path, "--objects", "no object named '" + name + "'");
     targets.push_back(o);
   }
-  if (targets.empty())
-    for (const auto& [o, r] : scene.goal()) targets.push_back(o);
+  if (targets.empty()) targets = gtamp::open_goal_objects(scene);  // the search's root: goals not yet in place
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(scene.settings().time_budget_s));
   std::fputs(gtamp::build_cmtg(scene, table, targets).to_dot(scene).c_str(), stdout);
   return kOk;

@@ -90,7 +90,8 @@ class Search {
     if (goals.empty()) {
       // Nothing to move: the empty plan, which the validator checks like any other.
       accept(*nodes_[0].sequence);
-      if (!result_.found) result_.message = "the goal is met at the start, but the empty plan " + last_rejection_;
+      if (!result_.found)
+        result_.message = "the goal is met at the start, but the empty plan fails validation: " + last_rejection_;
       result_.exhausted = !result_.found;
       return finish();
     }
@@ -110,10 +111,10 @@ class Search {
       result_.exhausted = !options_.deadline.expired();
       result_.no_plan_reason =
           result_.exhausted ? proto::NO_PLAN_NO_SKELETON : no_plan_reason(false, options_.deadline);
-      result_.message =
-          result_.exhausted
-              ? "no task skeleton moves the goal objects: the predicates show no way to pick and place them"
-              : "the time budget ran out before the skeleton MIP found a first skeleton";
+      result_.message = result_.exhausted
+                            ? "no task skeleton of at most " + std::to_string(scene_.settings().max_time_steps) +
+                                  " time steps (max_time_steps) moves the goal objects"
+                            : "the time budget ran out before the skeleton MIP found a first skeleton";
       return finish();
     }
     while (!options_.deadline.expired()) {
