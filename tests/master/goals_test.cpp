@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "gtamp/baselines/baselines.hpp"
 #include "gtamp/master/backend.hpp"
 #include "gtamp/master/mcts.hpp"
 #include "gtamp/predicates/predicates.hpp"
@@ -60,6 +61,18 @@ TEST(GoalsMetAtStart, AlreadySolvedGivesTheEmptyPlanWhichValidates) {
   const auto report = gtamp::validate_plan(scene, result.plan);
   EXPECT_TRUE(report.valid) << report.violations.front().to_string();
   EXPECT_EQ(report.steps, 0);
+}
+
+TEST(GoalsMetAtStart, TheBaselinesGiveTheEmptyPlanToo) {
+  const auto scene = gtamp::Scene::load(kExamples + "already_solved.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(30));
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(30);
+  for (const auto& result : {gtamp::plan_ap1(scene, table, options), gtamp::plan_ap2(scene, table, options)}) {
+    ASSERT_TRUE(result.found) << result.message;
+    EXPECT_EQ(result.plan.steps_size(), 0);
+    EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+  }
 }
 
 TEST(GoalsMetAtStart, TinyWithItsBoxOutsideTheGoalStillMovesIt) {

@@ -30,6 +30,7 @@
 #include "gtamp/baselines/baselines.hpp"
 #include "gtamp/baselines/catalogue.hpp"
 #include "gtamp/core/rng.hpp"
+#include "gtamp/solver/cmtg.hpp"
 
 namespace gtamp {
 namespace {
@@ -52,8 +53,12 @@ class Ap1 {
         rng_(mix_seed(scene.settings().seed, 0xA1)) {}
 
   SearchResult run() {
-    std::vector<int> goals;
-    for (const auto& [o, r] : scene_.goal()) goals.push_back(o);
+    // Goal objects already in their goal region are no targets.
+    const std::vector<int> goals = open_goal_objects(scene_);
+    if (goals.empty()) {  // the goal holds at the start: the empty plan
+      keeper_.accept(GroundedSequence{});
+      return keeper_.finish("ap1", "the goal holds at the start, but the empty plan fails validation");
+    }
     for (int g : goals)
       if (catalogue_.actions_of(g).empty()) {
         keeper_.result().exhausted = true;
@@ -82,7 +87,7 @@ class Ap1 {
     std::set<int> moved;
     for (int o : objects_moved(s)) moved.insert(o);
     std::set<int> out;
-    for (const auto& [o, r] : scene_.goal())
+    for (int o : open_goal_objects(scene_))
       if (!moved.count(o)) out.insert(o);
     ObstacleSet unmoved = world_.no_objects();
     bool any = false;

@@ -19,6 +19,7 @@
 #include "gtamp/baselines/ap2.hpp"
 #include "gtamp/baselines/baselines.hpp"
 #include "gtamp/core/rng.hpp"
+#include "gtamp/solver/cmtg.hpp"
 
 namespace gtamp {
 namespace {
@@ -37,8 +38,11 @@ class Ap2 {
         keeper_(scene, options) {}
 
   SearchResult run() {
-    std::vector<int> goals;
-    for (const auto& [o, r] : scene_.goal()) goals.push_back(o);
+    const std::vector<int> goals = open_goal_objects(scene_);  // goal objects not yet in place
+    if (goals.empty()) {                                       // the goal holds at the start: the empty plan
+      keeper_.accept(GroundedSequence{});
+      return keeper_.finish("ap2", "the goal holds at the start, but the empty plan fails validation");
+    }
     int movable = 0;
     for (int o : scene_.movable_objects()) movable += catalogue_.actions_of(o).empty() ? 0 : 1;
     Ap2TaskPlanner planner(catalogue_, goals, movable);
