@@ -267,6 +267,7 @@ class DdsBackend final : public SearchBackend {
     d.result = grounding_from_proto(scene_, reply);
     return d;
   }
+  const proto::PredicateTable* predicate_table() const override { return &table_; }
 
  private:
   Dispatcher& dispatcher_;
@@ -603,6 +604,7 @@ class Master::Impl {
         SearchOptions options;
         options.deadline = deadline;
         options.stop_at_first = request.first();
+        options.started = run.start;  // the reported plan times count the predicates too
         auto last = Clock::now() - std::chrono::seconds(1);
         options.progress = [&](const SearchResult& r, bool improved) {
           if (!improved && since(last) < 0.5) return;
