@@ -286,8 +286,12 @@ RawMesh read_in_child(const std::string& data, const std::string& name) {
     throw std::runtime_error("mesh reader: reply of the wrong size");
   m.vertices.resize(counts[0]);
   m.triangles.resize(counts[1]);
-  std::memcpy(m.vertices.data(), bytes.data() + 1 + sizeof counts, vertex_bytes);
-  std::memcpy(m.triangles.data(), bytes.data() + 1 + sizeof counts + vertex_bytes, triangle_bytes);
+  const char* at = bytes.data() + 1 + sizeof counts;
+  for (auto& v : m.vertices) {
+    std::memcpy(v.data(), at, sizeof(Eigen::Vector3d));
+    at += sizeof(Eigen::Vector3d);
+  }
+  std::memcpy(m.triangles.data(), at, triangle_bytes);
   return m;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -106,6 +107,27 @@ DdsConfig config_from_environment() {
   return c;
 }
 
+namespace {
+
+/// A type support whose getKey() runs one call at a time. fastddsgen's getKey() serializes the
+/// key into one buffer of the type object, which every writer of the type in the participant
+/// shares; two threads writing at once (the embedded cluster's workers publishing their
+/// status) would mix their keys (ThreadSanitizer reported the race). getKey() calls nothing
+/// back, so the lock cannot deadlock.
+template <typename Generated>
+class SerialKeys : public Generated {
+ public:
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5 = false) override {
+    std::lock_guard lock(mutex_);
+    return Generated::getKey(data, handle, force_md5);
+  }
+
+ private:
+  std::mutex mutex_;
+};
+
+}  // namespace
+
 Participant::Participant(const DdsConfig& config, const std::string& role) : config_(config) {
   load_profiles_once();
   if (config.domain < 0 || config.domain > 232)
@@ -146,8 +168,8 @@ Participant::Participant(const DdsConfig& config, const std::string& role) : con
                                            "subject_name is cert.pem's subject; see deploy/README.md)"
                                      : ""));
   }
-  fdds::TypeSupport(new gtamp::dds::EnvelopePubSubType()).register_type(participant_);
-  fdds::TypeSupport(new gtamp::dds::WorkerStatusPubSubType()).register_type(participant_);
+  fdds::TypeSupport(new SerialKeys<gtamp::dds::EnvelopePubSubType>()).register_type(participant_);
+  fdds::TypeSupport(new SerialKeys<gtamp::dds::WorkerStatusPubSubType>()).register_type(participant_);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("Fast DDS refused a publisher or subscriber");
