@@ -8,7 +8,7 @@ packages=(
   liburdfdom-dev libassimp-dev libqhull-dev libtinyxml2-dev
   coinor-libcbc-dev coinor-libclp-dev coinor-libosi-dev coinor-libcoinutils-dev
   libprotobuf-dev protobuf-compiler
-  libspdlog-dev libfmt-dev libcli11-dev libyaml-cpp-dev
+  libspdlog-dev libfmt-dev libcli11-dev libyaml-cpp-dev libsqlite3-dev
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   nodejs chromium librsvg2-bin fonts-dejavu-core

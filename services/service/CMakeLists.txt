@@ -10,10 +10,11 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/profiles_embedded.cpp.in ${CMAKE_CURR
 
 add_library(gtamp_service STATIC
   src/dds.cpp src/codec.cpp src/worker.cpp src/job_scheduler.cpp src/master.cpp src/client.cpp src/cluster.cpp src/daemon.cpp
+  src/job_store.cpp src/submission_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/profiles_embedded.cpp)
 target_include_directories(gtamp_service PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(gtamp_service PUBLIC gtamp_dds_types gtamp_master gtamp_predicates gtamp_navigation spdlog::spdlog CLI11::CLI11 Threads::Threads
-                      PRIVATE $<BUILD_INTERFACE:gtamp_warnings>)
+                      PRIVATE SQLite::SQLite3 $<BUILD_INTERFACE:gtamp_warnings>)
 
 foreach(role master predicates solver grounder)
   add_executable(gtamp-${role} daemons/gtamp_${role}.cpp)

@@ -12,3 +12,6 @@ add_dependencies(cluster_test gtamp gtamp-master gtamp-predicates gtamp-solver g
 
 # The master's job scheduling on a fake clock, and the texts of the protocol's enums (no DDS).
 gtamp_add_test(scheduler_test SOURCES scheduler_test.cpp LIBS gtamp_service)
+
+# The master's job store (SQLite, temporary files) and the number checks of submissions.
+gtamp_add_test(job_store_test SOURCES job_store_test.cpp LIBS gtamp_service SQLite::SQLite3 TIMEOUT 60)

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -18,6 +19,7 @@
 #include "gtamp/problem/scene.hpp"
 #include "gtamp/service/client.hpp"
 #include "gtamp/service/codec.hpp"
+#include "gtamp/service/dds.hpp"
 #include "gtamp/service/protocol.hpp"
 
 extern char** environ;
@@ -89,7 +91,7 @@ class Cluster : public ::testing::Test {
     fs::create_directories(dir_);
     env_ = {"GTAMP_DOMAIN=" + std::to_string(config_.domain), "GTAMP_DDS_PROFILE=loopback",
             "GTAMP_CLUSTER=" + config_.cluster};
-    daemons_.push_back(spawn({GTAMP_MASTER_BIN}, env_, log("master")));
+    daemons_.push_back(start_master("master"));
     for (int i = 0; i < 2; ++i) {
       daemons_.push_back(spawn({GTAMP_PREDICATES_BIN, "--id", "predicates-" + std::to_string(i)}, env_,
                                log("predicates" + std::to_string(i))));
@@ -124,6 +126,31 @@ class Cluster : public ::testing::Test {
   }
 
   std::string log(const std::string& name) const { return (dir_ / (name + ".log")).string(); }
+  std::string store() const { return (dir_ / "jobs.db").string(); }
+  Process start_master(const std::string& name) {
+    return spawn({GTAMP_MASTER_BIN, "--store", store()}, env_, log(name));
+  }
+
+  /// The master's status of `id`; nothing when it is not listed within `seconds`.
+  std::optional<proto::ProblemStatus> status_of(const std::string& id, double seconds = 10) {
+    auto s = client_->status(id, seconds);
+    if (!s) return std::nullopt;
+    for (const auto& p : s->problems())
+      if (p.problem_id() == id) return p;
+    return std::nullopt;
+  }
+
+  /// The id printed after "submitted " on stderr by `gtamp submit --wait`, once it is there.
+  std::string submitted_id(const Process& p, double seconds = 60) {
+    const auto t0 = Clock::now();
+    while (since(t0) < seconds) {
+      const std::string out = read_file(p.log);
+      if (const auto at = out.find("submitted "); at != std::string::npos && out.find('\n', at) != std::string::npos)
+        return out.substr(at + 10, out.find('\n', at) - at - 10);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return "";
+  }
 
   /// `gtamp <args>` as a separate process, with this cluster's environment.
   Process gtamp(std::vector<std::string> args, const std::string& name) {
@@ -298,6 +325,27 @@ TEST_F(Cluster, BadProblemsGetNamedErrorsAndTheDaemonsServeTheNext) {
   ASSERT_TRUE(rb);
   EXPECT_EQ(rb->kind, ReplyKind::kError);
   EXPECT_NE(rb->message.find("m.stl"), std::string::npos) << rb->message;
+  // Budgets of NaN, -5 and 1e300, and a NaN elsewhere in the problem, sent past the CLI's own
+  // check: input errors naming the field.
+  for (double budget : {std::nan(""), -5.0, 1e300}) {
+    proto::SubmitRequest bad_budget = submission("tiny.json", 30, true);
+    bad_budget.set_budget_s(budget);
+    auto rb2 = client_->wait(client_->submit(bad_budget), 30);
+    ASSERT_TRUE(rb2) << budget;
+    EXPECT_EQ(rb2->kind, ReplyKind::kError) << budget;
+    EXPECT_EQ(rb2->status, ReplyStatus::kBadInput) << budget;
+    EXPECT_NE(rb2->message.find("budget_s"), std::string::npos) << rb2->message;
+  }
+  proto::SubmitRequest nan_home = submission("tiny.json", 30, true);
+  nan_home.mutable_problem()->mutable_settings()->set_collision_margin(std::nan(""));
+  auto rh = client_->wait(client_->submit(nan_home), 30);
+  ASSERT_TRUE(rh);
+  EXPECT_EQ(rh->status, ReplyStatus::kBadInput);
+  EXPECT_NE(rh->message.find("settings.collision_margin"), std::string::npos) << rh->message;
+  // The CLI refuses a bad --budget before it sends anything.
+  Process nb = gtamp({"submit", kExamples + "tiny.json", "--wait", "--budget", "nan"}, "nan-budget");
+  EXPECT_EQ(wait_exit(nb.pid, 30), 2) << read_file(nb.log);
+  EXPECT_NE(read_file(nb.log).find("budget_s"), std::string::npos) << read_file(nb.log);
   // The daemons are all still up and serve the next problem.
   const std::string plan = (dir_ / "tiny_plan.json").string();
   Process ok = gtamp({"submit", kExamples + "tiny.json", "--wait", "--first", "-o", plan}, "next");
@@ -343,6 +391,144 @@ TEST_F(Cluster, CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) {
   EXPECT_NE(read_file(st.log).find("cancelled"), std::string::npos) << read_file(st.log);
 }
 
+// SIGKILL of the master with three problems in flight; a new master on the same store resumes
+// them, the clients still waiting get their plans (valid), and workers drop the old master's
+// jobs. Prints the time from the restart to the last plan (deploy/README.md quotes it).
+TEST_F(Cluster, MasterKilledWithProblemsInFlightResumesThemOnRestart) {
+  const std::vector<std::string> files = {"packaging.json", "packaging.json", "tiny.json"};
+  std::vector<Process> clients;
+  std::vector<std::string> ids, plans;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    plans.push_back((dir_ / ("plan" + std::to_string(i) + ".json")).string());
+    clients.push_back(
+        gtamp({"submit", kExamples + files[i], "--wait", "--first", "-o", plans.back()}, "client" + std::to_string(i)));
+  }
+  for (const auto& c : clients) {
+    ids.push_back(submitted_id(c));
+    ASSERT_FALSE(ids.back().empty()) << read_file(c.log);
+  }
+  // Every problem is accepted and none has finished: kill the master now.
+  for (const auto& id : ids) {
+    auto st = status_of(id);
+    ASSERT_TRUE(st) << id;
+    ASSERT_FALSE(st->run_state() == proto::RUN_STATE_DONE || st->run_state() == proto::RUN_STATE_FAILED) << id;
+  }
+  kill(daemons_[0].pid, SIGKILL);
+  killed_.insert(daemons_[0].pid);
+  waitpid(daemons_[0].pid, nullptr, 0);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  for (const auto& c : clients) EXPECT_EQ(waitpid(c.pid, nullptr, WNOHANG), 0) << "a client gave up: " << c.log;
+  const auto restart = Clock::now();
+  daemons_.push_back(start_master("master2"));
+  ASSERT_GT(daemons_.back().pid, 0);
+  double last = 0;
+  for (std::size_t i = 0; i < clients.size(); ++i) {
+    EXPECT_EQ(wait_exit(clients[i].pid, 240), 0) << read_file(clients[i].log) << read_file(daemons_.back().log);
+    last = std::max(last, since(restart));
+    validate(kExamples + files[i], plans[i]);
+  }
+  std::printf("restart to the last resumed problem's plan: %.1f s\n", last);
+  const std::string master2 = read_file(daemons_.back().log);
+  EXPECT_NE(master2.find("resuming 3 unfinished problem(s)"), std::string::npos) << master2;
+  // The workers that had jobs of the first master heard of the second and dropped those jobs.
+  bool dropped = false;
+  for (const auto& d : daemons_) dropped = dropped || read_file(d.log).find("the master is now") != std::string::npos;
+  EXPECT_TRUE(dropped);
+  // The new master lists them as done, from the store.
+  for (const auto& id : ids) {
+    auto st = status_of(id);
+    ASSERT_TRUE(st) << id;
+    EXPECT_EQ(st->run_state(), proto::RUN_STATE_DONE) << id;
+  }
+}
+
+// `gtamp submit` without --wait prints the id and returns; the problem runs on; `gtamp result`
+// fetches its plan from the store, and `gtamp status` lists it with its age. A waiting client
+// killed without --detach has its problem cancelled once its lease runs out.
+TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
+  Process s = gtamp({"submit", kExamples + "tiny.json", "--first"}, "submit-detached");
+  ASSERT_EQ(wait_exit(s.pid, 60), 0) << read_file(s.log);
+  std::string id = read_file(s.log);
+  id = id.substr(0, id.find('\n'));
+  id = id.substr(id.rfind('\n') == std::string::npos ? 0 : id.rfind('\n') + 1);
+  ASSERT_FALSE(id.empty());
+  const std::string plan = (dir_ / "detached_plan.json").string();
+  Process r = gtamp({"result", id, "--wait", "-o", plan}, "result");
+  ASSERT_EQ(wait_exit(r.pid, 120), 0) << read_file(r.log);
+  EXPECT_NE(read_file(r.log).find("plan for " + id), std::string::npos) << read_file(r.log);
+  validate(kExamples + "tiny.json", plan);
+  // Again, checked against the caller's own problem file; and an unknown id.
+  Process r2 = gtamp({"result", id, "--problem", kExamples + "tiny.json"}, "result2");
+  EXPECT_EQ(wait_exit(r2.pid, 60), 0) << read_file(r2.log);
+  Process r3 = gtamp({"result", "no-such-problem"}, "result3");
+  EXPECT_EQ(wait_exit(r3.pid, 60), 1) << read_file(r3.log);
+  EXPECT_NE(read_file(r3.log).find("no problem with id 'no-such-problem'"), std::string::npos) << read_file(r3.log);
+  Process st = gtamp({"status"}, "status");
+  EXPECT_EQ(wait_exit(st.pid, 30), 0);
+  EXPECT_NE(read_file(st.log).find(id), std::string::npos) << read_file(st.log);
+  EXPECT_NE(read_file(st.log).find(" age "), std::string::npos) << read_file(st.log);
+
+  // A client that waits (no --detach) and dies: its problem is cancelled after the lease.
+  Process w = gtamp({"submit", kExamples + "generated/t2_r3.json", "--wait", "--budget", "200"}, "leased");
+  const std::string leased = submitted_id(w);
+  ASSERT_FALSE(leased.empty()) << read_file(w.log);
+  kill(w.pid, SIGKILL);
+  waitpid(w.pid, nullptr, 0);
+  const auto t0 = Clock::now();
+  std::optional<proto::ProblemStatus> ls;
+  while (since(t0) < 40) {
+    ls = status_of(leased);
+    if (ls && ls->run_state() == proto::RUN_STATE_CANCELLED) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  ASSERT_TRUE(ls);
+  EXPECT_EQ(ls->run_state(), proto::RUN_STATE_CANCELLED) << ls->message();
+  EXPECT_NE(ls->message().find("renewed nothing"), std::string::npos) << ls->message();
+  EXPECT_GE(since(t0), kLeaseS - 3);  // not before its lease ran out
+}
+
+// A participant that writes a plan reply with an invalid plan for a waiting client's problem:
+// the client validates it against its own problem, rejects it (exit 1, message). A reply
+// addressed to it about a problem it never submitted is ignored.
+TEST_F(Cluster, AForgedPlanReplyIsRejectedByTheWaitingClient) {
+  Process w = gtamp({"submit", kExamples + "generated/t2_r3.json", "--wait", "--budget", "200"}, "victim");
+  const std::string id = submitted_id(w);
+  ASSERT_FALSE(id.empty()) << read_file(w.log);
+  auto st = status_of(id);
+  ASSERT_TRUE(st);
+  const std::string victim = st->client();
+  Writer<Envelope> forger(*participant_, topic::kReplies, kStream);
+  const auto t0 = Clock::now();
+  while (forger.matched() < 2 && since(t0) < 20) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  Envelope other;
+  other.problem_id("someone-elses-problem");
+  other.kind(to_string(ReplyKind::kError));
+  other.status(to_string(ReplyStatus::kFailed));
+  other.sender("master");
+  other.target(victim);
+  other.message("forged");
+  ASSERT_TRUE(forger.write(other));
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ASSERT_EQ(waitpid(w.pid, nullptr, WNOHANG), 0) << read_file(w.log);  // still waiting
+  proto::SearchReport report;
+  report.set_found(true);
+  report.set_time_steps(1);
+  report.mutable_plan()->set_problem(st->name());  // a plan with no steps: no goal is reached
+  Envelope forged;
+  forged.problem_id(id);
+  forged.kind(to_string(ReplyKind::kPlan));
+  forged.status(to_string(ReplyStatus::kOk));
+  forged.sender("master");
+  forged.target(victim);
+  set_payload(forged, report.SerializeAsString());
+  ASSERT_TRUE(forger.write(forged));
+  EXPECT_EQ(wait_exit(w.pid, 30), 1) << read_file(w.log);
+  const std::string out = read_file(w.log);
+  EXPECT_NE(out.find("fails validation against the problem, rejected"), std::string::npos) << out;
+  EXPECT_NE(out.find("ignored"), std::string::npos) << out;  // the other problem's reply
+  client_->cancel(id, 10);
+}
+
 // The multi-host setup of deploy/README.md, on one host: daemons and clients find each other
 // only through a Discovery Server (ROS_DISCOVERY_SERVER): none without it, all once it runs.
 TEST(DiscoveryServer, TheClusterMeetsOnlyThroughTheServer) {
@@ -356,7 +542,7 @@ TEST(DiscoveryServer, TheClusterMeetsOnlyThroughTheServer) {
   const std::vector<std::string> env = {"GTAMP_DOMAIN=" + std::to_string(getpid() % 200 + 10),
                                         "GTAMP_DDS_PROFILE=loopback", "GTAMP_CLUSTER=" + cluster,
                                         "ROS_DISCOVERY_SERVER=127.0.0.1:" + std::to_string(port)};
-  std::vector<Process> daemons = {spawn({GTAMP_MASTER_BIN}, env, log("master")),
+  std::vector<Process> daemons = {spawn({GTAMP_MASTER_BIN, "--store", (dir / "jobs.db").string()}, env, log("master")),
                                   spawn({GTAMP_PREDICATES_BIN, "--id", "p0"}, env, log("p0")),
                                   spawn({GTAMP_SOLVER_BIN, "--id", "s0"}, env, log("s0")),
                                   spawn({GTAMP_GROUNDER_BIN, "--id", "g0"}, env, log("g0"))};

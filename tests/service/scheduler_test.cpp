@@ -222,9 +222,9 @@ void expect_round_trip(int count) {
 
 TEST(Protocol, EveryKindAndStatusParsesBackFromItsText) {
   expect_round_trip<SubmitKind>(2);
-  expect_round_trip<ControlKind>(2);
-  expect_round_trip<BroadcastKind>(2);
-  expect_round_trip<ReplyKind>(8);
+  expect_round_trip<ControlKind>(4);
+  expect_round_trip<BroadcastKind>(3);
+  expect_round_trip<ReplyKind>(10);
   expect_round_trip<ReplyStatus>(10);
   expect_round_trip<JobKind>(4);
   expect_round_trip<JobStatus>(2);

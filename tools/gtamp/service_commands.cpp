@@ -6,16 +6,21 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
 #include "gtamp/core/error.hpp"
 #include "gtamp/navigation/problem.hpp"
+#include "gtamp/navigation/validator.hpp"
 #include "gtamp/problem/scene.hpp"
 #include "gtamp/service/client.hpp"
 #include "gtamp/service/cluster.hpp"
 #include "gtamp/service/codec.hpp"
 #include "gtamp/service/protocol.hpp"
+#include "gtamp/service/submission_check.hpp"
+#include "gtamp/validator/validator.hpp"
 
 namespace gtamp::cli {
 namespace {
@@ -36,14 +41,32 @@ void add_connection_options(CLI::App* sub, Connection& c) {
   sub->add_option("--connect-timeout", c.connect_s, "seconds to wait for a master");
 }
 
+/// What a plan from the master is checked against before it is accepted: the client's own
+/// problem (a scene for MR-GTAMP, a navigation problem for CBTAMP).
+struct PlanCheck {
+  std::shared_ptr<const Scene> scene;
+  std::optional<proto::NavigationProblem> navigation;
+};
+
+/// A plan that fails its check: the message, exit 1.
+int rejected_plan(const std::string& id, const std::string& why) {
+  std::fprintf(stderr, "error: problem %s: the plan received fails validation against the problem, rejected: %s\n",
+               id.c_str(), why.c_str());
+  return kRejected;
+}
+
 /// The end of a navigation (CBTAMP) problem: the plan listing, makespan, the plan file.
-int report_navigation(const std::string& id, const svc::Reply& final, const std::string& plan_out) {
+int report_navigation(const std::string& id, const svc::Reply& final, const std::string& plan_out,
+                      const PlanCheck& check) {
   proto::NavigationJobReply r;
-  r.ParseFromString(final.payload);
+  if (!r.ParseFromString(final.payload)) return rejected_plan(id, "the reply does not parse");
   if (!r.found()) {
     std::printf("no plan found for %s: %s\n", id.c_str(), final.message.c_str());
     return kRejected;
   }
+  if (!check.navigation) return rejected_plan(id, "a navigation plan for a problem that is not a navigation problem");
+  const auto v = nav::validate_navigation_plan(*check.navigation, r.plan());
+  if (!v.valid) return rejected_plan(id, v.violations.empty() ? "invalid" : v.violations.front());
   if (!plan_out.empty()) write_json_file(plan_out, r.plan());
   std::fputs(r.plan().listing().c_str(), stdout);
   std::printf("plan for %s: makespan %.3f s, sum of costs %.3f s, %s release, %d iterations; %.3f s on the worker\n",
@@ -57,18 +80,35 @@ std::string state_text(const proto::ProblemStatus& status) {
   return status.run_state() == proto::RUN_STATE_UNSPECIFIED ? status.state() : svc::to_string(status.run_state());
 }
 
+/// "42s", "17m", "5h", "3d".
+std::string age_text(double s) {
+  char b[32];
+  if (s < 120)
+    std::snprintf(b, sizeof b, "%.0fs", s);
+  else if (s < 7200)
+    std::snprintf(b, sizeof b, "%.0fm", s / 60);
+  else if (s < 172800)
+    std::snprintf(b, sizeof b, "%.0fh", s / 3600);
+  else
+    std::snprintf(b, sizeof b, "%.0fd", s / 86400);
+  return b;
+}
+
 bool is_navigation(const std::string& path, bool flag) {
   const std::string ext = std::filesystem::path(path).extension().string();
   return flag || ext == ".yaml" || ext == ".yml";
 }
 
+int report_final(const std::string& id, const svc::Reply& final, const std::string& plan_out, const PlanCheck& check);
+
 /// Follows a problem to its end; prints progress (a bar on a terminal, lines otherwise) and
-/// the outcome, writes the plan. Returns the exit code.
-int follow(svc::Client& client, const std::string& id, double wait_s, const std::string& plan_out, bool quiet) {
+/// the outcome, writes the plan once it is validated. Returns the exit code.
+int follow(svc::Client& client, const std::string& id, double wait_s, const std::string& plan_out, bool quiet,
+           const PlanCheck& check) {
   const bool tty = isatty(STDERR_FILENO);
   auto last_line = std::chrono::steady_clock::now() - std::chrono::seconds(10);
   auto final = client.wait(id, wait_s, [&](const svc::Reply& e) {
-    if (quiet) return;
+    if (quiet || e.kind != svc::ReplyKind::kProgress) return;  // an "accepted" answers a re-sent submission
     proto::SearchReport r;
     r.ParseFromString(e.payload);
     char line[256];
@@ -94,21 +134,30 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
     std::printf("problem %s: no answer within %.0f s\n", id.c_str(), wait_s);
     return kNoService;
   }
-  if (final->status == svc::ReplyStatus::kNavigation) return report_navigation(id, *final, plan_out);
+  return report_final(id, *final, plan_out, check);
+}
+
+/// The final reply of a problem: its outcome printed, its plan (validated first) written.
+int report_final(const std::string& id, const svc::Reply& reply, const std::string& plan_out, const PlanCheck& check) {
+  const svc::Reply* final = &reply;
+  if (final->status == svc::ReplyStatus::kNavigation) return report_navigation(id, *final, plan_out, check);
   proto::SearchReport r;
-  r.ParseFromString(final->payload);
+  if (!r.ParseFromString(final->payload)) return rejected_plan(id, "the reply does not parse");
   if (final->kind == svc::ReplyKind::kError) {
     std::fprintf(stderr, "error: problem %s: %s\n", id.c_str(), final->message.c_str());
     return final->status == svc::ReplyStatus::kBadInput ? kBadInput : kInternal;
   }
   if (final->kind == svc::ReplyKind::kCancelled) {
-    std::printf("problem %s: cancelled\n", id.c_str());
+    std::printf("problem %s: cancelled (%s)\n", id.c_str(), final->message.c_str());
     return kRejected;
   }
   if (final->kind == svc::ReplyKind::kNoPlan) {
     std::printf("no plan found for %s in %.2f s: %s\n", id.c_str(), r.elapsed_s(), final->message.c_str());
     return kRejected;
   }
+  if (!check.scene) return rejected_plan(id, "an MR-GTAMP plan for a navigation problem");
+  const ValidationReport v = validate_plan(*check.scene, r.plan());
+  if (!v.valid) return rejected_plan(id, v.violations.empty() ? "invalid" : v.violations.front().to_string());
   if (!plan_out.empty()) write_json_file(plan_out, r.plan());
   std::printf(
       "plan for %s: %d time steps, %.2f s to execute, %d objects moved; first plan after %.2f s, best after "
@@ -132,7 +181,7 @@ int follow(svc::Client& client, const std::string& id, double wait_s, const std:
 struct PlanArgs {
   std::string problem, plan_out;
   double budget = 0;
-  bool first = false, quiet = false, wait = false, navigation = false;
+  bool first = false, quiet = false, wait = false, navigation = false, detach = false;
   std::uint64_t seed = 1;
   int workers = 0;
   std::string planner = "ours";
@@ -151,7 +200,9 @@ int run_plan_embedded(const PlanArgs& a) {
   if (!client.wait_for_master(10)) throw std::runtime_error("the embedded master did not come up");
   const double budget = request.budget_s() > 0 ? request.budget_s() : Scene::load(a.problem).settings().time_budget_s;
   const std::string id = client.submit(request);
-  return follow(client, id, budget + 30, a.plan_out, a.quiet);
+  PlanCheck check;
+  check.scene = std::make_shared<const Scene>(Scene::load(a.problem));
+  return follow(client, id, budget + 30, a.plan_out, a.quiet, check);
 }
 
 /// A participant and a client on it; the client (its readers and writers) goes first.
@@ -204,6 +255,8 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
   auto* submit_cmd = app.add_subcommand("submit", "Send a problem to a running master (gtamp-master)");
   submit_cmd->add_option("problem", submit.problem, "problem JSON")->required();
   submit_cmd->add_flag("--wait", submit.wait, "follow it to the end (progress on stderr)");
+  submit_cmd->add_flag("--detach", submit.detach,
+                       "with --wait: the problem runs on should this client die (without --wait it always does)");
   submit_cmd->add_option("-o,--output", submit.plan_out, "with --wait: write the plan JSON here");
   submit_cmd->add_option("--budget", submit.budget, "time budget in s (default: settings.time_budget_s)");
   submit_cmd->add_flag("--first", submit.first, "stop at the first validated plan");
@@ -216,17 +269,23 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
     const bool navigation = is_navigation(submit.problem, submit.navigation);
     proto::SubmitRequest request;
     proto::NavigationJob nav_job;
+    PlanCheck check;
     if (navigation) {
       *nav_job.mutable_problem() = nav::load_navigation_problem(submit.problem, submit.seed);
       nav_job.set_seed(submit.seed);
       nav_job.set_budget_s(submit.budget);
+      svc::check_submission_numbers(nav_job, submit.problem);
+      check.navigation = nav_job.problem();
     } else {
       request = svc::read_submission(submit.problem, submit.budget, submit.first);
+      check.scene = std::make_shared<const Scene>(Scene::load(submit.problem));
     }
     auto session = connect(submit.conn);
     if (!session) return no_master(submit.conn);
     svc::Client* client = session->client.get();
-    const std::string id = navigation ? client->submit_navigation(nav_job) : client->submit(request);
+    const bool detached = !submit.wait || submit.detach;
+    const std::string id =
+        navigation ? client->submit_navigation(nav_job, detached) : client->submit(request, detached);
     auto accepted = client->next_reply(id, submit.conn.connect_s);
     if (!accepted) return no_master(submit.conn);
     if (svc::is_final(accepted->kind)) {
@@ -241,13 +300,98 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
     const double budget = navigation               ? (submit.budget > 0 ? submit.budget : 60.0)
                           : request.budget_s() > 0 ? request.budget_s()
                                                    : request.problem().settings().time_budget_s();
-    return follow(*client, id, (budget > 0 ? budget : 60) + 60, submit.plan_out, submit.quiet);
+    return follow(*client, id, (budget > 0 ? budget : 60) + 60, submit.plan_out, submit.quiet, check);
+  });
+
+  static Connection result_conn;
+  static std::string result_id, result_out, result_problem;
+  static bool result_wait = false, result_navigation = false;
+  static double result_timeout = 3600;
+  auto* result_cmd = app.add_subcommand(
+      "result", "The plan of a problem from the master's store (waiting for it with --wait); validated first");
+  result_cmd->add_option("id", result_id, "problem id (as printed by submit)")->required();
+  result_cmd->add_flag("--wait", result_wait, "wait until the problem ends");
+  result_cmd->add_option("--timeout", result_timeout, "with --wait: give up after this many seconds")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, svc::kMaxBudgetS));
+  result_cmd->add_option("-o,--output", result_out, "write the plan JSON here");
+  result_cmd->add_option("--problem", result_problem,
+                         "validate the plan against this problem file (default: the submission the master kept)");
+  result_cmd->add_flag("--navigation", result_navigation, "with --problem: the file is a CBTAMP navigation problem");
+  add_connection_options(result_cmd, result_conn);
+  commands.add(result_cmd, []() -> int {
+    PlanCheck check;
+    if (!result_problem.empty()) {
+      if (is_navigation(result_problem, result_navigation))
+        check.navigation = nav::load_navigation_problem(result_problem, 1);
+      else
+        check.scene = std::make_shared<const Scene>(Scene::load(result_problem));
+    }
+    auto session = connect(result_conn);
+    if (!session) return no_master(result_conn);
+    svc::Client* client = session->client.get();
+    const auto t0 = std::chrono::steady_clock::now();
+    auto waited = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    std::string last_state;
+    for (;;) {
+      auto reply = client->result(result_id, result_conn.connect_s);
+      if (!reply) {
+        // The master may be restarting: with --wait, ask again until the timeout.
+        if (result_wait && waited() < result_timeout) continue;
+        return no_master(result_conn);
+      }
+      if (reply->status == svc::ReplyStatus::kUnknownProblem) {
+        std::fprintf(stderr, "error: %s\n", reply->message.c_str());
+        return kRejected;
+      }
+      proto::StoredResult stored;
+      if (!stored.ParseFromString(reply->payload)) {
+        std::fprintf(stderr, "error: problem %s: the master's answer does not parse\n", result_id.c_str());
+        return kInternal;
+      }
+      const std::string state = state_text(stored.status());
+      if (!stored.finished()) {
+        if (state != last_state)
+          std::fprintf(stderr, "problem %s: %s, submitted %.1f s ago, best so far %s\n", result_id.c_str(),
+                       state.c_str(), stored.status().age_s(),
+                       stored.status().best_time_steps()
+                           ? (std::to_string(stored.status().best_time_steps()) + " steps").c_str()
+                           : "none");
+        last_state = state;
+        if (!result_wait || waited() >= result_timeout) {
+          std::printf("problem %s: not finished (%s)\n", result_id.c_str(), state.c_str());
+          return kNoService;
+        }
+        std::this_thread::sleep_for(std::chrono::seconds(1));
+        continue;
+      }
+      if (result_problem.empty()) {  // validate against the submission the master kept
+        if (stored.submit_kind() == svc::to_string(svc::SubmitKind::kNavigation)) {
+          proto::NavigationJob job;
+          if (job.ParseFromString(stored.submission())) check.navigation = job.problem();
+        } else {
+          proto::SubmitRequest request;
+          if (request.ParseFromString(stored.submission()))
+            check.scene = std::make_shared<const Scene>(
+                Scene::from_proto(request.problem(), "the stored submission of " + result_id, "."));
+        }
+      }
+      const auto kind = svc::parse<svc::ReplyKind>(stored.final_kind());
+      const auto status = svc::parse<svc::ReplyStatus>(stored.final_status());
+      if (!kind || !status) {
+        std::fprintf(stderr, "error: problem %s: the stored result has the unknown kind '%s'\n", result_id.c_str(),
+                     stored.final_kind().c_str());
+        return kInternal;
+      }
+      svc::Reply final{*kind, *status, result_id, stored.final_message(), stored.final_payload()};
+      return report_final(result_id, final, result_out, check);
+    }
   });
 
   static Connection status_conn, cancel_conn, workers_conn;
   static std::string status_id, cancel_id;
-  auto* status_cmd =
-      app.add_subcommand("status", "Problems the master knows (or one), with state and best plan so far");
+  auto* status_cmd = app.add_subcommand(
+      "status", "Problems in the master's store (or one): state, age since submission, run time, best plan so far");
   status_cmd->add_option("id", status_id, "problem id (default: all)");
   add_connection_options(status_cmd, status_conn);
   commands.add(status_cmd, []() -> int {
@@ -264,8 +408,8 @@ void add_service_commands(CLI::App& app, CommandTable& commands) {
       std::printf("no problems\n");
     }
     for (const auto& pr : s->problems())
-      std::printf("%-36s %-10s %7.1fs  best %s  %s%s\n", pr.problem_id().c_str(), state_text(pr).c_str(),
-                  pr.elapsed_s(),
+      std::printf("%-36s %-10s age %8s  run %7.1fs  best %s  %s%s\n", pr.problem_id().c_str(), state_text(pr).c_str(),
+                  age_text(pr.age_s()).c_str(), pr.elapsed_s(),
                   pr.best_time_steps() ? (std::to_string(pr.best_time_steps()) + " steps").c_str() : "-",
                   pr.name().c_str(), pr.message().empty() ? "" : ("  (" + pr.message() + ")").c_str());
     return kOk;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "gtamp/core/error.hpp"
+#include "gtamp/service/submission_check.hpp"
 
 namespace gtamp::service {
 
@@ -113,6 +114,7 @@ proto::SubmitRequest read_submission(const std::string& problem_path, double bud
   inline_files(*request.mutable_problem(), std::filesystem::path(problem_path).parent_path().string());
   request.set_budget_s(budget_s);
   request.set_first(first);
+  check_submission_numbers(request, problem_path);
   return request;
 }
 

@@ -21,7 +21,9 @@
 #include "gtamp/service/client.hpp"
 #include "gtamp/service/codec.hpp"
 #include "gtamp/service/job_scheduler.hpp"
+#include "gtamp/service/job_store.hpp"
 #include "gtamp/service/protocol.hpp"
+#include "gtamp/service/submission_check.hpp"
 
 namespace gtamp::service {
 namespace {
@@ -33,8 +35,9 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 /// writer per worker; the scheduling itself is the JobScheduler's.
 class Dispatcher {
  public:
-  explicit Dispatcher(Participant& p)
+  Dispatcher(Participant& p, std::string incarnation)
       : participant_(p),
+        incarnation_(std::move(incarnation)),
         cancel_(p, topic::kCancel, kStream),
         results_(p, topic::kResults, kStream, [this](Envelope&& e) { on_result(std::move(e)); }),
         status_(p, topic::kWorkers, kState, [this](WorkerStatus&& s) { on_status(std::move(s)); }),
@@ -57,6 +60,7 @@ class Dispatcher {
     e.problem_id(job.empty() ? problem : "");
     e.job_id(job);
     e.kind(to_string(BroadcastKind::kCancel));
+    e.sender(incarnation_);
     cancel_.write(e);
     for (auto& c : calls) c({false, "", "cancelled", true});
   }
@@ -91,7 +95,16 @@ class Dispatcher {
   /// listeners take the scheduler's lock on DDS threads (the writing thread, for intra-process
   /// delivery).
   void loop() {
+    auto announce = Clock::now() - std::chrono::seconds(10);
     while (scheduler_.wait(std::chrono::milliseconds(50))) {
+      if (since(announce) >= kMasterAnnounceS) {
+        // Workers still busy with a job of an earlier master (one that died) drop it on hearing this.
+        Envelope e;
+        e.kind(to_string(BroadcastKind::kMaster));
+        e.sender(incarnation_);
+        cancel_.write(e);
+        announce = Clock::now();
+      }
       std::map<std::string, std::shared_ptr<Writer<Envelope>>> writers;
       // Writers of gone workers are deleted after the locks are released: deleting one waits
       // for the DDS receive thread, which may be waiting for the scheduler's lock in on_status
@@ -133,6 +146,7 @@ class Dispatcher {
         e.job_id(s.job);
         e.kind(to_string(s.kind));
         e.target(s.worker);
+        e.sender(incarnation_);
         e.attempt(s.attempt);
         set_payload(e, s.payload);
         if (writers.at(s.worker)->write(e)) continue;
@@ -144,6 +158,7 @@ class Dispatcher {
   }
 
   Participant& participant_;
+  std::string incarnation_;
   JobScheduler scheduler_;
   std::mutex writers_mutex_;
   std::map<std::string, std::shared_ptr<Writer<Envelope>>> writers_;  ///< per worker, made on the dispatcher's thread
@@ -374,14 +389,21 @@ class RunPool {
 
 class Master::Impl {
  public:
-  Impl(Participant& p, int max_running)
+  Impl(Participant& p, const MasterOptions& options)
       : participant_(p),
-        dispatcher_(p),
+        options_(options),
+        incarnation_("master-" + random_id()),
+        store_(options.store),
+        dispatcher_(p, incarnation_),
         replies_(p, topic::kReplies, kStream),
         problems_(p, topic::kProblems, kState),
-        pool_(max_running),
+        pool_(options.max_running),
         submit_(p, topic::kSubmit, kStream, [this](Envelope&& e) { on_submit(std::move(e)); }),
-        control_(p, topic::kControl, kStream, [this](Envelope&& e) { on_control(std::move(e)); }) {}
+        control_(p, topic::kControl, kStream, [this](Envelope&& e) { on_control(std::move(e)); }) {
+    prune();
+    resume();
+    keeper_ = std::thread([this] { keep(); });
+  }
 
   ~Impl() {
     std::map<std::string, std::shared_ptr<Run>> runs;
@@ -390,15 +412,25 @@ class Master::Impl {
       stopping_ = true;
       runs = runs_;
     }
+    keeper_wake_.notify_all();
+    if (keeper_.joinable()) keeper_.join();
+    // Stopped runs are not finished: they stay unfinished in the store and resume on restart.
     for (auto& [id, run] : runs) run->cancel.cancel();
     pool_.stop();
   }
 
+  const std::string& incarnation() const { return incarnation_; }
+  const std::string& store_path() const { return store_.path(); }
+
  private:
   struct Run {
     std::string id, client, name;
+    bool detached = false;
     CancelToken cancel;
+    std::string cancel_reason = "cancelled by a client";
     Clock::time_point start = Clock::now();
+    Clock::time_point lease_until = Clock::now();
+    double submitted_at = JobStore::now();
     proto::RunState state = proto::RUN_STATE_QUEUED;
     proto::NoPlanReason no_plan_reason = proto::NO_PLAN_REASON_NONE;
     std::string message;
@@ -406,6 +438,95 @@ class Master::Impl {
     double finished_after = -1;
     std::optional<Envelope> final_reply;
   };
+
+  /// A store call whose failure is logged, not thrown: the run goes on (a store that stops
+  /// taking writes loses what it would have kept, and says so).
+  template <class F>
+  bool stored(const char* what, const std::string& id, F&& call) {
+    try {
+      call();
+      return true;
+    } catch (const std::exception& ex) {
+      spdlog::error("master: cannot record the {} of problem {}: {}", what, id, ex.what());
+      return false;
+    }
+  }
+
+  void lease(Run& run) {
+    run.lease_until =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.lease_s));
+  }
+
+  /// Starts the unfinished problems of the store again, from the start.
+  void resume() {
+    std::vector<StoredProblem> open;
+    stored("unfinished problems", "*", [&] { open = store_.unfinished(); });
+    if (open.empty()) return;
+    spdlog::info("master: resuming {} unfinished problem(s) from the job store {}", open.size(), store_.path());
+    std::lock_guard lock(mutex_);
+    for (auto& p : open) {
+      auto run = std::make_shared<Run>();
+      run->id = p.id;
+      run->client = p.client;
+      run->name = p.name;
+      run->detached = p.detached;
+      run->submitted_at = p.submitted_at;
+      lease(*run);  // its client has a lease's time to come back
+      runs_[run->id] = run;
+      post(run, p.kind, std::move(p.submission));
+    }
+  }
+
+  void post(const std::shared_ptr<Run>& run, const std::string& kind, std::string bytes) {
+    if (parse<SubmitKind>(kind) == SubmitKind::kNavigation)
+      pool_.post([this, run, bytes = std::move(bytes)] { serve_navigation(*run, bytes); });
+    else
+      pool_.post([this, run, bytes = std::move(bytes)] { serve(*run, bytes); });
+  }
+
+  /// Deletes the finished problems older than the retention from the store and from memory.
+  void prune() {
+    const double before = JobStore::now() - options_.keep_finished_s;
+    int n = 0;
+    stored("retention", "*", [&] { n = store_.delete_finished_before(before); });
+    if (n > 0)
+      spdlog::info("master: deleted {} problem(s) finished more than {:.0f} s ago", n, options_.keep_finished_s);
+    std::lock_guard lock(mutex_);
+    std::erase_if(runs_, [&](const auto& kv) {
+      const Run& r = *kv.second;
+      return r.finished_after >= 0 && r.submitted_at + r.finished_after < before;
+    });
+  }
+
+  /// Cancels the runs whose lease ran out; prunes the store once a minute.
+  void keep() {
+    auto last_prune = Clock::now();
+    std::unique_lock lock(mutex_);
+    while (!stopping_) {
+      keeper_wake_.wait_for(lock, std::chrono::milliseconds(250));
+      if (stopping_) break;
+      std::vector<std::shared_ptr<Run>> expired;
+      for (auto& [id, run] : runs_)
+        if (!run->detached && run->finished_after < 0 && !run->cancel.cancelled() && Clock::now() > run->lease_until)
+          expired.push_back(run);
+      for (auto& run : expired) {
+        run->cancel_reason = "cancelled: its client " + run->client + " renewed nothing for " +
+                             std::to_string(static_cast<int>(options_.lease_s)) +
+                             " s (submit with --detach to keep it)";
+        spdlog::warn("master: problem {}: {}", run->id, run->cancel_reason);
+      }
+      lock.unlock();
+      for (auto& run : expired) {
+        run->cancel.cancel();
+        dispatcher_.cancel(run->id);
+      }
+      if (since(last_prune) > 60) {
+        prune();
+        last_prune = Clock::now();
+      }
+      lock.lock();
+    }
+  }
 
   void reply(const std::string& problem, const std::string& client, ReplyKind kind, ReplyStatus status,
              const std::string& message, const std::string& bytes = "") {
@@ -417,11 +538,56 @@ class Master::Impl {
     e.target(client);
     e.message(message);
     set_payload(e, bytes);
-    if (is_final(kind)) {  // kept to answer a re-sent submission
-      std::lock_guard lock(mutex_);
-      if (auto it = runs_.find(problem); it != runs_.end()) it->second->final_reply = e;
+    if (is_final(kind)) {  // kept to answer a re-sent submission, in memory and in the store
+      int state = 0, reason = 0;
+      std::string run_message;
+      {
+        std::lock_guard lock(mutex_);
+        if (auto it = runs_.find(problem); it != runs_.end()) {
+          it->second->final_reply = e;
+          state = it->second->state;
+          reason = it->second->no_plan_reason;
+          run_message = it->second->message;
+        }
+      }
+      stored("result", problem,
+             [&] { store_.finish(problem, state, run_message, reason, e.kind(), e.status(), message, bytes); });
     }
     replies_.write(e);
+  }
+
+  /// The final reply of a finished problem (from memory, else from the store) addressed to
+  /// `to`; nothing when the problem is not finished or not known.
+  std::optional<Envelope> final_reply(const std::string& problem, const std::string& to) {
+    std::optional<Envelope> e;
+    {
+      std::lock_guard lock(mutex_);
+      if (auto it = runs_.find(problem); it != runs_.end()) {
+        if (!it->second->final_reply) return std::nullopt;
+        e = it->second->final_reply;
+      }
+    }
+    if (!e) {
+      std::optional<StoredProblem> p;
+      stored("lookup", problem, [&] { p = store_.get(problem); });
+      if (!p || !p->finished()) return std::nullopt;
+      e.emplace();
+      e->problem_id(problem);
+      e->kind(p->final_kind);
+      e->status(p->final_status);
+      e->sender("master");
+      e->message(p->final_message);
+      set_payload(*e, p->final_payload);
+    }
+    e->target(to);
+    return e;
+  }
+
+  /// Whether the store knows the problem (finished or not).
+  bool in_store(const std::string& problem) {
+    std::optional<StoredProblem> p;
+    stored("lookup", problem, [&] { p = store_.get(problem); });
+    return p.has_value();
   }
 
   void on_submit(Envelope&& e) {
@@ -431,41 +597,115 @@ class Master::Impl {
                    e.kind());
       return;
     }
+    if (e.problem_id().empty()) {
+      spdlog::warn("master: submission from {} without a problem id; dropped", e.sender());
+      return;
+    }
     bool again = false;
-    std::optional<Envelope> final_reply;
     {
       std::lock_guard lock(mutex_);
       if (stopping_) return;
-      if (auto it = runs_.find(e.problem_id()); it != runs_.end()) again = true, final_reply = it->second->final_reply;
+      if (auto it = runs_.find(e.problem_id()); it != runs_.end()) {
+        again = true;
+        if (it->second->client == e.sender()) lease(*it->second);
+      }
     }
+    if (!again) again = in_store(e.problem_id());  // finished, and no longer in memory
     if (again) {
-      // A re-sent submission (its client has heard nothing yet) counts once; the replies it
-      // may have missed (sent before the replies writer matched its reader) are sent again.
+      // A re-sent submission (its client has heard nothing yet, or lost its master) counts
+      // once; the replies it may have missed are sent again.
       reply(e.problem_id(), e.sender(), ReplyKind::kAccepted, ReplyStatus::kOk, "");
-      if (final_reply) replies_.write(*final_reply);
+      if (auto f = final_reply(e.problem_id(), e.sender())) replies_.write(*f);
       return;
     }
-    {
-      std::lock_guard lock(mutex_);
-      if (stopping_ || runs_.count(e.problem_id())) return;
-      auto run = std::make_shared<Run>();
-      run->id = e.problem_id();
-      run->client = e.sender();
-      runs_[run->id] = run;
-      // Keep the last finished runs for `status`.
-      std::vector<std::string> finished;
-      for (const auto& [id, r] : runs_)
-        if (r->finished_after >= 0) finished.push_back(id);
-      if (finished.size() > 100) {
-        std::sort(finished.begin(), finished.end(),
-                  [&](const auto& a, const auto& b) { return runs_[a]->start < runs_[b]->start; });
-        for (std::size_t i = 0; i + 100 < finished.size(); ++i) runs_.erase(finished[i]);
-      }
-      if (*kind == SubmitKind::kNavigation)
-        pool_.post([this, run, bytes = payload(e)] { serve_navigation(*run, bytes); });
-      else
-        pool_.post([this, run, bytes = payload(e)] { serve(*run, bytes); });
+    auto run = std::make_shared<Run>();
+    run->id = e.problem_id();
+    run->client = e.sender();
+    run->detached = e.message() == "detached";
+    lease(*run);
+    StoredProblem p;
+    p.id = run->id;
+    p.client = run->client;
+    p.kind = e.kind();
+    p.submission = payload(e);
+    p.detached = run->detached;
+    p.state = proto::RUN_STATE_QUEUED;
+    p.submitted_at = run->submitted_at;
+    try {
+      store_.put(p);
+    } catch (const std::exception& ex) {
+      spdlog::error("master: cannot record problem {}: {}", run->id, ex.what());
+      reply(run->id, run->client, ReplyKind::kError, ReplyStatus::kFailed,
+            std::string("the master cannot record the problem: ") + ex.what());
+      return;
     }
+    std::lock_guard lock(mutex_);
+    if (stopping_ || runs_.count(run->id)) return;
+    runs_[run->id] = run;
+    // Keep the last finished runs in memory; the store keeps them all (until the retention).
+    std::vector<std::string> finished;
+    for (const auto& [id, r] : runs_)
+      if (r->finished_after >= 0) finished.push_back(id);
+    if (finished.size() > 100) {
+      std::sort(finished.begin(), finished.end(),
+                [&](const auto& a, const auto& b) { return runs_[a]->start < runs_[b]->start; });
+      for (std::size_t i = 0; i + 100 < finished.size(); ++i) runs_.erase(finished[i]);
+    }
+    post(run, p.kind, std::move(p.submission));
+  }
+
+  void fill_status(proto::ProblemStatus& s, const Run& r) {
+    s.set_problem_id(r.id);
+    s.set_name(r.name);
+    s.set_client(r.client);
+    s.set_run_state(r.state);
+    s.set_state(to_string(r.state));
+    s.set_no_plan_reason(r.no_plan_reason);
+    s.set_elapsed_s(r.finished_after >= 0 ? r.finished_after : since(r.start));
+    s.set_best_time_steps(r.best_steps);
+    s.set_message(r.message);
+    s.set_age_s(JobStore::now() - r.submitted_at);
+    s.set_detached(r.detached);
+  }
+
+  static void fill_status(proto::ProblemStatus& s, const StoredProblem& p) {
+    s.set_problem_id(p.id);
+    s.set_name(p.name);
+    s.set_client(p.client);
+    const auto state =
+        proto::RunState_IsValid(p.state) ? static_cast<proto::RunState>(p.state) : proto::RUN_STATE_UNSPECIFIED;
+    s.set_run_state(state);
+    s.set_state(to_string(state));
+    s.set_no_plan_reason(proto::NoPlanReason_IsValid(p.no_plan_reason)
+                             ? static_cast<proto::NoPlanReason>(p.no_plan_reason)
+                             : proto::NO_PLAN_REASON_NONE);
+    s.set_elapsed_s((p.finished() ? p.finished_at : JobStore::now()) - p.submitted_at);
+    s.set_best_time_steps(p.best_steps);
+    s.set_message(p.message);
+    s.set_age_s(JobStore::now() - p.submitted_at);
+    s.set_detached(p.detached);
+  }
+
+  /// The status of every stored problem (or one), live runs from memory.
+  proto::StatusReply status_of(const std::string& only) {
+    std::vector<StoredProblem> rows;
+    const bool from_store = stored("list", "*", [&] { rows = store_.list(); });
+    proto::StatusReply status;
+    std::lock_guard lock(mutex_);
+    std::set<std::string> listed;
+    for (const auto& p : rows) {
+      if (!only.empty() && p.id != only) continue;
+      auto* s = status.add_problems();
+      if (auto it = runs_.find(p.id); it != runs_.end())
+        fill_status(*s, *it->second);
+      else
+        fill_status(*s, p);
+      listed.insert(p.id);
+    }
+    if (!from_store)
+      for (const auto& [id, r] : runs_)
+        if ((only.empty() || id == only) && !listed.count(id)) fill_status(*status.add_problems(), *r);
+    return status;
   }
 
   void on_control(Envelope&& e) {
@@ -474,42 +714,73 @@ class Master::Impl {
       spdlog::warn("master: control request from {} has the unknown kind '{}'; dropped", e.sender(), e.kind());
       return;
     }
-    if (*kind == ControlKind::kCancel) {
-      std::shared_ptr<Run> run;
-      {
-        std::lock_guard lock(mutex_);
-        auto it = runs_.find(e.problem_id());
-        if (it != runs_.end()) run = it->second;
-      }
-      if (!run) {
-        reply(e.problem_id(), e.sender(), ReplyKind::kCancelAck, ReplyStatus::kUnknownProblem,
-              "no problem with id '" + e.problem_id() + "'");
+    std::shared_ptr<Run> run;
+    {
+      std::lock_guard lock(mutex_);
+      if (auto it = runs_.find(e.problem_id()); it != runs_.end()) run = it->second;
+    }
+    switch (*kind) {
+      case ControlKind::kCancel: {
+        if (!run) {
+          if (in_store(e.problem_id()))
+            reply(e.problem_id(), e.sender(), ReplyKind::kCancelAck, ReplyStatus::kOk, "it had already finished");
+          else
+            reply(e.problem_id(), e.sender(), ReplyKind::kCancelAck, ReplyStatus::kUnknownProblem,
+                  "no problem with id '" + e.problem_id() + "'");
+          return;
+        }
+        run->cancel.cancel();
+        dispatcher_.cancel(run->id);
+        reply(run->id, e.sender(), ReplyKind::kCancelAck, ReplyStatus::kOk, "cancelling; state was " + state_of(*run));
         return;
       }
-      run->cancel.cancel();
-      dispatcher_.cancel(run->id);
-      reply(run->id, e.sender(), ReplyKind::kCancelAck, ReplyStatus::kOk, "cancelling; state was " + state_of(*run));
-      return;
-    }
-    if (*kind == ControlKind::kStatus) {
-      proto::StatusReply status;
-      {
-        std::lock_guard lock(mutex_);
-        for (const auto& [id, r] : runs_) {
-          if (!e.problem_id().empty() && id != e.problem_id()) continue;
-          auto* s = status.add_problems();
-          s->set_problem_id(id);
-          s->set_name(r->name);
-          s->set_client(r->client);
-          s->set_run_state(r->state);
-          s->set_state(to_string(r->state));
-          s->set_no_plan_reason(r->no_plan_reason);
-          s->set_elapsed_s(r->finished_after >= 0 ? r->finished_after : since(r->start));
-          s->set_best_time_steps(r->best_steps);
-          s->set_message(r->message);
+      case ControlKind::kStatus:
+        reply(e.problem_id(), e.sender(), ReplyKind::kStatus, ReplyStatus::kOk, "",
+              status_of(e.problem_id()).SerializeAsString());
+        return;
+      case ControlKind::kRenew: {
+        if (run) {
+          std::lock_guard lock(mutex_);
+          if (run->client == e.sender()) lease(*run);
         }
+        const bool known = run || in_store(e.problem_id());
+        reply(e.problem_id(), e.sender(), ReplyKind::kRenewAck, known ? ReplyStatus::kOk : ReplyStatus::kUnknownProblem,
+              known ? "" : "no problem with id '" + e.problem_id() + "'");
+        // A client still renewing has not had its final reply: it may have been written
+        // before this master's writer matched the client's reader.
+        if (auto f = final_reply(e.problem_id(), e.sender())) replies_.write(*f);
+        return;
       }
-      reply(e.problem_id(), e.sender(), ReplyKind::kStatus, ReplyStatus::kOk, "", status.SerializeAsString());
+      case ControlKind::kResult: {
+        std::optional<StoredProblem> p;
+        stored("lookup", e.problem_id(), [&] { p = store_.get(e.problem_id()); });
+        if (!p) {
+          reply(e.problem_id(), e.sender(), ReplyKind::kResult, ReplyStatus::kUnknownProblem,
+                "no problem with id '" + e.problem_id() + "'");
+          return;
+        }
+        proto::StoredResult r;
+        {
+          std::lock_guard lock(mutex_);
+          if (run)
+            fill_status(*r.mutable_status(), *run);
+          else
+            fill_status(*r.mutable_status(), *p);
+        }
+        r.set_finished(p->finished());
+        r.set_submit_kind(p->kind);
+        r.set_submission(p->submission);
+        if (p->finished()) {
+          r.set_final_kind(p->final_kind);
+          r.set_final_status(p->final_status);
+          r.set_final_message(p->final_message);
+          r.set_final_payload(p->final_payload);
+        } else if (!p->best.empty()) {
+          r.set_final_payload(p->best);  // the best plan so far, not final
+        }
+        reply(e.problem_id(), e.sender(), ReplyKind::kResult, ReplyStatus::kOk, "", r.SerializeAsString());
+        return;
+      }
     }
   }
 
@@ -519,19 +790,24 @@ class Master::Impl {
   }
 
   void set_name(Run& run, const std::string& name) {
-    std::lock_guard lock(mutex_);
-    run.name = name;
+    {
+      std::lock_guard lock(mutex_);
+      run.name = name;
+    }
+    stored("name", run.id, [&] { store_.set_name(run.id, name); });
   }
 
   void set_state(Run& run, proto::RunState state, const std::string& message = "",
                  proto::NoPlanReason reason = proto::NO_PLAN_REASON_NONE) {
-    std::lock_guard lock(mutex_);
-    run.state = state;
-    run.message = message;
-    run.no_plan_reason = reason;
-    if (is_finished(state)) run.finished_after = since(run.start);
+    {
+      std::lock_guard lock(mutex_);
+      run.state = state;
+      run.message = message;
+      run.no_plan_reason = reason;
+      if (is_finished(state)) run.finished_after = since(run.start);
+    }
+    stored("state", run.id, [&] { store_.update_state(run.id, state, message, reason); });
   }
-
   void publish_bundle(const std::string& id, const proto::Problem& problem, const proto::PredicateTable* table) {
     proto::ProblemBundle bundle;
     *bundle.mutable_problem() = problem;
@@ -558,6 +834,7 @@ class Master::Impl {
     set_name(run, request.problem().name());
     std::unique_ptr<Scene> scene;
     try {
+      check_submission_numbers(request, "submission of problem '" + run.name + "'");
       scene = std::make_unique<Scene>(Scene::from_proto(request.problem(), "problem '" + run.name + "'", "."));
     } catch (const std::exception& ex) {
       set_state(run, proto::RUN_STATE_FAILED, ex.what());
@@ -614,13 +891,20 @@ class Master::Impl {
         options.progress = [&](const SearchResult& r, bool improved) {
           if (!improved && since(last) < 0.5) return;
           last = Clock::now();
-          if (improved) {
-            std::lock_guard lock(mutex_);
-            run.best_steps = r.time_steps;
-          }
           proto::SearchReport report;
           fill_report(report, r, since(run.start), predicate_s);
           set_report_state(report, proto::RUN_STATE_SEARCH);
+          if (improved) {
+            {
+              std::lock_guard lock(mutex_);
+              run.best_steps = r.time_steps;
+            }
+            if (r.found) {  // the best plan so far goes to the store, not on the wire
+              proto::SearchReport best = report;
+              *best.mutable_plan() = r.plan;
+              stored("best plan", run.id, [&] { store_.put_best(run.id, best.SerializeAsString(), r.time_steps); });
+            }
+          }
           reply(run.id, run.client, ReplyKind::kProgress, improved ? ReplyStatus::kImproved : ReplyStatus::kSearching,
                 "", report.SerializeAsString());
         };
@@ -660,6 +944,7 @@ class Master::Impl {
     }
     set_name(run, job.problem().name());
     try {
+      check_submission_numbers(job, "submission of navigation problem '" + run.name + "'");
       nav::check_problem(job.problem(), "problem '" + run.name + "'");
     } catch (const std::exception& ex) {
       set_state(run, proto::RUN_STATE_FAILED, ex.what());
@@ -698,23 +983,47 @@ class Master::Impl {
 
   void finish_cancelled(Run& run) {
     dispatcher_.cancel(run.id);
-    set_state(run, proto::RUN_STATE_CANCELLED);
-    reply(run.id, run.client, ReplyKind::kCancelled, ReplyStatus::kCancelled, "cancelled by a client");
+    std::string reason;
+    {
+      std::lock_guard lock(mutex_);
+      // The master is stopping: the run stays unfinished in the store and resumes on restart.
+      if (stopping_) return;
+      reason = run.cancel_reason;
+    }
+    set_state(run, proto::RUN_STATE_CANCELLED, reason);
+    reply(run.id, run.client, ReplyKind::kCancelled, ReplyStatus::kCancelled, reason);
   }
 
   Participant& participant_;
+  MasterOptions options_;
+  std::string incarnation_;
+  JobStore store_;
   Dispatcher dispatcher_;
   Writer<Envelope> replies_, problems_;
   std::mutex mutex_;
+  std::condition_variable keeper_wake_;
   std::map<std::string, std::shared_ptr<Run>> runs_;
   bool stopping_ = false;
   RunPool pool_;
   Reader<Envelope> submit_, control_;
+  std::thread keeper_;
 };
 
-Master::Master(Participant& participant, int max_running) : impl_(std::make_unique<Impl>(participant, max_running)) {
-  spdlog::info("master up on domain {} cluster {}, serving {} problems at a time", participant.config().domain,
-               participant.config().cluster, max_running);
+namespace {
+MasterOptions with_max_running(int max_running) {
+  MasterOptions o;
+  o.max_running = max_running;
+  return o;
+}
+}  // namespace
+
+Master::Master(Participant& participant, int max_running) : Master(participant, with_max_running(max_running)) {}
+
+Master::Master(Participant& participant, const MasterOptions& options)
+    : impl_(std::make_unique<Impl>(participant, options)) {
+  spdlog::info("master {} up on domain {} cluster {}, serving {} problems at a time; job store {}",
+               impl_->incarnation(), participant.config().domain, participant.config().cluster, options.max_running,
+               impl_->store_path());
 }
 
 Master::~Master() = default;

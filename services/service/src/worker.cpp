@@ -127,11 +127,16 @@ Worker::Worker(Participant& participant, std::string kind, std::string id)
     if (!job_kind) spdlog::warn("worker {}: job {} has the unknown kind '{}'", id_, e.job_id(), e.kind());
     std::lock_guard lock(mutex_);
     if (is_cancelled(e)) return;
+    if (!e.sender().empty()) on_master(e.sender());
     queue_.push_back({job_kind, std::move(e)});
     changed_.notify_all();
   });
   cancel_ = std::make_unique<Reader<Envelope>>(participant, topic::kCancel, kStream, [this](Envelope&& e) {
     std::lock_guard lock(mutex_);
+    if (parse<BroadcastKind>(e.kind()) == BroadcastKind::kMaster) {
+      if (!e.sender().empty()) on_master(e.sender());
+      return;
+    }
     for (const std::string& cancelled_id : {e.problem_id(), e.job_id()})
       if (!cancelled_id.empty()) cancelled_.push_back(cancelled_id);
     while (cancelled_.size() > 1024) cancelled_.pop_front();
@@ -165,6 +170,19 @@ Worker::~Worker() {
   WorkerStatus gone;
   gone.worker_id(id_);
   status_.unregister(gone);
+}
+
+void Worker::on_master(const std::string& incarnation) {
+  if (incarnation == master_) return;
+  if (!master_.empty())
+    spdlog::warn("worker {}: the master is now {} (was {}); dropping the jobs of the old one", id_, incarnation,
+                 master_);
+  master_ = incarnation;
+  // Jobs of another incarnation belong to a master that is gone: nobody waits for them.
+  std::erase_if(queue_, [&](const Job& queued) {
+    return !queued.envelope.sender().empty() && queued.envelope.sender() != master_;
+  });
+  if (!current_master_.empty() && current_master_ != master_) current_cancel_.cancel();
 }
 
 bool Worker::is_cancelled(const Envelope& job) const {
@@ -209,6 +227,7 @@ void Worker::loop() {
       queue_.pop_front();
       current_job_ = job.envelope.job_id();
       current_problem_ = job.envelope.problem_id();
+      current_master_ = job.envelope.sender();
       current_cancel_ = CancelToken();
     }
     publish_status();
@@ -241,6 +260,7 @@ void Worker::loop() {
       std::lock_guard lock(mutex_);
       current_job_.clear();
       current_problem_.clear();
+      current_master_.clear();
       ++jobs_done_;
       if (stopping_) return;  // the master re-sends it elsewhere
     }

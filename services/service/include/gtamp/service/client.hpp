@@ -1,6 +1,11 @@
 #pragma once
 /// A client of the planning service: submits problems to the master, follows their
-/// progress, asks for status, cancels, and lists the workers.
+/// progress, asks for status and stored results, cancels, and lists the workers. While it
+/// lives, a thread renews the lease of every problem it submitted that has not ended (every
+/// kRenewPeriodS) and re-sends a submission that heard nothing for kResendSilenceS (its master
+/// may have restarted). Only replies addressed to this client about problems it submitted or
+/// asked about are taken.
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -9,6 +14,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gtamp.pb.h"
@@ -36,10 +42,16 @@ class Client {
 
   /// Waits up to `seconds` until a master is matched both ways; false when none is.
   bool wait_for_master(double seconds);
-  /// Sends a problem; returns its id. Call wait_for_master first.
-  std::string submit(const proto::SubmitRequest& request);
+  /// Sends a problem; returns its id. Call wait_for_master first. A `detached` problem runs
+  /// on when this client goes away; any other is cancelled by the master once this client's
+  /// lease renewals stop for kLeaseS.
+  std::string submit(const proto::SubmitRequest& request, bool detached = false);
   /// Sends a navigation (CBTAMP) problem; returns its id.
-  std::string submit_navigation(const proto::NavigationJob& job);
+  std::string submit_navigation(const proto::NavigationJob& job, bool detached = false);
+  /// What the master's store holds of `problem` (its status, and its final reply once it is
+  /// finished), asked by anyone; nothing after `seconds`. The reply's status is
+  /// kUnknownProblem for an id the master does not know (payload empty).
+  std::optional<Reply> result(const std::string& problem, double seconds);
   /// The next reply about `problem` (any kind), or nothing after `seconds`.
   std::optional<Reply> next_reply(const std::string& problem, double seconds);
   /// Follows `problem` to its final reply (plan, no_plan, error or cancelled), handing
@@ -58,11 +70,23 @@ class Client {
  private:
   Participant& participant_;
   std::string id_;
-  std::string send(const std::string& name, SubmitKind kind, const std::string& bytes);
+  std::string send(const std::string& name, SubmitKind kind, const std::string& bytes, bool detached);
   /// Sends a control request about `problem` (re-sent each second) until a reply of the
   /// kind `answer` comes; nothing after `seconds`.
   std::optional<Reply> request(const std::string& problem, ControlKind kind, ReplyKind answer, double seconds);
   void on_reply(const Envelope& e);
+  /// The lease and re-send thread.
+  void keep();
+  /// A submitted problem whose final reply has not come.
+  struct Open {
+    Envelope submission;
+    std::chrono::steady_clock::time_point heard, renewed, resent;
+    bool resend_now = false;  ///< the master said it does not know the problem
+  };
+  std::map<std::string, Open> open_;
+  std::set<std::string> mine_;  ///< problems submitted or asked about ("" for all-problem status)
+  bool stopping_ = false;
+  std::thread keeper_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Reply> replies_;

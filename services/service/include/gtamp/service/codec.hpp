@@ -18,7 +18,8 @@ Skeleton skeleton_from_proto(const proto::SkeletonMsg& m, const Cmtg& graph);
 GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan, Manipulator* m);
 
 /// A problem file as a submission, checked locally first (throws InputError naming file,
-/// field and value) and with its URDFs inlined.
+/// field and value; its numbers as the master checks them, check_submission_numbers) and
+/// with its URDFs inlined.
 proto::SubmitRequest read_submission(const std::string& problem_path, double budget_s, bool first);
 
 }  // namespace gtamp::service

@@ -1,12 +1,17 @@
 #pragma once
 /// Topic names and message kinds of the planning service (all under "gtamp/<cluster>/").
 ///
-///   submit     client -> master   SubmitKind: "submit" (SubmitRequest) or "submit_nav" (NavigationJob)
-///   control    client -> master   ControlKind: "cancel" | "status"
+///   submit     client -> master   SubmitKind: "submit" (SubmitRequest) or "submit_nav" (NavigationJob);
+///                                 message "detached": the problem runs on without its client's lease
+///   control    client -> master   ControlKind: "cancel" | "status" | "renew" (the lease of a problem the
+///                                 client waits for) | "result" (the final reply of a problem, for anyone)
 ///   replies    master -> clients  ReplyKind: "accepted" | "progress" | "plan" | "no_plan" | "error" | "cancelled"
-///                                 | "status" | "cancel_ack", each with a ReplyStatus
+///                                 | "status" | "cancel_ack" | "renew_ack" | "result" (StoredResult), each
+///                                 with a ReplyStatus
 ///   problems   master -> workers  BroadcastKind "problem": ProblemBundle, keyed by problem id, transient-local
-///   cancel     master -> workers  BroadcastKind "cancel": a problem id, or a job id
+///   cancel     master -> workers  BroadcastKind "cancel": a problem id, or a job id; BroadcastKind "master":
+///                                 the master's incarnation (sender "master-<id>"), every kMasterAnnounceS;
+///                                 jobs carry it too, and a worker drops the jobs of any other incarnation
 ///   jobs/<id>  master -> one worker  JobKind: "predicates" | "skeletons" | "ground" | "navigate"
 ///   results    workers -> master  the job's kind, JobStatus "ok" | "failed"
 ///   workers    workers -> all     WorkerStatus every 0.5 s, keyed by worker id
@@ -38,11 +43,22 @@ namespace gtamp::service {
 /// Submissions on the submit topic.
 enum class SubmitKind { kProblem, kNavigation };
 /// Requests on the control topic.
-enum class ControlKind { kCancel, kStatus };
+enum class ControlKind { kCancel, kStatus, kRenew, kResult };
 /// What the master writes on the problems topic and the cancel topic.
-enum class BroadcastKind { kProblem, kCancel };
+enum class BroadcastKind { kProblem, kCancel, kMaster };
 /// Replies of the master to a client.
-enum class ReplyKind { kAccepted, kProgress, kPlan, kNoPlan, kError, kCancelled, kStatus, kCancelAck };
+enum class ReplyKind {
+  kAccepted,
+  kProgress,
+  kPlan,
+  kNoPlan,
+  kError,
+  kCancelled,
+  kStatus,
+  kCancelAck,
+  kRenewAck,
+  kResult
+};
 /// The status of a reply: kOk for accepted, plan, status and cancel_ack; for progress the
 /// phase (kPredicates, kImproved, kSearching); kNavigation for the plan and no_plan of a
 /// navigation problem; kNoPlan, kBadInput, kFailed, kCancelled, kUnknownProblem otherwise.
@@ -74,16 +90,16 @@ struct EnumText<SubmitKind> {
 };
 template <>
 struct EnumText<ControlKind> {
-  static constexpr std::array<std::string_view, 2> texts{"cancel", "status"};
+  static constexpr std::array<std::string_view, 4> texts{"cancel", "status", "renew", "result"};
 };
 template <>
 struct EnumText<BroadcastKind> {
-  static constexpr std::array<std::string_view, 2> texts{"problem", "cancel"};
+  static constexpr std::array<std::string_view, 3> texts{"problem", "cancel", "master"};
 };
 template <>
 struct EnumText<ReplyKind> {
-  static constexpr std::array<std::string_view, 8> texts{"accepted", "progress",  "plan",   "no_plan",
-                                                         "error",    "cancelled", "status", "cancel_ack"};
+  static constexpr std::array<std::string_view, 10> texts{"accepted",  "progress", "plan",       "no_plan",   "error",
+                                                          "cancelled", "status",   "cancel_ack", "renew_ack", "result"};
 };
 template <>
 struct EnumText<ReplyStatus> {
@@ -167,6 +183,15 @@ inline constexpr double kWorkerTimeoutS = 2.0;
 inline constexpr double kStatusPeriodS = 0.5;
 /// Sends of one job (the first included) before its problem fails.
 inline constexpr int kMaxAttempts = 3;
+/// Seconds between a waiting client's lease renewals, and the lease: a problem whose client
+/// (not detached) renews nothing for kLeaseS is cancelled.
+inline constexpr double kRenewPeriodS = 2.0;
+inline constexpr double kLeaseS = 10.0;
+/// Seconds without any reply about a problem after which a waiting client re-sends its
+/// submission (the master may have restarted; a re-sent submission counts once).
+inline constexpr double kResendSilenceS = 5.0;
+/// Seconds between the master's announcements of its incarnation to the workers.
+inline constexpr double kMasterAnnounceS = 1.0;
 /// Seconds a daemon may take to stop cleanly after SIGINT or SIGTERM before it exits anyway.
 inline constexpr double kStopTimeoutS = 10.0;
 

@@ -57,6 +57,12 @@ class Worker {
   /// since jobs and cancels travel on different topics.
   std::deque<std::string> cancelled_;
   bool is_cancelled(const Envelope& job) const;
+  /// A master incarnation heard from (a job's sender, or its announcement on the cancel
+  /// topic): when it is new, the jobs of the previous one are dropped and the running one is
+  /// cancelled. Called with mutex_ held.
+  void on_master(const std::string& incarnation);
+  std::string master_;          ///< the latest master incarnation heard ("" = none yet)
+  std::string current_master_;  ///< the incarnation that sent the running job
   long jobs_done_ = 0;
   bool stopping_ = false;
   Writer<Envelope> results_;
