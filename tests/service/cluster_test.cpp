@@ -127,6 +127,11 @@ class Cluster : public ::testing::Test {
 
   std::string log(const std::string& name) const { return (dir_ / (name + ".log")).string(); }
   std::string store() const { return (dir_ / "jobs.db").string(); }
+  /// Freezes (SIGSTOP) or thaws (SIGCONT) both predicate workers: a problem submitted while
+  /// they are frozen stays in its predicates phase, however quick it would be.
+  void freeze_predicates(bool freeze) {
+    for (std::size_t i : {1u, 4u}) ASSERT_EQ(kill(daemons_[i].pid, freeze ? SIGSTOP : SIGCONT), 0);
+  }
   Process start_master(const std::string& name) {
     return spawn({GTAMP_MASTER_BIN, "--store", store()}, env_, log(name));
   }
@@ -393,8 +398,12 @@ TEST_F(Cluster, CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) {
 
 // SIGKILL of the master with three problems in flight; a new master on the same store resumes
 // them, the clients still waiting get their plans (valid), and workers drop the old master's
-// jobs. Prints the time from the restart to the last plan (deploy/README.md quotes it).
+// jobs. The predicate workers are frozen (SIGSTOP) while the problems are submitted, so that
+// all three are surely in flight (holding or waiting for predicate jobs) when the master dies,
+// and thawed when the new master starts. Prints the time from the restart to the last plan
+// (deploy/README.md quotes it).
 TEST_F(Cluster, MasterKilledWithProblemsInFlightResumesThemOnRestart) {
+  freeze_predicates(true);
   const std::vector<std::string> files = {"packaging.json", "packaging.json", "tiny.json"};
   std::vector<Process> clients;
   std::vector<std::string> ids, plans;
@@ -411,7 +420,7 @@ TEST_F(Cluster, MasterKilledWithProblemsInFlightResumesThemOnRestart) {
   for (const auto& id : ids) {
     auto st = status_of(id);
     ASSERT_TRUE(st) << id;
-    ASSERT_FALSE(st->run_state() == proto::RUN_STATE_DONE || st->run_state() == proto::RUN_STATE_FAILED) << id;
+    ASSERT_EQ(st->run_state(), proto::RUN_STATE_PREDICATES) << id;
   }
   kill(daemons_[0].pid, SIGKILL);
   killed_.insert(daemons_[0].pid);
@@ -420,6 +429,7 @@ TEST_F(Cluster, MasterKilledWithProblemsInFlightResumesThemOnRestart) {
   for (const auto& c : clients) EXPECT_EQ(waitpid(c.pid, nullptr, WNOHANG), 0) << "a client gave up: " << c.log;
   const auto restart = Clock::now();
   daemons_.push_back(start_master("master2"));
+  freeze_predicates(false);
   ASSERT_GT(daemons_.back().pid, 0);
   double last = 0;
   for (std::size_t i = 0; i < clients.size(); ++i) {
@@ -469,7 +479,8 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   EXPECT_NE(read_file(st.log).find(" age "), std::string::npos) << read_file(st.log);
 
   // A client that waits (no --detach) and dies: its problem is cancelled after the lease.
-  Process w = gtamp({"submit", kExamples + "generated/t2_r3.json", "--wait", "--budget", "200"}, "leased");
+  freeze_predicates(true);
+  Process w = gtamp({"submit", kExamples + "tiny.json", "--wait"}, "leased");
   const std::string leased = submitted_id(w);
   ASSERT_FALSE(leased.empty()) << read_file(w.log);
   kill(w.pid, SIGKILL);
@@ -485,13 +496,15 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   EXPECT_EQ(ls->run_state(), proto::RUN_STATE_CANCELLED) << ls->message();
   EXPECT_NE(ls->message().find("renewed nothing"), std::string::npos) << ls->message();
   EXPECT_GE(since(t0), kLeaseS - 3);  // not before its lease ran out
+  freeze_predicates(false);
 }
 
 // A participant that writes a plan reply with an invalid plan for a waiting client's problem:
 // the client validates it against its own problem, rejects it (exit 1, message). A reply
 // addressed to it about a problem it never submitted is ignored.
 TEST_F(Cluster, AForgedPlanReplyIsRejectedByTheWaitingClient) {
-  Process w = gtamp({"submit", kExamples + "generated/t2_r3.json", "--wait", "--budget", "200"}, "victim");
+  freeze_predicates(true);  // the problem waits for its predicates while the forger writes
+  Process w = gtamp({"submit", kExamples + "tiny.json", "--wait"}, "victim");
   const std::string id = submitted_id(w);
   ASSERT_FALSE(id.empty()) << read_file(w.log);
   auto st = status_of(id);
@@ -527,6 +540,7 @@ TEST_F(Cluster, AForgedPlanReplyIsRejectedByTheWaitingClient) {
   EXPECT_NE(out.find("fails validation against the problem, rejected"), std::string::npos) << out;
   EXPECT_NE(out.find("ignored"), std::string::npos) << out;  // the other problem's reply
   client_->cancel(id, 10);
+  freeze_predicates(false);
 }
 
 // The multi-host setup of deploy/README.md, on one host: daemons and clients find each other

@@ -34,7 +34,10 @@ class Store : public ::testing::Test {
     p.name = "name-" + id;
     p.client = "client-1";
     p.kind = "submit";
-    p.submission = std::string("\x08\x00\x12\x03abc", 6);  // bytes with a NUL in them
+    p.submission = std::string(
+        "\x08\x00\x12\x03"
+        "abc",
+        7);  // bytes with a NUL in them
     p.state = proto::RUN_STATE_QUEUED;
     p.submitted_at = submitted_at;
     return p;
@@ -51,8 +54,8 @@ TEST_F(Store, ReopeningKeepsProblemsStatesBestPlansAndResults) {
     s.put(problem("b", t - 1));
     s.update_state("a", proto::RUN_STATE_SEARCH, "", 0);
     s.put_best("a", "best-bytes", 7);
-    s.finish("b", proto::RUN_STATE_DONE, "no skeleton", proto::NO_PLAN_REASON_NO_SKELETON, "no_plan", "no_plan",
-             "none found", std::string("\x01\x00\x02", 3));
+    s.finish("b", proto::RUN_STATE_DONE, "no skeleton", proto::NO_PLAN_NO_SKELETON, "no_plan", "no_plan", "none found",
+             std::string("\x01\x00\x02", 3));
     s.put(problem("a", t));  // a re-sent submission: the first one stays
   }
   JobStore s(path());
@@ -75,7 +78,7 @@ TEST_F(Store, ReopeningKeepsProblemsStatesBestPlansAndResults) {
   EXPECT_EQ(b->final_kind, "no_plan");
   EXPECT_EQ(b->final_message, "none found");
   EXPECT_EQ(b->final_payload, std::string("\x01\x00\x02", 3));
-  EXPECT_EQ(b->no_plan_reason, proto::NO_PLAN_REASON_NO_SKELETON);
+  EXPECT_EQ(b->no_plan_reason, proto::NO_PLAN_NO_SKELETON);
   EXPECT_EQ(b->message, "no skeleton");
   const auto open = s.unfinished();
   ASSERT_EQ(open.size(), 1u);
