@@ -485,5 +485,50 @@ TEST(ServiceFailures, AWorkerDropsAJobOfAProblemCancelledBeforeTheJobArrived) {
   EXPECT_EQ(results, std::vector<std::string>{"p-live"});
 }
 
+// A worker busy with a job of one master incarnation hears of another (a restarted master):
+// it cancels that job, sends no result for it, drops the old master's queued jobs, and takes
+// the new master's. The jobs are predicate jobs of a problem never published: each waits 10 s
+// for the problem, then fails (a result), unless it is cancelled first (no result).
+TEST(ServiceFailures, AWorkerDropsTheJobsOfAMasterThatWasReplaced) {
+  Participant p(test_config(), "test");
+  Worker worker(p, kPredicates, "w-incarnation");
+  Writer<Envelope> jobs(p, topic::jobs("w-incarnation"), kStream), cancel(p, topic::kCancel, kStream);
+  std::mutex m;
+  std::vector<std::string> results;
+  Reader<Envelope> reader(p, topic::kResults, kStream, [&](Envelope&& e) {
+    std::lock_guard lock(m);
+    results.push_back(e.job_id());
+  });
+  for (int i = 0; i < 200 && (jobs.matched() == 0 || cancel.matched() == 0 || reader.matched() == 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  auto job = [&](const std::string& id, const std::string& master) {
+    proto::PredicateJob pj;
+    pj.set_robot("r1");
+    Envelope j;
+    j.problem_id("p-unpublished");
+    j.job_id(id);
+    j.kind(to_string(JobKind::kPredicates));
+    j.sender(master);
+    j.attempt(1);
+    set_payload(j, pj.SerializeAsString());
+    jobs.write(j);
+  };
+  job("old-running", "master-old");
+  job("old-queued", "master-old");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the first one is running
+  Envelope announce;
+  announce.kind(to_string(BroadcastKind::kMaster));
+  announce.sender("master-new");
+  cancel.write(announce);
+  job("new", "master-new");
+  wait_until([&] {
+    std::lock_guard lock(m);
+    return !results.empty();
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::lock_guard lock(m);
+  EXPECT_EQ(results, std::vector<std::string>{"new"});
+}
+
 }  // namespace
 }  // namespace gtamp::service
