@@ -497,6 +497,20 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   EXPECT_NE(ls->message().find("renewed nothing"), std::string::npos) << ls->message();
   EXPECT_GE(since(t0), kLeaseS - 3);  // not before its lease ran out
   freeze_predicates(false);
+
+  // A master restarted with --keep-finished 0 deletes both finished problems from the store.
+  Process again = gtamp({"result", id}, "result-before-restart");
+  EXPECT_EQ(wait_exit(again.pid, 60), 0) << read_file(again.log);
+  kill(daemons_[0].pid, SIGTERM);
+  EXPECT_EQ(wait_exit(daemons_[0].pid, 15), 0) << read_file(daemons_[0].log);
+  killed_.insert(daemons_[0].pid);
+  daemons_.push_back(spawn({GTAMP_MASTER_BIN, "--store", store(), "--keep-finished", "0"}, env_, log("master2")));
+  ASSERT_TRUE(client_->wait_for_master(20));
+  Process gone = gtamp({"result", id}, "result-after-retention");
+  EXPECT_EQ(wait_exit(gone.pid, 60), 1) << read_file(gone.log);
+  EXPECT_NE(read_file(gone.log).find("no problem with id '" + id + "'"), std::string::npos) << read_file(gone.log);
+  EXPECT_NE(read_file(daemons_.back().log).find("deleted 2 problem(s)"), std::string::npos)
+      << read_file(daemons_.back().log);
 }
 
 // A participant that writes a plan reply with an invalid plan for a waiting client's problem:
@@ -541,6 +555,29 @@ TEST_F(Cluster, AForgedPlanReplyIsRejectedByTheWaitingClient) {
   EXPECT_NE(out.find("ignored"), std::string::npos) << out;  // the other problem's reply
   client_->cancel(id, 10);
   freeze_predicates(false);
+}
+
+// A store path the master cannot use stops it at startup: exit 2, a message naming the path
+// and the cause (a corrupt file; a path under a regular file, which cannot be created).
+TEST(MasterStore, AnUnusableStoreStopsTheMasterAtStartupWithAClearError) {
+  const fs::path dir = fs::temp_directory_path() / ("gtamp-store-" + random_id());
+  fs::create_directories(dir);
+  const std::string corrupt = (dir / "corrupt.db").string();
+  std::ofstream(corrupt) << std::string(8192, 'x');
+  const std::vector<std::string> env = {"GTAMP_DOMAIN=" + std::to_string(getpid() % 200 + 10),
+                                        "GTAMP_DDS_PROFILE=loopback", "GTAMP_CLUSTER=ctest-store-" + random_id()};
+  const std::vector<std::pair<std::string, std::string>> cases = {{corrupt, "not a job store"},
+                                                                  {corrupt + "/jobs.db", "cannot open or create"}};
+  for (const auto& [path, cause] : cases) {
+    const std::string log = (dir / "master.log").string();
+    const Process m = spawn({GTAMP_MASTER_BIN, "--store", path}, env, log);
+    ASSERT_GT(m.pid, 0);
+    EXPECT_EQ(wait_exit(m.pid, 30), 2) << read_file(log);
+    const std::string out = read_file(log);
+    EXPECT_NE(out.find("job store '" + path + "'"), std::string::npos) << out;
+    EXPECT_NE(out.find(cause), std::string::npos) << out;
+  }
+  fs::remove_all(dir);
 }
 
 // The multi-host setup of deploy/README.md, on one host: daemons and clients find each other
