@@ -479,12 +479,17 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   EXPECT_NE(read_file(st.log).find(" age "), std::string::npos) << read_file(st.log);
 
   // A client that waits (no --detach) and dies: its problem is cancelled after the lease.
+  // One with --detach too, killed at the same time, runs on.
   freeze_predicates(true);
   Process w = gtamp({"submit", kExamples + "tiny.json", "--wait"}, "leased");
-  const std::string leased = submitted_id(w);
+  Process wd = gtamp({"submit", kExamples + "tiny.json", "--wait", "--detach", "--first"}, "detached-waiting");
+  const std::string leased = submitted_id(w), kept = submitted_id(wd);
   ASSERT_FALSE(leased.empty()) << read_file(w.log);
-  kill(w.pid, SIGKILL);
-  waitpid(w.pid, nullptr, 0);
+  ASSERT_FALSE(kept.empty()) << read_file(wd.log);
+  for (pid_t pid : {w.pid, wd.pid}) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
   const auto t0 = Clock::now();
   std::optional<proto::ProblemStatus> ls;
   while (since(t0) < 40) {
@@ -496,9 +501,16 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   EXPECT_EQ(ls->run_state(), proto::RUN_STATE_CANCELLED) << ls->message();
   EXPECT_NE(ls->message().find("renewed nothing"), std::string::npos) << ls->message();
   EXPECT_GE(since(t0), kLeaseS - 3);  // not before its lease ran out
+  auto ks = status_of(kept);
+  ASSERT_TRUE(ks);
+  EXPECT_EQ(ks->run_state(), proto::RUN_STATE_PREDICATES) << ks->message();
   freeze_predicates(false);
+  const std::string kept_plan = (dir_ / "kept_plan.json").string();
+  Process rk = gtamp({"result", kept, "--wait", "-o", kept_plan}, "result-kept");
+  ASSERT_EQ(wait_exit(rk.pid, 120), 0) << read_file(rk.log);
+  validate(kExamples + "tiny.json", kept_plan);
 
-  // A master restarted with --keep-finished 0 deletes both finished problems from the store.
+  // A master restarted with --keep-finished 0 deletes the three finished problems from the store.
   Process again = gtamp({"result", id}, "result-before-restart");
   EXPECT_EQ(wait_exit(again.pid, 60), 0) << read_file(again.log);
   kill(daemons_[0].pid, SIGTERM);
@@ -509,7 +521,7 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   Process gone = gtamp({"result", id}, "result-after-retention");
   EXPECT_EQ(wait_exit(gone.pid, 60), 1) << read_file(gone.log);
   EXPECT_NE(read_file(gone.log).find("no problem with id '" + id + "'"), std::string::npos) << read_file(gone.log);
-  EXPECT_NE(read_file(daemons_.back().log).find("deleted 2 problem(s)"), std::string::npos)
+  EXPECT_NE(read_file(daemons_.back().log).find("deleted 3 problem(s)"), std::string::npos)
       << read_file(daemons_.back().log);
 }
 
