@@ -482,7 +482,8 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   // One with --detach too, killed at the same time, runs on.
   freeze_predicates(true);
   Process w = gtamp({"submit", kExamples + "tiny.json", "--wait"}, "leased");
-  Process wd = gtamp({"submit", kExamples + "tiny.json", "--wait", "--detach", "--first"}, "detached-waiting");
+  Process wd = gtamp({"submit", kExamples + "tiny.json", "--wait", "--detach", "--first", "--budget", "120"},
+                     "detached-waiting");
   const std::string leased = submitted_id(w), kept = submitted_id(wd);
   ASSERT_FALSE(leased.empty()) << read_file(w.log);
   ASSERT_FALSE(kept.empty()) << read_file(wd.log);
@@ -505,24 +506,28 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   ASSERT_TRUE(ks);
   EXPECT_EQ(ks->run_state(), proto::RUN_STATE_PREDICATES) << ks->message();
   freeze_predicates(false);
-  const std::string kept_plan = (dir_ / "kept_plan.json").string();
-  Process rk = gtamp({"result", kept, "--wait", "-o", kept_plan}, "result-kept");
-  ASSERT_EQ(wait_exit(rk.pid, 120), 0) << read_file(rk.log);
-  validate(kExamples + "tiny.json", kept_plan);
 
-  // A master restarted with --keep-finished 0 deletes the three finished problems from the store.
-  Process again = gtamp({"result", id}, "result-before-restart");
-  EXPECT_EQ(wait_exit(again.pid, 60), 0) << read_file(again.log);
+  // SIGTERM leaves the kept problem unfinished in the store; a master restarted with
+  // --keep-finished 0 deletes the two finished problems and resumes the kept one. (A new
+  // master also discovers the thawed workers afresh: the old one may not hear them again
+  // within a minute, its DDS participant having dropped them while they were frozen.)
+  Process before = gtamp({"result", id}, "result-before-restart");
+  EXPECT_EQ(wait_exit(before.pid, 60), 0) << read_file(before.log);
   kill(daemons_[0].pid, SIGTERM);
   EXPECT_EQ(wait_exit(daemons_[0].pid, 15), 0) << read_file(daemons_[0].log);
   killed_.insert(daemons_[0].pid);
   daemons_.push_back(spawn({GTAMP_MASTER_BIN, "--store", store(), "--keep-finished", "0"}, env_, log("master2")));
   ASSERT_TRUE(client_->wait_for_master(20));
+  const std::string kept_plan = (dir_ / "kept_plan.json").string();
+  Process rk = gtamp({"result", kept, "--wait", "-o", kept_plan}, "result-kept");
+  ASSERT_EQ(wait_exit(rk.pid, 120), 0) << read_file(rk.log) << read_file(daemons_.back().log);
+  validate(kExamples + "tiny.json", kept_plan);
   Process gone = gtamp({"result", id}, "result-after-retention");
   EXPECT_EQ(wait_exit(gone.pid, 60), 1) << read_file(gone.log);
   EXPECT_NE(read_file(gone.log).find("no problem with id '" + id + "'"), std::string::npos) << read_file(gone.log);
-  EXPECT_NE(read_file(daemons_.back().log).find("deleted 3 problem(s)"), std::string::npos)
-      << read_file(daemons_.back().log);
+  const std::string master2 = read_file(daemons_.back().log);
+  EXPECT_NE(master2.find("deleted 2 problem(s)"), std::string::npos) << master2;
+  EXPECT_NE(master2.find("resuming 1 unfinished problem(s)"), std::string::npos) << master2;
 }
 
 // A participant that writes a plan reply with an invalid plan for a waiting client's problem:

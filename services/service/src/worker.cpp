@@ -137,16 +137,22 @@ Worker::Worker(Participant& participant, std::string kind, std::string id)
       if (!e.sender().empty()) on_master(e.sender());
       return;
     }
+    // A cancel binds the jobs of the master that wrote it: a restarted master resumes a
+    // problem under the same id, and the cancel its predecessor wrote when it stopped must not
+    // drop the new jobs. (A cancel or job without a sender binds every master.)
+    auto same_master = [&](const std::string& job_sender) {
+      return e.sender().empty() || job_sender.empty() || job_sender == e.sender();
+    };
     for (const std::string& cancelled_id : {e.problem_id(), e.job_id()})
-      if (!cancelled_id.empty()) cancelled_.push_back(cancelled_id);
+      if (!cancelled_id.empty()) cancelled_.emplace_back(e.sender(), cancelled_id);
     while (cancelled_.size() > 1024) cancelled_.pop_front();
     std::erase_if(queue_, [&](const Job& queued) {
       const Envelope& j = queued.envelope;
-      return (!e.problem_id().empty() && j.problem_id() == e.problem_id()) ||
-             (!e.job_id().empty() && j.job_id() == e.job_id());
+      return same_master(j.sender()) && ((!e.problem_id().empty() && j.problem_id() == e.problem_id()) ||
+                                         (!e.job_id().empty() && j.job_id() == e.job_id()));
     });
-    if ((!e.problem_id().empty() && e.problem_id() == current_problem_) ||
-        (!e.job_id().empty() && e.job_id() == current_job_))
+    if (same_master(current_master_) && ((!e.problem_id().empty() && e.problem_id() == current_problem_) ||
+                                         (!e.job_id().empty() && e.job_id() == current_job_)))
       current_cancel_.cancel();
   });
   thread_ = std::thread([this] { loop(); });
@@ -186,8 +192,10 @@ void Worker::on_master(const std::string& incarnation) {
 }
 
 bool Worker::is_cancelled(const Envelope& job) const {
-  return std::find_if(cancelled_.begin(), cancelled_.end(), [&](const std::string& id) {
-           return id == job.problem_id() || id == job.job_id();
+  return std::find_if(cancelled_.begin(), cancelled_.end(), [&](const auto& cancel) {
+           const auto& [sender, id] = cancel;
+           const bool same_master = sender.empty() || job.sender().empty() || sender == job.sender();
+           return same_master && (id == job.problem_id() || id == job.job_id());
          }) != cancelled_.end();
 }
 

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "gtamp/core/deadline.hpp"
 #include "gtamp/service/dds.hpp"
@@ -55,7 +56,8 @@ class Worker {
   CancelToken current_cancel_;
   /// Recent cancels (problem or job ids): a job sent before a cancel may arrive after it,
   /// since jobs and cancels travel on different topics.
-  std::deque<std::string> cancelled_;
+  /// (the cancelling master's incarnation, a problem or job id)
+  std::deque<std::pair<std::string, std::string>> cancelled_;
   bool is_cancelled(const Envelope& job) const;
   /// A master incarnation heard from (a job's sender, or its announcement on the cancel
   /// topic): when it is new, the jobs of the previous one are dropped and the running one is
