@@ -505,7 +505,6 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   auto ks = status_of(kept);
   ASSERT_TRUE(ks);
   EXPECT_EQ(ks->run_state(), proto::RUN_STATE_PREDICATES) << ks->message();
-  freeze_predicates(false);
 
   // SIGTERM leaves the kept problem unfinished in the store; a master restarted with
   // --keep-finished 0 deletes the two finished problems and resumes the kept one. (A new
@@ -516,6 +515,7 @@ TEST_F(Cluster, DetachedSubmissionResultLaterAndLeaseOfADeadClient) {
   kill(daemons_[0].pid, SIGTERM);
   EXPECT_EQ(wait_exit(daemons_[0].pid, 15), 0) << read_file(daemons_[0].log);
   killed_.insert(daemons_[0].pid);
+  freeze_predicates(false);  // only now: the old master must not finish the kept problem
   daemons_.push_back(spawn({GTAMP_MASTER_BIN, "--store", store(), "--keep-finished", "0"}, env_, log("master2")));
   ASSERT_TRUE(client_->wait_for_master(20));
   const std::string kept_plan = (dir_ / "kept_plan.json").string();
