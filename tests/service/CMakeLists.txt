@@ -38,3 +38,6 @@ target_compile_definitions(netns_test PRIVATE
   GTAMP_MASTER_BIN="$<TARGET_FILE:gtamp-master>"
   GTAMP_SERVICE_DIR="$<TARGET_FILE_DIR:gtamp-master>")
 add_dependencies(netns_test gtamp gtamp-master gtamp-predicates gtamp-solver gtamp-grounder)
+
+# The master's job store (SQLite, temporary files) and the number checks of submissions.
+gtamp_add_test(job_store_test SOURCES job_store_test.cpp LIBS gtamp_service SQLite::SQLite3 TIMEOUT 60)

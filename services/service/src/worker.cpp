@@ -126,21 +126,32 @@ Worker::Worker(Participant& participant, std::string kind, std::string id)
     if (!job_kind) spdlog::warn("worker {}: job {} has the unknown kind '{}'", id_, e.job_id(), e.kind());
     std::lock_guard lock(mutex_);
     if (is_cancelled(e)) return;
+    if (!e.sender().empty()) on_master(e.sender());
     queue_.push_back({job_kind, std::move(e)});
     changed_.notify_all();
   });
   cancel_ = std::make_unique<Reader<Envelope>>(participant, topic::kCancel, kStream, [this](Envelope&& e) {
     std::lock_guard lock(mutex_);
+    if (parse<BroadcastKind>(e.kind()) == BroadcastKind::kMaster) {
+      if (!e.sender().empty()) on_master(e.sender());
+      return;
+    }
+    // A cancel binds the jobs of the master that wrote it: a restarted master resumes a
+    // problem under the same id, and the cancel its predecessor wrote when it stopped must not
+    // drop the new jobs. (A cancel or job without a sender binds every master.)
+    auto same_master = [&](const std::string& job_sender) {
+      return e.sender().empty() || job_sender.empty() || job_sender == e.sender();
+    };
     for (const std::string& cancelled_id : {e.problem_id(), e.job_id()})
-      if (!cancelled_id.empty()) cancelled_.push_back(cancelled_id);
+      if (!cancelled_id.empty()) cancelled_.emplace_back(e.sender(), cancelled_id);
     while (cancelled_.size() > 1024) cancelled_.pop_front();
     std::erase_if(queue_, [&](const Job& queued) {
       const Envelope& j = queued.envelope;
-      return (!e.problem_id().empty() && j.problem_id() == e.problem_id()) ||
-             (!e.job_id().empty() && j.job_id() == e.job_id());
+      return same_master(j.sender()) && ((!e.problem_id().empty() && j.problem_id() == e.problem_id()) ||
+                                         (!e.job_id().empty() && j.job_id() == e.job_id()));
     });
-    if ((!e.problem_id().empty() && e.problem_id() == current_problem_) ||
-        (!e.job_id().empty() && e.job_id() == current_job_))
+    if (same_master(current_master_) && ((!e.problem_id().empty() && e.problem_id() == current_problem_) ||
+                                         (!e.job_id().empty() && e.job_id() == current_job_)))
       current_cancel_.cancel();
   });
   thread_ = std::thread([this] { loop(); });
@@ -166,9 +177,24 @@ Worker::~Worker() {
   status_.unregister(gone);
 }
 
+void Worker::on_master(const std::string& incarnation) {
+  if (incarnation == master_) return;
+  if (!master_.empty())
+    spdlog::warn("worker {}: the master is now {} (was {}); dropping the jobs of the old one", id_, incarnation,
+                 master_);
+  master_ = incarnation;
+  // Jobs of another incarnation belong to a master that is gone: nobody waits for them.
+  std::erase_if(queue_, [&](const Job& queued) {
+    return !queued.envelope.sender().empty() && queued.envelope.sender() != master_;
+  });
+  if (!current_master_.empty() && current_master_ != master_) current_cancel_.cancel();
+}
+
 bool Worker::is_cancelled(const Envelope& job) const {
-  return std::find_if(cancelled_.begin(), cancelled_.end(), [&](const std::string& id) {
-           return id == job.problem_id() || id == job.job_id();
+  return std::find_if(cancelled_.begin(), cancelled_.end(), [&](const auto& cancel) {
+           const auto& [sender, id] = cancel;
+           const bool same_master = sender.empty() || job.sender().empty() || sender == job.sender();
+           return same_master && (id == job.problem_id() || id == job.job_id());
          }) != cancelled_.end();
 }
 
@@ -208,6 +234,7 @@ void Worker::loop() {
       queue_.pop_front();
       current_job_ = job.envelope.job_id();
       current_problem_ = job.envelope.problem_id();
+      current_master_ = job.envelope.sender();
       current_cancel_ = CancelToken();
     }
     publish_status();
@@ -240,6 +267,7 @@ void Worker::loop() {
       std::lock_guard lock(mutex_);
       current_job_.clear();
       current_problem_.clear();
+      current_master_.clear();
       ++jobs_done_;
       if (stopping_) return;  // the master re-sends it elsewhere
     }

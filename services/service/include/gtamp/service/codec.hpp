@@ -24,7 +24,8 @@ proto::GroundReply grounding_to_proto(const Scene& scene, const GroundingResult&
 GroundingResult grounding_from_proto(const Scene& scene, const proto::GroundReply& reply);
 
 /// A problem file as a submission, checked locally first (throws InputError naming file,
-/// field and value) and with its URDFs inlined.
+/// field and value; its numbers as the master checks them, check_submission_numbers) and
+/// with its URDFs inlined.
 proto::SubmitRequest read_submission(const std::string& problem_path, double budget_s, bool first);
 
 }  // namespace gtamp::service
