@@ -207,9 +207,8 @@ TEST_F(SceneFiles, NegativeSetting) {
 
 TEST_F(SceneFiles, SettingsOutOfRangeAreNamed) {
   // NaN cannot be written in JSON; a received submission can carry it (SettingsFromTheWire).
-  for (const std::string setting :
-       {"\"time_budget_s\": -5", "\"time_budget_s\": 1e300", "\"motion_timeout_s\": 1e9", "\"max_time_steps\": 1000",
-        "\"ik_seeds\": 100000000", "\"collision_margin\": 5"}) {
+  for (const std::string setting : {"\"time_budget_s\": -5", "\"time_budget_s\": 1e300", "\"motion_timeout_s\": 1e9",
+                                    "\"max_time_steps\": 1000", "\"ik_seeds\": 100000000", "\"collision_margin\": 5"}) {
     const std::string field = setting.substr(1, setting.find('"', 1) - 1);
     const std::string e =
         error_of(variant("\"name\": \"tiny\"", "\"name\": \"tiny\", \"settings\": {" + setting + "}"));

@@ -110,6 +110,23 @@ TEST(Codec, WaypointsOutsideTheBoundsOrTimesGoingBackAreInputErrors) {
   EXPECT_THROW(sequence_from_plan(scene, plan_with(robot.home[0], -1.0), &m), InputError);
 }
 
+// Action times out of order once made the carried sweep slice a path backwards (fuzz
+// regression ground-job-action-times-out-of-order).
+TEST(Codec, ActionTimesOutOfOrderAreInputErrors) {
+  const Scene scene = Scene::load(kExamples + "tiny.json");
+  proto::Plan plan;
+  read_json_file(kExamples + "tiny_plan.json", plan);
+  ASSERT_GT(plan.steps_size(), 0);
+  ASSERT_GT(plan.steps(0).actions_size(), 0);
+  Manipulator m(scene, 1);
+  EXPECT_EQ(sequence_from_plan(scene, plan, &m).size(), static_cast<std::size_t>(plan.steps_size()));
+  auto* action = plan.mutable_steps(0)->mutable_actions(0);
+  action->set_pick_time(action->place_time() + 1.0);
+  EXPECT_THROW(sequence_from_plan(scene, plan, &m), InputError);
+  action->set_pick_time(std::nan(""));
+  EXPECT_THROW(sequence_from_plan(scene, plan, &m), InputError);
+}
+
 TEST(Codec, AGroundingReplyNamingAnObjectThatIsNotMovableIsAnInputError) {
   const Scene scene = Scene::load(kExamples + "tiny.json");
   GroundingResult g;
@@ -611,6 +628,39 @@ TEST(ServiceFailures, AWorkerDropsTheJobsOfAMasterThatWasReplaced) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   std::lock_guard lock(m);
   EXPECT_EQ(results, std::vector<std::string>{"new"});
+}
+
+// A master that dies with no successor is not heard again: after 15 s of silence its worker
+// drops the job it runs and those queued, and sends no result for them. Predicate jobs of a
+// problem never published wait 10 s for it and then fail with a result: the first one does so
+// (10 s), the second is cancelled at 15 s and never answers (without the drop it would at 20 s).
+TEST(ServiceFailures, AWorkerDropsTheJobsOfAMasterThatFellSilent) {
+  Participant p(test_config(), "test");
+  Worker worker(p, kPredicates, "w-silent");
+  Writer<Envelope> jobs(p, topic::jobs("w-silent"), kStream);
+  std::mutex m;
+  std::vector<std::string> results;
+  Reader<Envelope> reader(p, topic::kResults, kStream, [&](Envelope&& e) {
+    std::lock_guard lock(m);
+    results.push_back(e.job_id());
+  });
+  for (int i = 0; i < 200 && (jobs.matched() == 0 || reader.matched() == 0); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  for (const char* id : {"first", "second"}) {
+    proto::PredicateJob pj;
+    pj.set_robot("r1");
+    Envelope j;
+    j.problem_id("p-unpublished");
+    j.job_id(id);
+    j.kind(to_string(JobKind::kPredicates));
+    j.sender("master-silent");
+    j.attempt(1);
+    set_payload(j, pj.SerializeAsString());
+    jobs.write(j);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(23));
+  std::lock_guard lock(m);
+  EXPECT_EQ(results, std::vector<std::string>{"first"});
 }
 
 }  // namespace

@@ -168,5 +168,7 @@ TEST_F(PlanarCmtg, IndicesThatAreNotMovableObjectsAreInputErrors) {
     if (!scene_->objects()[static_cast<std::size_t>(i)].movable) fixed = i;
   for (int bad : {-1, n, n + 1000}) EXPECT_THROW(gtamp::build_cmtg(*scene_, *table_, {bad}), gtamp::InputError) << bad;
   EXPECT_THROW(gtamp::build_cmtg(*scene_, *table_, {object("M1")}, {n}), gtamp::InputError);
-  if (fixed >= 0) EXPECT_THROW(gtamp::build_cmtg(*scene_, *table_, {fixed}), gtamp::InputError);
+  if (fixed >= 0) {
+    EXPECT_THROW(gtamp::build_cmtg(*scene_, *table_, {fixed}), gtamp::InputError);
+  }
 }

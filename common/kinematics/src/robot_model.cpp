@@ -69,7 +69,7 @@ class CapturingHandler : public console_bridge::OutputHandler {
 void check_joint_tree(const UrdfSource& source) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(source.xml.c_str(), source.xml.size()) != tinyxml2::XML_SUCCESS)
-    throw InputError(source.name, "", std::string("URDF is not well-formed XML: ") + doc.ErrorStr());
+    throw InputError(source.name, "", std::string("URDF does not parse: not well-formed XML: ") + doc.ErrorStr());
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) return;
   std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child link -> (parent link, joint)

@@ -101,6 +101,11 @@ GroundedSequence sequence_from_plan(const Scene& scene, const proto::Plan& plan,
       a.t_pick = pa.pick_time();
       a.t_handover = a.pick_robot != a.place_robot ? pa.handover_time() : pa.place_time();
       a.t_place = pa.place_time();
+      if (!std::isfinite(a.t_pick) || !std::isfinite(a.t_handover) || !std::isfinite(a.t_place) ||
+          a.t_pick > a.t_handover || a.t_handover > a.t_place)
+        throw InputError(
+            "plan", "actions",
+            "the pick, handover and place times of '" + pa.object() + "' must be finite and in that order");
       const GraspInfo* g_pick = scene.find_grasp(a.pick_robot, a.object, a.pick_grasp);
       const GraspInfo* g_place = scene.find_grasp(a.place_robot, a.object, a.place_grasp);
       if (!g_pick || !g_place) throw InputError("plan", "grasp", "unknown grasp of '" + pa.object() + "'");

@@ -178,6 +178,7 @@ Worker::~Worker() {
 }
 
 void Worker::on_master(const std::string& incarnation) {
+  master_heard_ = std::chrono::steady_clock::now();
   if (incarnation == master_) return;
   if (!master_.empty())
     spdlog::warn("worker {}: the master is now {} (was {}); dropping the jobs of the old one", id_, incarnation,
@@ -188,6 +189,17 @@ void Worker::on_master(const std::string& incarnation) {
     return !queued.envelope.sender().empty() && queued.envelope.sender() != master_;
   });
   if (!current_master_.empty() && current_master_ != master_) current_cancel_.cancel();
+}
+
+void Worker::drop_jobs_of_a_silent_master() {
+  // The master announces itself every kMasterAnnounceS; one not heard for much longer than
+  // its participant lease is gone, and nobody waits for its jobs.
+  constexpr auto kSilence = std::chrono::seconds(15);
+  if (master_.empty() || std::chrono::steady_clock::now() - master_heard_ < kSilence) return;
+  spdlog::warn("worker {}: master {} not heard for {} s; dropping its jobs", id_, master_, kSilence.count());
+  std::erase_if(queue_, [&](const Job& queued) { return queued.envelope.sender() == master_; });
+  if (current_master_ == master_) current_cancel_.cancel();
+  master_.clear();
 }
 
 bool Worker::is_cancelled(const Envelope& job) const {
@@ -224,6 +236,7 @@ void Worker::loop() {
       std::unique_lock lock(mutex_);
       changed_.wait_until(lock, next_status, [&] { return stopping_ || !queue_.empty(); });
       if (stopping_) return;
+      drop_jobs_of_a_silent_master();
       if (queue_.empty()) {
         lock.unlock();
         publish_status();
@@ -246,6 +259,10 @@ void Worker::loop() {
       std::unique_lock beat_lock(beat_mutex);
       while (!beat_stop.wait_for(beat_lock, std::chrono::milliseconds(500), [&] { return !running; })) {
         beat_lock.unlock();
+        {
+          std::lock_guard lock(mutex_);
+          drop_jobs_of_a_silent_master();  // cancels this job when its master is gone
+        }
         publish_status();
         beat_lock.lock();
       }

@@ -3,6 +3,7 @@
 /// time, computes them with the planning core and writes the result; announces itself and
 /// what it is doing every 0.5 s.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -62,8 +63,11 @@ class Worker {
   /// topic): when it is new, the jobs of the previous one are dropped and the running one is
   /// cancelled. Called with mutex_ held.
   void on_master(const std::string& incarnation);
-  std::string master_;          ///< the latest master incarnation heard ("" = none yet)
-  std::string current_master_;  ///< the incarnation that sent the running job
+  /// Drops the queued and running jobs of a master not heard for 15 s (mutex_ held).
+  void drop_jobs_of_a_silent_master();
+  std::string master_;                                  ///< the latest master incarnation heard ("" = none yet)
+  std::chrono::steady_clock::time_point master_heard_;  ///< when master_ was last heard
+  std::string current_master_;                          ///< the incarnation that sent the running job
   long jobs_done_ = 0;
   bool stopping_ = false;
   Writer<Envelope> results_;
