@@ -13,6 +13,8 @@ sanitizer_build() {
 # new_delete_type_mismatch=0: Fast DDS 2.9 (uninstrumented) deletes its StatisticsReaderImpl
 # through a DataReaderImpl pointer of another size in DataReader teardown; that check would stop
 # every DDS test inside libfastrtps, and it can only report sized deletes of a mismatched type.
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0
+# allow_user_segv_handler=1: the mesh reader's child process resets its crash handlers so that a
+# crash inside assimp ends it at once (Mesh::parse); without this ASan keeps its own handler.
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0:allow_user_segv_handler=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS="suppressions=$PWD/tools/sanitizer/lsan.supp:print_suppressions=0"

@@ -196,7 +196,7 @@ RawMesh read_with_assimp(const std::string& data, const std::string& name) {
 }
 
 /// How long a mesh reader child may take before it is killed.
-constexpr int kReaderTimeoutMs = 60'000;
+constexpr int kReaderTimeoutMs = 20'000;
 
 void write_all(int fd, const void* bytes, std::size_t size) {
   const char* p = static_cast<const char*>(bytes);
@@ -213,7 +213,7 @@ void write_all(int fd, const void* bytes, std::size_t size) {
 
 /// read_with_assimp() in a child process: assimp 5.2 crashes, aborts on assertions or loops
 /// on some malformed files, and a mesh may come from any client. A child that dies or takes
-/// over a minute costs only itself; the caller gets an InputError. The child writes a status
+/// over 20 s costs only itself; the caller gets an InputError. The child writes a status
 /// byte (0: mesh, 1: error text), then the counts and the arrays.
 RawMesh read_in_child(const std::string& data, const std::string& name) {
   int fds[2];
@@ -225,6 +225,9 @@ RawMesh read_in_child(const std::string& data, const std::string& name) {
     throw std::runtime_error("mesh reader: fork failed");
   }
   if (pid == 0) {
+    // A crash here ends only this child, at once: no handler inherited from the parent (a
+    // sanitizer's or a fuzzer's report, a daemon's) runs for it.
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(sig, SIG_DFL);
     ::close(fds[0]);
     try {
       const RawMesh m = read_with_assimp(data, name);
