@@ -585,6 +585,21 @@ TEST(ServiceFailures, AWorkerDropsAJobOfAProblemCancelledBeforeTheJobArrived) {
   EXPECT_EQ(results, std::vector<std::string>{"p-live"});
 }
 
+/// Writes a predicate job of the never-published problem "p-unpublished" from `master`: the
+/// worker waits 10 s for the problem, then fails the job (a result) unless it is dropped first.
+void write_unpublished_predicate_job(Writer<Envelope>& jobs, const std::string& id, const std::string& master) {
+  proto::PredicateJob pj;
+  pj.set_robot("r1");
+  Envelope j;
+  j.problem_id("p-unpublished");
+  j.job_id(id);
+  j.kind(to_string(JobKind::kPredicates));
+  j.sender(master);
+  j.attempt(1);
+  set_payload(j, pj.SerializeAsString());
+  jobs.write(j);
+}
+
 // A worker busy with a job of one master incarnation hears of another (a restarted master):
 // it cancels that job, sends no result for it, drops the old master's queued jobs, and takes
 // the new master's. The jobs are predicate jobs of a problem never published: each waits 10 s
@@ -602,16 +617,7 @@ TEST(ServiceFailures, AWorkerDropsTheJobsOfAMasterThatWasReplaced) {
   for (int i = 0; i < 200 && (jobs.matched() == 0 || cancel.matched() == 0 || reader.matched() == 0); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   auto job = [&](const std::string& id, const std::string& master) {
-    proto::PredicateJob pj;
-    pj.set_robot("r1");
-    Envelope j;
-    j.problem_id("p-unpublished");
-    j.job_id(id);
-    j.kind(to_string(JobKind::kPredicates));
-    j.sender(master);
-    j.attempt(1);
-    set_payload(j, pj.SerializeAsString());
-    jobs.write(j);
+    write_unpublished_predicate_job(jobs, id, master);
   };
   job("old-running", "master-old");
   job("old-queued", "master-old");
@@ -646,18 +652,7 @@ TEST(ServiceFailures, AWorkerDropsTheJobsOfAMasterThatFellSilent) {
   });
   for (int i = 0; i < 200 && (jobs.matched() == 0 || reader.matched() == 0); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  for (const char* id : {"first", "second"}) {
-    proto::PredicateJob pj;
-    pj.set_robot("r1");
-    Envelope j;
-    j.problem_id("p-unpublished");
-    j.job_id(id);
-    j.kind(to_string(JobKind::kPredicates));
-    j.sender("master-silent");
-    j.attempt(1);
-    set_payload(j, pj.SerializeAsString());
-    jobs.write(j);
-  }
+  for (const char* id : {"first", "second"}) write_unpublished_predicate_job(jobs, id, "master-silent");
   std::this_thread::sleep_for(std::chrono::seconds(23));
   std::lock_guard lock(m);
   EXPECT_EQ(results, std::vector<std::string>{"first"});
