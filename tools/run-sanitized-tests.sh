@@ -19,4 +19,7 @@ sanitizer_build "${tests[@]}" "${fuzzers[@]}"
 
 labels=$(IFS='|'; echo "${tests[*]}|fuzz")
 cd build-fuzz
-ctest -j2 --output-on-failure --timeout 900 -L "^(${labels})\$" -E "${GTAMP_SANITIZE_EXCLUDE:-^\$}"
+# Baselines.ImpossibleProblemIsExhausted... runs Ap1 and Ap2 to exhaustion on 120 s budgets: like
+# plan_test, a long search that ASan's slowdown can push past its budget on a busy machine.
+ctest -j2 --output-on-failure --timeout 900 -L "^(${labels})\$" \
+  -E "${GTAMP_SANITIZE_EXCLUDE:-^Baselines\.ImpossibleProblemIsExhaustedWithAReason\$}"

@@ -294,7 +294,7 @@ RawMesh read_in_child(const std::string& data, const std::string& name) {
     std::memcpy(v.data(), at, sizeof(Eigen::Vector3d));
     at += sizeof(Eigen::Vector3d);
   }
-  std::memcpy(m.triangles.data(), at, triangle_bytes);
+  if (triangle_bytes > 0) std::memcpy(m.triangles.data(), at, triangle_bytes);
   return m;
 }
 
