@@ -619,6 +619,16 @@ void RobotModel::analytic_ik(const Pose3& tool_in_root, const IkOptions& options
       for (double v = solution[i] - kTwoPi * std::ceil((solution[i] - lower[i]) / kTwoPi - 1e-12); v <= upper[i] + 1e-9;
            v += kTwoPi)
         if (v >= lower[i] - 1e-9) values[i].push_back(std::clamp(v, lower[i], upper[i]));
+    // At most the kMaxTurnVariants shifts nearest the seed per joint: limits of thousands of
+    // turns (a malformed URDF) would otherwise multiply the variants without bound.
+    constexpr std::size_t kMaxTurnVariants = 3;
+    for (int i = 0; i < 6; ++i)
+      if (values[i].size() > kMaxTurnVariants) {
+        std::sort(values[i].begin(), values[i].end(),
+                  [&](double a, double b) { return std::abs(a - seed[i]) < std::abs(b - seed[i]); });
+        values[i].resize(kMaxTurnVariants);
+        std::sort(values[i].begin(), values[i].end());
+      }
     std::vector<Eigen::VectorXd> variants{Eigen::VectorXd(6)};
     for (int i = 0; i < 6; ++i) {
       std::vector<Eigen::VectorXd> next;
