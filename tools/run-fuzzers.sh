@@ -20,7 +20,7 @@ for t in "${targets[@]}"; do
   log="build-fuzz/findings/$t.log"
   # New inputs go to fuzz-work (the seeds stay as they are); -timeout and -rss_limit_mb turn
   # hangs and memory blow-ups into findings.
-  if build-fuzz/tests/fuzz/"$t" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 -max_len=65536 \
+  if build-fuzz/tests/fuzz/"$t" -seed=1 -max_total_time="$seconds" -timeout=30 -rss_limit_mb=4096 -max_len=65536 \
        -print_final_stats=1 -artifact_prefix="build-fuzz/findings/$t/" \
        "build-fuzz/fuzz-work/$t" "$corpus/$t" "tests/fuzz/regressions/$t" > "$log" 2>&1; then
     echo "$t: $(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}') runs in ${seconds} s, no findings"
