@@ -9,6 +9,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
+  // Files on which assimp loops are refused after 2 s here, not 20: time for other inputs.
+  static const bool once = (gtamp::Mesh::set_reader_timeout(2.0), true);
+  (void)once;
   static const char* const kNames[] = {"fuzz.stl", "fuzz.obj", "fuzz.ply", "fuzz.dae"};
   const std::string name = kNames[data[0] % 4];
   const std::string bytes(reinterpret_cast<const char*>(data) + 1, size - 1);

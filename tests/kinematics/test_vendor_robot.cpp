@@ -210,6 +210,23 @@ TEST(RobotTree, TipNotBelowTheBaseIsAnError) {
   EXPECT_NE(build_error(spec).find("no link named 'nope'"), std::string::npos);
 }
 
+TEST(RobotTree, ChainWithoutMovableJointHasTheEmptyIkSolution) {
+  // Found by fuzzing: IK compared solutions of size zero with maxCoeff (undefined).
+  const std::string xml =
+      "<robot name='w'><link name='base_link'/><link name='tool0'/>"
+      "<joint name='j' type='fixed'><parent link='base_link'/><child link='tool0'/></joint>"
+      "</robot>";
+  const auto m = RobotModel::from_xml(xml, "w.urdf", "tool0");
+  ASSERT_EQ(m->dof(), 0);
+  Rng rng(1);
+  IkOptions options;
+  options.restarts = 3;
+  const auto solutions = m->inverse_kinematics(m->tool_pose(Eigen::VectorXd()), options, rng);
+  ASSERT_EQ(solutions.size(), 1u);
+  EXPECT_EQ(solutions[0].size(), 0);
+  EXPECT_TRUE(m->inverse_kinematics(make_pose({0, 0, 2}, {0, 0, 0}), options, rng).empty());
+}
+
 TEST(RobotTree, MimicJointOnTheChainFollowsItsLeader) {
   // j2 turns twice as far as j1 plus 0.1: one coordinate drives both.
   const std::string xml =

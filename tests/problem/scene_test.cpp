@@ -115,6 +115,15 @@ TEST_F(SceneFiles, UnknownFieldIsNamed) {
   EXPECT_NE(e.find("robtos"), std::string::npos) << e;
 }
 
+TEST_F(SceneFiles, ARobotWithoutMovableJointIsAnInputError) {
+  const std::string e =
+      error_of(variant("\"urdf\": \"arm.urdf\"", "\"urdf\": \"arm.urdf\", \"tool_link\": \"base_link\""));
+  EXPECT_NE(e.find("robots[0].tool_link"), std::string::npos) << e;
+  EXPECT_NE(e.find("robot 'R1': the chain from base link 'base_link' to its tip link has no movable joint"),
+            std::string::npos)
+      << e;
+}
+
 TEST_F(SceneFiles, MissingUrdfNamesFieldAndPath) {
   const std::string e = error_of(variant("arm.urdf", "missing.urdf"));
   EXPECT_NE(e.find("robots[0].urdf"), std::string::npos) << e;

@@ -21,8 +21,8 @@ target_compile_definitions(secure_test PRIVATE
   GTAMP_SERVICE_DIR="$<TARGET_FILE_DIR:gtamp-master>")
 add_dependencies(secure_test gtamp gtamp-master gtamp-predicates gtamp-solver gtamp-grounder)
 
-# A Discovery Server killed or restarted under a running cluster (deploy/profiles/discovery-server.xml).
-gtamp_add_test(discovery_test SOURCES discovery_test.cpp LIBS gtamp_service TIMEOUT 300)
+# A cluster that meets only through a Discovery Server, and the server killed or restarted under it.
+gtamp_add_test(discovery_test SOURCES discovery_test.cpp LIBS gtamp_service TIMEOUT 600)
 target_compile_definitions(discovery_test PRIVATE
   GTAMP_BIN="$<TARGET_FILE:gtamp>"
   GTAMP_MASTER_BIN="$<TARGET_FILE:gtamp-master>"

@@ -1,12 +1,7 @@
 // Multi-process tests: a master and two workers of each kind as real daemons, clients as
 // `gtamp submit` processes or an in-test client, all on a DDS domain and cluster of this
 // test's own (loopback only). Every test is bounded by the CTest timeout and its waits.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -21,65 +16,19 @@
 #include "gtamp/service/codec.hpp"
 #include "gtamp/service/dds.hpp"
 #include "gtamp/service/protocol.hpp"
-
-extern char** environ;
+#include "process_harness.hpp"
 
 namespace gtamp::service {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using test::Clock;
+using test::Process;
+using test::read_file;
+using test::since;
+using test::spawn;
+using test::wait_exit;
 const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-/// A child process with stdout and stderr in a log file.
-struct Process {
-  pid_t pid = -1;
-  std::string log;
-};
-
-Process spawn(const std::vector<std::string>& args, const std::vector<std::string>& env, const std::string& log) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  std::vector<std::string> env_strings;
-  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
-  for (const auto& e : env) env_strings.push_back(e);
-  std::vector<char*> envp;
-  for (auto& e : env_strings) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  Process p;
-  p.log = log;
-  if (posix_spawn(&p.pid, argv[0], &actions, nullptr, argv.data(), envp.data()) != 0) p.pid = -1;
-  posix_spawn_file_actions_destroy(&actions);
-  return p;
-}
-
-/// The exit code, or -1 after `seconds` (the process is then killed).
-int wait_exit(pid_t pid, double seconds) {
-  const auto t0 = Clock::now();
-  int status = 0;
-  while (since(t0) < seconds) {
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return -1;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class Cluster : public ::testing::Test {
  protected:
@@ -595,44 +544,6 @@ TEST(MasterStore, AnUnusableStoreStopsTheMasterAtStartupWithAClearError) {
     EXPECT_NE(out.find(cause), std::string::npos) << out;
   }
   fs::remove_all(dir);
-}
-
-// The multi-host setup of deploy/README.md, on one host: daemons and clients find each other
-// only through a Discovery Server (ROS_DISCOVERY_SERVER): none without it, all once it runs.
-TEST(DiscoveryServer, TheClusterMeetsOnlyThroughTheServer) {
-  const char* server_bin = "/usr/bin/fast-discovery-server";
-  ASSERT_EQ(access(server_bin, X_OK), 0) << "fastdds-tools is not installed";
-  const int port = 20000 + static_cast<int>(getpid() % 20000);
-  const std::string cluster = "ctest-ds-" + random_id();
-  const fs::path dir = fs::temp_directory_path() / ("gtamp-" + cluster);
-  fs::create_directories(dir);
-  auto log = [&](const std::string& name) { return (dir / (name + ".log")).string(); };
-  const std::vector<std::string> env = {"GTAMP_DOMAIN=" + std::to_string(getpid() % 200 + 10),
-                                        "GTAMP_DDS_PROFILE=loopback", "GTAMP_CLUSTER=" + cluster,
-                                        "ROS_DISCOVERY_SERVER=127.0.0.1:" + std::to_string(port)};
-  std::vector<Process> daemons = {spawn({GTAMP_MASTER_BIN, "--store", (dir / "jobs.db").string()}, env, log("master")),
-                                  spawn({GTAMP_PREDICATES_BIN, "--id", "p0"}, env, log("p0")),
-                                  spawn({GTAMP_SOLVER_BIN, "--id", "s0"}, env, log("s0")),
-                                  spawn({GTAMP_GROUNDER_BIN, "--id", "g0"}, env, log("g0"))};
-  for (const auto& d : daemons) ASSERT_GT(d.pid, 0);
-  // No server yet: nobody is heard.
-  const Process alone = spawn({GTAMP_BIN, "workers", "--listen", "2"}, env, log("workers-alone"));
-  EXPECT_EQ(wait_exit(alone.pid, 30), 4) << read_file(alone.log);
-  const Process server =
-      spawn({server_bin, "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)}, {}, log("server"));
-  ASSERT_GT(server.pid, 0);
-  const std::string plan = (dir / "plan.json").string();
-  const Process submit = spawn(
-      {GTAMP_BIN, "submit", kExamples + "packaging.json", "--wait", "--first", "-o", plan, "--connect-timeout", "30"},
-      env, log("submit"));
-  EXPECT_EQ(wait_exit(submit.pid, 150), 0) << read_file(submit.log);
-  const Process v = spawn({GTAMP_BIN, "validate", kExamples + "packaging.json", plan}, {}, log("validate"));
-  EXPECT_EQ(wait_exit(v.pid, 60), 0) << read_file(v.log);
-  for (const auto& d : daemons) kill(d.pid, SIGTERM);
-  for (const auto& d : daemons) EXPECT_EQ(wait_exit(d.pid, 15), 0) << read_file(d.log);
-  kill(server.pid, SIGINT);
-  wait_exit(server.pid, 10);
-  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
 }  // namespace

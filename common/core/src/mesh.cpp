@@ -15,6 +15,7 @@ extern "C" {
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -195,8 +196,8 @@ RawMesh read_with_assimp(const std::string& data, const std::string& name) {
   return out;
 }
 
-/// How long a mesh reader child may take before it is killed.
-constexpr int kReaderTimeoutMs = 20'000;
+/// How long a mesh reader child may take before it is killed (Mesh::set_reader_timeout).
+std::atomic<int> reader_timeout_ms{20'000};
 
 void write_all(int fd, const void* bytes, std::size_t size) {
   const char* p = static_cast<const char*>(bytes);
@@ -246,7 +247,8 @@ RawMesh read_in_child(const std::string& data, const std::string& name) {
   std::string bytes;
   bool timed_out = false;
   char buffer[1 << 16];
-  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(kReaderTimeoutMs);
+  const int timeout_ms = reader_timeout_ms.load();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
     pollfd pfd{fds[0], POLLIN, 0};
@@ -266,8 +268,11 @@ RawMesh read_in_child(const std::string& data, const std::string& name) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (timed_out)
-    throw InputError(name, "", "the mesh reader took over " + std::to_string(kReaderTimeoutMs / 1000) + " s");
+  if (timed_out) {
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%g", timeout_ms / 1000.0);
+    throw InputError(name, "", std::string("the mesh reader took over ") + seconds + " s");
+  }
   if (WIFSIGNALED(status))
     throw InputError(
         name, "",
@@ -299,6 +304,10 @@ RawMesh read_in_child(const std::string& data, const std::string& name) {
 }
 
 }  // namespace
+
+void Mesh::set_reader_timeout(double seconds) {
+  reader_timeout_ms = static_cast<int>(std::clamp(seconds, 0.001, 3600.0) * 1000.0);
+}
 
 std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::string& name,
                                         const Eigen::Vector3d& scale) {

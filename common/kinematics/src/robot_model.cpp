@@ -596,8 +596,9 @@ void RobotModel::add_if_solution(const Eigen::VectorXd& q, const Pose3& tool_in_
   if (!(translation_error(reached, tool_in_root) <= options.position_tolerance &&
         rotation_error(reached, tool_in_root) <= options.rotation_tolerance))
     return;
+  // Without movable joints the one solution is the empty vector (maxCoeff of it is undefined).
   for (const auto& s : solutions)
-    if ((s - q).cwiseAbs().maxCoeff() < options.distinct_tolerance) return;
+    if (q.size() == 0 || (s - q).cwiseAbs().maxCoeff() < options.distinct_tolerance) return;
   solutions.push_back(q);
 }
 

@@ -507,6 +507,10 @@ Scene Scene::resolve(const proto::Problem& problem, const std::string& source,
       throw InputError(source, f + (r.urdf_xml().empty() ? ".urdf" : ".urdf_xml"),
                        "robot '" + r.name() + "': " + e.what());
     }
+    if (model->dof() == 0)
+      throw InputError(source, f + ".tool_link",
+                       "robot '" + r.name() + "': the chain from base link '" + model->base_link_name() +
+                           "' to its tip link has no movable joint");
     RobotInstance inst;
     inst.name = r.name();
     inst.model = model;

@@ -35,8 +35,17 @@ void load_profiles_once() {
   static std::once_flag once;
   std::call_once(once, [] {
     using eprosima::fastdds::dds::Log;
+    spdlog::default_logger();
     Log::ClearConsumers();
     Log::RegisterConsumer(std::make_unique<SpdlogConsumer>());
+    // Fast DDS logs from its own thread, which outlives main(). Exit handlers run in reverse
+    // order of registration, so this one runs while spdlog's registry and Fast DDS's log (both
+    // made above) still exist: it drains the log and stops its thread before they go.
+    std::atexit([] {
+      Log::Flush();
+      Log::ClearConsumers();
+      Log::KillThread();
+    });
     Log::SetVerbosity(Log::Kind::Warning);
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     std::string xml = kEmbeddedProfiles;

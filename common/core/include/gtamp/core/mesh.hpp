@@ -30,6 +30,9 @@ struct Mesh {
   /// build reads, has no triangles or has non-finite vertices.
   static std::shared_ptr<const Mesh> parse(const std::string& data, const std::string& name,
                                            const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+  /// How long the reader (a child process) may spend on one file before the file is refused
+  /// as an input error; 20 s unless set. Process-wide.
+  static void set_reader_timeout(double seconds);
   /// Builds a mesh from vertices and triangles (hull and bounds computed); throws InputError
   /// like parse().
   static std::shared_ptr<const Mesh> from_triangles(std::vector<Eigen::Vector3d> vertices,
