@@ -560,6 +560,8 @@ TEST(RobotModel, FuzzRegressionsAreInputErrors) {
     std::ifstream in(e.path(), std::ios::binary);
     const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     ++seen;
+    // A model, not an error: RobotTree.ChainWithoutMovableJointHasTheEmptyIkSolution tests it.
+    if (e.path().filename() == "chain-without-movable-joint.urdf") continue;
     EXPECT_NE(input_error_of(xml, e.path().filename().string(), "tool0"), "") << e.path();
   }
   EXPECT_GE(seen, 2);

@@ -227,6 +227,33 @@ TEST(RobotTree, ChainWithoutMovableJointHasTheEmptyIkSolution) {
   EXPECT_TRUE(m->inverse_kinematics(make_pose({0, 0, 2}, {0, 0, 0}), options, rng).empty());
 }
 
+TEST(RobotTree, LengthsBeyondAKilometreOrNotFiniteAreErrorsAndEmptyShapesAreLeftOut) {
+  // Found by fuzzing: a cylinder 4e102 m long made the self-collision check loop in libccd.
+  auto robot = [](const std::string& geometry, const std::string& joint_origin) {
+    return "<robot name='w'><link name='base_link'/><link name='tool0'><collision><geometry>" + geometry +
+           "</geometry></collision><collision><geometry><box size='0.1 0.1 0.1'/></geometry></collision></link>"
+           "<joint name='j' type='revolute'><parent link='base_link'/><child link='tool0'/><origin xyz='" +
+           joint_origin + "'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>";
+  };
+  auto error_of = [](const std::string& xml) {
+    RobotSpec spec;
+    spec.urdf = {xml, "w.urdf", nullptr};
+    return build_error(spec);
+  };
+  std::string e = error_of(robot("<cylinder radius='0.1' length='4e102'/>", "0 0 0"));
+  EXPECT_NE(e.find("link 'tool0' collision 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("cylinder radius and length must be lengths from 0 to 1000 m"), std::string::npos) << e;
+  e = error_of(robot("<box size='0.1 -1 0.1'/>", "0 0 0"));
+  EXPECT_NE(e.find("box sizes must be lengths from 0 to 1000 m"), std::string::npos) << e;
+  e = error_of(robot("<sphere radius='0.1'/>", "0 0 1e9"));
+  EXPECT_NE(e.find("joint 'j'"), std::string::npos) << e;
+  EXPECT_NE(e.find("origin xyz values must be finite numbers from -1000 to 1000 m"), std::string::npos) << e;
+  RobotSpec spec;
+  spec.urdf = {robot("<box size='0 0.1 0.1'/>", "0 0 0"), "w.urdf", nullptr};
+  const auto m = RobotModel::build(spec);
+  EXPECT_EQ(m->shapes().size(), 1u);  // the empty box is left out, the 0.1 m cube stays
+}
+
 TEST(RobotTree, MimicJointOnTheChainFollowsItsLeader) {
   // j2 turns twice as far as j1 plus 0.1: one coordinate drives both.
   const std::string xml =

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "gtamp/baselines/baselines.hpp"
 #include "gtamp/master/backend.hpp"
@@ -252,6 +254,79 @@ TEST(SearchProgress, CountsOnlyGrowAcrossRestarts) {
   EXPECT_EQ(result.stats.groundings, groundings.back());
   EXPECT_EQ(result.stats.groundings % 4, 0);  // the same skeletons in each of the 4 rounds
   EXPECT_NE(result.message.find("4 rounds"), std::string::npos) << result.message;
+}
+
+/// Answers the first `cuts` groundings as stopped by the end of their slice (as a worker does
+/// when the deadline it was given runs out), then grounds for real; records the time each
+/// grounding was given.
+class SlicedGroundings final : public gtamp::SearchBackend {
+ public:
+  SlicedGroundings(const gtamp::Scene& scene, const gtamp::proto::PredicateTable& table, int cuts)
+      : local_(scene, table), cuts_(cuts) {}
+  gtamp::SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
+                                 const gtamp::Deadline& deadline, int limit) override {
+    return local_.skeletons(targets, excluded, deadline, limit);
+  }
+  int capacity() const override { return 1; }
+  void start(int ticket, gtamp::GroundingJob job, const gtamp::Deadline& deadline) override {
+    given.emplace_back(ticket, deadline.remaining());
+    if (cuts_ > 0) {
+      --cuts_;
+      cut_ = ticket;
+      return;
+    }
+    local_.start(ticket, std::move(job), deadline);
+  }
+  std::optional<gtamp::GroundingDone> wait(const gtamp::Deadline& deadline) override {
+    if (cut_ < 0) return local_.wait(deadline);
+    gtamp::GroundingDone done;
+    done.ticket = std::exchange(cut_, -1);
+    done.result.reason = "deadline";
+    done.result.cut_short = true;
+    return done;
+  }
+  std::vector<std::pair<int, double>> given;  ///< (ticket, seconds it was given)
+
+ private:
+  gtamp::LocalBackend local_;
+  int cuts_, cut_ = -1;
+};
+
+TEST(GroundingSlices, AGroundingCutShortIsTriedAgainWithTwiceTheTime) {
+  const auto scene = gtamp::Scene::load(kExamples + "tiny.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(30));
+  SlicedGroundings backend(scene, table, 2);
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(60);
+  options.stop_at_first = true;
+  options.grounding_slice_s = 4;
+  const auto result = gtamp::search_plan(scene, backend, options);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+  EXPECT_EQ(result.stats.groundings_cut_short, 2);
+  // Each edge's k-th grounding got 4 * 2^k s (less the few ms since the search began).
+  std::map<int, int> tries;
+  ASSERT_GE(backend.given.size(), 3u);
+  for (const auto& [ticket, seconds] : backend.given) {
+    const double slice = 4.0 * (1 << tries[ticket]++);
+    EXPECT_LE(seconds, slice + 1e-6) << "ticket " << ticket;
+    EXPECT_GT(seconds, slice - 1.0) << "ticket " << ticket;
+  }
+}
+
+TEST(GroundingSlices, AGroundingStoppedByItsDeadlineSaysItWasCutShort) {
+  const auto scene = gtamp::Scene::load(kExamples + "tiny.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(30));
+  const std::vector<int> goals = gtamp::open_goal_objects(scene);
+  const auto batch = gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(30), 1);
+  ASSERT_FALSE(batch.skeletons.empty());
+  const gtamp::GroundedSequence none;
+  const auto cut = gtamp::ground_skeleton(scene, *batch.graph, batch.skeletons[0], none, 1, gtamp::Deadline::in(0));
+  EXPECT_EQ(cut.outcome, gtamp::GroundingResult::Outcome::kFailure);
+  EXPECT_TRUE(cut.cut_short);
+  const auto whole = gtamp::ground_skeleton(scene, *batch.graph, batch.skeletons[0], none, 1, gtamp::Deadline::in(30));
+  EXPECT_EQ(whole.outcome, gtamp::GroundingResult::Outcome::kComplete) << whole.reason;
+  EXPECT_FALSE(whole.cut_short);
 }
 
 }  // namespace

@@ -248,11 +248,12 @@ std::shared_ptr<const std::vector<std::pair<int, int>>> self_collision_link_pair
         objs[k]->computeAABB();
       }
     };
+    std::vector<std::vector<std::size_t>> shapes_of(static_cast<std::size_t>(links));
+    for (std::size_t k = 0; k < shapes.size(); ++k) shapes_of[static_cast<std::size_t>(shapes[k].link)].push_back(k);
     auto links_touch = [&](int la, int lb) {
-      for (std::size_t i = 0; i < shapes.size(); ++i)
-        for (std::size_t j = 0; j < shapes.size(); ++j)
-          if (shapes[i].link == la && shapes[j].link == lb && objs[i]->getAABB().overlap(objs[j]->getAABB()) &&
-              narrow_collide(objs[i].get(), objs[j].get()))
+      for (std::size_t i : shapes_of[static_cast<std::size_t>(la)])
+        for (std::size_t j : shapes_of[static_cast<std::size_t>(lb)])
+          if (objs[i]->getAABB().overlap(objs[j]->getAABB()) && narrow_collide(objs[i].get(), objs[j].get()))
             return true;
       return false;
     };

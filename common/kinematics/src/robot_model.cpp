@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -122,6 +123,26 @@ Pose3 to_eigen(const urdf::Pose& p) {
   return pose;
 }
 
+/// The longest length a URDF may give (m): a robot the size of a building, not of 1e100 m
+/// (collision code loops on such shapes).
+constexpr double kMaxLength = 1000.0;
+
+/// Throws InputError (`source`, `where`) unless every value of `what` is a finite number
+/// within +-kMaxLength (and not negative when `non_negative`).
+void check_lengths(std::initializer_list<double> values, bool non_negative, const std::string& source,
+                   const std::string& where, const std::string& what) {
+  for (double v : values)
+    if (!std::isfinite(v) || std::abs(v) > kMaxLength || (non_negative && v < 0.0))
+      throw InputError(source, where,
+                       what + " must be " + (non_negative ? "lengths from 0" : "finite numbers from -1000") +
+                           " to 1000 m, got " + std::to_string(v));
+}
+
+void check_pose(const urdf::Pose& p, const std::string& source, const std::string& where) {
+  check_lengths({p.position.x, p.position.y, p.position.z}, false, source, where, "origin xyz values");
+  check_lengths({p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w}, false, source, where, "origin rpy values");
+}
+
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open URDF file");
@@ -225,6 +246,7 @@ struct RobotModel::Builder {
     }
     const urdf::Joint& joint = *e.link->parent_joint;
     const std::string where = where_joint(joint, e);
+    check_pose(joint.parent_to_joint_origin_transform, where, "origin");
     const Pose3 origin = to_eigen(joint.parent_to_joint_origin_transform);
     const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
     const bool on_chain = chain.count(i) > 0;
@@ -249,6 +271,7 @@ struct RobotModel::Builder {
           hi = joint.limits->upper;
           if (!(lo <= hi))
             throw InputError(where, "limit", "lower " + std::to_string(lo) + " > upper " + std::to_string(hi));
+          if (prismatic) check_lengths({lo, hi}, false, where, "limit", "prismatic limits");
         }
         step.motion = prismatic ? Step::Motion::kTranslate : Step::Motion::kRotate;
         step.axis = origin.linear() * axis.normalized();
@@ -325,6 +348,7 @@ struct RobotModel::Builder {
       throw InputError(e.source->name, where,
                        "mesh '" + m.filename + "' cannot be read here (no file access for this URDF)");
     const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+    check_lengths({scale.x(), scale.y(), scale.z()}, false, e.source->name, where, "mesh scale values");
     const std::string key = e.source->name + "|" + m.filename + "|" + std::to_string(scale.x()) + "," +
                             std::to_string(scale.y()) + "," + std::to_string(scale.z());
     auto& mesh = cache[key];
@@ -352,21 +376,32 @@ struct RobotModel::Builder {
       const std::string where = "link '" + e.link->name + "' collision " + std::to_string(k);
       LinkShape ls;
       ls.link = i;
+      check_pose(collision->origin, e.source->name, where);
       ls.origin = to_eigen(collision->origin);
+      const std::string& source = e.source->name;
+      // Primitives of no volume (a size of 0) hold nothing to collide with: they are left out.
       switch (collision->geometry->type) {
         case urdf::Geometry::BOX: {
           const auto& b = static_cast<const urdf::Box&>(*collision->geometry);
+          check_lengths({b.dim.x, b.dim.y, b.dim.z}, true, source, where, "box sizes");
+          if (b.dim.x * b.dim.y * b.dim.z == 0.0) continue;
           ls.shape = Shape::box({b.dim.x, b.dim.y, b.dim.z});
           break;
         }
         case urdf::Geometry::CYLINDER: {
           const auto& c = static_cast<const urdf::Cylinder&>(*collision->geometry);
+          check_lengths({c.radius, c.length}, true, source, where, "cylinder radius and length");
+          if (c.radius * c.length == 0.0) continue;
           ls.shape = Shape::cylinder(c.radius, c.length);
           break;
         }
-        case urdf::Geometry::SPHERE:
-          ls.shape = Shape::sphere(static_cast<const urdf::Sphere&>(*collision->geometry).radius);
+        case urdf::Geometry::SPHERE: {
+          const double radius = static_cast<const urdf::Sphere&>(*collision->geometry).radius;
+          check_lengths({radius}, true, source, where, "sphere radius");
+          if (radius == 0.0) continue;
+          ls.shape = Shape::sphere(radius);
           break;
+        }
         case urdf::Geometry::MESH:
           ls.shape = Shape::from_mesh(load_mesh(static_cast<const urdf::Mesh&>(*collision->geometry), e, where, cache));
           break;

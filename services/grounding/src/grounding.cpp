@@ -383,6 +383,7 @@ GroundingResult ground_skeleton(const Scene& scene, const Cmtg& graph, const Ske
     failed_passes = best.outcome == GroundingResult::Outcome::kFailure ? failed_passes + 1 : 0;
   }
   best.passes = passes;
+  best.cut_short = best.outcome == GroundingResult::Outcome::kFailure && deadline.expired();
   return best;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <future>
 #include <map>
@@ -32,6 +33,7 @@ struct Edge {
   int child = -1;        ///< head node once evaluated
   bool closed = false;   ///< nothing more to gain below this edge
   bool pending = false;  ///< being grounded now
+  int slices = 0;        ///< groundings of it stopped at the end of their slice so far
 };
 
 /// An edge being grounded, with the path that led to it (for backpropagation).
@@ -76,7 +78,9 @@ class Search {
         options_(options),
         start_(start),
         round_(round),
-        job_deadline_(options.deadline.also_cancelled_by(stop_jobs_)) {
+        job_deadline_(options.deadline.also_cancelled_by(stop_jobs_)),
+        slice_s_(options.grounding_slice_s > 0 ? options.grounding_slice_s
+                                               : std::max(2.0, options.deadline.remaining() / 8)) {
     result_.stats = before;
     result_.restarts = round;
   }
@@ -329,7 +333,7 @@ class Search {
       job.seed = mix_seed(seed, static_cast<std::uint64_t>(edge));
       in_flight_[edge] = {path_nodes, path_edges};
       dispatched_at_[edge] = Clock::now();
-      backend_.start(edge, std::move(job), job_deadline_);
+      backend_.start(edge, std::move(job), job_deadline_.capped(slice_of(edge)));
       return Pick::kDispatched;
     }
   }
@@ -345,6 +349,14 @@ class Search {
     edges_[edge_index].pending = false;
     result_.stats.grounding_seconds += since(dispatched_at_[edge_index]);
     ++result_.stats.groundings;
+    if (done.error.empty() && done.result.cut_short && !options_.deadline.expired()) {
+      // Its slice ran out, not the search's time: the edge stays open for a later, longer try,
+      // and its visit without reward makes the other edges come first.
+      ++result_.stats.groundings_cut_short;
+      note_stuck(edge_index, "a grounding ran out of its slice of " + seconds_text(slice_of(edge_index)) + " s");
+      ++edges_[edge_index].slices;
+      return;
+    }
     if (!done.error.empty()) {
       last_error_ = done.error;
       done.result = GroundingResult{};
@@ -404,6 +416,16 @@ class Search {
     const GroundedSequence& s = *nodes_[node].sequence;
     const double len = static_cast<double>(s.size());
     return len / (len + steps) + scene_.settings().mcts_alpha / (moved_count(s) + moved);
+  }
+
+  /// The time the next grounding of `edge` may take: the first slice, doubled for every
+  /// earlier grounding of it that its slice stopped.
+  double slice_of(int edge) const { return std::ldexp(slice_s_, std::min(edges_[edge].slices, 30)); }
+
+  static std::string seconds_text(double s) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", s);
+    return text;
   }
 
   /// The actions of a skeleton, step by step: "[M3 R1 | M4 R1 | M1 R1->R2]".
@@ -477,6 +499,7 @@ class Search {
                         std::to_string(st.groundings) + " grounded (" + std::to_string(st.grounding_failures) +
                         " failed, " + std::to_string(st.grounding_partial) + " partial, " +
                         std::to_string(st.grounding_complete) + " complete, " +
+                        std::to_string(st.groundings_cut_short) + " cut short at the end of their slice, " +
                         std::to_string(st.plans_rejected_by_validator) + " rejected by the validator)" +
                         (result_.exhausted ? "; every branch was tried" : "; the time budget ran out") +
                         (stuck_.empty() ? "" : "; most often stuck on " + stuck_on()) +
@@ -493,6 +516,7 @@ class Search {
   int round_ = 0;
   CancelToken stop_jobs_;  ///< cancels the groundings still in flight when the search ends
   Deadline job_deadline_;
+  double slice_s_;  ///< the first slice of every grounding (SearchOptions::grounding_slice_s)
   std::map<int, InFlight> in_flight_;
   std::vector<Expansion> expansions_;
   std::map<int, Clock::time_point> dispatched_at_;

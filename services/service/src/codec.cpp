@@ -143,6 +143,7 @@ proto::GroundReply grounding_to_proto(const Scene& scene, const GroundingResult&
   reply.mutable_to_relocate()->Add(g.to_relocate.begin(), g.to_relocate.end());
   reply.set_reason(g.reason);
   reply.set_steps_grounded(g.steps_grounded);
+  reply.set_cut_short(g.cut_short);
   return reply;
 }
 
@@ -159,6 +160,7 @@ GroundingResult grounding_from_proto(const Scene& scene, const proto::GroundRepl
   }
   g.reason = reply.reason();
   g.steps_grounded = reply.steps_grounded();
+  g.cut_short = reply.cut_short();
   return g;
 }
 

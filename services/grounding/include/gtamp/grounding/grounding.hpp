@@ -114,6 +114,8 @@ struct GroundingResult {
   std::string reason;            ///< why it failed or stopped, for reports
   int steps_grounded = 0;
   int passes = 1;  ///< reverse passes made over the skeleton
+  /// It failed because its deadline came first: with more time it may still succeed.
+  bool cut_short = false;
 };
 
 /// Reverse passes over a skeleton that `ground_skeleton` makes at most.

@@ -17,6 +17,7 @@ struct SearchStats {
   int iterations = 0;
   int skeletons_generated = 0;
   int groundings = 0, grounding_failures = 0, grounding_partial = 0, grounding_complete = 0;
+  int groundings_cut_short = 0;  ///< stopped at the end of their slice, to be tried again later
   int plans_rejected_by_validator = 0;
   double mip_seconds = 0, grounding_seconds = 0, validation_seconds = 0;
 };
@@ -52,6 +53,10 @@ struct SearchOptions {
   /// When every branch failed and time is left, the search runs again with new grounding
   /// seeds, at most this many times (0: report "exhausted" at once).
   int max_restarts = 1000;
+  /// The time one grounding may take before the search moves on and comes back to its edge
+  /// later, with twice as long each time. 0: an eighth of the time left at the start, and at
+  /// least 2 s.
+  double grounding_slice_s = 0;
   /// When planning began (before the predicates): `seconds_to_first` and `seconds_to_best`
   /// count from it. Unset: from the call of `search_plan`.
   std::optional<std::chrono::steady_clock::time_point> started;
