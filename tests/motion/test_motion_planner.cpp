@@ -299,6 +299,18 @@ TEST(MotionPlanner, PlanarBaseStartYawOutsidePlusMinusPi) {
   expect_planar_path(scene, request, plan_motion(scene.world, request));
 }
 
+TEST(MotionPlanner, BridgeSamplingPlansValidPathsThroughAGapAndKeepsItsSeed) {
+  BaseScene scene;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    MotionRequest request = scene.request(vec({-1.5, 0.0, 0.0}), vec({1.5, 0.0, 0.5}));
+    request.seed = seed;
+    request.bridge_samples = true;
+    const MotionResult result = plan_motion(scene.world, request);
+    expect_planar_path(scene, request, result);
+    EXPECT_EQ(plan_motion(scene.world, request).path, result.path) << "seed " << seed;
+  }
+}
+
 // Regression: OMPL's SO(2) range is [-pi, pi); a goal yaw of exactly pi (a grasp facing -x)
 // was passed through unwrapped and tripped OMPL's bounds assertion, aborting the process.
 TEST(RegressionSo2YawExactlyPi, GoalAndStartAtPi) {

@@ -67,6 +67,7 @@ MotionResult Manipulator::move(int robot, const Eigen::VectorXd& start, const st
   request.check_budget =
       static_cast<long>(scene_->settings().motion_check_budget * (kPlannerResolution / request.resolution));
   request.seed = rng_.fork();
+  request.bridge_samples = scene_->settings().motion_sampler == MotionSampler::kBridge;
   if (scene_->settings().motion_mode != MotionMode::kConfigurations) return plan_motion(world_, request);
 
   MotionResult result;

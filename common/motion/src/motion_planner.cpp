@@ -55,6 +55,63 @@ ob::StateSamplerPtr seeded_sampler(const ob::StateSpace* space, std::uint64_t se
   return std::make_shared<SeededRealVectorSampler>(space, seed);
 }
 
+/// Uniform samples mixed with bridge-test samples (Hsu et al., ICRA 2003): where two invalid
+/// states a Gaussian step apart have a valid midpoint, that midpoint lies in a narrow passage.
+/// RRTConnect grows towards its samples, so these pull its trees into doorways that uniform
+/// samples almost never hit. Each validity check here counts against the query's budget.
+class BridgeSampler : public ob::StateSampler {
+ public:
+  /// Share of the samples that try the bridge test, and tests per such sample.
+  static constexpr double kBridgeShare = 0.5;
+  static constexpr int kTries = 4;
+
+  BridgeSampler(const ob::StateSpace* space, ob::StateSamplerPtr base, const ob::SpaceInformation* si,
+                std::uint64_t seed)
+      : ob::StateSampler(space),
+        base_(std::move(base)),
+        si_(si),
+        sigma_(0.05 * space->getMaximumExtent()),
+        other_(space->allocState()),
+        middle_(space->allocState()) {
+    rng_.setLocalSeed(static_cast<std::uint_fast32_t>(seed));
+  }
+  ~BridgeSampler() override {
+    space_->freeState(other_);
+    space_->freeState(middle_);
+  }
+  BridgeSampler(const BridgeSampler&) = delete;
+  BridgeSampler& operator=(const BridgeSampler&) = delete;
+
+  void sampleUniform(ob::State* state) override {
+    if (rng_.uniform01() < kBridgeShare)
+      for (int k = 0; k < kTries; ++k) {
+        base_->sampleUniform(state);
+        if (si_->isValid(state)) continue;
+        base_->sampleGaussian(other_, state, sigma_);
+        if (si_->isValid(other_)) continue;
+        space_->interpolate(state, other_, 0.5, middle_);
+        if (si_->isValid(middle_)) {
+          space_->copyState(state, middle_);
+          return;
+        }
+      }
+    base_->sampleUniform(state);
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    base_->sampleUniformNear(state, near, distance);
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double std_dev) override {
+    base_->sampleGaussian(state, mean, std_dev);
+  }
+
+ private:
+  ob::StateSamplerPtr base_;
+  const ob::SpaceInformation* si_;
+  double sigma_;
+  ob::State* other_;
+  ob::State* middle_;
+};
+
 /// Maps configuration vectors to OMPL states: SE(2) [x R^(n-3)] for planar bases, R^n else.
 struct SpaceMap {
   bool planar = false;
@@ -235,8 +292,12 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
   // SE(2) weighs yaw by 0.5 in its distance, so halve the step to keep yaw steps within it.
   const double step = map.planar ? 0.5 * request.resolution : request.resolution;
   si->setStateValidityCheckingResolution(step / map.space->getMaximumExtent());
-  map.space->setStateSamplerAllocator(
-      [seed = request.seed](const ob::StateSpace* space) { return seeded_sampler(space, seed); });
+  map.space->setStateSamplerAllocator([seed = request.seed, si = si.get(),
+                                       bridge = request.bridge_samples](const ob::StateSpace* space) {
+    ob::StateSamplerPtr uniform = seeded_sampler(space, seed);
+    if (!bridge) return uniform;
+    return ob::StateSamplerPtr(std::make_shared<BridgeSampler>(space, uniform, si, mix_seed(seed, 0xb41d6e)));
+  });
   si->setup();
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);

@@ -160,6 +160,13 @@ Settings settings_from_proto(const proto::PlannerSettings& s, const std::string&
     case proto::EXECUTION_UNSPECIFIED: out.execution = Execution::kConcurrent; break;
     default: throw InputError(source, "settings.execution", "unknown execution " + std::to_string(s.execution()));
   }
+  switch (s.motion_sampler()) {
+    case proto::BRIDGE: out.motion_sampler = MotionSampler::kBridge; break;
+    case proto::UNIFORM:
+    case proto::MOTION_SAMPLER_UNSPECIFIED: out.motion_sampler = MotionSampler::kUniform; break;
+    default:
+      throw InputError(source, "settings.motion_sampler", "unknown motion sampler " + std::to_string(s.motion_sampler()));
+  }
   return out;
 }
 

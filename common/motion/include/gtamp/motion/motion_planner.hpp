@@ -30,6 +30,8 @@ struct MotionRequest {
   long check_budget = 0;
   std::uint64_t seed = 1;
   bool simplify = true;
+  /// Half of the samples by the bridge test (narrow passages), else uniform samples only.
+  bool bridge_samples = false;
 };
 
 struct MotionResult {

@@ -63,6 +63,11 @@ enum class Execution {
   kConcurrent,  ///< at the same time, waiting only where they would collide or for a handover partner
   kSequential,  ///< one robot at a time, in the order grounded
 };
+/// Where the motion planner samples.
+enum class MotionSampler {
+  kUniform,  ///< uniformly
+  kBridge,   ///< half of the samples by the bridge test, meant for narrow passages
+};
 proto::MotionMode to_proto(MotionMode mode);
 proto::Execution to_proto(Execution execution);
 
@@ -81,6 +86,7 @@ struct Settings {
   double collision_margin = 0.005;
   int placement_samples = 50;
   Execution execution = Execution::kConcurrent;
+  MotionSampler motion_sampler = MotionSampler::kUniform;
 };
 
 class Scene {
