@@ -292,12 +292,12 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
   // SE(2) weighs yaw by 0.5 in its distance, so halve the step to keep yaw steps within it.
   const double step = map.planar ? 0.5 * request.resolution : request.resolution;
   si->setStateValidityCheckingResolution(step / map.space->getMaximumExtent());
-  map.space->setStateSamplerAllocator([seed = request.seed, si = si.get(),
-                                       bridge = request.bridge_samples](const ob::StateSpace* space) {
-    ob::StateSamplerPtr uniform = seeded_sampler(space, seed);
-    if (!bridge) return uniform;
-    return ob::StateSamplerPtr(std::make_shared<BridgeSampler>(space, uniform, si, mix_seed(seed, 0xb41d6e)));
-  });
+  map.space->setStateSamplerAllocator(
+      [seed = request.seed, si = si.get(), bridge = request.bridge_samples](const ob::StateSpace* space) {
+        ob::StateSamplerPtr uniform = seeded_sampler(space, seed);
+        if (!bridge) return uniform;
+        return ob::StateSamplerPtr(std::make_shared<BridgeSampler>(space, uniform, si, mix_seed(seed, 0xb41d6e)));
+      });
   si->setup();
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);

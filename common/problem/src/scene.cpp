@@ -165,7 +165,8 @@ Settings settings_from_proto(const proto::PlannerSettings& s, const std::string&
     case proto::UNIFORM:
     case proto::MOTION_SAMPLER_UNSPECIFIED: out.motion_sampler = MotionSampler::kUniform; break;
     default:
-      throw InputError(source, "settings.motion_sampler", "unknown motion sampler " + std::to_string(s.motion_sampler()));
+      throw InputError(source, "settings.motion_sampler",
+                       "unknown motion sampler " + std::to_string(s.motion_sampler()));
   }
   return out;
 }
