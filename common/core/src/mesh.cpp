@@ -268,11 +268,7 @@ RawMesh read_in_child(const std::string& data, const std::string& name) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (timed_out) {
-    char seconds[32];
-    std::snprintf(seconds, sizeof seconds, "%g", timeout_ms / 1000.0);
-    throw InputError(name, "", std::string("the mesh reader took over ") + seconds + " s");
-  }
+  if (timed_out) throw InputError(name, "", "the mesh reader took over " + number_text(timeout_ms / 1000.0) + " s");
   if (WIFSIGNALED(status))
     throw InputError(
         name, "",

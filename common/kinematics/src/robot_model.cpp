@@ -135,7 +135,7 @@ void check_lengths(std::initializer_list<double> values, bool non_negative, cons
     if (!std::isfinite(v) || std::abs(v) > kMaxLength || (non_negative && v < 0.0))
       throw InputError(source, where,
                        what + " must be " + (non_negative ? "lengths from 0" : "finite numbers from -1000") +
-                           " to 1000 m, got " + std::to_string(v));
+                           " to 1000 m, got " + number_text(v));
 }
 
 void check_pose(const urdf::Pose& p, const std::string& source, const std::string& where) {

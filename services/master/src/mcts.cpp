@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <future>
 #include <map>
@@ -12,6 +11,7 @@
 #include <optional>
 #include <set>
 
+#include "gtamp/core/error.hpp"
 #include "gtamp/master/backend.hpp"
 #include "gtamp/solver/cmtg.hpp"
 #include "gtamp/solver/diagnosis.hpp"
@@ -353,7 +353,8 @@ class Search {
       // Its slice ran out, not the search's time: the edge stays open for a later, longer try,
       // and its visit without reward makes the other edges come first.
       ++result_.stats.groundings_cut_short;
-      note_stuck(edge_index, "a grounding ran out of its slice of " + seconds_text(slice_of(edge_index)) + " s");
+      note_stuck(edge_index, "a grounding ran out of its slice of " +
+                                 number_text(std::round(slice_of(edge_index) * 10) / 10) + " s");
       ++edges_[edge_index].slices;
       return;
     }
@@ -421,12 +422,6 @@ class Search {
   /// The time the next grounding of `edge` may take: the first slice, doubled for every
   /// earlier grounding of it that its slice stopped.
   double slice_of(int edge) const { return std::ldexp(slice_s_, std::min(edges_[edge].slices, 30)); }
-
-  static std::string seconds_text(double s) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.3g", s);
-    return text;
-  }
 
   /// The actions of a skeleton, step by step: "[M3 R1 | M4 R1 | M1 R1->R2]".
   std::string describe(const Edge& e) const {

@@ -3,7 +3,6 @@
 #include <google/protobuf/descriptor.h>
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -19,12 +18,6 @@ bool is_budget(const std::string& name) {
     return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
   return name == "budget_s" || ends_with("_budget_s") || ends_with("_timeout_s");
-}
-
-std::string number_text(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
 }
 
 void check_number(double v, const std::string& name, const std::string& path, const std::string& source) {

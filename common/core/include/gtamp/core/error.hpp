@@ -20,4 +20,7 @@ class InputError : public std::runtime_error {
   std::string field_;
 };
 
+/// A number as messages show it: the shortest of fixed and exponent form ("%g": 20, 0.5, 4.4e+102).
+std::string number_text(double v);
+
 }  // namespace gtamp
