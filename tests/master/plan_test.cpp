@@ -1,6 +1,7 @@
 // End-to-end planning in process: the roof-bolting scenario 1 of Sec. 6.2 must come out as
-// the paper describes it (M3, M4 and M2 relocated, then the bolt handed over), and every
-// plan returned must pass the independent validator.
+// the paper describes it (M3, M4 and M2 relocated, then the bolt handed over), the
+// three-blocker roof must clear its blockers first, and every plan returned must pass the
+// independent validator.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -316,6 +317,39 @@ TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
 // placed in an early step was hit by a robot at home later, and all three complete
 // groundings of box-moving seed 1006 were rejected by the validator.
 TEST(RegressionPlacementOnARobotsHome, BoxMovingSeed1006PlansAndValidates) { expect_box_moving_plans_first_time(1006); }
+
+// Three blockers: the board M4 and the case M3 (which blocks the board) stand in the arm's
+// way to the bolt, and the bar M5 on the tool cart in the bolter's way to the hole.
+TEST(PlanRoofBolting, ThreeBlockersAreClearedBeforeTheBoltIsHandedOver) {
+  const Planned p("roof_bolting_3.json");
+  ASSERT_TRUE(p.result.found) << p.result.message;
+  const auto report = gtamp::validate_plan(p.scene, p.result.plan);
+  EXPECT_TRUE(report.valid) << report.violations.front().to_string();
+  EXPECT_GT(p.step_of("M3"), 0);
+  EXPECT_GT(p.step_of("M4"), p.step_of("M3"));
+  EXPECT_GT(p.step_of("M5"), 0);
+  EXPECT_GT(p.step_of("M1"), std::max(p.step_of("M4"), p.step_of("M5")));
+  bool handover = false;
+  for (const auto& step : p.result.plan.steps())
+    for (const auto& a : step.actions())
+      if (a.object() == "M1") handover = a.pick_robot() == "R1" && a.place_robot() == "R2";
+  EXPECT_TRUE(handover);
+}
+
+// `gtamp generate family t2_r4 --seed 31`: a chain of blockers makes every skeleton 10 steps
+// long. With the old default horizon of 6 steps the search said at once that no skeleton
+// exists; unset, the horizon is now the number of movable objects. The 10-step MIP also
+// took 24 s to prove its first skeleton optimal; a greedy start and a shorter cap on a
+// solve that has one bring the first plan to about 6 s.
+TEST(RegressionDeepSkeleton, TenStepInstancePlansWithTheDefaultHorizon) {
+  const std::string dir = std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/";
+  const auto scene = gtamp::Scene::load(dir + "deep_r4.json");
+  EXPECT_EQ(scene.settings().max_time_steps, 18);
+  const auto result = first_plan(scene, 60);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_GE(result.time_steps, 7);
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+}
 
 // The 6-arm Table 2 instance (18 objects, 5 goals) timed out in 40-80% of the trials at 60 s:
 // the root MIP took 10-35 s (bare branch and bound in CBC, no cut generators) and most

@@ -88,7 +88,7 @@ TEST_F(SceneFiles, LoadsAndFillsDefaults) {
   EXPECT_EQ(scene.initial_region(1), -1);    // M1 is not inside Re1 at the start
   EXPECT_EQ(scene.grasps(0, 1).size(), 4u);  // one grasp, four-fold symmetric
   EXPECT_NE(scene.find_grasp(0, 1, "top@3"), nullptr);
-  EXPECT_EQ(scene.settings().max_time_steps, 6);
+  EXPECT_EQ(scene.settings().max_time_steps, 1);  // unset: one movable object, so one step at most
   EXPECT_EQ(scene.settings().motion_mode, gtamp::MotionMode::kTrajectories);
   auto world = scene.make_world(0.0);
   EXPECT_EQ(world.object_count(), 2);

@@ -1,6 +1,7 @@
 // The skeleton MIP (Sec. 4.2.1) on hand-built CMTGs whose skeletons are known, and
 // check_skeleton against hand-made bad skeletons; on random graphs the MIP's output is
-// compared with an exhaustive enumeration filtered by check_skeleton.
+// compared with an exhaustive enumeration filtered by check_skeleton, and the greedy
+// skeletons given to CBC as first incumbents are checked by check_skeleton.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <set>
 
 #include "gtamp/solver/skeleton_mip.hpp"
+#include "skeleton_start.hpp"
 
 namespace {
 
@@ -355,6 +357,41 @@ TEST(SkeletonMip, RandomGraphsMatchExhaustiveEnumeration) {
   }
   EXPECT_GE(with_skeletons, 10) << "the random graphs should mostly be solvable";
   EXPECT_GE(truncated, 3) << "some graphs should have more skeletons than the limit";
+}
+
+// The greedy start: whatever it returns is a valid skeleton of exactly the horizon asked
+// for, and it finds one on most horizons where one exists.
+TEST(SkeletonStart, GreedySkeletonsAreValidAndOfTheHorizonAskedFor) {
+  constexpr int kMaxT = 3;
+  int horizons_with_skeletons = 0, found = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Cmtg g = random_graph(seed);
+    const auto all = enumerate(g, kMaxT);
+    for (int T = 1; T <= kMaxT; ++T) {
+      const bool exists = std::any_of(all.begin(), all.end(), [&](const Skeleton& s) { return s.time_steps() == T; });
+      bool any = false;
+      for (int attempt = 0; attempt < 16; ++attempt) {
+        const auto steps = gtamp::detail::greedy_skeleton_steps(g, T, seed, attempt);
+        if (steps.empty()) continue;
+        ASSERT_EQ(steps.size(), g.actions.size());
+        Skeleton s;
+        s.steps.assign(static_cast<std::size_t>(T), {});
+        for (std::size_t a = 0; a < steps.size(); ++a) {
+          ASSERT_GE(steps[a], 0);
+          ASSERT_LE(steps[a], T);
+          if (steps[a] > 0) s.steps[static_cast<std::size_t>(steps[a] - 1)].push_back(static_cast<int>(a));
+        }
+        EXPECT_EQ(gtamp::check_skeleton(g, s), "") << "T = " << T << ", attempt " << attempt;
+        any = true;
+      }
+      EXPECT_TRUE(exists || !any) << "a skeleton of " << T << " steps where none exists";
+      horizons_with_skeletons += exists ? 1 : 0;
+      found += any ? 1 : 0;
+    }
+  }
+  EXPECT_GE(horizons_with_skeletons, 20);
+  EXPECT_GE(found * 10, horizons_with_skeletons * 7) << found << " of " << horizons_with_skeletons;
 }
 
 }  // namespace

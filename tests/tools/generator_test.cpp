@@ -110,10 +110,26 @@ TEST(Generators, CheckInstanceFindsBrokenInstances) {
 TEST(Generators, BadRequestsAreInputErrors) {
   EXPECT_THROW(gi::generate_family("pa99", 1, "../robots"), gtamp::InputError);
   gi::PackagingSpec spec;
-  spec.robots = 7;
+  spec.robots = 9;
   EXPECT_THROW(gi::generate_packaging(spec, "../robots"), gtamp::InputError);
   spec.robots = 2, spec.others = -1;
   EXPECT_THROW(gi::generate_packaging(spec, "../robots"), gtamp::InputError);
+  spec.others = 41;
+  EXPECT_THROW(gi::generate_packaging(spec, "../robots"), gtamp::InputError);
+}
+
+// The scaling runs go to 8 arms and 40 movable objects (the start region grows past 20
+// other objects): those instances are valid too.
+TEST(Generators, EightArmsAndFortyObjectsAreValid) {
+  for (const int robots : {7, 8})
+    for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+      gi::PackagingSpec spec;
+      spec.robots = robots, spec.goals = 3, spec.others = 37, spec.seed = seed;
+      const auto p = gi::generate_packaging(spec, "../robots");
+      EXPECT_EQ(p.robots_size(), robots);
+      EXPECT_EQ(p.movable_objects_size(), 40);
+      EXPECT_TRUE(gi::check_instance(scene_of(p)).empty()) << robots << " arms, seed " << seed;
+    }
 }
 
 // The acceptance test of a layout: objects that occlude each other's every pick (here M2, O1

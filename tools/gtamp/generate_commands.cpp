@@ -41,7 +41,7 @@ void gtamp::cli::add_generate_commands(CLI::App& app, gtamp::cli::CommandTable& 
   pa->add_option("--goals", args->pa.goals, "goal objects (M1 is a bar, the rest cubes)")->capture_default_str();
   pa->add_option("--others", args->pa.others, "other movable objects: PA5 = 2, PA7 = 4, PA10 = 7, Table 2 = 13")
       ->capture_default_str();
-  pa->add_option("--robots", args->pa.robots, "arms, 2..6")->capture_default_str();
+  pa->add_option("--robots", args->pa.robots, "arms, 2..8")->capture_default_str();
   common(pa);
   auto* bo = gen->add_subcommand("bo", "Box moving BO8: 2 mobile bases, 2 rooms, 2 goal and 6 other boxes");
   common(bo);

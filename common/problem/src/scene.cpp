@@ -2,6 +2,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@ namespace fs = std::filesystem;
 constexpr double kMaxMagnitude = 10000;
 /// The longest time budget a problem may set (s): about 11.5 days.
 constexpr double kMaxSeconds = 1e6;
+constexpr int kMaxTimeSteps = 32;
 
 std::string indexed(const std::string& field, int i) { return field + "[" + std::to_string(i) + "]"; }
 
@@ -139,7 +141,7 @@ Settings settings_from_proto(const proto::PlannerSettings& s, const std::string&
   };
   out.seed = s.seed();
   positive_or_default(s.time_budget_s(), out.time_budget_s, "time_budget_s", kMaxSeconds);
-  count_or_default(s.max_time_steps(), out.max_time_steps, "max_time_steps", 32);
+  count_or_default(s.max_time_steps(), out.max_time_steps, "max_time_steps", kMaxTimeSteps);
   count_or_default(s.max_skeletons(), out.max_skeletons, "max_skeletons", 1000);
   positive_or_default(s.mcts_c(), out.mcts_c, "mcts_c", 1e6);
   positive_or_default(s.mcts_alpha(), out.mcts_alpha, "mcts_alpha", 1e6);
@@ -421,6 +423,9 @@ Scene Scene::resolve(const proto::Problem& problem, const std::string& source,
   scene.problem_ = problem;
   scene.source_ = source;
   scene.settings_ = settings_from_proto(problem.settings(), source);
+  // Unset, the MIP horizon is as deep as a skeleton can be: each step moves an object, once.
+  if (problem.settings().max_time_steps() == 0)
+    scene.settings_.max_time_steps = std::clamp(problem.movable_objects_size(), 1, kMaxTimeSteps);
 
   Eigen::Vector3d ws_min(-5, -5, -1), ws_max(5, 5, 4);
   if (problem.has_workspace()) {

@@ -23,11 +23,19 @@
 //   rounding heuristic. They
 //   change how the same model is solved, not the model: on 6 arms the root solve went from
 //   3-9 s to about 0.6 s.
+// - Each solve starts from the best of 48 greedy skeletons that satisfies every row
+//   (skeleton_start.cpp), as CBC's first incumbent: with 4 arms and 20+ objects CBC took
+//   6-9 s to find a first integer solution by strong branching, and well under 1 s to prove
+//   a given one optimal. After a proven optimum, the next solve at the same T gets
+//   sum X^1 >= that optimum (the no-good cuts can only raise it).
 // - Each solve builds a fresh CBC model from the rows (problems are tiny); CBC runs single
-//   threaded with its default (fixed) seed, so results are deterministic.
+//   threaded with its default (fixed) seed, and the greedy starts are seeded, so results
+//   are deterministic.
 #include "gtamp/solver/skeleton_mip.hpp"
 
+#include "gtamp/core/rng.hpp"
 #include "gtamp/solver/cbc_deadline.hpp"
+#include "skeleton_start.hpp"
 
 #include <CbcHeuristic.hpp>
 #include <CbcModel.hpp>
@@ -42,6 +50,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -157,10 +166,64 @@ class Mip {
     rows_.push_back(cut.row(1.0 - ones, COIN_DBL_MAX));
   }
 
+  /// sum_a X^1_{M,a} >= moved: once a solve at this T is proven optimal, the no-good cuts
+  /// can only raise the optimum, so later solves may start from that bound.
+  void set_objective_floor(double moved) {
+    Expr e;
+    for (int a = 0; a < na_; ++a) e.add(x(a, 1), 1.0);
+    if (floor_row_ < 0) {
+      floor_row_ = static_cast<int>(rows_.size());
+      rows_.push_back(e.row(moved, COIN_DBL_MAX));
+    } else {
+      rows_[static_cast<std::size_t>(floor_row_)].lower = moved;
+    }
+  }
+
   enum class Result { kSolved, kInfeasible, kStopped };
 
-  /// Solves with CBC; on kSolved (or kStopped with an incumbent) fills `solution`.
-  Result solve(const Deadline& deadline, std::vector<double>& solution) const {
+  /// The columns of a skeleton given as the 1-based step of each action (0: not selected).
+  std::vector<double> encode(const std::vector<int>& steps) const {
+    std::vector<double> c(static_cast<std::size_t>(columns()), 0.0);
+    for (int a = 0; a < na_; ++a)
+      for (int t = 1; t <= steps[static_cast<std::size_t>(a)]; ++t) c[static_cast<std::size_t>(x(a, t))] = 1.0;
+    for (int e = 0; e < static_cast<int>(g_.edges.size()); ++e)
+      for (int t = 1; t <= T_; ++t)
+        c[static_cast<std::size_t>(y(e, t))] =
+            c[static_cast<std::size_t>(x(g_.edges[static_cast<std::size_t>(e)].action, t))];
+    return c;
+  }
+
+  /// True when `c` satisfies every row, the no-good cuts included.
+  bool satisfies(const std::vector<double>& c) const {
+    for (const auto& r : rows_) {
+      double sum = 0;
+      for (std::size_t k = 0; k < r.index.size(); ++k) sum += r.value[k] * c[static_cast<std::size_t>(r.index[k])];
+      if (sum < r.lower - 1e-9 || sum > r.upper + 1e-9) return false;
+    }
+    return true;
+  }
+
+  /// The best of a few greedy skeletons that satisfies every row, as columns; empty if none.
+  std::vector<double> greedy_start(const Cmtg& graph, std::uint64_t seed) const {
+    constexpr int kAttempts = 48;
+    std::vector<double> best;
+    int best_moved = std::numeric_limits<int>::max();
+    for (int attempt = 0; attempt < kAttempts; ++attempt) {
+      const auto steps = detail::greedy_skeleton_steps(graph, T_, seed, attempt);
+      if (steps.empty()) continue;
+      const auto moved = static_cast<int>(std::count_if(steps.begin(), steps.end(), [](int s) { return s > 0; }));
+      if (moved >= best_moved) continue;
+      auto c = encode(steps);
+      if (!satisfies(c)) continue;
+      best = std::move(c);
+      best_moved = moved;
+    }
+    return best;
+  }
+
+  /// Solves with CBC, from `start` as the first incumbent when it is not empty; on kSolved
+  /// (or kStopped with an incumbent) fills `solution`.
+  Result solve(const Deadline& deadline, const std::vector<double>& start, std::vector<double>& solution) const {
     const int n = columns();
     CoinPackedMatrix matrix(false, 0, 0);
     matrix.setDimensions(0, n);
@@ -222,6 +285,11 @@ class Mip {
     }
     const CbcDeadlineHandler handler(deadline);
     model.passInEventHandler(&handler);
+    if (!start.empty()) {
+      double moved = 0;
+      for (int a = 0; a < na_; ++a) moved += start[static_cast<std::size_t>(x(a, 1))];
+      model.setBestSolution(start.data(), n, moved, true);
+    }
     model.branchAndBound();
 
     if (model.isProvenInfeasible()) return Result::kInfeasible;
@@ -354,6 +422,7 @@ class Mip {
   int na_;
   int T_;
   std::vector<Row> rows_;
+  int floor_row_ = -1;  ///< index of the objective floor in rows_, once set
 };
 
 /// A lower bound on the time steps any skeleton needs: an action runs no earlier than one
@@ -458,20 +527,26 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
     if (options.deadline.expired()) break;
     Mip mip(index, n_actions, T);
     bool stop = false;
+    bool unproven = false;  // a solve at this T was cut short holding a skeleton
     while (static_cast<int>(found.size()) < options.max_skeletons) {
       if (options.deadline.expired()) {
         stop = true;
         break;
       }
       std::vector<double> solution;
-      // One solve may take a fifth of what is left: with many robots CBC can spend the whole
-      // budget proving one skeleton optimal. Cut short, it gives its incumbent (a valid,
-      // maybe not minimal, skeleton for this T) or, with none, leaves this T for a longer one.
-      const Deadline solve_deadline = options.deadline.capped(std::max(1.0, 0.2 * options.deadline.remaining()));
+      // One solve may take a fifth of what is left, or a twentieth when it starts from a
+      // greedy skeleton: with many robots CBC can spend the whole budget proving one skeleton
+      // optimal. Cut short, it gives its incumbent (a valid, maybe not minimal, skeleton for
+      // this T) or, with none, leaves this T for a longer one. Once a solve at this T has been
+      // cut short, proofs here are out of reach, and the next solves get a hundredth.
       const auto t0 = std::chrono::steady_clock::now();
-      const auto result = mip.solve(solve_deadline, solution);
-      spdlog::debug("skeleton MIP: {} actions, {} columns, T = {}, solve {}: {} in {:.3f} s", n_actions, mip.columns(),
-                    T, found.size() + 1,
+      const auto start = mip.greedy_start(reduced, mix_seed(static_cast<std::uint64_t>(T), found.size()));
+      const double share = start.empty() ? 0.2 : unproven ? 0.01 : 0.05;
+      const Deadline solve_deadline =
+          options.deadline.capped(std::max(unproven ? 0.5 : 1.0, share * options.deadline.remaining()));
+      const auto result = mip.solve(solve_deadline, start, solution);
+      spdlog::debug("skeleton MIP: {} actions, {} columns, T = {}, solve {} (greedy start: {}): {} in {:.3f} s",
+                    n_actions, mip.columns(), T, found.size() + 1, start.empty() ? "none" : "yes",
                     result == Mip::Result::kSolved       ? "solved"
                     : result == Mip::Result::kInfeasible ? "infeasible"
                                                          : "stopped",
@@ -480,8 +555,10 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
       if (result == Mip::Result::kStopped) {
         if (options.deadline.expired()) stop = true;
         if (solution.empty()) break;
+        unproven = true;
       }
       Skeleton s = mip.decode(solution);
+      if (result == Mip::Result::kSolved) mip.set_objective_floor(s.moved_objects());
       // Defensive: a numerically odd incumbent must not reach the grounding.
       if (check_skeleton(reduced, s).empty() && seen.insert(s.steps).second) found.push_back(std::move(s));
       if (stop) break;

@@ -154,7 +154,7 @@ struct PackagingLayout {
 
 double reach_distance(const Base& b, double x, double y) { return std::hypot(x - b.x, y - b.y); }
 
-PackagingLayout packaging_layout(int robots, const std::vector<double>& goal_sizes) {
+PackagingLayout packaging_layout(int robots, int others, const std::vector<double>& goal_sizes) {
   PackagingLayout l;
   if (robots == 2) {
     // The layout of examples/packaging.json: arms at the short ends facing each other.
@@ -166,15 +166,18 @@ PackagingLayout packaging_layout(int robots, const std::vector<double>& goal_siz
                {{0.22, -0.45 + 0.03 + goal_sizes[2] / 2, 0, goal_sizes[2] / 2, goal_sizes[2] / 2}, {}}};
     l.handovers = {{0, 0, kPi, 0, 1}};
   } else {
-    // A ring of arms facing the centre of a square table; neighbours 0.68-1.07 m apart, so
-    // every neighbour pair shares the workspace between them.
-    const double r = 0.56 + 0.02 * robots;
+    // A ring of arms facing the centre of a square table; neighbours 0.52-1.07 m apart, so
+    // every neighbour pair shares the workspace between them. From 7 arms on the ring keeps
+    // the 6-arm radius: a wider one would put the centre out of reach.
+    const double r = 0.56 + 0.02 * std::min(robots, 6);
     for (int i = 0; i < robots; ++i) {
       const double th = kPi + 2 * kPi * i / robots;
       l.bases.push_back({r * std::cos(th), r * std::sin(th), std::remainder(th + kPi, 2 * kPi)});
     }
     l.table_x = l.table_y = 2 * (r + 0.32);
-    l.start = {0, 0, 0, 0.24, 0.24};
+    // The start region grows past 20 other objects (0.24 m to 0.40 m half-width at 40).
+    const double half = 0.24 + 0.008 * std::max(0, others - 20);
+    l.start = {0, 0, 0, half, half};
     for (int k = 0; k < 3; ++k) {
       const int a = k * robots / 3;
       const double phi = kPi + 2 * kPi * a / robots + kPi / robots;
@@ -468,18 +471,18 @@ bool objects_can_be_cleared(const Scene& scene, const proto::PredicateTable& tab
 }
 
 proto::Problem generate_packaging(const PackagingSpec& spec, const std::string& urdf_dir) {
-  if (spec.robots < 2 || spec.robots > 6)
-    throw InputError("generate pa", "--robots", "must be 2..6, got " + std::to_string(spec.robots));
+  if (spec.robots < 2 || spec.robots > 8)
+    throw InputError("generate pa", "--robots", "must be 2..8, got " + std::to_string(spec.robots));
   if (spec.goals < 1 || spec.goals > 6)
     throw InputError("generate pa", "--goals", "must be 1..6, got " + std::to_string(spec.goals));
-  if (spec.others < 0 || spec.others > 20)
-    throw InputError("generate pa", "--others", "must be 0..20, got " + std::to_string(spec.others));
+  if (spec.others < 0 || spec.others > 40)
+    throw InputError("generate pa", "--others", "must be 0..40, got " + std::to_string(spec.others));
   // Goal box 0 holds the bar; boxes 1 and 2 grow to hold two cubes when they get two.
   std::vector<int> per_goal(3, 0);
   for (int g = 0; g < spec.goals; ++g) ++per_goal[g == 0 ? 0 : 1 + (g - 1) % 2];
   std::vector<double> sizes = {0.22, per_goal[1] > 1 ? 0.20 : 0.16, per_goal[2] > 1 ? 0.20 : 0.16};
   if (per_goal[1] > 2 || per_goal[2] > 2) sizes[1] = sizes[2] = 0.24;
-  const PackagingLayout layout = packaging_layout(spec.robots, sizes);
+  const PackagingLayout layout = packaging_layout(spec.robots, spec.others, sizes);
 
   Rng rng(mix_seed(spec.seed, 0x5041));  // "PA"
   for (int layouts = 0; layouts < 30; ++layouts) {

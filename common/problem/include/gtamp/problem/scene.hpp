@@ -75,7 +75,7 @@ proto::Execution to_proto(Execution execution);
 struct Settings {
   std::uint64_t seed = 0;
   double time_budget_s = 60.0;
-  int max_time_steps = 6;
+  int max_time_steps = 6;  ///< a problem that leaves it unset gets its movable object count (at most 32)
   int max_skeletons = 5;
   double mcts_c = 1.0;
   double mcts_alpha = 1.0;

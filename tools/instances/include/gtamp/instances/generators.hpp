@@ -15,8 +15,8 @@ namespace gtamp::instances {
 /// every other movable object (O1..) are 6 cm cubes.
 struct PackagingSpec {
   int goals = 3;   ///< goal objects, 1..6
-  int others = 2;  ///< other movable objects (white), 0..20
-  int robots = 2;  ///< 2: the layout of examples/packaging.json; 3..6: a ring around a larger table
+  int others = 2;  ///< other movable objects (white), 0..40
+  int robots = 2;  ///< 2: the layout of examples/packaging.json; 3..8: a ring around a larger table
   std::uint64_t seed = 1;
   /// When set (the robots/ folder, absolute or from the working directory), a layout is
   /// kept only when its predicate table lets every object be picked in some order
