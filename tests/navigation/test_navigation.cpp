@@ -71,6 +71,18 @@ nav::NavigationResult plan(const gtamp::proto::NavigationProblem& p, std::uint64
   return nav::plan_navigation(p, o);
 }
 
+/// Three roadmaps, with lanes (`max_lanes` 2) or without (0): the lane tests compare the two
+/// on the same draws. With the default twelve, the best run without lanes comes within half a
+/// second of the laned one on Scenario IV.
+nav::NavigationResult plan_on_three_roadmaps(const gtamp::proto::NavigationProblem& p, std::uint64_t seed,
+                                             int max_lanes) {
+  nav::NavigationOptions o;
+  o.seed = seed;
+  o.min_roadmaps = 3;
+  o.max_lanes = max_lanes;
+  return nav::plan_navigation(p, o);
+}
+
 }  // namespace
 
 TEST(NavigationYaml, ReadsTheAuthorsMaps) {
@@ -734,6 +746,24 @@ TEST(NavigationPlanner, SameSeedSamePlan) {
   EXPECT_EQ(a.plan.listing(), b.plan.listing());
 }
 
+// The roadmaps of one run are planned on several threads and merged in the order of their
+// seeds: one thread or three, the same plan.
+TEST(NavigationPlanner, RoadmapsOnSeveralThreadsGiveTheSamePlanAsOne) {
+  NEED_AUTHORS_MAPS();
+  const auto p = nav::load_map_yaml(kMaps + "4r_4g.yaml", 2);
+  nav::NavigationOptions o;
+  o.seed = 2;
+  o.min_roadmaps = 5;
+  o.threads = 1;
+  const auto one = nav::plan_navigation(p, o);
+  o.threads = 3;
+  const auto three = nav::plan_navigation(p, o);
+  ASSERT_TRUE(one.found && three.found) << one.message << three.message;
+  EXPECT_EQ(one.plan.listing(), three.plan.listing());
+  EXPECT_DOUBLE_EQ(one.plan.makespan(), three.plan.makespan());
+  EXPECT_EQ(one.iterations, three.iterations);
+}
+
 TEST(NavigationSimulation, OneRobotAtATimeWaitsAtAHoldingWaypoint) {
   // Regression (scalability_5, seed 9): three robots queue for one corridor; while the first
   // holds the token, the second waits at the gate's holding waypoint and the third used to
@@ -800,7 +830,7 @@ TEST(NavigationLanes, WidePassageRobotsCrossAtOverlappingTimes) {
   // and the plan still validates (pairwise separation of the timed trajectories).
   const auto p =
       nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario4_wide_passage.yaml", 1);
-  const auto r = plan(p, 1);
+  const auto r = plan_on_three_roadmaps(p, 1, 2);
   ASSERT_TRUE(r.found) << r.message;
   const auto v = nav::validate_navigation_plan(p, r.plan);
   EXPECT_TRUE(v.valid) << (v.violations.empty() ? "" : v.violations[0]);
@@ -812,9 +842,7 @@ TEST(NavigationLanes, WidePassageRobotsCrossAtOverlappingTimes) {
       << "crossings [" << a.first << ", " << a.second << "] and [" << b.first << ", " << b.second << "] do not overlap";
   // Without lanes (one token per region) the same seed serialises the crossings and is slower;
   // so is scenario II (the 1 m passage).
-  nav::NavigationOptions o;
-  o.max_lanes = 0;
-  const auto mutex = nav::plan_navigation(p, o);
+  const auto mutex = plan_on_three_roadmaps(p, 1, 0);
   ASSERT_TRUE(mutex.found) << mutex.message;
   EXPECT_EQ(laned_regions(mutex.plan), 0);
   const auto ma = inside_x(mutex.plan.trajectories(0), -0.5, 0.5), mb = inside_x(mutex.plan.trajectories(1), -0.5, 0.5);
@@ -822,7 +850,7 @@ TEST(NavigationLanes, WidePassageRobotsCrossAtOverlappingTimes) {
   EXPECT_LT(r.plan.makespan(), mutex.plan.makespan() - 1.0);
   const auto p2 =
       nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scenario2_short_costly.yaml", 1);
-  const auto r2 = plan(p2, 1);
+  const auto r2 = plan_on_three_roadmaps(p2, 1, 2);
   ASSERT_TRUE(r2.found) << r2.message;
   EXPECT_LT(r.plan.makespan(), r2.plan.makespan() - 1.0);
   // The PDDL problem has one semaphore per lane, each with its gates, and the planner's
@@ -854,14 +882,11 @@ TEST(NavigationLanes, OffCentreWiderPassageOnAGeneratedMap) {
   const auto p = nav::parse_map_yaml(map, "offcentre.yaml", 1);
   int laned = 0, overlapping = 0, faster = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const auto r = plan(p, seed);
+    const auto r = plan_on_three_roadmaps(p, seed, 2);
     ASSERT_TRUE(r.found) << "seed " << seed << ": " << r.message;
     const auto v = nav::validate_navigation_plan(p, r.plan);
     EXPECT_TRUE(v.valid) << "seed " << seed << ": " << (v.violations.empty() ? "" : v.violations[0]);
-    nav::NavigationOptions o;
-    o.seed = seed;
-    o.max_lanes = 0;
-    const auto mutex = nav::plan_navigation(p, o);
+    const auto mutex = plan_on_three_roadmaps(p, seed, 0);
     ASSERT_TRUE(mutex.found) << mutex.message;
     EXPECT_LE(r.plan.makespan(), mutex.plan.makespan() + 1e-9) << "seed " << seed;  // the better of both runs
     laned += laned_regions(r.plan) > 0;

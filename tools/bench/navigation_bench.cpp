@@ -51,7 +51,7 @@ constexpr const char* kUsage =
     "  --budget S    time budget per run in s (default none)\n"
     "  --nodes N     task search decisions per call (default 20000)\n"
     "  --lanes N     lanes per wide collision region (default 2; 0: one token per region)\n"
-    "  --roadmaps N  roadmaps drawn per run, the best plan wins (default 3)\n"
+    "  --roadmaps N  roadmaps drawn per run, the best plan wins (default 12)\n"
     "  --regions-per-iteration N  conflicts made regions per iteration (default 0: robots / 2)\n"
     "  --per-seed    also one line per run\n"
     "  -h, --help    this text\n";

@@ -90,7 +90,7 @@ struct NavArgs {
   double budget = 0;
   int iterations = 15;
   int lanes = 2;
-  int roadmaps = 3;
+  int roadmaps = 12;
   bool quiet = false, late = false, no_roadmap = false;
   std::string variant = "both";
 };
@@ -115,7 +115,9 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
       ->add_option("--lanes", args->lanes,
                    "lanes per wide collision region (its capacity); 0 or 1: one token per region")
       ->check(CLI::NonNegativeNumber);
-  plan_cmd->add_option("--roadmaps", args->roadmaps, "roadmaps drawn, the best plan wins (default 3)")
+  plan_cmd
+      ->add_option("--roadmaps", args->roadmaps,
+                   "roadmaps drawn (on as many threads as there are cores), the best plan wins (default 12)")
       ->check(CLI::PositiveNumber);
   plan_cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   commands.add(plan_cmd, [args] {

@@ -5,8 +5,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <memory>
+#include <mutex>
 #include <numeric>
+#include <thread>
 
 #include "detail.hpp"
 #include "gtamp/core/rng.hpp"
@@ -119,45 +123,27 @@ struct Run {
 
 enum class Step { kNext, kSolved, kStopped };
 
-class Driver {
+/// One roadmap (an Alg. 1 draw with its own seed) and both domain variants on it: the unit
+/// that plan_navigation runs several of, side by side.
+class Attempt {
  public:
-  Driver(const proto::NavigationProblem& problem, const NavigationOptions& options)
-      : problem_(problem), options_(options) {}
+  Attempt(const proto::NavigationProblem& problem, const NavigationOptions& options, int index)
+      : problem_(problem), options_(options), index_(index) {}
 
-  NavigationResult plan() {
-    const auto t_start = Clock::now();
-    check_problem(problem_, problem_.name());
-    result_.message = unreachable_tasks(make_setup(problem_, options_));
-    if (!result_.message.empty()) {
-      result_.reason = proto::NO_PLAN_GOAL_CUT_OFF;
-      result_.timings.total = since(t_start);
-      return result_;
+  /// Runs the attempt; false when its roadmap fails (result().message says why).
+  bool run() {
+    if (options_.deadline.expired()) {
+      notes_.push_back(index_ == 0 ? std::string("deadline or cancelled")
+                                   : "deadline before roadmap " + std::to_string(index_ + 1));
+      return true;
     }
-    // At least `min_roadmaps` roadmaps (draws of Alg. 1), the best plan wins; when both
-    // variants stall (the same conflict comes back with no new region) on every one so far,
-    // further fresh roadmaps, up to `restarts` after the first.
-    const int most = std::max(options_.min_roadmaps, options_.restarts + 1);
-    for (int attempt = 0; attempt < most && (attempt < options_.min_roadmaps || !result_.found); ++attempt) {
-      if (options_.deadline.expired()) {
-        if (!result_.found)
-          notes_.push_back(attempt == 0 ? std::string("deadline or cancelled")
-                                        : "deadline before restart " + std::to_string(attempt));
-        break;
-      }
-      if (!run_attempt(attempt)) {
-        if (result_.found) break;  // a later draw failed: the plan of an earlier one stands
-        result_.timings.total = since(t_start);
-        return result_;
-      }
-    }
-    if (!result_.found) {
-      result_.reason = options_.deadline.expired() ? out_of_time() : proto::NO_PLAN_NO_CONFLICT_FREE_PLAN;
-      result_.message = "no conflict-free plan";
-      for (const auto& n : notes_) result_.message += "; " + n;
-    }
-    result_.timings.total = since(t_start);
-    return result_;
+    roadmap_ok_ = run_attempt(index_);
+    return roadmap_ok_;
   }
+  bool roadmap_failed() const { return !roadmap_ok_; }
+  const NavigationResult& result() const { return result_; }
+  NavigationResult& result() { return result_; }
+  const std::vector<std::string>& notes() const { return notes_; }
 
  private:
   // One roadmap and both variants on it; false when the roadmap fails (result_.message says why).
@@ -306,15 +292,97 @@ class Driver {
 
   const proto::NavigationProblem& problem_;
   const NavigationOptions& options_;
+  int index_;
+  bool roadmap_ok_ = true;
   NavigationResult result_;
   std::vector<std::string> notes_;
   double best_makespan_ = kInf, best_soc_ = kInf;
 };
 
+/// True when plan `a` beats plan `b`: a smaller makespan, or the same and a smaller sum of costs.
+bool better(const proto::NavigationPlan& a, const proto::NavigationPlan& b) {
+  return a.makespan() < b.makespan() - 1e-9 ||
+         (a.makespan() < b.makespan() + 1e-9 && a.sum_of_costs() < b.sum_of_costs() - 1e-9);
+}
+
 }  // namespace
 
 NavigationResult plan_navigation(const proto::NavigationProblem& problem, const NavigationOptions& options) {
-  return Driver(problem, options).plan();
+  const auto t_start = Clock::now();
+  check_problem(problem, problem.name());
+  NavigationResult result;
+  result.message = unreachable_tasks(make_setup(problem, options));
+  if (!result.message.empty()) {
+    result.reason = proto::NO_PLAN_GOAL_CUT_OFF;
+    result.timings.total = since(t_start);
+    return result;
+  }
+  // The attempts share the options; progress reports from several threads take turns.
+  std::mutex progress_mutex;
+  NavigationOptions shared = options;
+  if (options.progress)
+    shared.progress = [&](const std::string& variant, int it, double makespan, int conflicts) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(variant, it, makespan, conflicts);
+    };
+  const int threads =
+      options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::vector<std::unique_ptr<Attempt>> attempts;
+  // Runs attempts [from, to), up to `threads` at once.
+  auto run_attempts = [&](int from, int to) {
+    for (int i = from; i < to; ++i) attempts.push_back(std::make_unique<Attempt>(problem, shared, i));
+    std::atomic<int> next{from};
+    auto work = [&] {
+      for (int i = next++; i < to; i = next++) attempts[static_cast<std::size_t>(i)]->run();
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::min(threads, to - from); ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  };
+  const auto found = [&] {
+    return std::any_of(attempts.begin(), attempts.end(), [](const auto& a) { return a->result().found; });
+  };
+  // At least `min_roadmaps` roadmaps, the best plan wins; while none of them gave a plan (both
+  // variants stalled, or the iteration limit), further fresh ones, up to `restarts` after the first.
+  const int first = std::max(1, options.min_roadmaps);
+  run_attempts(0, first);
+  for (int next = first; !found() && next < options.restarts + 1 && !options.deadline.expired(); ++next)
+    run_attempts(next, next + 1);
+
+  // Merged in attempt order, so the plan does not depend on which thread finished first.
+  std::vector<std::string> notes;
+  const Attempt* failed_roadmap = nullptr;
+  for (const auto& a : attempts) {
+    NavigationResult& r = a->result();
+    result.timings.roadmap += r.timings.roadmap;
+    result.timings.task_planning += r.timings.task_planning;
+    result.timings.motion += r.timings.motion;
+    result.timings.collision += r.timings.collision;
+    result.iterations += r.iterations;
+    if (r.roadmap_nodes > 0 && !result.found) result.roadmap_nodes = r.roadmap_nodes;
+    notes.insert(notes.end(), a->notes().begin(), a->notes().end());
+    if (a->roadmap_failed() && !failed_roadmap) failed_roadmap = a.get();
+    if (r.found && (!result.found || better(r.plan, result.plan))) {
+      result.plan = std::move(r.plan);
+      result.found = true;
+      result.roadmap_nodes = r.roadmap_nodes;
+    }
+  }
+  if (!result.found) {
+    if (failed_roadmap) {
+      result.reason = failed_roadmap->result().reason;
+      result.message = failed_roadmap->result().message;
+    } else {
+      result.reason = options.deadline.expired()
+                          ? (options.deadline.cancelled() ? proto::NO_PLAN_CANCELLED : proto::NO_PLAN_TIME_BUDGET)
+                          : proto::NO_PLAN_NO_CONFLICT_FREE_PLAN;
+      result.message = "no conflict-free plan";
+      for (const auto& n : notes) result.message += "; " + n;
+    }
+  }
+  result.timings.total = since(t_start);
+  return result;
 }
 
 }  // namespace gtamp::nav

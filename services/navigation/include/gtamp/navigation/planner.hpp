@@ -33,8 +33,12 @@ struct NavigationOptions {
   /// Roadmaps drawn (each an Alg. 1 draw of its own with both variants on it) even when the
   /// first already gives a conflict-free plan; the plan with the smallest makespan wins. One
   /// draw can leave a region or a detour that pushes the skilled robot off its work; the best of
-  /// several evens out the makespan over seeds (docs/navigation.md, Measured).
-  int min_roadmaps = 3;
+  /// several evens out the makespan over seeds (docs/navigation.md, Measured): with 12, the
+  /// largest makespan over 10 seeds is within 1.15x the median on 16 of 17 maps (3: 15).
+  int min_roadmaps = 12;
+  /// Roadmaps planned at once, each on a thread of its own; 0: the core count. The plan does
+  /// not depend on it: the attempts are merged in the order of their seeds.
+  int threads = 0;
   /// Conflicts turned into regions per iteration; 0: max(1, robots / 2). The paper takes one.
   int regions_per_iteration = 0;
   double safety_margin = 0.02;  ///< m added to the sum of radii in conflict detection
