@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds the service tests (the master's scheduler, and master, workers and client over DDS in
-# one process) with clang and ThreadSanitizer into ./build-tsan and runs them with CTest.
+# one process) and the navigation tests (roadmaps planned on threads) with clang and
+# ThreadSanitizer into ./build-tsan and runs them with CTest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tests=(scheduler_test service_test)
+tests=(scheduler_test service_test test_navigation)
 launcher=()
 if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 CXX=clang++ cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \

@@ -61,6 +61,13 @@ struct Planned {
   gtamp::SearchResult result;
   explicit Planned(const std::string& file, double budget = 120)
       : scene(gtamp::Scene::load(kExamples + file)), result(first_plan(scene, budget)) {}
+  /// Whether `object` is handed over from robot `from` to robot `to`.
+  bool handed_over(const std::string& object, const std::string& from, const std::string& to) const {
+    for (const auto& step : result.plan.steps())
+      for (const auto& a : step.actions())
+        if (a.object() == object) return a.pick_robot() == from && a.place_robot() == to;
+    return false;
+  }
   /// Time step (1-based) in which an object is moved, or 0.
   int step_of(const std::string& object) const {
     for (int i = 0; i < result.plan.steps_size(); ++i)
@@ -80,11 +87,7 @@ TEST(PlanRoofBolting, Scenario1RelocatesM3M4M2ThenHandsTheBoltOver) {
   EXPECT_GT(p.step_of("M4"), p.step_of("M3"));
   EXPECT_GT(p.step_of("M2"), 0);
   EXPECT_GT(p.step_of("M1"), std::max(p.step_of("M4"), p.step_of("M2")));
-  bool handover = false;
-  for (const auto& step : p.result.plan.steps())
-    for (const auto& a : step.actions())
-      if (a.object() == "M1") handover = a.pick_robot() == "R1" && a.place_robot() == "R2";
-  EXPECT_TRUE(handover);
+  EXPECT_TRUE(p.handed_over("M1", "R1", "R2"));
   EXPECT_EQ(p.result.moved_objects, 4);
   EXPECT_GE(p.result.stats.grounding_partial, 1);  // M2 is only found by grounding
 }
@@ -329,11 +332,7 @@ TEST(PlanRoofBolting, ThreeBlockersAreClearedBeforeTheBoltIsHandedOver) {
   EXPECT_GT(p.step_of("M4"), p.step_of("M3"));
   EXPECT_GT(p.step_of("M5"), 0);
   EXPECT_GT(p.step_of("M1"), std::max(p.step_of("M4"), p.step_of("M5")));
-  bool handover = false;
-  for (const auto& step : p.result.plan.steps())
-    for (const auto& a : step.actions())
-      if (a.object() == "M1") handover = a.pick_robot() == "R1" && a.place_robot() == "R2";
-  EXPECT_TRUE(handover);
+  EXPECT_TRUE(p.handed_over("M1", "R1", "R2"));
 }
 
 // `gtamp generate family t2_r4 --seed 31`: a chain of blockers makes every skeleton 10 steps

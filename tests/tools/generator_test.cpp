@@ -116,6 +116,8 @@ TEST(Generators, BadRequestsAreInputErrors) {
   EXPECT_THROW(gi::generate_packaging(spec, "../robots"), gtamp::InputError);
   spec.others = 41;
   EXPECT_THROW(gi::generate_packaging(spec, "../robots"), gtamp::InputError);
+  spec.others = 37;  // within the limits, but more than the 2-arm start region holds
+  EXPECT_THROW(gi::generate_packaging(spec, "../robots"), gtamp::InputError);
 }
 
 // The scaling runs go to 8 arms and 40 movable objects (the start region grows past 20

@@ -489,8 +489,10 @@ proto::Problem generate_packaging(const PackagingSpec& spec, const std::string& 
     std::optional<std::vector<Placed>> objects;
     for (int attempt = 0; attempt < 2000 && !objects; ++attempt) objects = PackagingBuilder(spec, layout, rng).build();
     if (!objects)
-      throw std::runtime_error("generate pa: no layout with " + std::to_string(spec.goals) + " goal and " +
-                               std::to_string(spec.others) + " other objects fits the start region");
+      throw InputError("generate pa", "--others",
+                       "no layout with " + std::to_string(spec.goals) + " goal and " + std::to_string(spec.others) +
+                           " other objects fits the start region of the " + std::to_string(spec.robots) +
+                           "-arm table in 2000 draws; ask for fewer objects");
     proto::Problem p = packaging_problem(spec, layout, *objects, urdf_dir);
     if (spec.robots_dir.empty() || clearable(p, spec.robots_dir)) return p;
   }
