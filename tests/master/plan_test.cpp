@@ -22,7 +22,9 @@ namespace {
 const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
 // `gtamp generate pa --robots 6 --goals 5 --others 16 --seed 2`: 21 objects in the start region
 // of the 6-arm ring, denser than Table 2's 18. Its first skeletons often ground only partially,
-// and with planner seeds 4 and 9 the first round of the search runs out (in 8-11 s).
+// and with planner seeds 2, 3, 7, 9 and others (14 of seeds 1-24) the first round of the
+// search runs out; the skeletons the MIP picks from its greedy starts ground less often here
+// than those CBC found on its own.
 const std::string kDenseSixArms = std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/dense_r6.json";
 
 /// The dense 6-arm instance with planner seed `seed`.
@@ -267,9 +269,9 @@ TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBac
     EXPECT_EQ(backend.requests[0].limit, 1);
     EXPECT_EQ(result.stats.skeletons_generated, 1);
   }
-  // The dense 6-arm instance with planner seed 9 tries every branch of its first round and
+  // The dense 6-arm instance with planner seed 7 tries every branch of its first round and
   // finds nothing: a node is spent only once the rest of its batch has been searched too.
-  const auto crowded = dense_six_arms(9);
+  const auto crowded = dense_six_arms(7);
   const auto crowded_table = gtamp::compute_predicates(crowded, gtamp::Deadline::in(60));
   HoldingBackend backend(crowded, crowded_table, 1);
   gtamp::SearchOptions options;
@@ -297,9 +299,9 @@ TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBac
 // searches again with new grounding seeds while time is left. Since the grounding samples
 // more placements that instance plans in its first round, and since a skeleton is grounded
 // again while a step runs out of room, so does the 6-arm one; the dense 6-arm instance with
-// planner seed 4 still exhausts its first round and plans after more.
+// planner seed 2 still exhausts its first round and plans after more.
 TEST(Restarts, AnExhaustedRoundIsSearchedAgainWithNewSeedsUntilAPlanComes) {
-  const auto scene = dense_six_arms(4);
+  const auto scene = dense_six_arms(2);
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   gtamp::SearchOptions options;
   options.stop_at_first = true;
@@ -413,7 +415,7 @@ TEST(RegressionCrowdedStart, SixArmRootSkeletonGroundsCompletelyForEveryGroundin
 }
 
 // The repeated passes paid for a skeleton that fails outright pass after pass: box moving
-// with planner seed 1006 grounds its root skeleton with motion planning (about 2 s a pass),
+// with planner seed 1006 grounded its root skeleton with motion planning (about 2 s a pass),
 // finds no placement for M1 even hitting M_out, and made all 16 passes (its test took 44 s
 // instead of 15). Such a skeleton is now left after three more failed passes.
 TEST(RegressionRepeatedPasses, ASkeletonThatFailsOutrightIsLeftAfterFourPasses) {
@@ -424,11 +426,17 @@ TEST(RegressionRepeatedPasses, ASkeletonThatFailsOutrightIsLeftAfterFourPasses) 
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   std::vector<int> goals;
   for (const auto& [o, r] : scene.goal()) goals.push_back(o);
-  const auto batch = gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(60), 1);
-  ASSERT_EQ(batch.skeletons.size(), 1u);
-  // The seed the search gives its first edge.
-  const auto g = gtamp::ground_skeleton(scene, *batch.graph, batch.skeletons[0], {}, gtamp::mix_seed(1006, 0),
-                                        gtamp::Deadline::in(120));
-  ASSERT_EQ(g.outcome, gtamp::GroundingResult::Outcome::kFailure) << g.reason;
-  EXPECT_EQ(g.passes, 4);
+  // The root's batch; which of its skeletons fail outright depends on which optimal skeletons
+  // the MIP picks, but some do (two of five with the greedy starts).
+  const auto batch = gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(60), 5);
+  int failed = 0;
+  for (const auto& skeleton : batch.skeletons) {
+    // The seed the search gives its first edge.
+    const auto g =
+        gtamp::ground_skeleton(scene, *batch.graph, skeleton, {}, gtamp::mix_seed(1006, 0), gtamp::Deadline::in(120));
+    if (g.outcome != gtamp::GroundingResult::Outcome::kFailure) continue;
+    ++failed;
+    EXPECT_EQ(g.passes, 4) << g.reason;
+  }
+  EXPECT_GE(failed, 1);
 }

@@ -764,6 +764,24 @@ TEST(NavigationPlanner, RoadmapsOnSeveralThreadsGiveTheSamePlanAsOne) {
   EXPECT_EQ(one.iterations, three.iterations);
 }
 
+// The task search reports how far its plan can be from the best of its space: exact on a
+// small map, and a lower bound below the task plan's makespan when its node limit stops it.
+TEST(NavigationPlanner, TheTaskSearchReportsItsBound) {
+  NEED_AUTHORS_MAPS();
+  nav::NavigationOptions o;
+  o.min_roadmaps = 1;
+  const auto exact = nav::plan_navigation(nav::load_map_yaml(kMaps + "Sample.yaml", 1), o);
+  ASSERT_TRUE(exact.found) << exact.message;
+  EXPECT_TRUE(exact.task_search_exact);
+  EXPECT_DOUBLE_EQ(exact.task_bound, exact.task_makespan);
+  // Four robots and four goals: the search stops at its 20000 decisions.
+  const auto cut = nav::plan_navigation(nav::load_map_yaml(kMaps + "4r_4g.yaml", 1), o);
+  ASSERT_TRUE(cut.found) << cut.message;
+  EXPECT_FALSE(cut.task_search_exact);
+  EXPECT_GT(cut.task_bound, 0.0);
+  EXPECT_LT(cut.task_bound, cut.task_makespan);
+}
+
 TEST(NavigationSimulation, OneRobotAtATimeWaitsAtAHoldingWaypoint) {
   // Regression (scalability_5, seed 9): three robots queue for one corridor; while the first
   // holds the token, the second waits at the gate's holding waypoint and the third used to

@@ -153,6 +153,14 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
         static_cast<std::size_t>(r.plan.regions_size()));
     std::printf("time %.3f s: roadmap %.3f (%d nodes), task planning %.3f, motion %.3f, collision detection %.3f\n",
                 t.total, t.roadmap, r.roadmap_nodes, t.task_planning, t.motion, t.collision);
+    if (r.task_search_exact)
+      std::printf("task search: exact (the task plan's makespan %.3f s is the least on its abstraction)\n",
+                  r.task_makespan);
+    else
+      std::printf(
+          "task search: stopped at its node limit; task plan makespan %.3f s, lower bound %.3f s (gap %.1f%%)\n",
+          r.task_makespan, r.task_bound,
+          r.task_makespan > 0 ? 100.0 * (r.task_makespan - r.task_bound) / r.task_makespan : 0.0);
     if (!args->output.empty()) write_text(args->output, to_json(r.plan));
     return static_cast<int>(gtamp::cli::kOk);
   });

@@ -234,7 +234,7 @@ class Attempt {
     log_iteration(v.variant, it, motion.plan, conflicts, v.regions, tp);
     Step step = Step::kNext;
     if (conflicts.empty()) {
-      keep_if_better(v, it, abs, motion.plan);
+      keep_if_better(v, it, abs, tp, motion.plan);
       step = Step::kSolved;
     } else if (!add_regions(v, motion.plan, conflicts)) {
       notes_.push_back(v.variant + ": stalled (no new collision region) in iteration " + std::to_string(it + 1));
@@ -244,7 +244,7 @@ class Attempt {
     return step;
   }
 
-  void keep_if_better(const Run& v, int it, const Abstraction& abs, proto::NavigationPlan& plan) {
+  void keep_if_better(const Run& v, int it, const Abstraction& abs, const TaskPlan& tp, proto::NavigationPlan& plan) {
     const double soc = plan.sum_of_costs();
     if (plan.makespan() < best_makespan_ - 1e-9 ||
         (plan.makespan() < best_makespan_ + 1e-9 && soc < best_soc_ - 1e-9)) {
@@ -257,6 +257,9 @@ class Attempt {
       plan.set_listing(listing(plan));
       result_.plan = std::move(plan);
       result_.found = true;
+      result_.task_search_exact = tp.optimal;
+      result_.task_makespan = tp.makespan;
+      result_.task_bound = tp.bound;
     }
   }
 
@@ -367,6 +370,9 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
       result.plan = std::move(r.plan);
       result.found = true;
       result.roadmap_nodes = r.roadmap_nodes;
+      result.task_search_exact = r.task_search_exact;
+      result.task_makespan = r.task_makespan;
+      result.task_bound = r.task_bound;
     }
   }
   if (!result.found) {

@@ -180,6 +180,10 @@ struct Simulator {
 struct TaskPlan {
   bool found = false, optimal = false;
   double makespan = 0;
+  /// A lower bound on the makespan of every task plan of this search's space (decisions in
+  /// nondecreasing start time on this abstraction): the makespan itself when `optimal`, else
+  /// the least bound over the subtrees the node limit or the deadline left unexplored.
+  double bound = 0;
   std::vector<Decision> decisions;
   long nodes = 0;
 };

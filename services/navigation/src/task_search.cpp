@@ -23,6 +23,7 @@ struct Search {
   double best = kInf, best_soc = kInf;
   std::vector<Decision> best_plan, current;
   bool exhausted = true;
+  double open_bound = kInf;              // least lower bound of the subtrees left unexplored
   std::vector<std::vector<Child>> pool;  // per depth
 
   double soc(const State& st) const { return std::accumulate(st.robot_end.begin(), st.robot_end.end(), 0.0); }
@@ -37,6 +38,7 @@ struct Search {
     }
     if (nodes >= node_limit || ((nodes & 255) == 0 && deadline.expired())) {
       exhausted = false;
+      open_bound = std::min(open_bound, sim.lower_bound(st));
       return;
     }
     // Children of this depth in a per-depth pool: assigning into a pooled State reuses its
@@ -85,7 +87,7 @@ struct Search {
 
 TaskPlan solve_tasks(const Simulator& sim, long node_limit, const Deadline& deadline,
                      const std::vector<Decision>* warm_start) {
-  Search search{sim, node_limit, deadline, 0, kInf, kInf, {}, {}, true, {}};
+  Search search{sim, node_limit, deadline, 0, kInf, kInf, {}, {}, true, kInf, {}};
   search.pool.resize(sim.setup.tasks.size() + 1);
   if (warm_start && !warm_start->empty()) {
     // The previous iteration's decisions, replayed on the new regions, as the first incumbent.
@@ -100,6 +102,7 @@ TaskPlan solve_tasks(const Simulator& sim, long node_limit, const Deadline& dead
   plan.found = search.best < kInf;
   plan.optimal = search.exhausted;
   plan.makespan = search.best;
+  plan.bound = search.exhausted ? search.best : std::min(search.best, search.open_bound);
   plan.decisions = search.best_plan;
   plan.nodes = search.nodes;
   return plan;

@@ -63,6 +63,11 @@ struct NavigationResult {
   NavigationTimings timings;
   int iterations = 0;  ///< task-planning calls made
   int roadmap_nodes = 0;
+  /// The task search of the iteration that gave the plan: whether it finished (then its task
+  /// plan is the best of its space: decisions in nondecreasing start time, on that
+  /// iteration's abstraction), its makespan, and a lower bound on that space's best makespan.
+  bool task_search_exact = false;
+  double task_makespan = 0, task_bound = 0;
 };
 
 /// Plans `problem` (checked with check_problem; throws InputError when bad). Expected failures
