@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <numeric>
@@ -331,17 +332,27 @@ NavigationResult plan_navigation(const proto::NavigationProblem& problem, const 
   const int threads =
       options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<std::unique_ptr<Attempt>> attempts;
-  // Runs attempts [from, to), up to `threads` at once.
+  // Runs attempts [from, to), up to `threads` at once. An exception in one (bad input found
+  // late, memory) is thrown here, after every thread has stopped, the first in attempt order.
   auto run_attempts = [&](int from, int to) {
     for (int i = from; i < to; ++i) attempts.push_back(std::make_unique<Attempt>(problem, shared, i));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(to - from));
     std::atomic<int> next{from};
     auto work = [&] {
-      for (int i = next++; i < to; i = next++) attempts[static_cast<std::size_t>(i)]->run();
+      for (int i = next++; i < to; i = next++) {
+        try {
+          attempts[static_cast<std::size_t>(i)]->run();
+        } catch (...) {
+          errors[static_cast<std::size_t>(i - from)] = std::current_exception();
+        }
+      }
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < std::min(threads, to - from); ++t) pool.emplace_back(work);
     work();
     for (auto& t : pool) t.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
   };
   const auto found = [&] {
     return std::any_of(attempts.begin(), attempts.end(), [](const auto& a) { return a->result().found; });
