@@ -368,11 +368,12 @@ TEST(SkeletonStart, GreedySkeletonsAreValidAndOfTheHorizonAskedFor) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const Cmtg g = random_graph(seed);
     const auto all = enumerate(g, kMaxT);
+    const auto earliest = gtamp::detail::earliest_steps(g);
     for (int T = 1; T <= kMaxT; ++T) {
       const bool exists = std::any_of(all.begin(), all.end(), [&](const Skeleton& s) { return s.time_steps() == T; });
       bool any = false;
       for (int attempt = 0; attempt < 16; ++attempt) {
-        const auto steps = gtamp::detail::greedy_skeleton_steps(g, T, seed, attempt);
+        const auto steps = gtamp::detail::greedy_skeleton_steps(g, earliest, T, seed, attempt);
         if (steps.empty()) continue;
         ASSERT_EQ(steps.size(), g.actions.size());
         Skeleton s;

@@ -204,12 +204,12 @@ class Mip {
   }
 
   /// The best of a few greedy skeletons that satisfies every row, as columns; empty if none.
-  std::vector<double> greedy_start(const Cmtg& graph, std::uint64_t seed) const {
+  std::vector<double> greedy_start(const Cmtg& graph, const std::vector<int>& earliest, std::uint64_t seed) const {
     constexpr int kAttempts = 48;
     std::vector<double> best;
     int best_moved = std::numeric_limits<int>::max();
     for (int attempt = 0; attempt < kAttempts; ++attempt) {
-      const auto steps = detail::greedy_skeleton_steps(graph, T_, seed, attempt);
+      const auto steps = detail::greedy_skeleton_steps(graph, earliest, T_, seed, attempt);
       if (steps.empty()) continue;
       const auto moved = static_cast<int>(std::count_if(steps.begin(), steps.end(), [](int s) { return s > 0; }));
       if (moved >= best_moved) continue;
@@ -425,27 +425,16 @@ class Mip {
   int floor_row_ = -1;  ///< index of the objective floor in rows_, once set
 };
 
-/// A lower bound on the time steps any skeleton needs: an action runs no earlier than one
-/// step after its pick blockers and no earlier than its place blockers (constraints (11),
-/// (12)), so the earliest step of an object is the least fixpoint of
-///   step(M) = min over its actions a of max(1, step(pick blocker) + 1, step(place blocker)).
-/// Horizons below it are infeasible, and CBC can take minutes to prove so (many robots).
-int horizon_lower_bound(const Cmtg& graph, const GraphIndex& index) {
-  constexpr int kNever = 1 << 20;
-  std::map<int, int> step;
-  for (int m : index.objects) step[m] = kNever;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (const auto& a : graph.actions) {
-      int at = 1;
-      for (int b : a.pick_blockers) at = std::max(at, step.count(b) ? step[b] + 1 : kNever);
-      for (int b : a.place_blockers) at = std::max(at, step.count(b) ? step[b] : kNever);
-      at = std::min(at, kNever);
-      if (at < step[a.object]) step[a.object] = at, changed = true;
-    }
-  }
+/// A lower bound on the time steps any skeleton needs: the latest earliest step of a target
+/// (detail::earliest_steps). Horizons below it are infeasible, and CBC can take minutes to
+/// prove so (many robots).
+int horizon_lower_bound(const GraphIndex& index, const std::vector<int>& earliest) {
   int bound = 1;
-  for (int m : index.targets) bound = std::max(bound, step.count(m) ? step[m] : kNever);
+  for (int m : index.targets) {
+    int step = detail::kNeverStep;
+    for (int a : index.actions(m)) step = std::min(step, earliest[static_cast<std::size_t>(a)]);
+    bound = std::max(bound, step);
+  }
   return bound;
 }
 
@@ -523,7 +512,8 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
   std::vector<Skeleton> found;  // of the reduced graph, in order of (time steps, moved objects)
   std::set<std::vector<std::vector<int>>> seen;
   const auto n_actions = static_cast<int>(reduced.actions.size());
-  for (int T = horizon_lower_bound(reduced, index); T <= max_t; ++T) {
+  const std::vector<int> earliest = detail::earliest_steps(reduced);
+  for (int T = horizon_lower_bound(index, earliest); T <= max_t; ++T) {
     if (options.deadline.expired()) break;
     Mip mip(index, n_actions, T);
     bool stop = false;
@@ -540,7 +530,7 @@ std::vector<Skeleton> solve_skeletons(const Cmtg& graph, const SkeletonOptions& 
       // this T) or, with none, leaves this T for a longer one. Once a solve at this T has been
       // cut short, proofs here are out of reach, and the next solves get a hundredth.
       const auto t0 = std::chrono::steady_clock::now();
-      const auto start = mip.greedy_start(reduced, mix_seed(static_cast<std::uint64_t>(T), found.size()));
+      const auto start = mip.greedy_start(reduced, earliest, mix_seed(static_cast<std::uint64_t>(T), found.size()));
       const double share = start.empty() ? 0.2 : unproven ? 0.01 : 0.05;
       const Deadline solve_deadline =
           options.deadline.capped(std::max(unproven ? 0.5 : 1.0, share * options.deadline.remaining()));

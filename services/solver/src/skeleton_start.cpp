@@ -11,8 +11,6 @@ namespace gtamp::detail {
 
 namespace {
 
-constexpr int kNever = 1 << 20;
-
 /// An action that must run before another: at an earlier step (`strict`, a pick blocker's
 /// move) or at the same step at the latest (a place blocker's move).
 struct Before {
@@ -20,21 +18,21 @@ struct Before {
   bool strict;
 };
 
-/// The earliest step of every action, by the fixpoint of horizon_lower_bound in
-/// skeleton_mip.cpp: after its pick blockers' earliest moves, not before its place blockers'.
+}  // namespace
+
 std::vector<int> earliest_steps(const Cmtg& graph) {
   std::map<int, int> object_step;
-  std::vector<int> at(graph.actions.size(), kNever);
+  std::vector<int> at(graph.actions.size(), kNeverStep);
   const auto step_of = [&](int object) {
     const auto it = object_step.find(object);
-    return it == object_step.end() ? kNever : it->second;
+    return it == object_step.end() ? kNeverStep : it->second;
   };
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t i = 0; i < graph.actions.size(); ++i) {
       const auto& a = graph.actions[i];
       int step = 1;
-      for (int b : a.pick_blockers) step = std::max(step, std::min(kNever, step_of(b) + 1));
+      for (int b : a.pick_blockers) step = std::max(step, std::min(kNeverStep, step_of(b) + 1));
       for (int b : a.place_blockers) step = std::max(step, step_of(b));
       at[i] = step;
       if (step < step_of(a.object)) {
@@ -46,9 +44,8 @@ std::vector<int> earliest_steps(const Cmtg& graph) {
   return at;
 }
 
-}  // namespace
-
-std::vector<int> greedy_skeleton_steps(const Cmtg& graph, int horizon, std::uint64_t seed, int attempt) {
+std::vector<int> greedy_skeleton_steps(const Cmtg& graph, const std::vector<int>& earliest, int horizon,
+                                       std::uint64_t seed, int attempt) {
   const auto n = graph.actions.size();
   Rng rng(mix_seed(seed, static_cast<std::uint64_t>(attempt)));
   // Attempt 0 is the plain greedy; later ones add more and more noise to its choices.
@@ -57,7 +54,6 @@ std::vector<int> greedy_skeleton_steps(const Cmtg& graph, int horizon, std::uint
 
   std::map<int, std::vector<int>> actions_of;
   for (std::size_t i = 0; i < n; ++i) actions_of[graph.actions[i].object].push_back(static_cast<int>(i));
-  const std::vector<int> earliest = earliest_steps(graph);
 
   // Selection: one action per object that must move, targets first, then the blockers of
   // what was chosen. An action is scored by the objects it adds and by how loaded its robots
