@@ -7,6 +7,7 @@
 
 #include "gtamp/core/error.hpp"
 #include "gtamp/core/mesh.hpp"
+#include "gtamp/core/rng.hpp"
 #include "gtamp/core/shape.hpp"
 
 namespace gtamp {
@@ -86,6 +87,77 @@ TEST(Mesh, BinaryStlFromTheVendorPackage) {
   // The IRB 1600 turret is about 0.3-0.5 m across, in metres.
   EXPECT_GT((m->max - m->min).maxCoeff(), 0.2);
   EXPECT_LT((m->max - m->min).maxCoeff(), 1.0);
+}
+
+double volume_of(const std::vector<Eigen::Vector3d>& v, const std::vector<std::array<int, 3>>& triangles) {
+  double sum = 0;
+  for (const auto& t : triangles) sum += v[t[0]].dot(v[t[1]].cross(v[t[2]])) / 6.0;
+  return sum;
+}
+
+/// How far p lies outside the convex polytope of outward `triangles` (negative inside).
+double outside(const std::vector<Eigen::Vector3d>& v, const std::vector<std::array<int, 3>>& triangles,
+               const Eigen::Vector3d& p) {
+  double most = -1e300;
+  for (const auto& t : triangles) {
+    const Eigen::Vector3d n = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]);
+    if (n.norm() < 1e-14) continue;
+    most = std::max(most, n.normalized().dot(p - v[t[0]]));
+  }
+  return most;
+}
+
+TEST(Mesh, OuterPolytopeHasFewCornersAndContainsTheMesh) {
+  for (const char* file : {"base_link.stl", "link_1.stl", "link_3.stl", "link_4.stl", "link_5.stl", "link_6.stl"}) {
+    SCOPED_TRACE(file);
+    const auto m = Mesh::parse(read(kVendor + "collision/" + file), file);
+    ASSERT_GT(m->hull_vertices.size(), Mesh::kOuterVertices);  // else the outer polytope is the hull
+    EXPECT_LE(m->outer_vertices.size(), Mesh::kOuterVertices);
+    EXPECT_GE(m->outer_vertices.size(), 8u);
+    for (const auto& p : m->vertices) ASSERT_LE(outside(m->outer_vertices, m->outer_triangles, p), 1e-9);
+    for (const auto& p : m->vertices)
+      for (const auto& plane : m->outer_planes) ASSERT_LE(plane.normal.dot(p) - plane.offset, 1e-9);
+    // Close to the hull: a few percent more volume, its corners within a few centimetres.
+    const double hull = volume_of(m->hull_vertices, m->hull_triangles);
+    const double outer = volume_of(m->outer_vertices, m->outer_triangles);
+    EXPECT_GE(outer, hull * (1 - 1e-9));
+    EXPECT_LT(outer, hull * 1.06);
+    for (const auto& c : m->outer_vertices) EXPECT_LT(outside(m->hull_vertices, m->hull_triangles, c), 0.03);
+  }
+  // A small hull is its own outer polytope.
+  const auto cube = Mesh::parse(cube_stl(), "cube.stl");
+  EXPECT_EQ(cube->outer_vertices.size(), 8u);
+  EXPECT_NEAR(volume_of(cube->outer_vertices, cube->outer_triangles), 1.0, 1e-9);
+}
+
+TEST(Mesh, OuterPolytopeOfRoundShapesStaysClose) {
+  // 2000 points on an ellipsoid and on a cylinder: hulls of hundreds of corners. A curved
+  // surface costs the most planes: the ellipsoid keeps about 11% more volume.
+  Rng rng(11);
+  for (int shape = 0; shape < 2; ++shape) {
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 2000; ++i) {
+      const double a = rng.uniform(0, 2 * M_PI), z = rng.uniform(-1, 1);
+      if (shape == 0)
+        points.emplace_back(0.3 * std::sqrt(1 - z * z) * std::cos(a), 0.1 * std::sqrt(1 - z * z) * std::sin(a),
+                            0.2 * z);
+      else
+        points.emplace_back(0.05 * std::cos(a), 0.05 * std::sin(a), i % 2 ? 0.4 : 0.0);
+    }
+    std::vector<std::array<int, 3>> triangles{{0, 1, 2}};
+    const auto m = Mesh::from_triangles(points, triangles, "round");
+    EXPECT_LE(m->outer_vertices.size(), Mesh::kOuterVertices);
+    for (const auto& p : points) ASSERT_LE(outside(m->outer_vertices, m->outer_triangles, p), 1e-9);
+    const double hull = volume_of(m->hull_vertices, m->hull_triangles);
+    EXPECT_LT(volume_of(m->outer_vertices, m->outer_triangles), hull * (shape == 0 ? 1.15 : 1.08)) << "shape " << shape;
+    // Grown by 2 cm: every point pushed 2 cm out in any direction stays inside.
+    const auto grown = m->inflated(0.02);
+    for (int i = 0; i < 200; ++i) {
+      const Eigen::Vector3d d =
+          Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
+      ASSERT_LE(outside(grown->hull_vertices, grown->hull_triangles, points[i] + 0.02 * d), 1e-9);
+    }
+  }
 }
 
 TEST(Mesh, ObjPlyAndColladaAreRead) {

@@ -118,6 +118,21 @@ TEST_F(CarryPlan, RejectsRobotsCollidingWithEachOther) {
   EXPECT_EQ(v.robots, (std::vector<std::string>{"R1", "R2"}));
 }
 
+TEST_F(CarryPlan, RejectsARobotDrivingIntoOneThatStandsStill) {
+  // R2 waits, without a motion, beside the transport route. Checks of a robot that stands still
+  // are skipped while nothing around it changes; R1 driving up to it is still a collision.
+  auto* home = problem_.mutable_robots(1)->mutable_home();
+  (*home)["base_planar/x"] = 0.5;
+  (*home)["base_planar/y"] = 0.95;
+  const auto report = validate();
+  ASSERT_FALSE(report.valid);
+  const auto& v = report.violations.front();
+  EXPECT_EQ(v.kind, "collision") << v.to_string();
+  EXPECT_EQ(v.robots, (std::vector<std::string>{"R1", "R2"}));
+  EXPECT_GT(v.time, 44.0);  // on the transport, not before
+  EXPECT_LT(v.time, 52.0);
+}
+
 TEST_F(CarryPlan, RejectsTrajectoryThatJumps) {
   r1_trajectory().mutable_waypoints(0)->set_positions(0, 0.3);  // R1 is at x = 0
   const auto report = validate();

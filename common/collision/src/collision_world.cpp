@@ -27,14 +27,22 @@ using Manager = fcl::DynamicAABBTreeCollisionManagerd;
 
 std::shared_ptr<const void> make_convex(const Mesh& mesh) {
   auto vertices =
-      std::make_shared<const std::vector<fcl::Vector3d>>(mesh.hull_vertices.begin(), mesh.hull_vertices.end());
+      std::make_shared<const std::vector<fcl::Vector3d>>(mesh.outer_vertices.begin(), mesh.outer_vertices.end());
   auto faces = std::make_shared<std::vector<int>>();
-  for (const auto& t : mesh.hull_triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(mesh.hull_triangles.size()), faces);
+  for (const auto& t : mesh.outer_triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(mesh.outer_triangles.size()), faces);
 }
 
-std::shared_ptr<const void> make_bvh(const Mesh& mesh) {
-  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+/// A mesh's triangles, with its outer polytope to screen queries: the mesh lies inside it, so
+/// when the polytope touches nothing neither do the triangles, and most exact queries end
+/// after a few dozen support points instead of a tree of thousands of triangles.
+struct ScreenedBvh : fcl::BVHModel<fcl::OBBRSSd> {
+  std::shared_ptr<const fcl::Convexd> screen;
+};
+
+std::shared_ptr<const void> make_bvh(const Mesh& mesh, const std::shared_ptr<const void>& convex) {
+  auto model = std::make_shared<ScreenedBvh>();
+  model->screen = std::static_pointer_cast<const fcl::Convexd>(convex);
   std::vector<fcl::Vector3d> points(mesh.vertices.begin(), mesh.vertices.end());
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(mesh.triangles.size());
@@ -53,9 +61,9 @@ FclGeometry make_geometry(const Shape& s, MeshGeometry meshes = MeshGeometry::kC
     case Shape::Kind::kCylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
     case Shape::Kind::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
     case Shape::Kind::kMesh: {
-      const bool hull = meshes == MeshGeometry::kConvexHull;
       const Mesh& mesh = *s.mesh;
-      auto shared = mesh.derived(hull ? 0 : 1, [&] { return hull ? make_convex(mesh) : make_bvh(mesh); });
+      auto shared = mesh.derived(0, [&] { return make_convex(mesh); });
+      if (meshes == MeshGeometry::kTriangles) shared = mesh.derived(1, [&] { return make_bvh(mesh, shared); });
       return std::static_pointer_cast<fcl::CollisionGeometryd>(std::const_pointer_cast<void>(shared));
     }
   }
@@ -91,9 +99,23 @@ Aabb aabb_of(const Shape& s, const Pose3& pose) {
   return {pose.translation() - half, pose.translation() + half};
 }
 
+/// The screen of a triangle mesh (every BVH here is a ScreenedBvh), or null.
+const fcl::CollisionGeometryd* screen_of(const FclObject* o) {
+  if (o->getObjectType() != fcl::OT_BVH) return nullptr;
+  return static_cast<const ScreenedBvh*>(o->collisionGeometry().get())->screen.get();
+}
+
 bool narrow_collide(const FclObject* a, const FclObject* b) {
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
+  const fcl::CollisionGeometryd* screen_a = screen_of(a);
+  const fcl::CollisionGeometryd* screen_b = screen_of(b);
+  if (screen_a || screen_b) {
+    if (fcl::collide(screen_a ? screen_a : a->collisionGeometry().get(), a->getTransform(),
+                     screen_b ? screen_b : b->collisionGeometry().get(), b->getTransform(), request, result) == 0)
+      return false;
+    result.clear();
+  }
   return fcl::collide(a, b, request, result) > 0;
 }
 

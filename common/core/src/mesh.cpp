@@ -47,9 +47,11 @@ std::string extension_of(const std::string& name) {
   return ext;
 }
 
-/// Runs qhull once with `options`; false when it fails (flat input, say).
+/// Runs qhull once with `options`; false when it fails (flat input, say). `planes`, when
+/// given, gets the hull's face planes, one per (merged) facet.
 bool run_qhull(const std::vector<double>& coordinates, int count, const char* options,
-               std::vector<Eigen::Vector3d>& hull_vertices, std::vector<std::array<int, 3>>& hull_triangles) {
+               std::vector<Eigen::Vector3d>& hull_vertices, std::vector<std::array<int, 3>>& hull_triangles,
+               std::vector<HullPlane>* planes = nullptr) {
   static FILE* sink = std::fopen("/dev/null", "w");  // qhull prints its errors there
   qhT qh_storage;
   qhT* qh = &qh_storage;
@@ -61,8 +63,14 @@ bool run_qhull(const std::vector<double>& coordinates, int count, const char* op
     std::map<int, int> index;  // input point id -> hull vertex index
     hull_vertices.clear();
     hull_triangles.clear();
+    if (planes) planes->clear();
     facetT* facet;
     FORALLfacets {
+      const Eigen::Vector3d normal(facet->normal[0], facet->normal[1], facet->normal[2]);
+      // Triangulated pieces of one merged facet share its hyperplane (normal . x + offset = 0).
+      if (planes && (planes->empty() || (planes->back().normal - normal).norm() > 1e-12 ||
+                     std::abs(planes->back().offset + facet->offset) > 1e-12))
+        planes->push_back({normal, -facet->offset});
       std::array<int, 3> t{};
       int k = 0;
       vertexT *vertex, **vertexp;
@@ -74,7 +82,6 @@ bool run_qhull(const std::vector<double>& coordinates, int count, const char* op
         t[k++] = it->second;
       }
       if (k != 3) continue;
-      const Eigen::Vector3d normal(facet->normal[0], facet->normal[1], facet->normal[2]);
       const Eigen::Vector3d& a = hull_vertices[t[0]];
       if ((hull_vertices[t[1]] - a).cross(hull_vertices[t[2]] - a).dot(normal) < 0) std::swap(t[1], t[2]);
       hull_triangles.push_back(t);
@@ -85,6 +92,118 @@ bool run_qhull(const std::vector<double>& coordinates, int count, const char* op
   int still_long = 0, total_long = 0;
   qh_memfreeshort(qh, &still_long, &total_long);
   return ok;
+}
+
+/// Hull of `points` with its face planes; false when qhull finds none.
+bool hull_with_planes(const std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& vertices,
+                      std::vector<std::array<int, 3>>& triangles, std::vector<HullPlane>& planes) {
+  if (points.size() < 4) return false;
+  std::vector<double> coordinates;
+  coordinates.reserve(3 * points.size());
+  for (const auto& p : points) {
+    if (!p.allFinite()) return false;
+    coordinates.insert(coordinates.end(), {p.x(), p.y(), p.z()});
+  }
+  return run_qhull(coordinates, static_cast<int>(points.size()), "qhull Qt", vertices, triangles, &planes);
+}
+
+/// The polytope {x : normal . x <= offset for every plane}, by duality about `inside`, a point
+/// strictly inside every plane: each plane becomes the point normal / slack, and each face of
+/// those points' hull a corner. False when the intersection is unbounded or qhull fails.
+bool intersect_halfspaces(const std::vector<HullPlane>& planes, const Eigen::Vector3d& inside,
+                          std::vector<Eigen::Vector3d>& vertices, std::vector<std::array<int, 3>>& triangles,
+                          std::vector<HullPlane>& faces) {
+  std::vector<Eigen::Vector3d> dual;
+  dual.reserve(planes.size());
+  for (const auto& p : planes) {
+    const double slack = p.offset - p.normal.dot(inside);
+    if (!(slack > 0.0)) return false;
+    dual.push_back(p.normal / slack);
+  }
+  std::vector<Eigen::Vector3d> dual_vertices;
+  std::vector<std::array<int, 3>> dual_triangles;
+  std::vector<HullPlane> dual_faces;
+  if (!hull_with_planes(dual, dual_vertices, dual_triangles, dual_faces)) return false;
+  std::vector<Eigen::Vector3d> corners;
+  corners.reserve(dual_faces.size());
+  for (const auto& f : dual_faces) {
+    if (!(f.offset > 1e-12)) return false;  // the origin on the dual hull: unbounded
+    corners.push_back(inside + f.normal / f.offset);
+  }
+  return hull_with_planes(corners, vertices, triangles, faces);
+}
+
+/// How far `p` lies outside the hull's planes (negative inside).
+double excess(const std::vector<HullPlane>& planes, const Eigen::Vector3d& p, std::size_t* worst = nullptr) {
+  double most = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < planes.size(); ++i) {
+    const double e = planes[i].normal.dot(p) - planes[i].offset;
+    if (e > most) {
+      most = e;
+      if (worst) *worst = i;
+    }
+  }
+  return most;
+}
+
+/// Fills the mesh's outer polytope: from the six planes of the bounding box, adds the hull face
+/// that cuts off the corner lying farthest outside the hull, while that corner is more than
+/// Mesh::kOuterTolerance out and the corners stay within Mesh::kOuterVertices. The hull itself
+/// when it is small enough, or when the intersection fails numerically.
+void fill_outer_polytope(Mesh& m, const std::vector<HullPlane>& hull_planes) {
+  auto use_hull = [&] {
+    m.outer_vertices = m.hull_vertices;
+    m.outer_triangles = m.hull_triangles;
+    m.outer_planes = hull_planes;
+  };
+  if (m.hull_vertices.size() <= Mesh::kOuterVertices || hull_planes.empty()) return use_hull();
+  Eigen::Vector3d lo = m.hull_vertices.front(), hi = lo, inside = Eigen::Vector3d::Zero();
+  for (const auto& v : m.hull_vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+    inside += v;
+  }
+  inside /= static_cast<double>(m.hull_vertices.size());
+  std::vector<HullPlane> planes;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(axis);
+    planes.push_back({e, hi[axis]});
+    planes.push_back({-e, -lo[axis]});
+  }
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<HullPlane> faces;
+  if (!intersect_halfspaces(planes, inside, vertices, triangles, faces)) return use_hull();
+  for (std::size_t round = 0; round < hull_planes.size(); ++round) {
+    double worst_excess = 0.0;
+    std::size_t worst_plane = 0;
+    for (const auto& v : vertices) {
+      std::size_t plane = 0;
+      const double e = excess(hull_planes, v, &plane);
+      if (e > worst_excess) {
+        worst_excess = e;
+        worst_plane = plane;
+      }
+    }
+    if (worst_excess <= Mesh::kOuterTolerance) break;
+    std::vector<HullPlane> more = planes;
+    more.push_back(hull_planes[worst_plane]);
+    std::vector<Eigen::Vector3d> more_vertices;
+    std::vector<std::array<int, 3>> more_triangles;
+    std::vector<HullPlane> more_faces;
+    if (!intersect_halfspaces(more, inside, more_vertices, more_triangles, more_faces)) return use_hull();
+    if (more_vertices.size() > Mesh::kOuterVertices) break;
+    planes = std::move(more);
+    vertices = std::move(more_vertices);
+    triangles = std::move(more_triangles);
+    faces = std::move(more_faces);
+  }
+  // The planes hold the hull by construction; the corners computed from them must too.
+  for (const auto& v : m.hull_vertices)
+    if (excess(faces, v) > 1e-9) return use_hull();
+  m.outer_vertices = std::move(vertices);
+  m.outer_triangles = std::move(triangles);
+  m.outer_planes = std::move(planes);
 }
 
 void compute_bounds(Mesh& m) {
@@ -99,7 +218,7 @@ void compute_bounds(Mesh& m) {
 }  // namespace
 
 void convex_hull(const std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& hull_vertices,
-                 std::vector<std::array<int, 3>>& hull_triangles) {
+                 std::vector<std::array<int, 3>>& hull_triangles, std::vector<HullPlane>* planes) {
   if (points.size() < 4) throw std::invalid_argument("a convex hull needs at least four points");
   std::vector<double> coordinates;
   coordinates.reserve(3 * points.size());
@@ -109,8 +228,8 @@ void convex_hull(const std::vector<Eigen::Vector3d>& points, std::vector<Eigen::
   }
   const int count = static_cast<int>(points.size());
   // Triangulated output; flat input (a plate of zero thickness) needs the joggle instead.
-  if (run_qhull(coordinates, count, "qhull Qt", hull_vertices, hull_triangles)) return;
-  if (run_qhull(coordinates, count, "qhull QJ", hull_vertices, hull_triangles)) return;
+  if (run_qhull(coordinates, count, "qhull Qt", hull_vertices, hull_triangles, planes)) return;
+  if (run_qhull(coordinates, count, "qhull QJ", hull_vertices, hull_triangles, planes)) return;
   throw std::invalid_argument("qhull found no hull (all points coincide or lie on a line)");
 }
 
@@ -133,11 +252,13 @@ std::shared_ptr<const Mesh> Mesh::from_triangles(std::vector<Eigen::Vector3d> ve
   mesh->vertices = std::move(vertices);
   mesh->triangles = std::move(triangles);
   compute_bounds(*mesh);
+  std::vector<HullPlane> hull_planes;
   try {
-    convex_hull(mesh->vertices, mesh->hull_vertices, mesh->hull_triangles);
+    convex_hull(mesh->vertices, mesh->hull_vertices, mesh->hull_triangles, &hull_planes);
   } catch (const std::invalid_argument& e) {
     throw InputError(name, "", std::string("the mesh is degenerate: ") + e.what());
   }
+  fill_outer_polytope(*mesh, hull_planes);
   return mesh;
 }
 
@@ -323,17 +444,30 @@ std::shared_ptr<const Mesh> Mesh::parse(const std::string& data, const std::stri
 }
 
 std::shared_ptr<const Mesh> Mesh::inflated_hull(double margin) const {
-  std::vector<Eigen::Vector3d> points;
-  points.reserve(8 * hull_vertices.size());
-  for (const auto& v : hull_vertices)
-    for (int i = 0; i < 8; ++i)
-      points.push_back(v + margin * Eigen::Vector3d(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
   auto grown = std::make_shared<Mesh>();
   grown->cache = std::make_shared<Cache>();
   grown->source = source;
-  convex_hull(points, grown->hull_vertices, grown->hull_triangles);
+  // The outer polytope's planes pushed out by `margin`; the corners of a cube around each
+  // corner when that intersection fails numerically.
+  Eigen::Vector3d inside = Eigen::Vector3d::Zero();
+  for (const auto& v : outer_vertices) inside += v;
+  inside /= static_cast<double>(std::max<std::size_t>(1, outer_vertices.size()));
+  std::vector<HullPlane> planes = outer_planes;
+  for (auto& p : planes) p.offset += margin;
+  std::vector<HullPlane> faces;
+  if (planes.empty() || !intersect_halfspaces(planes, inside, grown->hull_vertices, grown->hull_triangles, faces)) {
+    std::vector<Eigen::Vector3d> points;
+    points.reserve(8 * outer_vertices.size());
+    for (const auto& v : outer_vertices)
+      for (int i = 0; i < 8; ++i)
+        points.push_back(v + margin * Eigen::Vector3d(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
+    convex_hull(points, grown->hull_vertices, grown->hull_triangles, &planes);
+  }
   grown->vertices = grown->hull_vertices;
   grown->triangles = grown->hull_triangles;
+  grown->outer_vertices = grown->hull_vertices;
+  grown->outer_triangles = grown->hull_triangles;
+  grown->outer_planes = std::move(planes);
   compute_bounds(*grown);
   return grown;
 }

@@ -70,6 +70,7 @@ class Replay {
   Replay(const Scene& scene, const proto::Plan& plan, const ValidatorOptions& options)
       : scene_(scene), plan_(plan), options_(options), world_(scene.make_world(0.0, MeshGeometry::kTriangles)) {
     for (const auto& r : scene.robots()) q_.push_back(r.home);
+    free_robot_.resize(scene.robots().size());
     for (const auto& o : scene.objects()) pose_.push_back(o.pose);
     moved_.assign(scene.objects().size(), 0);
     configurations_only_ =
@@ -451,17 +452,22 @@ class Replay {
       if (!unchecked[r]) {
         ObstacleSet obstacles = resting;
         if (target_resting) obstacles.remove(handled_by[r]);
-        if (world_.robot_collides(r, q[r], obstacles, carried[r], target_resting ? handled_by[r] : -1)) {
-          std::vector<char> hit;
-          world_.mark_objects_hit(r, q[r], obstacles, carried[r], hit);
-          std::vector<int> objects;
-          for (std::size_t o = 0; o < hit.size(); ++o)
-            if (hit[o]) objects.push_back(static_cast<int>(o));
-          if (carried[r]) objects.push_back(carried[r]->object);
-          return fail(step, t, "collision", {r}, objects,
-                      objects.empty() || (objects.size() == 1 && carried[r])
-                          ? "robot collides with itself or its load, or the load hits something"
-                          : "robot or its load collides with an object");
+        const int target = target_resting ? handled_by[r] : -1;
+        FreeCheck check = free_check(q[r], carried[r], target, obstacles);
+        if (!(check == free_robot_[r])) {
+          if (world_.robot_collides(r, q[r], obstacles, carried[r], target)) {
+            std::vector<char> hit;
+            world_.mark_objects_hit(r, q[r], obstacles, carried[r], hit);
+            std::vector<int> objects;
+            for (std::size_t o = 0; o < hit.size(); ++o)
+              if (hit[o]) objects.push_back(static_cast<int>(o));
+            if (carried[r]) objects.push_back(carried[r]->object);
+            return fail(step, t, "collision", {r}, objects,
+                        objects.empty() || (objects.size() == 1 && carried[r])
+                            ? "robot collides with itself or its load, or the load hits something"
+                            : "robot or its load collides with an object");
+          }
+          free_robot_[r] = std::move(check);
         }
       }
       for (int o : carried_objects) {
@@ -471,9 +477,13 @@ class Replay {
       }
     }
     for (int a = 0; a < n_robots; ++a)
-      for (int b = a + 1; b < n_robots; ++b)
+      for (int b = a + 1; b < n_robots; ++b) {
+        auto& last = free_pair_[{a, b}];
+        if (last.first.size() && last.first == q[a] && last.second == q[b]) continue;
         if (world_.robots_collide(a, q[a], std::nullopt, b, q[b], std::nullopt))
           return fail(step, t, "collision", {a, b}, {}, "robots collide with each other");
+        last = {q[a], q[b]};
+      }
     for (int o : carried_objects) {
       int holder = -1;
       for (int r = 0; r < n_robots; ++r)
@@ -487,6 +497,34 @@ class Replay {
       if (world_.shape_collides(scene_.objects()[o].shape, world_.object_pose(o), others))
         return fail(step, t, "collision", {}, {o}, "carried object collides with another object");
     }
+  }
+
+  /// Everything a robot's check against resting objects depends on. A robot found free is
+  /// not checked again while all of it stays the same (a robot waiting while another moves).
+  struct FreeCheck {
+    Eigen::VectorXd q;
+    int carried = -1, target = -1;
+    Pose3 carried_in_tool = Pose3::Identity();
+    std::vector<char> obstacles;
+    std::vector<Pose3> obstacle_poses;
+    bool operator==(const FreeCheck& o) const {
+      return q.size() == o.q.size() && q == o.q && carried == o.carried && target == o.target &&
+             carried_in_tool.matrix() == o.carried_in_tool.matrix() && obstacles == o.obstacles &&
+             std::equal(obstacle_poses.begin(), obstacle_poses.end(), o.obstacle_poses.begin(), o.obstacle_poses.end(),
+                        [](const Pose3& x, const Pose3& y) { return x.matrix() == y.matrix(); });
+    }
+  };
+  FreeCheck free_check(const Eigen::VectorXd& q, const std::optional<Carried>& carried, int target,
+                       const ObstacleSet& obstacles) const {
+    FreeCheck c{q,
+                carried ? carried->object : -1,
+                target,
+                carried ? carried->object_in_tool : Pose3::Identity(),
+                obstacles.active,
+                {}};
+    for (std::size_t o = 0; o < obstacles.active.size(); ++o)
+      if (obstacles.active[o]) c.obstacle_poses.push_back(world_.object_pose(static_cast<int>(o)));
+    return c;
   }
 
   void check_goal() {
@@ -504,6 +542,8 @@ class Replay {
   std::vector<Eigen::VectorXd> q_;
   std::vector<Pose3> pose_;
   std::vector<char> moved_;
+  std::vector<FreeCheck> free_robot_;  ///< per robot: the last check that found it free
+  std::map<std::pair<int, int>, std::pair<Eigen::VectorXd, Eigen::VectorXd>> free_pair_;  ///< robots found apart
   bool configurations_only_ = false;
   bool untimed_ = false;           ///< some trajectory gives no velocities
   double untimed_duration_ = 0.0;  ///< steps back to back, for plans without a clock
