@@ -120,6 +120,29 @@ TEST(Harness, BenchCommandWritesJsonMarkdownAndSvg) {
   fs::remove_all(dir.parent_path());
 }
 
+// Files of one stem in different folders are told apart by their folder, not merged.
+TEST(Harness, FilesOfOneStemAreNamedByTheirFolders) {
+  const auto dir = temp_dir("stems");
+  std::string tiny = read(kTiny);
+  const std::string relative = "\"../robots/mobile_base.urdf\"";
+  ASSERT_NE(tiny.find(relative), std::string::npos);
+  tiny.replace(tiny.find(relative), relative.size(),
+               "\"" + std::string(GTAMP_SOURCE_DIR) + "/robots/mobile_base.urdf\"");
+  for (const char* folder : {"a", "b"}) {
+    fs::create_directories(dir / folder);
+    std::ofstream(dir / folder / "tiny.json") << tiny;
+  }
+  const std::string cmd = std::string(GTAMP_EXE) + " bench --problem " + (dir / "a" / "tiny.json").string() + " " +
+                          (dir / "b" / "tiny.json").string() +
+                          " --planner ours --trials 1 --timeout 30 --jobs 2 -q --out " + (dir / "run").string() +
+                          " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::string md = read(dir / "run" / "run.md");
+  EXPECT_NE(md.find("| a-tiny | ours | 100.0 (1/1) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| b-tiny | ours | 100.0 (1/1) |"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
 // A worker that overruns is killed at timeout + grace and counted as a timeout; one that
 // exits with an error is a failure of its own kind; neither stops the run.
 TEST(Harness, OverrunningAndCrashingWorkersAreFailures) {

@@ -78,7 +78,25 @@ int run_bench(BenchArgs& a) {
         file);
     instances.emplace_back(f, file);
   }
-  for (const auto& p : a.problems) instances.emplace_back(fs::path(p).stem().string(), p);
+  // A file is named by its stem, with as many parent folders (joined by '-') as it takes to
+  // tell files of one stem apart (examples-roof_bolting_1, real-roof_bolting_1).
+  for (const auto& p : a.problems) {
+    auto name_of = [](const fs::path& path, int parents) {
+      std::string name = path.stem().string();
+      fs::path dir = path.parent_path();
+      for (int k = 0; k < parents && !dir.filename().empty(); ++k, dir = dir.parent_path())
+        name = dir.filename().string() + "-" + name;
+      return name;
+    };
+    int parents = 0;
+    auto clashes = [&](int depth) {
+      for (const auto& q : a.problems)
+        if (q != p && name_of(fs::path(q), depth) == name_of(fs::path(p), depth)) return true;
+      return false;
+    };
+    while (parents < 8 && clashes(parents)) ++parents;
+    instances.emplace_back(name_of(fs::path(p), parents), p);
+  }
   std::vector<gtamp::bench::TrialSpec> trials;
   // The planners take turns, seed by seed: trials run side by side on the same machine load
   // (all of one planner's trials first let the first planner meet a cold cache or a busier
