@@ -80,6 +80,18 @@ TEST(CollisionWorld, ShapeCollidesThroughRotation) {
   EXPECT_TRUE(world.shape_collides(kCube, at(5, 0.1, 0), all));
 }
 
+TEST(CollisionWorld, ARotatedRodMissesWhatItsWorldBoxHolds) {
+  // A 1 m rod yawed 45 deg: its world-aligned box holds a cube in its corner, the rod does not
+  // (the bounding boxes in the shapes' own frames tell them apart before the exact test).
+  CollisionWorld world;
+  world.add_object("rod", Shape::box({1.0, 0.04, 0.04}), at(0, 0, 0, kPi / 4), false);
+  const ObstacleSet all = world.all_objects();
+  EXPECT_FALSE(world.shape_collides(Shape::box({0.1, 0.1, 0.1}), at(0.3, -0.3, 0), all));
+  EXPECT_TRUE(world.shape_collides(Shape::box({0.1, 0.1, 0.1}), at(0.3, 0.3, 0), all));
+  EXPECT_TRUE(world.shape_collides(Shape::sphere(0.03), at(0.34, 0.34, 0.04), all));  // grazes the top edge
+  EXPECT_FALSE(world.shape_collides(Shape::sphere(0.03), at(0.34, 0.34, 0.06), all));
+}
+
 TEST(CollisionWorld, ObjectBookkeeping) {
   CollisionWorld world;
   EXPECT_EQ(world.add_object("a", kCube, at(0, 0, 0), false), 0);

@@ -6,6 +6,7 @@
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBB.h>
 #include <fcl/narrowphase/collision.h>
 
 #include <algorithm>
@@ -105,7 +106,21 @@ const fcl::CollisionGeometryd* screen_of(const FclObject* o) {
   return static_cast<const ScreenedBvh*>(o->collisionGeometry().get())->screen.get();
 }
 
+/// Whether the boxes bounding two shapes in their own frames (FCL's local AABBs), posed with
+/// them, are apart: then so are the shapes. Far cheaper than a support-point search on a mesh's
+/// polytope, and tighter than the world-aligned boxes of a rotated link.
+bool local_boxes_apart(const FclObject* a, const FclObject* b) {
+  const fcl::AABBd& box_a = a->collisionGeometry()->aabb_local;
+  const fcl::AABBd& box_b = b->collisionGeometry()->aabb_local;
+  const fcl::Transform3d centre_a = a->getTransform() * Eigen::Translation3d(box_a.center());
+  const fcl::Transform3d centre_b = b->getTransform() * Eigen::Translation3d(box_b.center());
+  // FCL takes the second box posed in the first one's frame.
+  return fcl::obbDisjoint<double>(centre_a.inverse(Eigen::Isometry) * centre_b, 0.5 * (box_a.max_ - box_a.min_),
+                                  0.5 * (box_b.max_ - box_b.min_));
+}
+
 bool narrow_collide(const FclObject* a, const FclObject* b) {
+  if (local_boxes_apart(a, b)) return false;
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
   const fcl::CollisionGeometryd* screen_a = screen_of(a);
