@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "gtamp/core/error.hpp"
+#include "gtamp/core/rng.hpp"
 #include "gtamp/kinematics/resources.hpp"
 #include "gtamp/kinematics/robot_model.hpp"
 #include "urdf_snippets.hpp"
@@ -80,6 +81,29 @@ TEST(VendorRobot, IrbMeshesLoadThroughThePackagePath) {
     Eigen::VectorXd q(6);
     for (int i = 0; i < 6; ++i) q[i] = rng.uniform(-1.5, 1.5);
     expect_near(m->tool_pose(q), primitive->tool_pose(q), 1e-9);
+  }
+}
+
+TEST(VendorRobot, KukaKr5FromDartHasItsMeshesAndTheClosedForm) {
+  // Mesh paths relative to the URDF, a Y-up world root above base_link, no tool0.
+  const auto m = RobotModel::load(kVendor + "/kuka_kr5/kr5_sixx_r650.urdf", "palm");
+  EXPECT_EQ(m->dof(), 6);
+  int meshes = 0;
+  for (const auto& s : m->shapes()) meshes += s.shape.kind == Shape::Kind::kMesh;
+  EXPECT_EQ(meshes, 7);
+  ASSERT_TRUE(m->has_analytic_ik());
+  Rng rng(5);
+  Eigen::VectorXd lo, hi;
+  m->finite_bounds(lo, hi, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  for (int i = 0; i < 100; ++i) {
+    Eigen::VectorXd q(6);
+    for (int k = 0; k < 6; ++k) q[k] = rng.uniform(lo[k], hi[k]);
+    const Pose3 target = m->tool_pose(q);
+    IkOptions options;
+    options.restarts = 0;  // the closed form alone
+    const auto solutions = m->inverse_kinematics(target, options, rng);
+    ASSERT_FALSE(solutions.empty()) << "pose " << i;
+    for (const auto& s : solutions) ASSERT_LT((m->tool_pose(s).translation() - target.translation()).norm(), 1e-6);
   }
 }
 

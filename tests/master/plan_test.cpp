@@ -337,6 +337,18 @@ TEST(PlanRoofBolting, ThreeBlockersAreClearedBeforeTheBoltIsHandedOver) {
   EXPECT_TRUE(p.handed_over("M1", "R1", "R2"));
 }
 
+// A second vendor arm, taken as DART ships it (robots/vendor/kuka_kr5): every grasp of M1 is
+// blocked by O1 or O2, so one of them moves first.
+TEST(PlanVendorArm, KukaKr5MovesAWallFirst) {
+  const Planned p("real/kr5_walled.json");
+  ASSERT_TRUE(p.result.found) << p.result.message;
+  const auto report = gtamp::validate_plan(p.scene, p.result.plan);
+  EXPECT_TRUE(report.valid) << report.violations.front().to_string();
+  EXPECT_EQ(p.result.plan.steps_size(), 2);
+  EXPECT_EQ(p.step_of("M1"), 2);
+  EXPECT_TRUE(p.step_of("O1") == 1 || p.step_of("O2") == 1);
+}
+
 // `gtamp generate family t2_r4 --seed 31`: a chain of blockers makes every skeleton 10 steps
 // long. With the old default horizon of 6 steps the search said at once that no skeleton
 // exists; unset, the horizon is now the number of movable objects. The 10-step MIP also

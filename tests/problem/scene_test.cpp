@@ -166,6 +166,17 @@ TEST_F(SceneFiles, HomeOutsideLimits) {
   EXPECT_NE(e.find("robots[0].home.j1"), std::string::npos) << e;
 }
 
+TEST_F(SceneFiles, AHomeOnAFixedObjectIsAnInputErrorNamingIt) {
+  // The base box's bottom is at z = -0.05. A table top flush with it is within the planner's
+  // padding: the robot could never move, so the file is refused, naming the table.
+  const std::string e = error_of(variant("\"pose\": {\"xyz\": [0, 0, -0.2]}", "\"pose\": {\"xyz\": [0, 0, -0.1]}"));
+  EXPECT_NE(e.find("robots[0].home"), std::string::npos) << e;
+  EXPECT_NE(e.find("'table'"), std::string::npos) << e;
+  EXPECT_NE(e.find("collision_margin"), std::string::npos) << e;
+  // 1 cm below the base clears the 5 mm padding.
+  EXPECT_EQ(error_of(variant("\"pose\": {\"xyz\": [0, 0, -0.2]}", "\"pose\": {\"xyz\": [0, 0, -0.11]}")), "");
+}
+
 TEST_F(SceneFiles, UnknownToolLink) {
   const std::string e =
       error_of(variant("\"urdf\": \"arm.urdf\"", "\"urdf\": \"arm.urdf\", \"tool_link\": \"flange\""));

@@ -337,6 +337,30 @@ std::string model_key(const RobotSpec& spec) {
 
 namespace {
 
+/// Every motion of a robot starts at its home: a home that touches a fixed object (with the
+/// planner's padding) or the robot itself leaves the robot nothing to do, so it is refused
+/// here with the objects named, not reported later as goals out of reach.
+void check_homes(const Scene& scene, const std::string& source) {
+  const double margin = scene.settings().collision_margin;
+  CollisionWorld world = scene.make_world(margin);
+  const ObstacleSet fixed = world.fixed_objects();
+  for (int r = 0; r < static_cast<int>(scene.robots().size()); ++r) {
+    const auto& robot = scene.robots()[r];
+    const std::string field = indexed("robots", r) + ".home";
+    if (world.robot_self_collides(r, robot.home))
+      throw InputError(source, field, "robot '" + robot.name + "' collides with itself at its home configuration");
+    std::vector<char> hit;
+    if (!world.mark_objects_hit(r, robot.home, fixed, std::nullopt, hit)) continue;
+    std::string names;
+    for (std::size_t o = 0; o < hit.size(); ++o)
+      if (hit[o]) names += (names.empty() ? "'" : ", '") + scene.objects()[o].name + "'";
+    throw InputError(source, field,
+                     "robot '" + robot.name + "' at its home configuration collides with fixed object " + names +
+                         " (robot links are padded by settings.collision_margin = " + number_text(margin) +
+                         " m; a base standing on a surface must clear it by more than that)");
+  }
+}
+
 FileContext file_context(const proto::Problem& problem, const std::string& base_dir) {
   FileContext files{base_dir, {}};
   for (const auto& folder : problem.package_path()) {
@@ -579,6 +603,7 @@ Scene Scene::resolve(const proto::Problem& problem, const std::string& source,
     }
     scene.robots_.push_back(std::move(inst));
   }
+  check_homes(scene, source);
   return scene;
 }
 
