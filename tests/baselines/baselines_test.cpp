@@ -220,7 +220,9 @@ TEST(Baselines, ImpossibleProblemIsExhaustedWithAReason) {
 TEST(Baselines, DeterministicForASeed) {
   const auto& p = blocker();
   for (Planner planner : {gtamp::plan_ap1, gtamp::plan_ap2}) {
-    const auto a = p.run(planner, 90), b = p.run(planner, 90);
+    // About a second each here; under ASan + UBSan, near 50 s (the collision code is
+    // instrumented, FCL is not).
+    const auto a = p.run(planner, 180), b = p.run(planner, 180);
     ASSERT_TRUE(a.found && b.found) << a.message << " / " << b.message;
     EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(a.plan, b.plan));
     EXPECT_EQ(a.stats.groundings, b.stats.groundings);

@@ -112,11 +112,15 @@ const fcl::CollisionGeometryd* screen_of(const FclObject* o) {
 bool local_boxes_apart(const FclObject* a, const FclObject* b) {
   const fcl::AABBd& box_a = a->collisionGeometry()->aabb_local;
   const fcl::AABBd& box_b = b->collisionGeometry()->aabb_local;
-  const fcl::Transform3d centre_a = a->getTransform() * Eigen::Translation3d(box_a.center());
-  const fcl::Transform3d centre_b = b->getTransform() * Eigen::Translation3d(box_b.center());
+  const Eigen::Matrix3d& rotation_a = a->getRotation();
+  const Eigen::Matrix3d& rotation_b = b->getRotation();
+  const Eigen::Vector3d centre_a = a->getTranslation() + rotation_a * box_a.center();
+  const Eigen::Vector3d centre_b = b->getTranslation() + rotation_b * box_b.center();
   // FCL takes the second box posed in the first one's frame.
-  return fcl::obbDisjoint<double>(centre_a.inverse(Eigen::Isometry) * centre_b, 0.5 * (box_a.max_ - box_a.min_),
-                                  0.5 * (box_b.max_ - box_b.min_));
+  fcl::Transform3d b_in_a = fcl::Transform3d::Identity();
+  b_in_a.linear().noalias() = rotation_a.transpose() * rotation_b;
+  b_in_a.translation().noalias() = rotation_a.transpose() * (centre_b - centre_a);
+  return fcl::obbDisjoint<double>(b_in_a, 0.5 * (box_a.max_ - box_a.min_), 0.5 * (box_b.max_ - box_b.min_));
 }
 
 bool narrow_collide(const FclObject* a, const FclObject* b) {
