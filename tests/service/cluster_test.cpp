@@ -312,9 +312,12 @@ TEST_F(Cluster, BadProblemsGetNamedErrorsAndTheDaemonsServeTheNext) {
 // loopback socket was then never re-sent (about one run in three here), and the problem ran
 // on. The client now waits for the master's cancel_ack, re-sending each second.
 TEST_F(Cluster, CancelStopsThatProblemsWorkWithinASecondAndOthersGoOn) {
-  // Three arms among 18 objects: minutes of work, so it is surely still running when the
-  // cancel comes (box_moving now finishes in seconds).
-  const std::string slow = client_->submit(submission("generated/t2_r3.json", 200, false));
+  // Three arms among 18 objects, anytime, with planned trajectories: about 9 s of work in
+  // process on an idle machine, so it is still running when the cancel comes (in
+  // CONFIGURATIONS mode it now plans to its optimum within a few seconds).
+  proto::SubmitRequest slow_request = submission("generated/t2_r3.json", 200, false);
+  slow_request.mutable_problem()->mutable_settings()->set_motion_mode(proto::TRAJECTORIES);
+  const std::string slow = client_->submit(slow_request);
   // Wait until it is being worked on.
   const auto t0 = Clock::now();
   bool busy = false;
