@@ -349,6 +349,22 @@ TEST(PlanVendorArm, KukaKr5MovesAWallFirst) {
   EXPECT_TRUE(p.step_of("O1") == 1 || p.step_of("O2") == 1);
 }
 
+// box_moving.json with the door narrowed to 0.72 m for 0.65 m bases (3 cm a side, the base
+// facing the door within a few degrees). Uniform RRTConnect found no way through with the
+// default budget (no REACHABLEPLACE row for goal_b, "goal object out of reach"), and with
+// bridge-test samples and 10x the budget it took about 170 s; the floor corridor of the bases
+// takes them through with the default settings.
+TEST(PlanNarrowDoor, BothBasesDriveThroughTheDoorWithTheDefaultMotionSettings) {
+  const Planned p("narrow_door.json");
+  EXPECT_EQ(p.scene.settings().motion_sampler, gtamp::MotionSampler::kUniform);
+  EXPECT_EQ(p.scene.settings().motion_check_budget, gtamp::Settings{}.motion_check_budget);
+  ASSERT_TRUE(p.result.found) << p.result.message;
+  const auto report = gtamp::validate_plan(p.scene, p.result.plan);
+  EXPECT_TRUE(report.valid) << report.violations.front().to_string();
+  EXPECT_GT(p.step_of("M1"), 0);
+  EXPECT_GT(p.step_of("M2"), 0);
+}
+
 // `gtamp generate family t2_r4 --seed 31`: a chain of blockers makes every skeleton 10 steps
 // long. With the old default horizon of 6 steps the search said at once that no skeleton
 // exists; unset, the horizon is now the number of movable objects. The 10-step MIP also

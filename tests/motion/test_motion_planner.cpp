@@ -363,5 +363,63 @@ TEST(Densify, DegenerateInputs) {
   EXPECT_EQ(repeated[1], vec({1.0}));
 }
 
+/// The cart of BaseScene before a 0.2 m wall whose door is `door` wide (y centred on 0.1),
+/// with a second wall beyond, so that straight lines and most yaws miss.
+struct DoorScene {
+  CollisionWorld world{kPadding};
+  CollisionWorld exact;
+  int robot = -1;
+  explicit DoorScene(double door) {
+    for (CollisionWorld* w : {&world, &exact}) {
+      const std::string xml =
+          "<robot name='cart'><link name='odom'/>" + test::box_link("body", "0.4 0.3 0.2", "0 0 0.1") +
+          "<link name='tool'/><joint name='drive' type='planar'><parent link='odom'/><child link='body'/>"
+          "<axis xyz='0 0 1'/></joint>" +
+          test::fixed("tf", "body", "tool", "0.2 0 0.2") + "</robot>";
+      robot = w->add_robot("cart", RobotModel::from_xml(xml, "cart.urdf", "tool"), Pose3::Identity());
+      const double lo = 0.1 - 0.5 * door, hi = 0.1 + 0.5 * door;
+      w->add_object("wall_south", Shape::box({0.2, lo + 2.5, 0.5}), at(0, 0.5 * (lo - 2.5), 0.25), false);
+      w->add_object("wall_north", Shape::box({0.2, 2.5 - hi, 0.5}), at(0, 0.5 * (hi + 2.5), 0.25), false);
+      w->add_object("screen", Shape::box({0.1, 1.6, 0.5}), at(1.0, 0.1, 0.25), false);  // hides the door from the goal
+    }
+  }
+  MotionRequest request(std::uint64_t seed) const {
+    MotionRequest r;
+    r.robot = robot;
+    r.start = vec({-1.5, -1.0, 1.2});
+    r.goals = {vec({1.8, 0.3, 2.0})};
+    r.obstacles = world.all_objects();
+    r.lower = vec({-2.5, -2.5, -kPi});
+    r.upper = vec({2.5, 2.5, kPi});
+    r.resolution = 0.01;
+    r.deadline = Deadline::in(30.0);
+    r.check_budget = 20000;
+    r.seed = seed;
+    return r;
+  }
+};
+
+// A door 2 cm wider than the cart (1 cm a side with the planner's 1 cm padding taken off, and
+// the cart must face it within about 3 degrees): uniform samples rarely line up with it; the
+// floor corridor's samples do, within the same budget.
+TEST(MotionPlanner, FloorCorridorTakesAPlanarBaseThroughATightDoor) {
+  DoorScene scene(0.34);
+  int uniform = 0, guided = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    MotionRequest request = scene.request(seed);
+    request.floor_corridor = false;
+    if (plan_motion(scene.world, request).solved()) ++uniform;
+    request.floor_corridor = true;
+    const MotionResult result = plan_motion(scene.world, request);
+    if (!result.solved()) continue;
+    ++guided;
+    expect_path_valid(scene.exact, request, result.path);
+    EXPECT_EQ(plan_motion(scene.world, request).path, result.path) << "seed " << seed;
+  }
+  std::printf("tight door, 20000 checks: %d of 10 seeds uniformly, %d of 10 along the corridor\n", uniform, guided);
+  EXPECT_GE(guided, 9);
+  EXPECT_GT(guided, uniform);
+}
+
 }  // namespace
 }  // namespace gtamp

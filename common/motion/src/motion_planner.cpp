@@ -14,6 +14,7 @@
 #include <mutex>
 #include <numbers>
 
+#include "corridor.hpp"
 #include "gtamp/core/rng.hpp"
 
 namespace gtamp {
@@ -245,6 +246,84 @@ MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
 
 namespace {
 
+// The straight segment a..b at the request's resolution, coarse to fine (midpoint, quarter
+// points, ...): a blocked segment is usually found after a few checks; a free one costs the
+// same checks in another order. The end states are not checked.
+bool segment_free(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& a,
+                  const Eigen::VectorXd& b, long* checks) {
+  const JointPath states = densify({a, b}, request.resolution);
+  const std::size_t last = states.size() - 1;
+  std::size_t stride = 1;
+  while (2 * stride < last) stride *= 2;
+  for (; stride >= 1; stride /= 2)  // the odd multiples of each stride: every state once
+    for (std::size_t i = stride; i < last; i += 2 * stride) {
+      if (checks) ++*checks;
+      if (!configuration_valid(world, request, states[i])) return false;
+    }
+  return true;
+}
+
+// Start to goal along the floor corridor of a planar base (detail::plan_corridor): states
+// about half a footprint apart, facing along the corridor or back (whichever turns less at the
+// two ends), joined straight where that is free and by a search of their own where not (a
+// state that cannot be joined is passed over). Empty when the goal cannot be joined or the
+// budget runs out.
+JointPath corridor_path(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& goal,
+                        long& checks) {
+  const detail::Corridor c = detail::plan_corridor(world, request, goal, checks);
+  if (c.empty()) return {};
+  constexpr double kPi = std::numbers::pi;
+  auto turn = [](double a, double b) { return std::abs(std::remainder(a - b, 2.0 * kPi)); };
+  const double forward = turn(request.start[2], c.heading.front()) + turn(goal[2], c.heading.back());
+  const double backward = turn(request.start[2], c.heading.front() + kPi) + turn(goal[2], c.heading.back() + kPi);
+  const double flip = backward < forward ? kPi : 0.0;
+  const int n = static_cast<int>(c.points.size());
+  const int stride = std::max(1, static_cast<int>(std::lround(0.5 * c.radius / c.cell)));
+  JointPath skeleton{request.start};
+  for (int k = stride; k + stride / 2 < n - 1; k += stride) {
+    Eigen::VectorXd q = request.start + (goal - request.start) * (static_cast<double>(k) / (n - 1));
+    q[0] = c.points[k].x();
+    q[1] = c.points[k].y();
+    const double previous = skeleton.back()[2];
+    q[2] = previous + std::remainder(c.heading[k] + flip - previous, 2.0 * kPi);
+    ++checks;
+    if (configuration_valid(world, request, q)) skeleton.push_back(q);
+  }
+  Eigen::VectorXd end = goal;
+  end[2] = skeleton.back()[2] + std::remainder(goal[2] - skeleton.back()[2], 2.0 * kPi);
+  skeleton.push_back(end);
+
+  const long budget = request.check_budget;
+  JointPath out{request.start};
+  for (std::size_t i = 1; i < skeleton.size(); ++i) {
+    const Eigen::VectorXd& b = skeleton[i];
+    if (segment_free(world, request, out.back(), b, &checks)) {
+      out.push_back(b);
+      continue;
+    }
+    if (request.deadline.expired() || (budget > 0 && checks >= budget)) return {};
+    MotionRequest join = request;
+    join.start = out.back();
+    join.goals = {b};
+    join.floor_corridor = false;
+    join.check_budget = budget > 0 ? std::max(1L, (budget - checks) / 2) : 0;
+    join.seed = mix_seed(request.seed, i);
+    const MotionResult r = search_motion(world, join);
+    checks += r.checks;
+    if (!r.solved()) {
+      if (i + 1 == skeleton.size()) return {};
+      continue;
+    }
+    for (std::size_t k = 1; k < r.path.size(); ++k) {
+      Eigen::VectorXd q = r.path[k];
+      q[2] = out.back()[2] + std::remainder(q[2] - out.back()[2], 2.0 * kPi);
+      out.push_back(q);
+    }
+  }
+  out.back() = end;
+  return out;
+}
+
 MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) {
   quiet_ompl();
   MotionResult result;
@@ -262,24 +341,13 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
 
   // The straight segment is tried first: most queries in open space need no search.
   const RobotModel& model = world.robot_model(request.robot);
-  for (int g : valid_goals) {
-    const JointPath straight = densify({request.start, request.goals[g]}, request.resolution);
-    // Coarse to fine (midpoint, quarter points, ...): a blocked segment is usually found
-    // after a few checks; a free one costs the same checks in another order.
-    bool ok = true;
-    const std::size_t last = straight.size() - 1;  // states 1 .. last-1 are checked
-    std::size_t stride = 1;
-    while (2 * stride < last) stride *= 2;
-    for (; ok && stride >= 1; stride /= 2)  // the odd multiples of each stride: every state once
-      for (std::size_t i = stride; ok && i < last; i += 2 * stride)
-        ok = configuration_valid(world, request, straight[i]);
-    if (ok) {
+  for (int g : valid_goals)
+    if (segment_free(world, request, request.start, request.goals[g], nullptr)) {
       result.status = MotionResult::Status::kSolved;
       result.path = {request.start, request.goals[g]};
       result.goal_index = g;
       return result;
     }
-  }
 
   const SpaceMap map(model, request.lower, request.upper);
   auto si = std::make_shared<ob::SpaceInformation>(map.space);
@@ -320,13 +388,31 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
   planner->setup();
   const Deadline deadline = request.deadline;
   const long budget = request.check_budget;
+  // A planar base searches with a quarter of the budget first (open floors need no more), then
+  // follows its floor corridor with the rest.
+  const bool guided = map.planar && request.floor_corridor;
+  const long search_budget = guided && budget > 0 ? budget / 4 : budget;
   const ob::PlannerStatus status = planner->solve(
-      ob::PlannerTerminationCondition([&] { return deadline.expired() || (budget > 0 && checks > budget); }));
+      ob::PlannerTerminationCondition([&] { return deadline.expired() || (budget > 0 && checks > search_budget); }));
+  og::PathGeometric corridor_states(si);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    result.status = MotionResult::Status::kNoPath;
-    return result;
+    JointPath joined;
+    if (guided && !deadline.expired())
+      joined = corridor_path(world, request, request.goals[valid_goals.front()], checks);
+    result.checks = checks;
+    if (joined.empty()) {
+      result.status = MotionResult::Status::kNoPath;
+      return result;
+    }
+    for (const auto& q : joined) {
+      ob::ScopedState<> st(map.space);
+      map.to_state(q, st.get());
+      corridor_states.append(st.get());
+    }
   }
-  auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
+  result.checks = checks;
+  auto& path =
+      corridor_states.getStateCount() > 0 ? corridor_states : *pdef->getSolutionPath()->as<og::PathGeometric>();
   if (request.simplify) {
     SeededSimplifier simplifier(si, mix_seed(request.seed, 77));
     simplifier.reduceVertices(path);

@@ -32,6 +32,9 @@ struct MotionRequest {
   bool simplify = true;
   /// Half of the samples by the bridge test (narrow passages), else uniform samples only.
   bool bridge_samples = false;
+  /// For a planar base: when a quarter of the budget has not solved the query, the rest goes
+  /// into following a floor corridor of the robot's footprint to the goal (narrow doors).
+  bool floor_corridor = true;
 };
 
 struct MotionResult {
@@ -39,6 +42,7 @@ struct MotionResult {
   Status status = Status::kNoPath;
   JointPath path;       ///< start .. goal, sparse waypoints; angles unwrapped along the path
   int goal_index = -1;  ///< which goal was reached
+  long checks = 0;      ///< collision checks the search spent against the budget
   bool solved() const { return status == Status::kSolved; }
 };
 
