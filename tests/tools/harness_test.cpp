@@ -143,6 +143,27 @@ TEST(Harness, FilesOfOneStemAreNamedByTheirFolders) {
   fs::remove_all(dir);
 }
 
+// Regression: a file named like a family given with --family (examples/generated/bo8.json and
+// --family bo8) was merged into the family's row.
+TEST(Harness, AFileNamedLikeAFamilyIsNamedByItsFolder) {
+  const auto dir = temp_dir("family_stem");
+  std::string tiny = read(kTiny);
+  const std::string relative = "\"../robots/mobile_base.urdf\"";
+  ASSERT_NE(tiny.find(relative), std::string::npos);
+  tiny.replace(tiny.find(relative), relative.size(),
+               "\"" + std::string(GTAMP_SOURCE_DIR) + "/robots/mobile_base.urdf\"");
+  fs::create_directories(dir / "gen");
+  std::ofstream(dir / "gen" / "pa5.json") << tiny;
+  const std::string cmd =
+      std::string(GTAMP_EXE) + " bench --family pa5 --problem " + (dir / "gen" / "pa5.json").string() +
+      " --planner ours --trials 1 --timeout 60 --jobs 2 -q --out " + (dir / "run").string() + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::string md = read(dir / "run" / "run.md");
+  EXPECT_NE(md.find("| pa5 | ours | 100.0 (1/1) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| gen-pa5 | ours | 100.0 (1/1) |"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
 // A worker that overruns is killed at timeout + grace and counted as a timeout; one that
 // exits with an error is a failure of its own kind; neither stops the run.
 TEST(Harness, OverrunningAndCrashingWorkersAreFailures) {

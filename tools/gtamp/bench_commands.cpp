@@ -79,7 +79,8 @@ int run_bench(BenchArgs& a) {
     instances.emplace_back(f, file);
   }
   // A file is named by its stem, with as many parent folders (joined by '-') as it takes to
-  // tell files of one stem apart (examples-roof_bolting_1, real-roof_bolting_1).
+  // tell files of one stem apart (examples-roof_bolting_1, real-roof_bolting_1), and from the
+  // families (generated-bo8 beside --family bo8).
   for (const auto& p : a.problems) {
     auto name_of = [](const fs::path& path, int parents) {
       std::string name = path.stem().string();
@@ -90,6 +91,7 @@ int run_bench(BenchArgs& a) {
     };
     int parents = 0;
     auto clashes = [&](int depth) {
+      if (std::find(a.families.begin(), a.families.end(), name_of(fs::path(p), depth)) != a.families.end()) return true;
       for (const auto& q : a.problems)
         if (q != p && name_of(fs::path(q), depth) == name_of(fs::path(p), depth)) return true;
       return false;
