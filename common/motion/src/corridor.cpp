@@ -19,8 +19,8 @@ constexpr long kMaxCells = 400000;
 constexpr double kHeuristicWeight = 3.0;
 
 struct Footprint {
-  double radius = 0;          // inscribed cylinder radius, m
-  double z_centre = 0;        // in the base frame
+  double radius = 0;    // inscribed cylinder radius, m
+  double z_centre = 0;  // in the base frame
   double height = 0;
 };
 
@@ -76,8 +76,7 @@ Eigen::Vector2d widest_spot(Eigen::Vector2d p, Eigen::Vector2d across, double h,
 
 }  // namespace
 
-Corridor plan_corridor(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& goal,
-                       long& checks) {
+Corridor plan_corridor(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& goal, long& checks) {
   Corridor out;
   const Footprint f = footprint(world, request);
   if (f.radius <= 0) return out;

@@ -22,7 +22,6 @@ struct Corridor {
 /// room for a wider cylinder cost less, so the path keeps to the middle of a passage. Cells
 /// within that radius of the start or goal are open (a robot may stand close to things).
 /// Empty when no such path exists. `checks` counts the cylinder tests.
-Corridor plan_corridor(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& goal,
-                       long& checks);
+Corridor plan_corridor(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& goal, long& checks);
 
 }  // namespace gtamp::detail
