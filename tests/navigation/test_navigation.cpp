@@ -764,6 +764,32 @@ TEST(NavigationPlanner, RoadmapsOnSeveralThreadsGiveTheSamePlanAsOne) {
   EXPECT_EQ(one.iterations, three.iterations);
 }
 
+// Region sets searched best first: the first dive is the paper's loop, so the plan is never
+// worse than with one child per set; on scalability_4 (two robots through a one-robot door,
+// where early regions around the crowded starts can double the makespan) it is better on some
+// seeds, and the same seed gives the same plan.
+TEST(NavigationPlanner, BranchingOverRegionSetsIsNeverWorseThanThePapersLoop) {
+  const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scalability_4.yaml", 1);
+  int better = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    nav::NavigationOptions o;
+    o.seed = seed;
+    o.min_roadmaps = 2;
+    const auto loop = nav::plan_navigation(p, o);
+    o.region_branching = 3;
+    const auto branched = nav::plan_navigation(p, o);
+    ASSERT_TRUE(loop.found && branched.found) << loop.message << branched.message;
+    EXPECT_TRUE(nav::validate_navigation_plan(p, branched.plan).valid) << "seed " << seed;
+    EXPECT_LE(branched.plan.makespan(), loop.plan.makespan() + 1e-9) << "seed " << seed;
+    EXPECT_GT(branched.iterations, loop.iterations) << "seed " << seed;
+    if (branched.plan.makespan() < loop.plan.makespan() - 1e-6) ++better;
+    if (seed == 1) {
+      EXPECT_EQ(nav::plan_navigation(p, o).plan.listing(), branched.plan.listing());
+    }
+  }
+  EXPECT_GE(better, 1);
+}
+
 // The task search reports how far its plan can be from the best of its space: exact on a
 // small map, and a lower bound below the task plan's makespan when its node limit stops it.
 TEST(NavigationPlanner, TheTaskSearchReportsItsBound) {

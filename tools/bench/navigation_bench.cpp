@@ -45,7 +45,7 @@ void behaviour(const gtamp::proto::NavigationProblem& p, const gtamp::proto::Nav
 
 constexpr const char* kUsage =
     "usage: navigation_bench [--seeds N] [--budget S] [--nodes N] [--lanes N] [--roadmaps N] [--regions-per-iteration "
-    "N] [--per-seed] MAP.yaml|problem.json ...\n"
+    "N] [--region-branching N] [--per-seed] MAP.yaml|problem.json ...\n"
     "Plans every map for seeds 1 to N, validates each plan and prints one line per map.\n"
     "  --seeds N     seeds per map (default 10)\n"
     "  --budget S    time budget per run in s (default none)\n"
@@ -53,6 +53,8 @@ constexpr const char* kUsage =
     "  --lanes N     lanes per wide collision region (default 2; 0: one token per region)\n"
     "  --roadmaps N  roadmaps drawn per run, the best plan wins (default 12)\n"
     "  --regions-per-iteration N  conflicts made regions per iteration (default 0: robots / 2)\n"
+    "  --region-branching N  alternatives per set of collision regions, searched best first (default 1: the\n"
+    "                paper's loop)\n"
     "  --per-seed    also one line per run\n"
     "  -h, --help    this text\n";
 
@@ -70,6 +72,7 @@ int main(int argc, char** argv) {
   long nodes = 0;
   int lanes = -1;
   int roadmaps = 0;
+  int branching = 0;
   int per_iteration = -1;
   bool per_seed = false;
   std::vector<std::string> maps;
@@ -84,6 +87,8 @@ int main(int argc, char** argv) {
       per_iteration = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--roadmaps") && i + 1 < argc)
       roadmaps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--region-branching") && i + 1 < argc)
+      branching = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--per-seed"))
       per_seed = true;
     else if (!std::strcmp(argv[i], "--budget") && i + 1 < argc)
@@ -118,6 +123,7 @@ int main(int argc, char** argv) {
         if (nodes > 0) o.task_node_limit = nodes;
         if (lanes >= 0) o.max_lanes = lanes;
         if (roadmaps > 0) o.min_roadmaps = roadmaps;
+        if (branching > 0) o.region_branching = branching;
         if (per_iteration >= 0) o.regions_per_iteration = per_iteration;
         if (budget > 0) o.deadline = gtamp::Deadline::in(budget);
         const auto r = gtamp::nav::plan_navigation(problem, o);

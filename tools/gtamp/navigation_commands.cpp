@@ -91,6 +91,7 @@ struct NavArgs {
   int iterations = 15;
   int lanes = 2;
   int roadmaps = 12;
+  int region_branching = 1;
   bool quiet = false, late = false, no_roadmap = false;
   std::string variant = "both";
 };
@@ -119,6 +120,10 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
       ->add_option("--roadmaps", args->roadmaps,
                    "roadmaps drawn (on as many threads as there are cores), the best plan wins (default 12)")
       ->check(CLI::PositiveNumber);
+  plan_cmd
+      ->add_option("--region-branching", args->region_branching,
+                   "alternatives per set of collision regions, searched best first (default 1: the paper's loop)")
+      ->check(CLI::PositiveNumber);
   plan_cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   commands.add(plan_cmd, [args] {
     const auto problem = load_problem(args->problem, args->seed);
@@ -127,6 +132,7 @@ void gtamp::cli::add_navigation_commands(CLI::App& app, gtamp::cli::CommandTable
     o.max_iterations = args->iterations;
     o.max_lanes = args->lanes;
     o.min_roadmaps = args->roadmaps;
+    o.region_branching = args->region_branching;
     o.early_release = args->variant != "late";
     o.late_release = args->variant != "early";
     if (args->budget > 0) o.deadline = gtamp::Deadline::in(args->budget);

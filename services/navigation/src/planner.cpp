@@ -110,19 +110,24 @@ bool drop_failed_lanes(Setup& vs, std::vector<RegionNodes>& regions, const Regio
 
 // One run of Alg. 3 for a domain variant, on its own copy of the roadmap (lanes add nodes).
 struct Run {
-  Run(std::string name, bool release_late, const Setup& setup, Rng& region_rng, int lanes, bool* lanes_made)
+  Run(std::string name, bool release_late, const Setup& setup, Rng region_rng, int lanes, bool* lanes_made)
       : variant(std::move(name)), late(release_late), vs(setup), rng(region_rng), max_lanes(lanes), made(lanes_made) {}
   std::string variant;
   bool late;
   Setup vs;
-  Rng& rng;
+  Rng rng;
   int max_lanes;
   bool* made;  // set when lanes were built (may be null)
   std::vector<RegionNodes> regions;
   std::vector<Decision> previous;  // the last task plan, the next search's first incumbent
 };
 
-enum class Step { kNext, kSolved, kStopped };
+// One iteration's outcome: the task plan's motion and its conflicts (found == false: no task plan).
+struct Evaluation {
+  bool found = false;
+  proto::NavigationPlan plan;
+  std::vector<Conflict> conflicts;
+};
 
 /// One roadmap (an Alg. 1 draw with its own seed) and both domain variants on it: the unit
 /// that plan_navigation runs several of, side by side.
@@ -192,28 +197,106 @@ class Attempt {
     return ok;
   }
 
+  // Alg. 3 for one variant. First the paper's loop: conflicts become regions, one random pick
+  // after another, until a plan is conflict-free (at most max_iterations). With
+  // region_branching = B > 1, every set of regions on the way also has B - 1 alternatives that
+  // take another conflict first; while the iterations last (max_iterations x B in all), the
+  // alternative whose parent has the smallest makespan is tried next and dived into as the loop
+  // does. A set whose plan is no shorter than the best conflict-free one is left: adding regions
+  // rarely shortens a plan (a heuristic cut, not a proof). The first dive is the paper's loop,
+  // so the result is never worse than with B = 1.
   void run(const Setup& setup, bool late, int attempt, Rng& rng, int max_lanes, bool* made) {
     const std::string variant = std::string(late ? "late" : "early") +
                                 (attempt > 0 ? " (roadmap " + std::to_string(attempt + 1) + ")" : "") +
                                 (max_lanes < 2 && options_.max_lanes >= 2 ? ", without lanes" : "");
-    Run v(variant, late, setup, rng, max_lanes, made);
-    bool done = false;
-    for (int it = 0; it < options_.max_iterations && !done; ++it) {
-      if (options_.deadline.expired()) {
-        notes_.push_back(variant + ": deadline");
-        break;
+    const int branching = std::max(1, options_.region_branching);
+    const int limit = options_.max_iterations * branching;
+    // A set of regions with conflicts left, and the order in which its children pick them.
+    struct Parent {
+      std::unique_ptr<Run> run;
+      Evaluation eval;
+      std::vector<RegionNodes> cands;
+      std::vector<int> order;
+    };
+    struct Alternative {
+      double makespan;
+      int id;
+      std::shared_ptr<Parent> parent;
+      int child;
+    };
+    const auto later = [](const Alternative& x, const Alternative& y) {
+      return x.makespan > y.makespan + 1e-9 || (x.makespan > y.makespan - 1e-9 && x.id > y.id);
+    };
+    std::vector<Alternative> open;  // a heap, the smallest parent makespan on top
+    int evaluations = 0;
+    double solved = kInf;
+    bool stalled = false, limited = false;
+    // The child of `p` that takes conflict order[b] first; null when it adds no region.
+    auto child_of = [&](Parent& p, int b) -> std::unique_ptr<Run> {
+      auto child = std::make_unique<Run>(*p.run);
+      if (b > 0) child->rng = Rng(mix_seed(p.run->rng.fork(), static_cast<std::uint64_t>(b)));
+      std::vector<int> picks = p.order;
+      std::rotate(picks.begin(), picks.begin() + b, picks.begin() + b + 1);
+      if (add_regions(*child, p.eval.plan, p.eval.conflicts, p.cands, picks)) return child;
+      stalled = true;
+      return nullptr;
+    };
+    // Evaluates v, then keeps taking its first child until a plan is conflict-free, no region
+    // is added, the plan is no shorter than the best one, or `depth` iterations are used.
+    Rng* loop_rng = nullptr;
+    auto dive = [&](std::unique_ptr<Run> v, int depth) {
+      for (int d = 0; v && d < depth && evaluations < limit; ++d) {
+        const int id = evaluations++;
+        Evaluation e = evaluate(*v, id);
+        if (!e.found) return;
+        if (e.conflicts.empty()) {
+          solved = std::min(solved, e.plan.makespan());
+          keep_if_better(*v, id, e.plan);
+          return;
+        }
+        if (e.plan.makespan() >= solved - 1e-9) return;
+        auto p = std::make_shared<Parent>();
+        for (const auto& c : e.conflicts) p->cands.push_back(conflict_region(v->vs, e.plan, c));
+        p->order = conflict_order(p->cands, v->rng);
+        if (loop_rng) *loop_rng = v->rng;
+        p->eval = std::move(e);
+        p->run = std::move(v);
+        const int children = std::min(branching, static_cast<int>(p->order.size()));
+        for (int b = 1; b < children; ++b) {
+          open.push_back({p->eval.plan.makespan(), id, p, b});
+          std::push_heap(open.begin(), open.end(), later);
+        }
+        v = child_of(*p, 0);
       }
-      const Step step = iteration(v, it);
-      if (step == Step::kStopped) break;
-      done = step == Step::kSolved;
+      if (v) limited = true;  // stopped by `depth` or the limit with conflicts left
+    };
+    loop_rng = &rng;  // the paper's loop leaves the caller's random state where it stopped
+    dive(std::make_unique<Run>(variant, late, setup, rng, max_lanes, made), options_.max_iterations);
+    loop_rng = nullptr;
+    while (!open.empty() && evaluations < limit && !options_.deadline.expired()) {
+      std::pop_heap(open.begin(), open.end(), later);
+      Alternative alt = std::move(open.back());
+      open.pop_back();
+      if (alt.makespan >= solved - 1e-9) break;
+      // Lanes built here do not ask for a run without lanes (that run follows the paper's loop).
+      auto v = child_of(*alt.parent, alt.child);
+      if (v) v->made = nullptr;
+      dive(std::move(v), options_.max_iterations);
     }
-    if (!done && (notes_.empty() || notes_.back().rfind(variant + ":", 0) != 0))
+    if (solved < kInf) return;
+    if (options_.deadline.expired())
+      notes_.push_back(variant + ": deadline");
+    else if (limited || evaluations >= limit)
       notes_.push_back(variant + ": iteration limit (" + std::to_string(options_.max_iterations) +
                        ") reached with conflicts left");
+    else if (stalled)
+      notes_.push_back(variant + ": stalled (no new collision region) after " + std::to_string(evaluations) +
+                       " iterations");
   }
 
-  // Abstraction, task plan, motion, collision detection, and Alg. 2 when there are conflicts.
-  Step iteration(Run& v, int it) {
+  // Abstraction, task plan, motion and collision detection on v's regions.
+  Evaluation evaluate(Run& v, int it) {
+    Evaluation e;
     auto t0 = Clock::now();
     const Abstraction abs = finish_abstraction(v.vs, build_abstraction(v.vs, v.regions));
     const Simulator sim{v.vs, abs, v.late};
@@ -223,35 +306,34 @@ class Attempt {
     ++result_.iterations;
     if (!tp.found) {
       notes_.push_back(v.variant + ": no task plan in iteration " + std::to_string(it + 1));
-      return Step::kStopped;
+      return e;
     }
     t0 = Clock::now();
     Motion motion = build_motion(sim, tp);
     result_.timings.motion += since(t0);
     t0 = Clock::now();
-    const auto conflicts = detect_conflicts(problem_, motion.plan, options_.safety_margin);
+    e.conflicts = detect_conflicts(problem_, motion.plan, options_.safety_margin);
     if (options_.progress)
-      options_.progress(v.variant, it + 1, motion.plan.makespan(), static_cast<int>(conflicts.size()));
-    log_iteration(v.variant, it, motion.plan, conflicts, v.regions, tp);
-    Step step = Step::kNext;
-    if (conflicts.empty()) {
-      keep_if_better(v, it, abs, tp, motion.plan);
-      step = Step::kSolved;
-    } else if (!add_regions(v, motion.plan, conflicts)) {
-      notes_.push_back(v.variant + ": stalled (no new collision region) in iteration " + std::to_string(it + 1));
-      step = Step::kStopped;
-    }
+      options_.progress(v.variant, it + 1, motion.plan.makespan(), static_cast<int>(e.conflicts.size()));
+    log_iteration(v.variant, it, motion.plan, e.conflicts, v.regions, tp);
     result_.timings.collision += since(t0);
-    return step;
+    if (e.conflicts.empty()) {
+      fill_plan_extras(v.vs, abs, v.regions, motion.plan);
+      task_of_plan_ = tp;
+    }
+    e.plan = std::move(motion.plan);
+    e.found = true;
+    return e;
   }
 
-  void keep_if_better(const Run& v, int it, const Abstraction& abs, const TaskPlan& tp, proto::NavigationPlan& plan) {
+  // The evaluation that gave `plan` was the last one (its task plan is task_of_plan_).
+  void keep_if_better(const Run& v, int it, proto::NavigationPlan& plan) {
+    const TaskPlan& tp = task_of_plan_;
     const double soc = plan.sum_of_costs();
     if (plan.makespan() < best_makespan_ - 1e-9 ||
         (plan.makespan() < best_makespan_ + 1e-9 && soc < best_soc_ - 1e-9)) {
       best_makespan_ = plan.makespan();
       best_soc_ = soc;
-      fill_plan_extras(v.vs, abs, v.regions, plan);
       plan.set_domain_variant(v.late ? "late" : "early");
       plan.set_iterations(it + 1);
       use_pddl_symbols(problem_, plan);
@@ -267,10 +349,8 @@ class Attempt {
   // Alg. 2: classify, pick (narrow first, at random), unify with earlier regions. The paper
   // takes one conflict per iteration; with many robots several (regions_per_iteration) save
   // iterations. False when nothing changed: no more regions, samples, or lanes given up.
-  bool add_regions(Run& v, const proto::NavigationPlan& plan, const std::vector<Conflict>& conflicts) {
-    std::vector<RegionNodes> cands;
-    for (const auto& c : conflicts) cands.push_back(conflict_region(v.vs, plan, c));
-    const std::vector<int> order = conflict_order(cands, v.rng);
+  bool add_regions(Run& v, const proto::NavigationPlan& plan, const std::vector<Conflict>& conflicts,
+                   const std::vector<RegionNodes>& cands, const std::vector<int>& order) {
     const int per_iteration =
         options_.regions_per_iteration > 0 ? options_.regions_per_iteration : std::max(1, problem_.robots_size() / 2);
     const auto before = v.regions.size();
@@ -301,6 +381,7 @@ class Attempt {
   NavigationResult result_;
   std::vector<std::string> notes_;
   double best_makespan_ = kInf, best_soc_ = kInf;
+  TaskPlan task_of_plan_;
 };
 
 /// True when plan `a` beats plan `b`: a smaller makespan, or the same and a smaller sum of costs.

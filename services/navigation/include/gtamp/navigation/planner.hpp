@@ -41,6 +41,10 @@ struct NavigationOptions {
   int threads = 0;
   /// Conflicts turned into regions per iteration; 0: max(1, robots / 2). The paper takes one.
   int regions_per_iteration = 0;
+  /// Alternatives per set of collision regions: 1 is the paper's loop (one conflict picked at
+  /// random after another); more searches the region sets best first, each set expanded into
+  /// this many children that take different conflicts first (planner.cpp, Attempt::run).
+  int region_branching = 1;
   double safety_margin = 0.02;  ///< m added to the sum of radii in conflict detection
   /// Lanes per wide collision region (its capacity): a head-on or following conflict in a
   /// region that is not narrow gets up to this many parallel lanes, one token each, 2 r + 0.1 m
