@@ -223,7 +223,31 @@ TEST(MotionPlanner, StaticRobotsAreObstacles) {
 
 // ---- planar base ------------------------------------------------------------------------
 
-/// A 0.4 x 0.3 m box robot on a planar joint; a wall at x = 0 with a gap at y in [0.5, 1.2].
+/// A 0.4 x 0.3 m box robot on a planar joint.
+std::string cart_xml() {
+  return "<robot name='cart'><link name='odom'/>" + test::box_link("body", "0.4 0.3 0.2", "0 0 0.1") +
+         "<link name='tool'/><joint name='drive' type='planar'><parent link='odom'/><child link='body'/>"
+         "<axis xyz='0 0 1'/></joint>" +
+         test::fixed("tf", "body", "tool", "0.2 0 0.2") + "</robot>";
+}
+
+/// A query of the cart in a 5 x 5 m square around the origin.
+MotionRequest planar_request(const CollisionWorld& world, int robot, const Eigen::VectorXd& start,
+                             const Eigen::VectorXd& goal) {
+  MotionRequest r;
+  r.robot = robot;
+  r.start = start;
+  r.goals = {goal};
+  r.obstacles = world.all_objects();
+  r.lower = vec({-2.5, -2.5, -kPi});
+  r.upper = vec({2.5, 2.5, kPi});
+  r.resolution = 0.01;
+  r.deadline = Deadline::in(10.0);
+  r.seed = 3;
+  return r;
+}
+
+/// The cart; a wall at x = 0 with a gap at y in [0.5, 1.2].
 struct BaseScene {
   CollisionWorld world{kPadding};  ///< for planning
   CollisionWorld exact;            ///< for checking
@@ -233,27 +257,12 @@ struct BaseScene {
     build(exact);
   }
   void build(CollisionWorld& w) {
-    const std::string xml =
-        "<robot name='cart'><link name='odom'/>" + test::box_link("body", "0.4 0.3 0.2", "0 0 0.1") +
-        "<link name='tool'/><joint name='drive' type='planar'><parent link='odom'/><child link='body'/>"
-        "<axis xyz='0 0 1'/></joint>" +
-        test::fixed("tf", "body", "tool", "0.2 0 0.2") + "</robot>";
-    robot = w.add_robot("cart", RobotModel::from_xml(xml, "cart.urdf", "tool"), Pose3::Identity());
+    robot = w.add_robot("cart", RobotModel::from_xml(cart_xml(), "cart.urdf", "tool"), Pose3::Identity());
     w.add_object("wall_low", Shape::box({0.2, 3.5, 0.5}), at(0, -1.25, 0.25), false);  // y in [-3, 0.5]
     w.add_object("wall_high", Shape::box({0.2, 1.8, 0.5}), at(0, 2.1, 0.25), false);   // y in [1.2, 3]
   }
   MotionRequest request(const Eigen::VectorXd& start, const Eigen::VectorXd& goal) const {
-    MotionRequest r;
-    r.robot = robot;
-    r.start = start;
-    r.goals = {goal};
-    r.obstacles = world.all_objects();
-    r.lower = vec({-2.5, -2.5, -kPi});
-    r.upper = vec({2.5, 2.5, kPi});
-    r.resolution = 0.01;
-    r.deadline = Deadline::in(10.0);
-    r.seed = 3;
-    return r;
+    return planar_request(world, robot, start, goal);
   }
 };
 
@@ -384,14 +393,7 @@ struct DoorScene {
     }
   }
   MotionRequest request(std::uint64_t seed) const {
-    MotionRequest r;
-    r.robot = robot;
-    r.start = vec({-1.5, -1.0, 1.2});
-    r.goals = {vec({1.8, 0.3, 2.0})};
-    r.obstacles = world.all_objects();
-    r.lower = vec({-2.5, -2.5, -kPi});
-    r.upper = vec({2.5, 2.5, kPi});
-    r.resolution = 0.01;
+    MotionRequest r = planar_request(world, robot, vec({-1.5, -1.0, 1.2}), vec({1.8, 0.3, 2.0}));
     r.deadline = Deadline::in(30.0);
     r.check_budget = 20000;
     r.seed = seed;

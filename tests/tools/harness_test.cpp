@@ -120,14 +120,21 @@ TEST(Harness, BenchCommandWritesJsonMarkdownAndSvg) {
   fs::remove_all(dir.parent_path());
 }
 
+// tiny.json with its URDF path made absolute, to be copied anywhere; empty if the path moved.
+std::string tiny_with_absolute_urdf() {
+  std::string tiny = read(kTiny);
+  const std::string relative = "\"../robots/mobile_base.urdf\"";
+  if (tiny.find(relative) == std::string::npos) return {};
+  tiny.replace(tiny.find(relative), relative.size(),
+               "\"" + std::string(GTAMP_SOURCE_DIR) + "/robots/mobile_base.urdf\"");
+  return tiny;
+}
+
 // Files of one stem in different folders are told apart by their folder, not merged.
 TEST(Harness, FilesOfOneStemAreNamedByTheirFolders) {
   const auto dir = temp_dir("stems");
-  std::string tiny = read(kTiny);
-  const std::string relative = "\"../robots/mobile_base.urdf\"";
-  ASSERT_NE(tiny.find(relative), std::string::npos);
-  tiny.replace(tiny.find(relative), relative.size(),
-               "\"" + std::string(GTAMP_SOURCE_DIR) + "/robots/mobile_base.urdf\"");
+  const std::string tiny = tiny_with_absolute_urdf();
+  ASSERT_FALSE(tiny.empty());
   for (const char* folder : {"a", "b"}) {
     fs::create_directories(dir / folder);
     std::ofstream(dir / folder / "tiny.json") << tiny;
@@ -147,11 +154,8 @@ TEST(Harness, FilesOfOneStemAreNamedByTheirFolders) {
 // --family bo8) was merged into the family's row.
 TEST(Harness, AFileNamedLikeAFamilyIsNamedByItsFolder) {
   const auto dir = temp_dir("family_stem");
-  std::string tiny = read(kTiny);
-  const std::string relative = "\"../robots/mobile_base.urdf\"";
-  ASSERT_NE(tiny.find(relative), std::string::npos);
-  tiny.replace(tiny.find(relative), relative.size(),
-               "\"" + std::string(GTAMP_SOURCE_DIR) + "/robots/mobile_base.urdf\"");
+  const std::string tiny = tiny_with_absolute_urdf();
+  ASSERT_FALSE(tiny.empty());
   fs::create_directories(dir / "gen");
   std::ofstream(dir / "gen" / "pa5.json") << tiny;
   const std::string cmd =
