@@ -194,6 +194,17 @@ Corridor plan_corridor(CollisionWorld& world, const MotionRequest& request, cons
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
       Eigen::Vector2d line = eig.eigenvectors().col(1);
       if (line.dot(axis) < 0) line = -line;
+      // A stretch that bends (an L-shaped passage) is no line: its centred points keep their
+      // own headings.
+      double off = 0;
+      for (int m = k; m <= e; ++m) {
+        const Eigen::Vector2d d = out.points[m] - mean;
+        off = std::max(off, std::abs(d.x() * line.y() - d.y() * line.x()));
+      }
+      if (off > 2 * h) {
+        k = e + 1;
+        continue;
+      }
       axis = line;
       for (int m = k; m <= e; ++m) out.points[m] = mean + (out.points[m] - mean).dot(axis) * axis;
     }

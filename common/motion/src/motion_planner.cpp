@@ -389,26 +389,28 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
   const Deadline deadline = request.deadline;
   const long budget = request.check_budget;
   // A planar base searches with a quarter of the budget first (open floors need no more), then
-  // follows its floor corridor with the rest.
+  // follows its floor corridor; when that fails too, the same trees grow with what is left.
   const bool guided = map.planar && request.floor_corridor;
   const long search_budget = guided && budget > 0 ? budget / 4 : budget;
-  const ob::PlannerStatus status = planner->solve(
-      ob::PlannerTerminationCondition([&] { return deadline.expired() || (budget > 0 && checks > search_budget); }));
+  auto within = [&](long limit) {
+    return ob::PlannerTerminationCondition([&, limit] { return deadline.expired() || (limit > 0 && checks > limit); });
+  };
+  ob::PlannerStatus status = planner->solve(within(search_budget));
   og::PathGeometric corridor_states(si);
-  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    JointPath joined;
-    if (guided && !deadline.expired())
-      joined = corridor_path(world, request, request.goals[valid_goals.front()], checks);
-    result.checks = checks;
-    if (joined.empty()) {
-      result.status = MotionResult::Status::kNoPath;
-      return result;
-    }
+  if (status != ob::PlannerStatus::EXACT_SOLUTION && guided && !deadline.expired()) {
+    const JointPath joined = corridor_path(world, request, request.goals[valid_goals.front()], checks);
     for (const auto& q : joined) {
       ob::ScopedState<> st(map.space);
       map.to_state(q, st.get());
       corridor_states.append(st.get());
     }
+    if (joined.empty() && !deadline.expired() && (budget == 0 || checks < budget))
+      status = planner->solve(within(budget));
+  }
+  if (status != ob::PlannerStatus::EXACT_SOLUTION && corridor_states.getStateCount() == 0) {
+    result.checks = checks;
+    result.status = MotionResult::Status::kNoPath;
+    return result;
   }
   result.checks = checks;
   auto& path =
