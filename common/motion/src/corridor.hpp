@@ -21,7 +21,10 @@ struct Corridor {
 /// base origin, over the robot's height, collides with no obstacle of the request; cells with
 /// room for a wider cylinder cost less, so the path keeps to the middle of a passage. Cells
 /// within that radius of the start or goal are open (a robot may stand close to things).
-/// Empty when no such path exists. `checks` counts the cylinder tests.
+/// In a narrow stretch (no room for the wider cylinders) the points are moved across the path
+/// to the middle and, unless the stretch bends, laid on one line that also gives the heading
+/// there and for a footprint's length before and after it. Empty when no such path exists.
+/// `checks` counts the cylinder tests.
 Corridor plan_corridor(CollisionWorld& world, const MotionRequest& request, const Eigen::VectorXd& goal, long& checks);
 
 }  // namespace gtamp::detail
