@@ -246,6 +246,12 @@ MotionResult plan_motion(CollisionWorld& world, const MotionRequest& request) {
 
 namespace {
 
+// `yaw` turned by whole turns to lie within half a turn of `previous` (SE(2) interpolation
+// between them is then the linear one).
+double yaw_near(double previous, double yaw) {
+  return previous + std::remainder(yaw - previous, 2.0 * std::numbers::pi);
+}
+
 // The straight segment a..b at the request's resolution, coarse to fine (midpoint, quarter
 // points, ...): a blocked segment is usually found after a few checks; a free one costs the
 // same checks in another order. The end states are not checked.
@@ -285,12 +291,12 @@ JointPath corridor_path(CollisionWorld& world, const MotionRequest& request, con
     q[0] = c.points[k].x();
     q[1] = c.points[k].y();
     const double previous = skeleton.back()[2];
-    q[2] = previous + std::remainder(c.heading[k] + flip - previous, 2.0 * kPi);
+    q[2] = yaw_near(previous, c.heading[k] + flip);
     ++checks;
     if (configuration_valid(world, request, q)) skeleton.push_back(q);
   }
   Eigen::VectorXd end = goal;
-  end[2] = skeleton.back()[2] + std::remainder(goal[2] - skeleton.back()[2], 2.0 * kPi);
+  end[2] = yaw_near(skeleton.back()[2], goal[2]);
   skeleton.push_back(end);
 
   const long budget = request.check_budget;
@@ -316,7 +322,7 @@ JointPath corridor_path(CollisionWorld& world, const MotionRequest& request, con
     }
     for (std::size_t k = 1; k < r.path.size(); ++k) {
       Eigen::VectorXd q = r.path[k];
-      q[2] = out.back()[2] + std::remainder(q[2] - out.back()[2], 2.0 * kPi);
+      q[2] = yaw_near(out.back()[2], q[2]);
       out.push_back(q);
     }
   }
@@ -426,7 +432,7 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
     Eigen::VectorXd q = map.from_state(path.getState(i));
     if (map.planar) {  // the first state against the request's start, whose yaw may lie outside [-pi, pi]
       const double previous = result.path.empty() ? request.start[2] : result.path.back()[2];
-      q[2] = previous + std::remainder(q[2] - previous, 2.0 * std::numbers::pi);
+      q[2] = yaw_near(previous, q[2]);
     }
     result.path.push_back(q);
   }
@@ -446,7 +452,7 @@ MotionResult search_motion(CollisionWorld& world, const MotionRequest& request) 
   Eigen::VectorXd goal = request.goals[best];
   if (map.planar && result.path.size() > 1) {
     const double prev = result.path[result.path.size() - 2][2];
-    goal[2] = prev + std::remainder(goal[2] - prev, 2.0 * std::numbers::pi);
+    goal[2] = yaw_near(prev, goal[2]);
   }
   result.path.back() = goal;
   result.goal_index = best;

@@ -127,6 +127,8 @@ struct Evaluation {
   bool found = false;
   proto::NavigationPlan plan;
   std::vector<Conflict> conflicts;
+  bool task_exact = false;  // the task search's verdict on its plan
+  double task_makespan = 0, task_bound = 0;
 };
 
 /// One roadmap (an Alg. 1 draw with its own seed) and both domain variants on it: the unit
@@ -251,7 +253,7 @@ class Attempt {
         if (!e.found) return;
         if (e.conflicts.empty()) {
           solved = std::min(solved, e.plan.makespan());
-          keep_if_better(*v, id, e.plan);
+          keep_if_better(*v, id, e);
           return;
         }
         if (e.plan.makespan() >= solved - 1e-9) return;
@@ -317,18 +319,17 @@ class Attempt {
       options_.progress(v.variant, it + 1, motion.plan.makespan(), static_cast<int>(e.conflicts.size()));
     log_iteration(v.variant, it, motion.plan, e.conflicts, v.regions, tp);
     result_.timings.collision += since(t0);
-    if (e.conflicts.empty()) {
-      fill_plan_extras(v.vs, abs, v.regions, motion.plan);
-      task_of_plan_ = tp;
-    }
+    if (e.conflicts.empty()) fill_plan_extras(v.vs, abs, v.regions, motion.plan);
+    e.task_exact = tp.optimal;
+    e.task_makespan = tp.makespan;
+    e.task_bound = tp.bound;
     e.plan = std::move(motion.plan);
     e.found = true;
     return e;
   }
 
-  // The evaluation that gave `plan` was the last one (its task plan is task_of_plan_).
-  void keep_if_better(const Run& v, int it, proto::NavigationPlan& plan) {
-    const TaskPlan& tp = task_of_plan_;
+  void keep_if_better(const Run& v, int it, Evaluation& e) {
+    proto::NavigationPlan& plan = e.plan;
     const double soc = plan.sum_of_costs();
     if (plan.makespan() < best_makespan_ - 1e-9 ||
         (plan.makespan() < best_makespan_ + 1e-9 && soc < best_soc_ - 1e-9)) {
@@ -340,9 +341,9 @@ class Attempt {
       plan.set_listing(listing(plan));
       result_.plan = std::move(plan);
       result_.found = true;
-      result_.task_search_exact = tp.optimal;
-      result_.task_makespan = tp.makespan;
-      result_.task_bound = tp.bound;
+      result_.task_search_exact = e.task_exact;
+      result_.task_makespan = e.task_makespan;
+      result_.task_bound = e.task_bound;
     }
   }
 
@@ -381,7 +382,6 @@ class Attempt {
   NavigationResult result_;
   std::vector<std::string> notes_;
   double best_makespan_ = kInf, best_soc_ = kInf;
-  TaskPlan task_of_plan_;
 };
 
 /// True when plan `a` beats plan `b`: a smaller makespan, or the same and a smaller sum of costs.
