@@ -65,6 +65,7 @@ class Cluster : public ::testing::Test {
     // SIGTERM stops every daemon cleanly (exit code 0), except those a test killed.
     for (auto& d : daemons_) {
       if (d.pid <= 0 || killed_.count(d.pid)) continue;
+      kill(d.pid, SIGCONT);  // a test that failed while the predicate workers were frozen
       kill(d.pid, SIGTERM);
     }
     for (auto& d : daemons_) {
@@ -92,6 +93,19 @@ class Cluster : public ::testing::Test {
     for (const auto& p : s->problems())
       if (p.problem_id() == id) return p;
     return std::nullopt;
+  }
+
+  /// The master's state of `id` once it is `want`, or the last state seen when `seconds` pass
+  /// first (a submission is parsed and published before its predicates phase starts).
+  proto::RunState wait_for_state(const std::string& id, proto::RunState want, double seconds = 30) {
+    const auto t0 = Clock::now();
+    proto::RunState seen = proto::RUN_STATE_UNSPECIFIED;
+    while (since(t0) < seconds) {
+      if (auto st = status_of(id)) seen = st->run_state();
+      if (seen == want) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return seen;
   }
 
   /// The id printed after "submitted " on stderr by `gtamp submit --wait`, once it is there.
@@ -368,12 +382,10 @@ TEST_F(Cluster, MasterKilledWithProblemsInFlightResumesThemOnRestart) {
     ids.push_back(submitted_id(c));
     ASSERT_FALSE(ids.back().empty()) << read_file(c.log);
   }
-  // Every problem is accepted and none has finished: kill the master now.
-  for (const auto& id : ids) {
-    auto st = status_of(id);
-    ASSERT_TRUE(st) << id;
-    ASSERT_EQ(st->run_state(), proto::RUN_STATE_PREDICATES) << id;
-  }
+  // Every problem is accepted and none has finished: kill the master now. Under load the
+  // master may still be parsing one when its id is printed (regression: the state was read
+  // once, found QUEUED, and the test failed).
+  for (const auto& id : ids) ASSERT_EQ(wait_for_state(id, proto::RUN_STATE_PREDICATES), proto::RUN_STATE_PREDICATES) << id;
   kill(daemons_[0].pid, SIGKILL);
   killed_.insert(daemons_[0].pid);
   waitpid(daemons_[0].pid, nullptr, 0);
