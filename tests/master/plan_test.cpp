@@ -22,9 +22,7 @@ namespace {
 const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
 // `gtamp generate pa --robots 6 --goals 5 --others 16 --seed 2`: 21 objects in the start region
 // of the 6-arm ring, denser than Table 2's 18. Its first skeletons often ground only partially,
-// and with planner seeds 2, 3, 7, 9 and others (14 of seeds 1-24) the first round of the
-// search runs out; the skeletons the MIP picks from its greedy starts ground less often here
-// than those CBC found on its own.
+// and with planner seed 2 (among others) the first round of the search runs out.
 const std::string kDenseSixArms = std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/dense_r6.json";
 
 /// The dense 6-arm instance with planner seed `seed`.
@@ -269,9 +267,9 @@ TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBac
     EXPECT_EQ(backend.requests[0].limit, 1);
     EXPECT_EQ(result.stats.skeletons_generated, 1);
   }
-  // The dense 6-arm instance with planner seed 7 tries every branch of its first round and
+  // The dense 6-arm instance with planner seed 2 tries every branch of its first round and
   // finds nothing: a node is spent only once the rest of its batch has been searched too.
-  const auto crowded = dense_six_arms(7);
+  const auto crowded = dense_six_arms(2);
   const auto crowded_table = gtamp::compute_predicates(crowded, gtamp::Deadline::in(60));
   HoldingBackend backend(crowded, crowded_table, 1);
   gtamp::SearchOptions options;
@@ -440,6 +438,27 @@ TEST(RegressionCrowdedStart, SixArmRootSkeletonGroundsCompletelyForEveryGroundin
     }
   }
   EXPECT_EQ(complete, 20);
+}
+
+// `gtamp generate pa --robots 4 --goals 3 --others 20 --seed 2`: 23 objects in the start
+// region of the 4-arm ring, which reaches from 0.40 to 0.88 m from each arm's base, so most of
+// it is out of an arm's reach with its top grasp. Each blocker action drew 16 placements and
+// most had no grasp configuration at all: the search ran out of 60 s on planner seeds 1000
+// and 1002 (about 300 groundings, none complete) and took 7.7 s with 1001. Candidates without
+// a grasp configuration no longer count against the 16 tried with motion planning (up to 64
+// are drawn), and the IK starts from the configuration holding the object too: each of these
+// seeds plans in 1.3-3.5 s.
+TEST(RegressionReach, FourArmPackagingWhereMostOfTheStartRegionIsOutOfReachPlans) {
+  for (const std::uint64_t seed : {1000u, 1001u, 1002u}) {
+    gtamp::proto::Problem problem;
+    gtamp::read_json_file(std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/dense_r4.json", problem);
+    problem.mutable_settings()->set_seed(seed);
+    const auto scene = gtamp::Scene::from_proto(problem, "dense_r4 planner seed " + std::to_string(seed),
+                                                std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/");
+    const auto result = first_plan(scene, 30);
+    ASSERT_TRUE(result.found) << "seed " << seed << ": " << result.message;
+    EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid) << "seed " << seed;
+  }
 }
 
 // The repeated passes paid for a skeleton that fails outright pass after pass: box moving

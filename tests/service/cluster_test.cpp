@@ -385,7 +385,8 @@ TEST_F(Cluster, MasterKilledWithProblemsInFlightResumesThemOnRestart) {
   // Every problem is accepted and none has finished: kill the master now. Under load the
   // master may still be parsing one when its id is printed (regression: the state was read
   // once, found QUEUED, and the test failed).
-  for (const auto& id : ids) ASSERT_EQ(wait_for_state(id, proto::RUN_STATE_PREDICATES), proto::RUN_STATE_PREDICATES) << id;
+  for (const auto& id : ids)
+    ASSERT_EQ(wait_for_state(id, proto::RUN_STATE_PREDICATES), proto::RUN_STATE_PREDICATES) << id;
   kill(daemons_[0].pid, SIGKILL);
   killed_.insert(daemons_[0].pid);
   waitpid(daemons_[0].pid, nullptr, 0);

@@ -15,11 +15,12 @@ Carried Manipulator::carried(int object, const GraspInfo& grasp) { return {objec
 
 std::vector<Eigen::VectorXd> Manipulator::grasp_configurations(
     int robot, int object, const Pose3& object_pose, const GraspInfo& grasp, const ObstacleSet& obstacles,
-    const std::vector<std::pair<int, Eigen::VectorXd>>& other_robots) {
+    const std::vector<std::pair<int, Eigen::VectorXd>>& other_robots, const Eigen::VectorXd* near) {
   const RobotInstance& r = scene_->robots().at(robot);
   IkOptions options;
   options.restarts = scene_->settings().ik_seeds;
   options.seeds = {r.home};
+  if (near) options.seeds.push_back(*near);
   // The closed form gives every branch (about 7.6 per pose on the IRB 1600, against 3 from
   // Newton with restarts); each is a grasp configuration the grounding searches, so the
   // nearest few to home are kept.

@@ -16,6 +16,11 @@ namespace {
 constexpr int kPlacementCandidates = 16;
 /// Of those, the ones drawn (from that many times `settings.placement_samples`) before the pick.
 constexpr int kFirstPlacementCandidates = 4;
+/// Candidates drawn per action at most, counting those the placing robot has no free grasp
+/// configuration at (they cost an IK, no motion planning). A region is often larger than an
+/// arm's reach with its grasp: on the 4-arm packaging layout most of the start region is out
+/// of reach for each arm, and such candidates used to take most of the 16.
+constexpr int kMaxPlacementDraws = 64;
 /// Placement samples drawn per `settings.placement_samples` to find the later candidates; a
 /// sample costs one shape check against the objects and the future's swept volume. In the
 /// crowded start region of the 6-arm Table 2 instance one sample in several hundred is free
@@ -169,6 +174,7 @@ class StepGrounder {
     const Carried& held = a.handover() ? held_place : held_pick;
 
     const int prefix_phases = phase_index;
+    int tried = 0, unreachable = 0;  // candidates tried with motion planning, and without a grasp
     // Places the object at one of `candidates` and takes the placing robot home.
     auto place_at_one_of = [&](const std::vector<Pose3>& candidates) -> bool {
       for (const Pose3& p : candidates) {
@@ -176,9 +182,15 @@ class StepGrounder {
         phase_index = prefix_phases;
         Timeline t = attempt;
         SweptVolume v = volume;
-        if (!phase(t, v, placer, m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer)), held,
-                   -1))
-          continue;
+        // The placer holds the object at its pick (or handover) configuration: the IK starts
+        // from there too (after home), which finds placements nearby that restarts may miss.
+        const Eigen::VectorXd holding = t.at(placer);
+        auto goals = m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer), &holding);
+        if (goals.empty())
+          ++unreachable;
+        else
+          ++tried;
+        if (!phase(t, v, placer, std::move(goals), held, -1)) continue;
         const int place_phase = recorded;
         world_.set_object_pose(m, p);
         if (!phase(t, v, placer, {scene_.robots()[placer].home}, std::nullopt, m)) {
@@ -198,18 +210,21 @@ class StepGrounder {
       return false;
     };
     if (place_at_one_of(placements)) return true;
-    std::size_t tried = placements.size();
-    if (!deadline_.expired()) {
-      // The first candidates failed, or the first draw found none: sample more.
-      const auto more = m_.sample_placements(m, a.region, obstacles, kPlacementCandidates - kFirstPlacementCandidates,
-                                             &v_fut, kPlacementAttemptsPerSample * scene_.settings().placement_samples);
+    // The first candidates failed, or the first draw found none: sample more, until 16 were
+    // tried with motion planning or 64 drawn.
+    while (!deadline_.expired() && tried < kPlacementCandidates && tried + unreachable < kMaxPlacementDraws) {
+      const int want = std::min(kPlacementCandidates - tried, kMaxPlacementDraws - tried - unreachable);
+      const auto more = m_.sample_placements(m, a.region, obstacles, want, &v_fut,
+                                             kPlacementAttemptsPerSample * scene_.settings().placement_samples);
       if (place_at_one_of(more)) return true;
-      tried += more.size();
+      if (static_cast<int>(more.size()) < want) break;  // the region has no more free room
     }
-    spdlog::debug("grounding {}: no placement of {} tried worked", scene_.objects()[m].name, tried);
-    cause_ = tried == 0 ? "no free placement in " + scene_.regions()[a.region].name
-                        : "none of " + std::to_string(tried) + " placements in " + scene_.regions()[a.region].name +
-                              " worked" + (cause_.empty() ? "" : " (last: " + cause_ + ")");
+    spdlog::debug("grounding {}: no placement of {} tried worked ({} had no free grasp configuration)",
+                  scene_.objects()[m].name, tried + unreachable, unreachable);
+    cause_ = tried + unreachable == 0
+                 ? "no free placement in " + scene_.regions()[a.region].name
+                 : "none of " + std::to_string(tried + unreachable) + " placements in " +
+                       scene_.regions()[a.region].name + " worked" + (cause_.empty() ? "" : " (last: " + cause_ + ")");
     out_of_room_ = true;
     restore();
     return false;

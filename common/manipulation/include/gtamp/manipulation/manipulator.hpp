@@ -34,9 +34,11 @@ class Manipulator {
   /// Configurations of `robot` whose tool realises `grasp` on `object` at `object_pose`
   /// and that are free of `obstacles` with the object in hand (the object itself never
   /// counts as an obstacle). `other_robots` at given configurations count as obstacles.
+  /// `near` (when given) seeds the IK after home: a configuration whose tool is close to the
+  /// target, such as the one holding the object before it is placed nearby.
   std::vector<Eigen::VectorXd> grasp_configurations(
       int robot, int object, const Pose3& object_pose, const GraspInfo& grasp, const ObstacleSet& obstacles,
-      const std::vector<std::pair<int, Eigen::VectorXd>>& other_robots = {});
+      const std::vector<std::pair<int, Eigen::VectorXd>>& other_robots = {}, const Eigen::VectorXd* near = nullptr);
 
   /// A motion from `start` to one of `goals`. In CONFIGURATIONS mode no path is planned:
   /// the result is the two-point path to the first valid goal. `grasp_target` is the object
