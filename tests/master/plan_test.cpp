@@ -461,10 +461,40 @@ TEST(RegressionReach, FourArmPackagingWhereMostOfTheStartRegionIsOutOfReachPlans
   }
 }
 
+// `gtamp generate family bo8 --seed 41`: the root's first skeleton has R1 carry M1 into
+// goal_b, where no path is found within the motion budget for any placement; a few
+// placements had no free grasp configuration, which counted as a want of room, so the
+// skeleton was grounded again and again (four passes, 7 s) until its slice ran out, and the
+// first plan came after 9-10 s (Ap1 and Ap2: 4-5 s). A step whose candidates mostly failed
+// on a motion query's budget is not a want of room: one pass, and the search moves on.
+TEST(RegressionRepeatedPasses, AStepWhoseMotionsRunOutIsNotGroundedAgain) {
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/bo8_s41.json", problem);
+  problem.mutable_settings()->set_seed(1000);
+  const auto scene =
+      gtamp::Scene::from_proto(problem, "bo8 seed 41", std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
+  std::vector<int> goals;
+  for (const auto& [o, r] : scene.goal()) goals.push_back(o);
+  const auto batch = gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(60), 1);
+  ASSERT_EQ(batch.skeletons.size(), 1u);
+  const auto g = gtamp::ground_skeleton(scene, *batch.graph, batch.skeletons[0], {}, gtamp::mix_seed(1000, 0),
+                                        gtamp::Deadline::in(60));
+  ASSERT_EQ(g.outcome, gtamp::GroundingResult::Outcome::kFailure) << "the test needs the skeleton that fails";
+  EXPECT_NE(g.reason.find("ran out of its budget"), std::string::npos) << g.reason;
+  EXPECT_EQ(g.passes, 1) << g.reason;
+  // And the search plans, at the root's optimum.
+  const auto result = first_plan(scene, 60);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_EQ(result.time_steps, 3);
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+}
+
 // The repeated passes paid for a skeleton that fails outright pass after pass: box moving
 // with planner seed 1006 grounded its root skeleton with motion planning (about 2 s a pass),
 // finds no placement for M1 even hitting M_out, and made all 16 passes (its test took 44 s
-// instead of 15). Such a skeleton is now left after three more failed passes.
+// instead of 15). Such a skeleton is now left after three more failed passes at most (after
+// one when its failed step's placements mostly ran out of motion budget, as these do).
 TEST(RegressionRepeatedPasses, ASkeletonThatFailsOutrightIsLeftAfterFourPasses) {
   gtamp::proto::Problem problem;
   gtamp::read_json_file(kExamples + "box_moving.json", problem);
@@ -483,7 +513,7 @@ TEST(RegressionRepeatedPasses, ASkeletonThatFailsOutrightIsLeftAfterFourPasses) 
         gtamp::ground_skeleton(scene, *batch.graph, skeleton, {}, gtamp::mix_seed(1006, 0), gtamp::Deadline::in(120));
     if (g.outcome != gtamp::GroundingResult::Outcome::kFailure) continue;
     ++failed;
-    EXPECT_EQ(g.passes, 4) << g.reason;
+    EXPECT_LE(g.passes, 4) << g.reason;
   }
   EXPECT_GE(failed, 1);
 }

@@ -109,6 +109,7 @@ class StepGrounder {
                      const std::optional<Carried>& carried, int target, std::vector<int> after = {},
                      std::vector<int> finish_after = {}) -> bool {
       ++phase_index;
+      no_path_ = false;
       if (goals.empty()) {
         cause_ = "no collision-free grasp configuration of " + scene_.robots()[robot].name;
         spdlog::debug("grounding {}: phase {} of {}: no collision-free grasp configuration", scene_.objects()[m].name,
@@ -117,6 +118,7 @@ class StepGrounder {
       }
       const MotionResult r =
           m_.move(robot, timeline.at(robot), goals, obstacles, carried, deadline_, timeline.others(robot), target);
+      no_path_ = !r.solved() && r.status == MotionResult::Status::kNoPath;
       if (!r.solved()) {
         // RRT-Connect cannot prove that no path exists: a query without a path used up its
         // budget (motion_check_budget collision checks, or motion_timeout_s).
@@ -175,6 +177,7 @@ class StepGrounder {
 
     const int prefix_phases = phase_index;
     int tried = 0, unreachable = 0;  // candidates tried with motion planning, and without a grasp
+    int no_path = 0;                 // candidates whose place or retreat query ran out of its budget
     // Places the object at one of `candidates` and takes the placing robot home.
     auto place_at_one_of = [&](const std::vector<Pose3>& candidates) -> bool {
       for (const Pose3& p : candidates) {
@@ -190,10 +193,14 @@ class StepGrounder {
           ++unreachable;
         else
           ++tried;
-        if (!phase(t, v, placer, std::move(goals), held, -1)) continue;
+        if (!phase(t, v, placer, std::move(goals), held, -1)) {
+          no_path += no_path_;
+          continue;
+        }
         const int place_phase = recorded;
         world_.set_object_pose(m, p);
         if (!phase(t, v, placer, {scene_.robots()[placer].home}, std::nullopt, m)) {
+          no_path += no_path_;
           world_.set_object_pose(m, held_at);
           continue;
         }
@@ -225,7 +232,10 @@ class StepGrounder {
                  ? "no free placement in " + scene_.regions()[a.region].name
                  : "none of " + std::to_string(tried + unreachable) + " placements in " +
                        scene_.regions()[a.region].name + " worked" + (cause_.empty() ? "" : " (last: " + cause_ + ")");
-    out_of_room_ = true;
+    // Other placements of the later steps (another pass) leave other room here, but not other
+    // paths: this step's motions meet the objects where they stand now. When most candidates
+    // failed on a motion query's budget, another pass would mostly plan the same queries again.
+    out_of_room_ = 2 * no_path < tried + unreachable;
     restore();
     return false;
   }
@@ -235,8 +245,9 @@ class StepGrounder {
   CollisionWorld& world_;
   Deadline deadline_;
   bool out_of_room_ = false;
-  std::string cause_;    ///< why the action being grounded failed
-  std::string failure_;  ///< the failed action and its cause
+  bool no_path_ = false;  ///< the last phase failed because its motion query ran out of its budget
+  std::string cause_;     ///< why the action being grounded failed
+  std::string failure_;   ///< the failed action and its cause
 };
 
 }  // namespace
