@@ -226,16 +226,16 @@ class StepGrounder {
       if (place_at_one_of(more)) return true;
       if (static_cast<int>(more.size()) < want) break;  // the region has no more free room
     }
+    const int drawn = tried + unreachable;
     spdlog::debug("grounding {}: no placement of {} tried worked ({} had no free grasp configuration)",
-                  scene_.objects()[m].name, tried + unreachable, unreachable);
-    cause_ = tried + unreachable == 0
-                 ? "no free placement in " + scene_.regions()[a.region].name
-                 : "none of " + std::to_string(tried + unreachable) + " placements in " +
-                       scene_.regions()[a.region].name + " worked" + (cause_.empty() ? "" : " (last: " + cause_ + ")");
+                  scene_.objects()[m].name, drawn, unreachable);
+    cause_ = drawn == 0 ? "no free placement in " + scene_.regions()[a.region].name
+                        : "none of " + std::to_string(drawn) + " placements in " + scene_.regions()[a.region].name +
+                              " worked" + (cause_.empty() ? "" : " (last: " + cause_ + ")");
     // Other placements of the later steps (another pass) leave other room here, but not other
     // paths: this step's motions meet the objects where they stand now. When most candidates
     // failed on a motion query's budget, another pass would mostly plan the same queries again.
-    out_of_room_ = 2 * no_path < tried + unreachable;
+    out_of_room_ = drawn == 0 || 2 * no_path < drawn;
     restore();
     return false;
   }
