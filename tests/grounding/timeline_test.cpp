@@ -176,3 +176,13 @@ TEST(Timeline, ConcurrentStepIsNoLongerThanSequential) {
 
 }  // namespace
 }  // namespace gtamp
+
+// Regression: the motion-budget rule first read `2 * no_path < drawn`, false for an action that
+// drew no free placement at all, the plainest want of room, so no further pass was made.
+TEST(ShortOfRoom, NoFreePlacementIsShortOfRoomAndMostlyMotionFailuresAreNot) {
+  EXPECT_TRUE(gtamp::short_of_room(0, 0));
+  EXPECT_TRUE(gtamp::short_of_room(16, 0));
+  EXPECT_TRUE(gtamp::short_of_room(18, 8));
+  EXPECT_FALSE(gtamp::short_of_room(18, 9));
+  EXPECT_FALSE(gtamp::short_of_room(18, 16));
+}

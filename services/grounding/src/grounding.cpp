@@ -232,10 +232,7 @@ class StepGrounder {
     cause_ = drawn == 0 ? "no free placement in " + scene_.regions()[a.region].name
                         : "none of " + std::to_string(drawn) + " placements in " + scene_.regions()[a.region].name +
                               " worked" + (cause_.empty() ? "" : " (last: " + cause_ + ")");
-    // Other placements of the later steps (another pass) leave other room here, but not other
-    // paths: this step's motions meet the objects where they stand now. When most candidates
-    // failed on a motion query's budget, another pass would mostly plan the same queries again.
-    out_of_room_ = drawn == 0 || 2 * no_path < drawn;
+    out_of_room_ = short_of_room(drawn, no_path);
     restore();
     return false;
   }
@@ -251,6 +248,12 @@ class StepGrounder {
 };
 
 }  // namespace
+
+bool short_of_room(int drawn, int no_path) {
+  // Other placements of the later steps leave other room here, but not other paths: this
+  // step's motions meet the objects where they stand now.
+  return drawn == 0 || 2 * no_path < drawn;
+}
 
 std::vector<int> GroundedStep::moved() const {
   std::vector<int> out;

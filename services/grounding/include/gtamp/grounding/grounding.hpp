@@ -121,6 +121,12 @@ struct GroundingResult {
 /// Reverse passes over a skeleton that `ground_skeleton` makes at most.
 inline constexpr int kGroundingPasses = 16;
 
+/// Whether an action none of whose `drawn` placement candidates worked was short of room
+/// (then another pass, with other samples of the later steps, may leave it some): it drew
+/// none, or fewer than half of them failed because a motion query ran out of its budget
+/// (`no_path`); those paths do not change with the later steps' samples.
+bool short_of_room(int drawn, int no_path);
+
 /// Grounds `skeleton` (actions of `graph`) in front of `future` (S_fut, grounded before).
 /// When a pass has to relax a step for want of room (an action found no placement, or the
 /// step's own placements stood in a later action's way), the skeleton is grounded again with
