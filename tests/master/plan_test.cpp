@@ -23,15 +23,26 @@ const std::string kExamples = std::string(GTAMP_SOURCE_DIR) + "/examples/";
 // `gtamp generate pa --robots 6 --goals 5 --others 16 --seed 2`: 21 objects in the start region
 // of the 6-arm ring, denser than Table 2's 18. Its first skeletons often ground only partially,
 // and with planner seed 2 (among others) the first round of the search runs out.
-const std::string kDenseSixArms = std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/dense_r6.json";
+
+const std::string kTestData = std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/";
+
+/// The problem file `file` (in `folder`) with planner seed `seed`.
+gtamp::Scene with_seed(const std::string& folder, const std::string& file, std::uint64_t seed) {
+  gtamp::proto::Problem problem;
+  gtamp::read_json_file(folder + file, problem);
+  problem.mutable_settings()->set_seed(seed);
+  return gtamp::Scene::from_proto(problem, file + " planner seed " + std::to_string(seed), folder);
+}
 
 /// The dense 6-arm instance with planner seed `seed`.
-gtamp::Scene dense_six_arms(std::uint64_t seed) {
-  gtamp::proto::Problem problem;
-  gtamp::read_json_file(kDenseSixArms, problem);
-  problem.mutable_settings()->set_seed(seed);
-  return gtamp::Scene::from_proto(problem, "dense_r6 planner seed " + std::to_string(seed),
-                                  std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/");
+gtamp::Scene dense_six_arms(std::uint64_t seed) { return with_seed(kTestData, "dense_r6.json", seed); }
+
+/// The root's batch of at most `limit` skeletons, from the scene's predicates.
+gtamp::SkeletonBatch root_batch(const gtamp::Scene& scene, int limit) {
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
+  std::vector<int> goals;
+  for (const auto& [o, r] : scene.goal()) goals.push_back(o);
+  return gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(60), limit);
 }
 
 /// The search to the first plan, with the predicates, within `seconds` in all.
@@ -46,10 +57,7 @@ gtamp::SearchResult first_plan(const gtamp::Scene& scene, double seconds) {
 
 /// Box moving with `seed` plans to the first plan, which the validator accepts at once.
 void expect_box_moving_plans_first_time(std::uint64_t seed) {
-  gtamp::proto::Problem problem;
-  gtamp::read_json_file(kExamples + "box_moving.json", problem);
-  problem.mutable_settings()->set_seed(seed);
-  const auto scene = gtamp::Scene::from_proto(problem, "box_moving seed " + std::to_string(seed), kExamples);
+  const auto scene = with_seed(kExamples, "box_moving.json", seed);
   const auto result = first_plan(scene, 120);
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_EQ(result.stats.plans_rejected_by_validator, 0);
@@ -399,11 +407,7 @@ TEST(RegressionCrowdedStart, SixArmTable2InstancePlansWithinThirtySeconds) {
 // runs out of placements, and both seeds plan at the root's optimum in about 3 s.
 TEST(RegressionCrowdedStart, SixArmFirstPlansReachTheRootOptimum) {
   for (const std::uint64_t seed : {1005u, 1010u}) {
-    gtamp::proto::Problem problem;
-    gtamp::read_json_file(kExamples + "generated/t2_r6.json", problem);
-    problem.mutable_settings()->set_seed(seed);
-    const auto scene =
-        gtamp::Scene::from_proto(problem, "t2_r6 seed " + std::to_string(seed), kExamples + "generated/");
+    const auto scene = with_seed(kExamples + "generated/", "t2_r6.json", seed);
     const auto result = first_plan(scene, 30);
     ASSERT_TRUE(result.found) << "seed " << seed << ": " << result.message;
     EXPECT_EQ(result.time_steps, 3) << "seed " << seed;
@@ -419,10 +423,7 @@ TEST(RegressionCrowdedStart, SixArmFirstPlansReachTheRootOptimum) {
 // way did not count as a want of room, so no further pass was made. Now every seed grounds it.
 TEST(RegressionCrowdedStart, SixArmRootSkeletonGroundsCompletelyForEveryGroundingSeed) {
   const auto scene = gtamp::Scene::load(kExamples + "generated/t2_r6.json");
-  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
-  std::vector<int> goals;
-  for (const auto& [o, r] : scene.goal()) goals.push_back(o);
-  const auto batch = gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(60), 1);
+  const auto batch = root_batch(scene, 1);
   ASSERT_EQ(batch.skeletons.size(), 1u);
   ASSERT_EQ(batch.skeletons[0].time_steps(), 3);
   int complete = 0;
@@ -450,11 +451,7 @@ TEST(RegressionCrowdedStart, SixArmRootSkeletonGroundsCompletelyForEveryGroundin
 // seeds plans in 1.3-3.5 s.
 TEST(RegressionReach, FourArmPackagingWhereMostOfTheStartRegionIsOutOfReachPlans) {
   for (const std::uint64_t seed : {1000u, 1001u, 1002u}) {
-    gtamp::proto::Problem problem;
-    gtamp::read_json_file(std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/dense_r4.json", problem);
-    problem.mutable_settings()->set_seed(seed);
-    const auto scene = gtamp::Scene::from_proto(problem, "dense_r4 planner seed " + std::to_string(seed),
-                                                std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/");
+    const auto scene = with_seed(kTestData, "dense_r4.json", seed);
     const auto result = first_plan(scene, 30);
     ASSERT_TRUE(result.found) << "seed " << seed << ": " << result.message;
     EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid) << "seed " << seed;
@@ -468,15 +465,8 @@ TEST(RegressionReach, FourArmPackagingWhereMostOfTheStartRegionIsOutOfReachPlans
 // first plan came after 9-10 s (Ap1 and Ap2: 4-5 s). A step whose candidates mostly failed
 // on a motion query's budget is not a want of room: one pass, and the search moves on.
 TEST(RegressionRepeatedPasses, AStepWhoseMotionsRunOutIsNotGroundedAgain) {
-  gtamp::proto::Problem problem;
-  gtamp::read_json_file(std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/bo8_s41.json", problem);
-  problem.mutable_settings()->set_seed(1000);
-  const auto scene =
-      gtamp::Scene::from_proto(problem, "bo8 seed 41", std::string(GTAMP_SOURCE_DIR) + "/tests/master/data/");
-  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
-  std::vector<int> goals;
-  for (const auto& [o, r] : scene.goal()) goals.push_back(o);
-  const auto batch = gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(60), 1);
+  const auto scene = with_seed(kTestData, "bo8_s41.json", 1000);
+  const auto batch = root_batch(scene, 1);
   ASSERT_EQ(batch.skeletons.size(), 1u);
   const auto g = gtamp::ground_skeleton(scene, *batch.graph, batch.skeletons[0], {}, gtamp::mix_seed(1000, 0),
                                         gtamp::Deadline::in(60));
@@ -496,16 +486,10 @@ TEST(RegressionRepeatedPasses, AStepWhoseMotionsRunOutIsNotGroundedAgain) {
 // instead of 15). Such a skeleton is now left after three more failed passes at most (after
 // one when its failed step's placements mostly ran out of motion budget, as these do).
 TEST(RegressionRepeatedPasses, ASkeletonThatFailsOutrightIsLeftAfterFourPasses) {
-  gtamp::proto::Problem problem;
-  gtamp::read_json_file(kExamples + "box_moving.json", problem);
-  problem.mutable_settings()->set_seed(1006);
-  const auto scene = gtamp::Scene::from_proto(problem, "box_moving seed 1006", kExamples);
-  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
-  std::vector<int> goals;
-  for (const auto& [o, r] : scene.goal()) goals.push_back(o);
+  const auto scene = with_seed(kExamples, "box_moving.json", 1006);
   // The root's batch; which of its skeletons fail outright depends on which optimal skeletons
   // the MIP picks, but some do (two of five with the greedy starts).
-  const auto batch = gtamp::solve_skeleton_batch(scene, table, goals, {}, gtamp::Deadline::in(60), 5);
+  const auto batch = root_batch(scene, 5);
   int failed = 0;
   for (const auto& skeleton : batch.skeletons) {
     // The seed the search gives its first edge.

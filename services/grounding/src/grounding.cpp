@@ -187,8 +187,7 @@ class StepGrounder {
         SweptVolume v = volume;
         // The placer holds the object at its pick (or handover) configuration: the IK starts
         // from there too (after home), which finds placements nearby that restarts may miss.
-        const Eigen::VectorXd holding = t.at(placer);
-        auto goals = m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer), &holding);
+        auto goals = m_.grasp_configurations(placer, m, p, g_placer, obstacles, t.others(placer), &t.at(placer));
         if (goals.empty())
           ++unreachable;
         else
