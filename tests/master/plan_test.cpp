@@ -480,6 +480,24 @@ TEST(RegressionRepeatedPasses, AStepWhoseMotionsRunOutIsNotGroundedAgain) {
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
 }
 
+// On the same skeleton, every placement of M1 in goal_b is reached through the door, and
+// every carry motion there ran out of its budget: the action drew 18 candidates in the strict
+// pass and 17 in the relaxed one (about 50 ms of motion planning each, 1.8 s in all). After
+// kNoPathInARow such candidates in a row it gives up.
+TEST(RegressionRepeatedPasses, AnActionStopsDrawingPlacementsOnceItsMotionsKeepRunningOut) {
+  const auto scene = with_seed(kTestData, "bo8_s41.json", 1000);
+  const auto batch = root_batch(scene, 1);
+  ASSERT_EQ(batch.skeletons.size(), 1u);
+  const auto g = gtamp::ground_skeleton(scene, *batch.graph, batch.skeletons[0], {}, gtamp::mix_seed(1000, 0),
+                                        gtamp::Deadline::in(60));
+  ASSERT_EQ(g.outcome, gtamp::GroundingResult::Outcome::kFailure) << "the test needs the skeleton that fails";
+  const auto at = g.reason.find("none of ");
+  ASSERT_NE(at, std::string::npos) << g.reason;
+  const int drawn = std::stoi(g.reason.substr(at + 8));
+  EXPECT_LE(drawn, 12) << g.reason;  // 8 in a row, and the few without a grasp configuration
+  EXPECT_NE(g.reason.find("ran out of its budget"), std::string::npos) << g.reason;
+}
+
 // The repeated passes paid for a skeleton that fails outright pass after pass: box moving
 // with planner seed 1006 grounded its root skeleton with motion planning (about 2 s a pass),
 // finds no placement for M1 even hitting M_out, and made all 16 passes (its test took 44 s

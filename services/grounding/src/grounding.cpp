@@ -21,6 +21,12 @@ constexpr int kFirstPlacementCandidates = 4;
 /// arm's reach with its grasp: on the 4-arm packaging layout most of the start region is out
 /// of reach for each arm, and such candidates used to take most of the 16.
 constexpr int kMaxPlacementDraws = 64;
+/// Candidates in a row whose place or retreat query ran out of its budget, with no place
+/// motion found in between, after which the action gives up. The placements of one region are
+/// reached the same way (through one door, past the same objects and robots): when that way is
+/// shut, every further candidate costs a full motion budget for nothing (box moving, instance
+/// seed 41: 16 of 16 in the strict pass, then 16 of 16 in the relaxed one).
+constexpr int kNoPathInARow = 8;
 /// Placement samples drawn per `settings.placement_samples` to find the later candidates; a
 /// sample costs one shape check against the objects and the future's swept volume. In the
 /// crowded start region of the 6-arm Table 2 instance one sample in several hundred is free
@@ -178,6 +184,7 @@ class StepGrounder {
     const int prefix_phases = phase_index;
     int tried = 0, unreachable = 0;  // candidates tried with motion planning, and without a grasp
     int no_path = 0;                 // candidates whose place or retreat query ran out of its budget
+    int no_path_in_a_row = 0;        // of those, the last ones with no place motion found since
     // Places the object at one of `candidates` and takes the placing robot home.
     auto place_at_one_of = [&](const std::vector<Pose3>& candidates) -> bool {
       for (const Pose3& p : candidates) {
@@ -194,13 +201,18 @@ class StepGrounder {
           ++tried;
         if (!phase(t, v, placer, std::move(goals), held, -1)) {
           no_path += no_path_;
+          no_path_in_a_row += no_path_;
+          if (no_path_in_a_row >= kNoPathInARow) return false;
           continue;
         }
+        no_path_in_a_row = 0;
         const int place_phase = recorded;
         world_.set_object_pose(m, p);
         if (!phase(t, v, placer, {scene_.robots()[placer].home}, std::nullopt, m)) {
           no_path += no_path_;
+          no_path_in_a_row += no_path_;
           world_.set_object_pose(m, held_at);
+          if (no_path_in_a_row >= kNoPathInARow) return false;
           continue;
         }
         g.place_pose = p;
@@ -218,7 +230,8 @@ class StepGrounder {
     if (place_at_one_of(placements)) return true;
     // The first candidates failed, or the first draw found none: sample more, until 16 were
     // tried with motion planning or 64 drawn.
-    while (!deadline_.expired() && tried < kPlacementCandidates && tried + unreachable < kMaxPlacementDraws) {
+    while (!deadline_.expired() && tried < kPlacementCandidates && tried + unreachable < kMaxPlacementDraws &&
+           no_path_in_a_row < kNoPathInARow) {
       const int want = std::min(kPlacementCandidates - tried, kMaxPlacementDraws - tried - unreachable);
       const auto more = m_.sample_placements(m, a.region, obstacles, want, &v_fut,
                                              kPlacementAttemptsPerSample * scene_.settings().placement_samples);
@@ -226,8 +239,9 @@ class StepGrounder {
       if (static_cast<int>(more.size()) < want) break;  // the region has no more free room
     }
     const int drawn = tried + unreachable;
-    spdlog::debug("grounding {}: no placement of {} tried worked ({} had no free grasp configuration)",
-                  scene_.objects()[m].name, drawn, unreachable);
+    spdlog::debug("grounding {}: no placement of {} tried worked ({} had no free grasp configuration{})",
+                  scene_.objects()[m].name, drawn, unreachable,
+                  no_path_in_a_row >= kNoPathInARow ? ", the last ones' motions ran out of their budget" : "");
     cause_ = drawn == 0 ? "no free placement in " + scene_.regions()[a.region].name
                         : "none of " + std::to_string(drawn) + " placements in " + scene_.regions()[a.region].name +
                               " worked" + (cause_.empty() ? "" : " (last: " + cause_ + ")");
