@@ -464,6 +464,9 @@ TEST(RegressionReach, FourArmPackagingWhereMostOfTheStartRegionIsOutOfReachPlans
 // skeleton was grounded again and again (four passes, 7 s) until its slice ran out, and the
 // first plan came after 9-10 s (Ap1 and Ap2: 4-5 s). A step whose candidates mostly failed
 // on a motion query's budget is not a want of room: one pass, and the search moves on.
+// Within that pass, every placement of M1 in goal_b is reached through the door: the action
+// drew 18 candidates in the strict try and 17 in the relaxed one (about 50 ms of motion
+// planning each). After kNoPathInARow (8) such candidates in a row it now gives up.
 TEST(RegressionRepeatedPasses, AStepWhoseMotionsRunOutIsNotGroundedAgain) {
   const auto scene = with_seed(kTestData, "bo8_s41.json", 1000);
   const auto batch = root_batch(scene, 1);
@@ -473,29 +476,14 @@ TEST(RegressionRepeatedPasses, AStepWhoseMotionsRunOutIsNotGroundedAgain) {
   ASSERT_EQ(g.outcome, gtamp::GroundingResult::Outcome::kFailure) << "the test needs the skeleton that fails";
   EXPECT_NE(g.reason.find("ran out of its budget"), std::string::npos) << g.reason;
   EXPECT_EQ(g.passes, 1) << g.reason;
+  const auto at = g.reason.find("none of ");
+  ASSERT_NE(at, std::string::npos) << g.reason;
+  EXPECT_LE(std::stoi(g.reason.substr(at + 8)), 12) << g.reason;  // 8, and a few without a grasp configuration
   // And the search plans, at the root's optimum.
   const auto result = first_plan(scene, 60);
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_EQ(result.time_steps, 3);
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
-}
-
-// On the same skeleton, every placement of M1 in goal_b is reached through the door, and
-// every carry motion there ran out of its budget: the action drew 18 candidates in the strict
-// pass and 17 in the relaxed one (about 50 ms of motion planning each, 1.8 s in all). After
-// kNoPathInARow such candidates in a row it gives up.
-TEST(RegressionRepeatedPasses, AnActionStopsDrawingPlacementsOnceItsMotionsKeepRunningOut) {
-  const auto scene = with_seed(kTestData, "bo8_s41.json", 1000);
-  const auto batch = root_batch(scene, 1);
-  ASSERT_EQ(batch.skeletons.size(), 1u);
-  const auto g = gtamp::ground_skeleton(scene, *batch.graph, batch.skeletons[0], {}, gtamp::mix_seed(1000, 0),
-                                        gtamp::Deadline::in(60));
-  ASSERT_EQ(g.outcome, gtamp::GroundingResult::Outcome::kFailure) << "the test needs the skeleton that fails";
-  const auto at = g.reason.find("none of ");
-  ASSERT_NE(at, std::string::npos) << g.reason;
-  const int drawn = std::stoi(g.reason.substr(at + 8));
-  EXPECT_LE(drawn, 12) << g.reason;  // 8 in a row, and the few without a grasp configuration
-  EXPECT_NE(g.reason.find("ran out of its budget"), std::string::npos) << g.reason;
 }
 
 // The repeated passes paid for a skeleton that fails outright pass after pass: box moving
