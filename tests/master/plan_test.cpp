@@ -11,6 +11,7 @@
 #include <condition_variable>
 #include <mutex>
 #include <set>
+#include <thread>
 
 #include "gtamp/master/backend.hpp"
 #include "gtamp/master/mcts.hpp"
@@ -227,10 +228,10 @@ class HoldingBackend final : public gtamp::SearchBackend {
   int starts_ = 0;
 };
 
-// With groundings to spare, the root's first skeleton is asked for alone and grounded while
-// the solver finds the rest of the batch (on box moving one MIP solve takes 0.3 s, a batch
-// of 5 1.1 s); the rest must still come and be searched.
-TEST(ParallelSearch, TheFirstSkeletonIsGroundedWhileTheRestOfTheBatchIsSolved) {
+// With groundings to spare, the root's first skeletons, one per grounding thread, are asked
+// for apart and grounded while the solver finds the rest of the batch (on box moving one MIP
+// solve takes 0.3 s, a batch of 5 1.1 s); the rest must still come and be searched.
+TEST(ParallelSearch, TheFirstSkeletonsAreGroundedWhileTheRestOfTheBatchIsSolved) {
   const auto scene = gtamp::Scene::load(kExamples + "packaging.json");
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   HoldingBackend backend(scene, table);
@@ -240,11 +241,11 @@ TEST(ParallelSearch, TheFirstSkeletonIsGroundedWhileTheRestOfTheBatchIsSolved) {
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
   ASSERT_GE(backend.requests.size(), 2u);
-  EXPECT_EQ(backend.requests[0].limit, 1);
-  EXPECT_EQ(backend.requests[0].returned, 1);
+  EXPECT_EQ(backend.requests[0].limit, 2);  // one per grounding thread
+  EXPECT_EQ(backend.requests[0].returned, 2);
   int firsts = 0, rests = 0;
   for (const auto& r : backend.requests) {
-    if (r.limit == 1 && r.returned > 0) ++firsts;
+    if (r.limit == 2 && r.returned > 0) ++firsts;
     if (r.limit == 0) {
       ++rests;
       EXPECT_TRUE(r.after_a_grounding_started);
@@ -252,6 +253,73 @@ TEST(ParallelSearch, TheFirstSkeletonIsGroundedWhileTheRestOfTheBatchIsSolved) {
   }
   EXPECT_EQ(firsts, rests);  // every first skeleton was followed by the rest of its batch
   EXPECT_GT(result.stats.skeletons_generated, 1);
+}
+
+/// A local backend with 2 grounding threads whose skeletons for any node but the root come
+/// `delay` late, and that records when groundings start and when partial ones come back.
+class SlowChildSkeletons final : public gtamp::SearchBackend {
+ public:
+  using Clock = std::chrono::steady_clock;
+  SlowChildSkeletons(const gtamp::Scene& scene, const gtamp::proto::PredicateTable& table,
+                     std::chrono::milliseconds delay)
+      : inner_(scene, table, 2), delay_(delay) {}
+  gtamp::SkeletonBatch skeletons(const std::vector<int>& targets, const std::vector<int>& excluded,
+                                 const gtamp::Deadline& deadline, int limit) override {
+    if (!excluded.empty()) std::this_thread::sleep_for(delay_);
+    auto batch = inner_.skeletons(targets, excluded, deadline, limit);
+    std::lock_guard lock(mutex_);
+    if (!excluded.empty()) child_skeletons.push_back(Clock::now());
+    return batch;
+  }
+  int capacity() const override { return inner_.capacity(); }
+  void start(int ticket, gtamp::GroundingJob job, const gtamp::Deadline& deadline) override {
+    {
+      std::lock_guard lock(mutex_);
+      starts.push_back(Clock::now());
+    }
+    inner_.start(ticket, std::move(job), deadline);
+  }
+  std::optional<gtamp::GroundingDone> wait(const gtamp::Deadline& deadline) override {
+    auto done = inner_.wait(deadline);
+    std::lock_guard lock(mutex_);
+    if (done && done->result.outcome == gtamp::GroundingResult::Outcome::kPartial) partials.push_back(Clock::now());
+    return done;
+  }
+  std::vector<Clock::time_point> starts, partials, child_skeletons;
+
+ private:
+  gtamp::LocalBackend inner_;
+  std::chrono::milliseconds delay_;
+  std::mutex mutex_;
+};
+
+// Regression: roof bolting 3's first grounding leaves the blockers to relocate, and alone the
+// search grounds the new node's skeleton next, which completes the plan. With a second
+// grounding thread the free thread did not wait for that node's skeletons (a 1 ms MIP) and
+// grounded a sibling of the root instead, the bolt's step again: 2 grounding workers took
+// 3.2 s where 1 took 2.1 s. A node's skeletons that come within a fifth of the mean grounding
+// time (here 30 ms against about 0.5 s) are now waited for.
+TEST(ParallelSearch, AFreeThreadWaitsForTheSkeletonsOfTheNodeAGroundingJustReached) {
+  const auto scene = gtamp::Scene::load(kExamples + "roof_bolting_3.json");
+  const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
+  SlowChildSkeletons backend(scene, table, std::chrono::milliseconds(30));
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(120);
+  options.stop_at_first = true;
+  const auto result = gtamp::search_plan(scene, backend, options);
+  ASSERT_TRUE(result.found) << result.message;
+  EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
+  ASSERT_FALSE(backend.partials.empty());
+  ASSERT_FALSE(backend.child_skeletons.empty());
+  const auto partial = backend.partials.front();
+  const auto after =
+      std::find_if(backend.child_skeletons.begin(), backend.child_skeletons.end(), [&](auto t) { return t > partial; });
+  ASSERT_NE(after, backend.child_skeletons.end());
+  const auto skeletons = *after;
+  for (const auto t : backend.starts)
+    EXPECT_FALSE(t > partial && t < skeletons)
+        << "a grounding started " << std::chrono::duration<double>(t - partial).count()
+        << " s after the first partial grounding, before its node's skeletons came";
 }
 
 // With one grounding at a time the first skeleton also comes alone (one MIP solve instead of

@@ -47,7 +47,7 @@ struct Node {
   int visits = 0;
   bool terminal = false;
   bool expanding = false;  ///< its skeleton MIP is running (asynchronous expansion)
-  bool extending = false;  ///< its first skeleton came alone; the rest of its batch is coming
+  bool extending = false;  ///< its first skeletons came apart; the rest of its batch is coming
   /// Its first skeleton came alone and the rest of its batch is asked for when the search
   /// comes back to it (one grounding at a time): what its skeletons move.
   std::optional<std::vector<int>> rest_of_batch = std::nullopt;
@@ -55,13 +55,13 @@ struct Node {
 
 /// A node whose skeletons are being computed while the search goes on with other edges;
 /// the edge that led to it gets its reward (backpropagated along `path`) when they come.
-/// With `edge` < 0 it is an extension: the rest of a batch whose first skeleton is in.
+/// With `edge` < 0 it is an extension: the rest of a batch whose first skeletons are in.
 struct Expansion {
   int node = -1, edge = -1;
   InFlight path;
   Clock::time_point started;
   std::vector<int> objects;  ///< what the node's skeletons move
-  bool first_only = false;   ///< asked for one skeleton; the rest follows as an extension
+  bool first_only = false;   ///< asked for its first skeletons; the rest follows as an extension
   std::future<SkeletonBatch> batch;
 };
 
@@ -125,7 +125,7 @@ class Search {
       collect_expansions(false);
       // Fill the backend with edges, then take one result.
       bool spent = false;
-      while (static_cast<int>(in_flight_.size()) < backend_.capacity()) {
+      while (static_cast<int>(in_flight_.size()) < backend_.capacity() && !awaiting_new_node()) {
         const Pick pick = dispatch();
         if (pick == Pick::kBusy) break;
         if (pick == Pick::kSpent) {
@@ -160,8 +160,9 @@ class Search {
   std::pair<int, int> expand(int node, const std::vector<int>& objects) {
     const auto t0 = Clock::now();
     const GroundedSequence& s = *nodes_[node].sequence;
-    const bool first_only = first_skeleton_first();
-    const SkeletonBatch batch = backend_.skeletons(objects, objects_moved(s), options_.deadline, first_only ? 1 : 0);
+    const int first = first_skeletons();
+    const bool first_only = first > 0;
+    const SkeletonBatch batch = backend_.skeletons(objects, objects_moved(s), options_.deadline, first);
     result_.stats.mip_seconds += since(t0);
     const auto best = attach(node, batch);
     if (first_only && !batch.skeletons.empty()) {
@@ -173,13 +174,19 @@ class Search {
     return best;
   }
 
-  /// A node's first skeleton is asked for alone: one MIP solve (e.g. 0.03 s instead of
-  /// 0.12 s for a batch of 5 on PA10, 0.3 s instead of 1.1 s on box moving), and it is the
-  /// edge the selection takes first anyway. With groundings to spare, the solver finds the
-  /// rest of the batch while a worker grounds it; with one grounding at a time, the rest is
-  /// solved when the search comes back to the node (`complete_batch`), so that search stays
-  /// sequential and deterministic, and a first skeleton that grounds saves the rest.
-  bool first_skeleton_first() const { return scene_.settings().max_skeletons > 1; }
+  /// A node's first skeletons are asked for apart from the rest of its batch, as many as
+  /// groundings run at once: one MIP solve each (e.g. 0.03 s instead of 0.12 s for a batch
+  /// of 5 on PA10, 0.3 s instead of 1.1 s on box moving), and they are the edges the
+  /// selection takes first anyway. With groundings to spare, the solver finds the rest of the
+  /// batch while the workers ground them (asking for one alone left the second worker idle
+  /// for the rest's first solve, 0.4 s at the root of 6-arm packaging); with one grounding at
+  /// a time, the rest is solved when the search comes back to the node (`complete_batch`), so
+  /// that search stays sequential and deterministic, and a first skeleton that grounds saves
+  /// the rest. 0: the whole batch at once (it is no larger).
+  int first_skeletons() const {
+    const int batch = scene_.settings().max_skeletons, at_once = std::max(1, backend_.capacity());
+    return batch > at_once ? at_once : 0;
+  }
 
   /// Solves the rest of `node`'s batch when the search comes back to the node: it was
   /// visited before, or its first skeleton is spent.
@@ -198,19 +205,31 @@ class Search {
   /// Starts the expansion of a partially grounded `node` on another thread.
   void expand_async(int node, int edge, InFlight path, const std::vector<int>& objects) {
     nodes_[node].expanding = true;
-    start_expansion(node, edge, std::move(path), objects, first_skeleton_first());
+    start_expansion(node, edge, std::move(path), objects, first_skeletons() > 0);
   }
 
-  /// Asks for `node`'s skeletons on another thread: its first one (`first_only`), its whole
-  /// batch, or (`edge` < 0) the rest of a batch whose first skeleton is attached.
+  /// Asks for `node`'s skeletons on another thread: its first ones (`first_only`), its whole
+  /// batch, or (`edge` < 0) the rest of a batch whose first skeletons are attached.
   void start_expansion(int node, int edge, InFlight path, const std::vector<int>& objects, bool first_only) {
     if (edge < 0) nodes_[node].extending = true;
     Expansion x{node, edge, std::move(path), Clock::now(), objects, first_only, {}};
     x.batch =
         std::async(std::launch::async, [this, objects, first_only, excluded = objects_moved(*nodes_[node].sequence)] {
-          return backend_.skeletons(objects, excluded, job_deadline_, first_only ? 1 : 0);
+          return backend_.skeletons(objects, excluded, job_deadline_, first_only ? first_skeletons() : 0);
         });
     expansions_.push_back(std::move(x));
+  }
+
+  /// True while the skeletons of a node that a grounding just reached are being solved, for
+  /// at most a fifth of the mean grounding time so far. Alone, the search would expand that
+  /// node first and often take one of its edges next; a free worker that did not wait would
+  /// ground a sibling instead, mostly the same first steps again (roof bolting 3: three
+  /// groundings of the bolt's step before the blockers' skeleton, 2 workers slower than 1).
+  bool awaiting_new_node() const {
+    const int done = result_.stats.groundings;
+    const double hold = done > 0 ? 0.2 * result_.stats.grounding_seconds / done : 0.0;
+    return std::any_of(expansions_.begin(), expansions_.end(),
+                       [&](const Expansion& x) { return x.edge >= 0 && since(x.started) < hold; });
   }
 
   /// Takes in the finished expansions (with `block`, waits a little for one).
