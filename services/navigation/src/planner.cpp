@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <numeric>
+#include <set>
 #include <thread>
 
 #include "detail.hpp"
@@ -131,6 +132,14 @@ struct Evaluation {
   double task_makespan = 0, task_bound = 0;
 };
 
+/// A set of regions by their samples, whatever their order.
+using RegionSet = std::set<std::vector<int>>;
+RegionSet region_set(const std::vector<RegionNodes>& regions) {
+  RegionSet out;
+  for (const auto& r : regions) out.insert(r.nodes);
+  return out;
+}
+
 /// One roadmap (an Alg. 1 draw with its own seed) and both domain variants on it: the unit
 /// that plan_navigation runs several of, side by side.
 class Attempt {
@@ -230,6 +239,7 @@ class Attempt {
       return x.makespan > y.makespan + 1e-9 || (x.makespan > y.makespan - 1e-9 && x.id > y.id);
     };
     std::vector<Alternative> open;  // a heap, the smallest parent makespan on top
+    std::set<RegionSet> evaluated;  // the region sets planned on so far
     int evaluations = 0;
     double solved = kInf;
     bool stalled = false, limited = false;
@@ -248,10 +258,12 @@ class Attempt {
     Rng* loop_rng = nullptr;
     auto dive = [&](std::unique_ptr<Run> v, int depth) {
       for (int d = 0; v && d < depth && evaluations < limit; ++d) {
-        const int id = evaluations++;
+        int id = evaluations++;
+        evaluated.insert(region_set(v->regions));
         Evaluation e = evaluate(*v, id);
         if (!e.found) return;
         if (e.conflicts.empty()) {
+          if (options_.leave_out_regions) leave_out_regions(*v, id, e, evaluated, evaluations, limit);
           solved = std::min(solved, e.plan.makespan());
           keep_if_better(*v, id, e);
           return;
@@ -294,6 +306,42 @@ class Attempt {
     else if (stalled)
       notes_.push_back(variant + ": stalled (no new collision region) after " + std::to_string(evaluations) +
                        " iterations");
+  }
+
+  // The regions of v's conflict-free plan `best`, left out one at a time: a region made early
+  // in the loop can be needless once later ones keep the robots apart, and every region makes
+  // robots wait for its token or go round it. A plan without one that is still conflict-free
+  // and has a smaller makespan replaces `best` (v loses the region), and the rest are tried
+  // again. Laned regions stay (their lanes are part of the roadmap), and a set planned on
+  // before in this run (`evaluated`) is not planned on again. Counts its iterations in
+  // `evaluations`.
+  void leave_out_regions(Run& v, int& id, Evaluation& best, std::set<RegionSet>& evaluated, int& evaluations,
+                         int limit) {
+    for (bool improved = true; improved;) {
+      improved = false;
+      for (std::size_t r = 0; r < v.regions.size() && evaluations < limit && !options_.deadline.expired(); ++r) {
+        if (v.regions[r].lanes.size() >= 2) continue;
+        const auto at = v.regions.begin() + static_cast<std::ptrdiff_t>(r);
+        RegionNodes left_out = std::move(*at);
+        v.regions.erase(at);
+        if (!evaluated.insert(region_set(v.regions)).second) {  // e.g. the set before the last region
+          v.regions.insert(v.regions.begin() + static_cast<std::ptrdiff_t>(r), std::move(left_out));
+          continue;
+        }
+        const std::vector<Decision> previous = v.previous;
+        const int trial_id = evaluations++;
+        Evaluation e = evaluate(v, trial_id);
+        if (!e.found || !e.conflicts.empty() || e.plan.makespan() >= best.plan.makespan() - 1e-9) {
+          v.regions.insert(v.regions.begin() + static_cast<std::ptrdiff_t>(r), std::move(left_out));
+          v.previous = previous;
+          continue;
+        }
+        best = std::move(e);
+        id = trial_id;
+        improved = true;
+        break;
+      }
+    }
   }
 
   // Abstraction, task plan, motion and collision detection on v's regions.

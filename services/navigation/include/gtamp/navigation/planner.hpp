@@ -45,6 +45,10 @@ struct NavigationOptions {
   /// random after another); more searches the region sets best first, each set expanded into
   /// this many children that take different conflicts first (planner.cpp, Attempt::run).
   int region_branching = 1;
+  /// Once a set of regions gives a conflict-free plan, leave its regions out one at a time and
+  /// keep a set without one whose plan is still conflict-free and shorter (regions without
+  /// lanes only). A plan is never longer with it than without it on the same roadmaps.
+  bool leave_out_regions = true;
   double safety_margin = 0.02;  ///< m added to the sum of radii in conflict detection
   /// Lanes per wide collision region (its capacity): a head-on or following conflict in a
   /// region that is not narrow gets up to this many parallel lanes, one token each, 2 r + 0.1 m
