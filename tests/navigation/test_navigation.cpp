@@ -799,6 +799,7 @@ TEST(NavigationPlanner, LeavingOutNeedlessRegionsNeverLengthensAPlan) {
     nav::NavigationOptions o;
     o.seed = seed;
     o.min_roadmaps = 1;
+    o.cut_corners = false;
     o.leave_out_regions = false;
     const auto all = nav::plan_navigation(p, o);
     o.leave_out_regions = true;
@@ -807,6 +808,30 @@ TEST(NavigationPlanner, LeavingOutNeedlessRegionsNeverLengthensAPlan) {
     EXPECT_TRUE(nav::validate_navigation_plan(p, fewer.plan).valid) << "seed " << seed;
     EXPECT_LE(fewer.plan.makespan(), all.plan.makespan() + 1e-9) << "seed " << seed;
     shorter += fewer.plan.makespan() < all.plan.makespan() - 1e-6;
+  }
+  EXPECT_GE(shorter, 3);
+}
+
+// The conflict-free plan planned once more on legs with their corners cut (straight on
+// wherever obstacles and regions allow) is kept only when it is still conflict-free and
+// shorter. On one roadmap of Sample, seeds 1-10: 9 plans shorter (by 0.25-0.76 s), none longer.
+TEST(NavigationPlanner, CuttingCornersNeverLengthensAPlan) {
+  NEED_AUTHORS_MAPS();
+  const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 1);
+  int shorter = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    nav::NavigationOptions o;
+    o.seed = seed;
+    o.min_roadmaps = 1;
+    o.cut_corners = false;
+    const auto zigzag = nav::plan_navigation(p, o);
+    o.cut_corners = true;
+    const auto cut = nav::plan_navigation(p, o);
+    ASSERT_TRUE(zigzag.found && cut.found) << zigzag.message << cut.message;
+    const auto v = nav::validate_navigation_plan(p, cut.plan);
+    EXPECT_TRUE(v.valid) << "seed " << seed << ": " << (v.violations.empty() ? "" : v.violations[0]);
+    EXPECT_LE(cut.plan.makespan(), zigzag.plan.makespan() + 1e-9) << "seed " << seed;
+    shorter += cut.plan.makespan() < zigzag.plan.makespan() - 1e-6;
   }
   EXPECT_GE(shorter, 3);
 }
@@ -874,11 +899,19 @@ TEST(NavigationSimulation, OneRobotAtATimeWaitsAtAHoldingWaypoint) {
 
 namespace {
 // Time interval over which a trajectory is inside the band lo <= x <= hi (a passage across
-// x), from the first to the last point there; {inf, -inf} when never.
+// x), from the first to the last time there (between points too: a straight leg may cross
+// the band without a point in it); {inf, -inf} when never.
 std::pair<double, double> inside_x(const gtamp::proto::NavTrajectory& tr, double lo, double hi) {
   std::pair<double, double> iv{1e300, -1e300};
-  for (const auto& q : tr.points())
-    if (q.x() >= lo && q.x() <= hi) iv.first = std::min(iv.first, q.t()), iv.second = std::max(iv.second, q.t());
+  auto add = [&](double t) { iv.first = std::min(iv.first, t), iv.second = std::max(iv.second, t); };
+  for (int i = 0; i < tr.points_size(); ++i) {
+    const auto& q = tr.points(i);
+    if (q.x() >= lo && q.x() <= hi) add(q.t());
+    if (i == 0) continue;
+    const auto& o = tr.points(i - 1);
+    for (const double x : {lo, hi})  // where the segment from o to q crosses a side of the band
+      if ((o.x() - x) * (q.x() - x) < 0) add(o.t() + (q.t() - o.t()) * (x - o.x()) / (q.x() - o.x()));
+  }
   return iv;
 }
 

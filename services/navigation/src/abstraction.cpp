@@ -221,10 +221,67 @@ void add_leg(Abstraction& a, int from, int to, std::vector<int> path, double len
   a.legs[to].push_back({from, len, path});
 }
 
+// The samples of every region (tokens and closed nodes), and per roadmap node its distance
+// to the nearest of them (computed when first asked for; infinite when there is none).
+class RegionSamples {
+ public:
+  RegionSamples(const Setup& s, const Abstraction& a) : nodes_(s.roadmap.nodes), distance_(nodes_.size(), -1) {
+    for (std::size_t v = 0; v < nodes_.size(); ++v)
+      if (a.node_region[v] != -1) points_.push_back(nodes_[v]);
+  }
+  double distance(int v) {
+    double& d = distance_[static_cast<std::size_t>(v)];
+    if (d < 0) {
+      d = kInf;
+      for (const Vec2& p : points_) d = std::min(d, dist(nodes_[static_cast<std::size_t>(v)], p));
+    }
+    return d;
+  }
+  /// True when no sample lies nearer than `keep` to the segment a-b.
+  bool keeps_away(Vec2 a, Vec2 b, double keep) const {
+    const double lo_x = std::min(a.x, b.x) - keep, hi_x = std::max(a.x, b.x) + keep;
+    const double lo_y = std::min(a.y, b.y) - keep, hi_y = std::max(a.y, b.y) + keep;
+    for (const Vec2& p : points_)
+      if (p.x > lo_x && p.x < hi_x && p.y > lo_y && p.y < hi_y && segment_segment_distance(a, b, p, p) < keep - 1e-9)
+        return false;
+    return true;
+  }
+
+ private:
+  const std::vector<Vec2>& nodes_;
+  std::vector<Vec2> points_;
+  std::vector<double> distance_;
+};
+
+// A path with its corners cut: from each kept node straight on as far along the path as a
+// segment stays clear of the obstacles (for the largest disc) and, with `regions` (a free
+// leg), no nearer to any region's sample than the nodes it skips were.
+std::vector<int> cut_corners(const Setup& s, RegionSamples* regions, const std::vector<int>& path) {
+  const auto& nodes = s.roadmap.nodes;
+  auto near = [&](int v) { return regions ? regions->distance(v) : kInf; };
+  std::vector<int> out{path.front()};
+  std::size_t i = 0;
+  while (i + 1 < path.size()) {
+    std::size_t j = i + 1;
+    double keep = std::min(near(path[i]), near(path[j]));
+    while (j + 1 < path.size()) {
+      const double next_keep = std::min(keep, near(path[j + 1]));
+      const Vec2 a = nodes[path[i]], b = nodes[path[j + 1]];
+      if ((regions && !regions->keeps_away(a, b, next_keep)) || !s.world.segment_ok(a, b, s.radius)) break;
+      keep = next_keep;
+      ++j;
+    }
+    out.push_back(path[j]);
+    i = j;
+  }
+  return out;
+}
+
 // Legs from waypoint i to every later waypoint `joins` accepts, along shortest paths inside
-// `mask`.
+// `mask`; with `cut`, their corners cut (`regions`: see cut_corners).
 template <class Joins>
-void add_legs_from(const Setup& s, Abstraction& a, int i, const std::vector<char>& mask, Joins joins) {
+void add_legs_from(const Setup& s, Abstraction& a, int i, const std::vector<char>& mask, Joins joins, bool cut,
+                   RegionSamples* regions) {
   const int W = static_cast<int>(a.wps.size());
   std::vector<int> prev;
   const auto d = dijkstra_all(s.roadmap, a.wps[i].node, mask, &prev);
@@ -233,19 +290,29 @@ void add_legs_from(const Setup& s, Abstraction& a, int i, const std::vector<char
     std::vector<int> path;
     for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
     std::reverse(path.begin(), path.end());
-    add_leg(a, i, j, path, d[a.wps[j].node]);
+    if (!cut) {
+      add_leg(a, i, j, path, d[a.wps[j].node]);
+      continue;
+    }
+    path = cut_corners(s, regions, path);
+    double len = 0;
+    for (std::size_t k = 1; k < path.size(); ++k) len += dist(s.roadmap.nodes[path[k - 1]], s.roadmap.nodes[path[k]]);
+    add_leg(a, i, j, path, len);
   }
 }
 
-void add_legs(const Setup& s, const std::vector<Token>& tokens, Abstraction& a) {
+void add_legs(const Setup& s, const std::vector<Token>& tokens, bool cut, Abstraction& a) {
   const int n = static_cast<int>(s.roadmap.nodes.size());
   const int W = static_cast<int>(a.wps.size());
   a.legs.assign(W, {});
   // Free-class waypoints: Dijkstra on the collision-free roadmap.
   std::vector<char> free_mask(n);
   for (int v = 0; v < n; ++v) free_mask[v] = a.node_region[v] == -1;
+  RegionSamples regions(s, a);
   for (int i = 0; i < W; ++i)
-    if (a.wps[i].kind != kCol) add_legs_from(s, a, i, free_mask, [&](int j) { return a.wps[j].kind != kCol; });
+    if (a.wps[i].kind != kCol)
+      add_legs_from(
+          s, a, i, free_mask, [&](int j) { return a.wps[j].kind != kCol; }, cut, &regions);
   // Gates: entry <-> col is one roadmap edge.
   for (const auto& g : a.gates) {
     const int e = a.wps[g.entry].node, c = a.wps[g.col].node;
@@ -257,13 +324,15 @@ void add_legs(const Setup& s, const std::vector<Token>& tokens, Abstraction& a) 
     if (a.wps[i].kind != kCol) continue;
     std::vector<char> mask(n, 0);
     for (int v : *tokens[a.wps[i].region].nodes) mask[v] = 1;
-    add_legs_from(s, a, i, mask, [&](int j) { return a.wps[j].kind == kCol && a.wps[j].region == a.wps[i].region; });
+    add_legs_from(
+        s, a, i, mask, [&](int j) { return a.wps[j].kind == kCol && a.wps[j].region == a.wps[i].region; }, cut,
+        nullptr);
   }
 }
 
 }  // namespace
 
-Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions) {
+Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions, bool cut_corners) {
   Abstraction a;
   const std::vector<Token> tokens = make_tokens(s, regions, a);
   WaypointTable table(a);
@@ -271,7 +340,7 @@ Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& re
   const std::vector<int> comp = free_components(s, a);
   add_gates(s, tokens, comp, table, a);
   add_parking(s, table, a);
-  add_legs(s, tokens, a);
+  add_legs(s, tokens, cut_corners, a);
   return a;
 }
 

@@ -122,7 +122,9 @@ struct Abstraction {
   mutable std::map<std::pair<int, int>, std::vector<Route>> route_cache;
 };
 
-Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions);
+/// With `cut_corners`, every leg goes straight on wherever the obstacles (and, between free
+/// waypoints, the regions' samples) allow, instead of zigzagging through the roadmap.
+Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions, bool cut_corners = false);
 Abstraction finish_abstraction(const Setup& s, Abstraction a);
 
 struct RobotState {

@@ -49,6 +49,10 @@ struct NavigationOptions {
   /// keep a set without one whose plan is still conflict-free and shorter (regions without
   /// lanes only). A plan is never longer with it than without it on the same roadmaps.
   bool leave_out_regions = true;
+  /// Then plan once more on legs with their corners cut (straight on wherever the obstacles and
+  /// the regions' samples allow, instead of zigzagging through the roadmap), and keep that plan
+  /// when it is still conflict-free and shorter.
+  bool cut_corners = true;
   double safety_margin = 0.02;  ///< m added to the sum of radii in conflict detection
   /// Lanes per wide collision region (its capacity): a head-on or following conflict in a
   /// region that is not narrow gets up to this many parallel lanes, one token each, 2 r + 0.1 m
