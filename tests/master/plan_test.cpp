@@ -185,6 +185,14 @@ TEST(ParallelSearch, AsynchronousExpansionsAreTakenInAndTheAnytimeSearchEnds) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 300.0);
 }
 
+/// The search with `backend` to its first plan, within 120 s.
+gtamp::SearchResult search_to_first_plan(const gtamp::Scene& scene, gtamp::SearchBackend& backend) {
+  gtamp::SearchOptions options;
+  options.deadline = gtamp::Deadline::in(120);
+  options.stop_at_first = true;
+  return gtamp::search_plan(scene, backend, options);
+}
+
 /// A local backend (`threads` grounding threads) that records the skeleton requests and
 /// holds a request for a whole batch until a grounding has started.
 class HoldingBackend final : public gtamp::SearchBackend {
@@ -303,10 +311,7 @@ TEST(ParallelSearch, AFreeThreadWaitsForTheSkeletonsOfTheNodeAGroundingJustReach
   const auto scene = gtamp::Scene::load(kExamples + "roof_bolting_3.json");
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   SlowChildSkeletons backend(scene, table, std::chrono::milliseconds(30));
-  gtamp::SearchOptions options;
-  options.deadline = gtamp::Deadline::in(120);
-  options.stop_at_first = true;
-  const auto result = gtamp::search_plan(scene, backend, options);
+  const auto result = search_to_first_plan(scene, backend);
   ASSERT_TRUE(result.found) << result.message;
   EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
   ASSERT_FALSE(backend.partials.empty());
@@ -332,10 +337,7 @@ TEST(SequentialSearch, TheFirstSkeletonComesAloneAndTheRestWhenTheSearchComesBac
   const auto table = gtamp::compute_predicates(scene, gtamp::Deadline::in(60));
   {
     HoldingBackend backend(scene, table, 1);
-    gtamp::SearchOptions options;
-    options.deadline = gtamp::Deadline::in(120);
-    options.stop_at_first = true;
-    const auto result = gtamp::search_plan(scene, backend, options);
+    const auto result = search_to_first_plan(scene, backend);
     ASSERT_TRUE(result.found) << result.message;
     EXPECT_TRUE(gtamp::validate_plan(scene, result.plan).valid);
     ASSERT_EQ(result.stats.groundings, 1);  // the first skeleton grounds completely

@@ -789,27 +789,39 @@ TEST(NavigationPlanner, BranchingOverRegionSetsIsNeverWorseThanThePapersLoop) {
   }
 }
 
+namespace {
+/// Plans seeds 1-10 of `p` on one roadmap each, with `feature` off and on (the other options
+/// as in `base`); every plan with it must validate and be no longer. Returns how many are shorter.
+int shorter_with(const gtamp::proto::NavigationProblem& p, bool nav::NavigationOptions::*feature,
+                 nav::NavigationOptions base) {
+  int shorter = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    nav::NavigationOptions o = base;
+    o.seed = seed;
+    o.min_roadmaps = 1;
+    o.*feature = false;
+    const auto without = nav::plan_navigation(p, o);
+    o.*feature = true;
+    const auto with = nav::plan_navigation(p, o);
+    EXPECT_TRUE(without.found && with.found) << without.message << with.message;
+    if (!without.found || !with.found) continue;
+    const auto v = nav::validate_navigation_plan(p, with.plan);
+    EXPECT_TRUE(v.valid) << "seed " << seed << ": " << (v.violations.empty() ? "" : v.violations[0]);
+    EXPECT_LE(with.plan.makespan(), without.plan.makespan() + 1e-9) << "seed " << seed;
+    shorter += with.plan.makespan() < without.plan.makespan() - 1e-6;
+  }
+  return shorter;
+}
+}  // namespace
+
 // A region made early in the loop can be needless once later ones keep the robots apart;
 // leaving it out shortens the plan. On the same roadmap the plan is never longer for it. On
 // one roadmap of scalability_3, seeds 1-10, 5 plans are shorter (seed 10: 45.5 -> 41.6 s).
 TEST(NavigationPlanner, LeavingOutNeedlessRegionsNeverLengthensAPlan) {
   const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scalability_3.yaml", 1);
-  int shorter = 0;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    nav::NavigationOptions o;
-    o.seed = seed;
-    o.min_roadmaps = 1;
-    o.cut_corners = false;
-    o.leave_out_regions = false;
-    const auto all = nav::plan_navigation(p, o);
-    o.leave_out_regions = true;
-    const auto fewer = nav::plan_navigation(p, o);
-    ASSERT_TRUE(all.found && fewer.found) << all.message << fewer.message;
-    EXPECT_TRUE(nav::validate_navigation_plan(p, fewer.plan).valid) << "seed " << seed;
-    EXPECT_LE(fewer.plan.makespan(), all.plan.makespan() + 1e-9) << "seed " << seed;
-    shorter += fewer.plan.makespan() < all.plan.makespan() - 1e-6;
-  }
-  EXPECT_GE(shorter, 3);
+  nav::NavigationOptions base;
+  base.cut_corners = false;
+  EXPECT_GE(shorter_with(p, &nav::NavigationOptions::leave_out_regions, base), 3);
 }
 
 // The conflict-free plan planned once more on legs with their corners cut (straight on
@@ -817,23 +829,7 @@ TEST(NavigationPlanner, LeavingOutNeedlessRegionsNeverLengthensAPlan) {
 // shorter. On one roadmap of Sample, seeds 1-10: 9 plans shorter (by 0.25-0.76 s), none longer.
 TEST(NavigationPlanner, CuttingCornersNeverLengthensAPlan) {
   NEED_AUTHORS_MAPS();
-  const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 1);
-  int shorter = 0;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    nav::NavigationOptions o;
-    o.seed = seed;
-    o.min_roadmaps = 1;
-    o.cut_corners = false;
-    const auto zigzag = nav::plan_navigation(p, o);
-    o.cut_corners = true;
-    const auto cut = nav::plan_navigation(p, o);
-    ASSERT_TRUE(zigzag.found && cut.found) << zigzag.message << cut.message;
-    const auto v = nav::validate_navigation_plan(p, cut.plan);
-    EXPECT_TRUE(v.valid) << "seed " << seed << ": " << (v.violations.empty() ? "" : v.violations[0]);
-    EXPECT_LE(cut.plan.makespan(), zigzag.plan.makespan() + 1e-9) << "seed " << seed;
-    shorter += cut.plan.makespan() < zigzag.plan.makespan() - 1e-6;
-  }
-  EXPECT_GE(shorter, 3);
+  EXPECT_GE(shorter_with(nav::load_map_yaml(kMaps + "Sample.yaml", 1), &nav::NavigationOptions::cut_corners, {}), 3);
 }
 
 // The task search reports how far its plan can be from the best of its space: exact on a
