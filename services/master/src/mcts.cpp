@@ -223,7 +223,7 @@ class Search {
   /// True while the skeletons of a node that a grounding just reached are being solved, for
   /// at most a fifth of the mean grounding time so far. Alone, the search would expand that
   /// node first and often take one of its edges next; a free worker that did not wait would
-  /// ground a sibling instead, mostly the same first steps again (roof bolting 3: three
+  /// ground a sibling instead, mostly the same first steps again (roof bolting 3: five
   /// groundings of the bolt's step before the blockers' skeleton, 2 workers slower than 1).
   bool awaiting_new_node() const {
     const int done = result_.stats.groundings;
