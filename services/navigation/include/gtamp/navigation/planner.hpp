@@ -47,7 +47,7 @@ struct NavigationOptions {
   int region_branching = 1;
   /// Once a set of regions gives a conflict-free plan, leave its regions out one at a time and
   /// keep a set without one whose plan is still conflict-free and shorter (regions without
-  /// lanes only). A plan is never longer with it than without it on the same roadmaps.
+  /// lanes only). On the same roadmaps the plan is never longer than the loop's own.
   bool leave_out_regions = true;
   /// Then plan once more on legs with their corners cut (straight on wherever the obstacles and
   /// the regions' samples allow, instead of zigzagging through the roadmap), and keep that plan
