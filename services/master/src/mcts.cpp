@@ -213,10 +213,10 @@ class Search {
   void start_expansion(int node, int edge, InFlight path, const std::vector<int>& objects, bool first_only) {
     if (edge < 0) nodes_[node].extending = true;
     Expansion x{node, edge, std::move(path), Clock::now(), objects, first_only, {}};
-    x.batch =
-        std::async(std::launch::async, [this, objects, first_only, excluded = objects_moved(*nodes_[node].sequence)] {
-          return backend_.skeletons(objects, excluded, job_deadline_, first_only ? first_skeletons() : 0);
-        });
+    x.batch = std::async(std::launch::async, [this, objects, limit = first_only ? first_skeletons() : 0,
+                                              excluded = objects_moved(*nodes_[node].sequence)] {
+      return backend_.skeletons(objects, excluded, job_deadline_, limit);
+    });
     expansions_.push_back(std::move(x));
   }
 

@@ -2,6 +2,7 @@
 // roadmap, the candidate routes between waypoints, and their export into a plan.
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <queue>
 
 #include "detail.hpp"
@@ -308,11 +309,12 @@ void add_legs(const Setup& s, const std::vector<Token>& tokens, bool cut, Abstra
   // Free-class waypoints: Dijkstra on the collision-free roadmap.
   std::vector<char> free_mask(n);
   for (int v = 0; v < n; ++v) free_mask[v] = a.node_region[v] == -1;
-  RegionSamples regions(s, a);
+  std::optional<RegionSamples> regions;  // only cut legs keep away from them
+  if (cut) regions.emplace(s, a);
   for (int i = 0; i < W; ++i)
     if (a.wps[i].kind != kCol)
       add_legs_from(
-          s, a, i, free_mask, [&](int j) { return a.wps[j].kind != kCol; }, cut, &regions);
+          s, a, i, free_mask, [&](int j) { return a.wps[j].kind != kCol; }, cut, regions ? &*regions : nullptr);
   // Gates: entry <-> col is one roadmap edge.
   for (const auto& g : a.gates) {
     const int e = a.wps[g.entry].node, c = a.wps[g.col].node;

@@ -326,22 +326,20 @@ class Attempt {
         const auto at = v.regions.begin() + static_cast<std::ptrdiff_t>(r);
         RegionNodes left_out = std::move(*at);
         v.regions.erase(at);
-        if (!evaluated.insert(region_set(v.regions)).second) {  // e.g. the set before the last region
-          v.regions.insert(v.regions.begin() + static_cast<std::ptrdiff_t>(r), std::move(left_out));
-          continue;
-        }
-        const std::vector<Decision> previous = v.previous;
-        const int trial_id = evaluations++;
-        Evaluation e = evaluate(v, trial_id);
-        if (!e.found || !e.conflicts.empty() || e.plan.makespan() >= best.plan.makespan() - 1e-9) {
-          v.regions.insert(v.regions.begin() + static_cast<std::ptrdiff_t>(r), std::move(left_out));
+        // A set planned on before (e.g. the one before the last region) is not planned again.
+        if (evaluated.insert(region_set(v.regions)).second) {
+          const std::vector<Decision> previous = v.previous;
+          const int trial_id = evaluations++;
+          Evaluation e = evaluate(v, trial_id);
+          if (e.found && e.conflicts.empty() && e.plan.makespan() < best.plan.makespan() - 1e-9) {
+            best = std::move(e);
+            id = trial_id;
+            improved = true;
+            break;
+          }
           v.previous = previous;
-          continue;
         }
-        best = std::move(e);
-        id = trial_id;
-        improved = true;
-        break;
+        v.regions.insert(v.regions.begin() + static_cast<std::ptrdiff_t>(r), std::move(left_out));
       }
     }
   }
