@@ -816,7 +816,7 @@ int shorter_with(const gtamp::proto::NavigationProblem& p, bool nav::NavigationO
 
 // A region made early in the loop can be needless once later ones keep the robots apart;
 // leaving it out shortens the plan. On the same roadmap the plan is never longer for it. On
-// one roadmap of scalability_3, seeds 1-10, 5 plans are shorter (seed 10: 45.5 -> 41.6 s).
+// one roadmap of scalability_3, seeds 1-10, 5 plans are shorter (seed 3: 43.1 -> 42.0 s).
 TEST(NavigationPlanner, LeavingOutNeedlessRegionsNeverLengthensAPlan) {
   const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scalability_3.yaml", 1);
   nav::NavigationOptions base;
@@ -824,12 +824,56 @@ TEST(NavigationPlanner, LeavingOutNeedlessRegionsNeverLengthensAPlan) {
   EXPECT_GE(shorter_with(p, &nav::NavigationOptions::leave_out_regions, base), 3);
 }
 
-// The conflict-free plan planned once more on legs with their corners cut (straight on
+// The conflict-free plan planned once more on legs with their corners cut (any-angle paths
 // wherever obstacles and regions allow) is kept only when it is still conflict-free and
-// shorter. On one roadmap of Sample, seeds 1-10: 9 plans shorter (by 0.25-0.76 s), none longer.
+// shorter. On one roadmap of Sample, seeds 1-10: 8 plans shorter (by 0.31-8.2 s), none longer.
 TEST(NavigationPlanner, CuttingCornersNeverLengthensAPlan) {
   NEED_AUTHORS_MAPS();
   EXPECT_GE(shorter_with(nav::load_map_yaml(kMaps + "Sample.yaml", 1), &nav::NavigationOptions::cut_corners, {}), 3);
+}
+
+// Gates where a region's crossing is shortest and holding waypoints near their entries, tried
+// on the conflict-free plan's regions: kept only when still conflict-free and shorter. On one
+// roadmap of Sample, seeds 1-10: 7 plans shorter (by 0.90-7.5 s), none longer.
+TEST(NavigationPlanner, ShortCrossingsNeverLengthenAPlan) {
+  NEED_AUTHORS_MAPS();
+  EXPECT_GE(shorter_with(nav::load_map_yaml(kMaps + "Sample.yaml", 1), &nav::NavigationOptions::short_crossings, {}),
+            3);
+}
+
+// Cut legs are any-angle paths over the roadmap's nodes: never longer than the roadmap's
+// shortest path between the same waypoints, every segment clear of the obstacles, and
+// straight between waypoints that see each other across an open room.
+TEST(NavigationAbstraction, CutLegsAreAnyAnglePathsClearOfTheObstacles) {
+  namespace d = nav::detail;
+  const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scalability_3.yaml", 1);
+  nav::NavigationOptions o;
+  d::Setup s = d::make_setup(p, o);
+  ASSERT_TRUE(d::build_roadmap(s, o));
+  const d::Abstraction plain = d::build_abstraction(s, {});
+  const d::Abstraction cut = d::build_abstraction(s, {}, {true, false});
+  ASSERT_EQ(plain.wps.size(), cut.wps.size());
+  int legs = 0, visible = 0, straight = 0;
+  for (std::size_t i = 0; i < cut.wps.size(); ++i)
+    for (const auto& leg : cut.legs[i]) {
+      const d::Leg* before = plain.leg(static_cast<int>(i), leg.to);
+      ASSERT_NE(before, nullptr);
+      EXPECT_LE(leg.length, before->length + 1e-9);
+      double length = 0;
+      for (std::size_t k = 1; k < leg.path.size(); ++k) {
+        const d::Vec2 a = s.roadmap.nodes[leg.path[k - 1]], b = s.roadmap.nodes[leg.path[k]];
+        EXPECT_TRUE(s.world.segment_ok(a, b, s.radius)) << "leg " << i << " -> " << leg.to;
+        length += d::dist(a, b);
+      }
+      EXPECT_NEAR(length, leg.length, 1e-6);
+      ++legs;
+      const d::Vec2 from = s.roadmap.nodes[cut.wps[i].node], to = s.roadmap.nodes[cut.wps[leg.to].node];
+      if (cut.wps[i].kind == d::kCol || !s.world.segment_ok(from, to, s.radius)) continue;
+      ++visible;
+      straight += leg.length < 1.01 * d::dist(from, to);
+    }
+  EXPECT_GT(legs, 20);
+  EXPECT_GE(straight, visible * 9 / 10) << straight << " of " << visible << " legs between visible waypoints";
 }
 
 // The task search reports how far its plan can be from the best of its space: exact on a

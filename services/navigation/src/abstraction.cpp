@@ -116,17 +116,46 @@ void add_lane_gates(const Setup& s, const Abstraction& a, const std::vector<int>
 }
 
 // Per adjacent free component, the boundary edge whose outside node has the largest clearance
-// (a place to wait).
+// (a place to wait). With `short_crossings`, among the edges whose outside node is at least
+// three quarters as clear as that, the one of the shortest crossing to the other components
+// (entry to col node, through the region to the col node of a candidate on the other side,
+// out to its entry; summed over the other components).
 void add_boundary_gates(const Setup& s, const Abstraction& a, const std::vector<int>& comp,
-                        const std::vector<int>& tnodes, NodeGates& gates) {
-  std::map<int, std::pair<int, int>> best;  // component -> (col node, entry node)
+                        const std::vector<int>& tnodes, bool short_crossings, NodeGates& gates) {
+  std::map<int, std::vector<std::pair<int, int>>> edges;  // component -> (col node, entry node)
   for (int c : tnodes)
-    for (const auto& [o, len] : s.roadmap.adj[c]) {
-      if (a.node_region[o] != -1) continue;
-      auto it = best.find(comp[o]);
-      if (it == best.end() || s.clearance[o] > s.clearance[it->second.second]) best[comp[o]] = {c, o};
+    for (const auto& [o, len] : s.roadmap.adj[c])
+      if (a.node_region[o] == -1) edges[comp[o]].emplace_back(c, o);
+  std::map<int, std::vector<std::pair<int, int>>> candidates;
+  for (const auto& [cc, list] : edges) {
+    double clearest = -kInf;
+    for (const auto& [c, o] : list) clearest = std::max(clearest, s.clearance[o]);
+    for (const auto& e : list)
+      if (s.clearance[e.second] >= (short_crossings ? 0.75 : 1.0) * clearest) candidates[cc].push_back(e);
+  }
+  if (!short_crossings || candidates.size() < 2) {
+    for (const auto& [cc, list] : candidates) gates.push_back(list.front());
+    return;
+  }
+  std::vector<char> inside(s.roadmap.nodes.size(), 0);
+  for (int c : tnodes) inside[c] = 1;
+  auto edge_length = [&](int c, int o) { return dist(s.roadmap.nodes[c], s.roadmap.nodes[o]); };
+  for (const auto& [cc, list] : candidates) {
+    std::pair<int, int> best = list.front();
+    double best_cost = kInf;
+    for (const auto& [c, o] : list) {
+      const auto d = dijkstra_all(s.roadmap, c, inside, nullptr);
+      double cost = 0;
+      for (const auto& [other, other_list] : candidates) {
+        if (other == cc) continue;
+        double crossing = kInf;
+        for (const auto& [c2, o2] : other_list) crossing = std::min(crossing, d[c2] + edge_length(c2, o2));
+        cost += edge_length(c, o) + crossing;
+      }
+      if (cost < best_cost - 1e-9) best_cost = cost, best = {c, o};
     }
-  for (const auto& [cc, g] : best) gates.push_back(g);
+    gates.push_back(best);
+  }
 }
 
 // The two samples farthest apart (COL_WAY_SIMPLE_EXTRACT), each with its clearest free neighbour.
@@ -147,14 +176,17 @@ void add_farthest_gates(const Setup& s, const Abstraction& a, const std::vector<
 }
 
 // The holding node of gate (c, e): a free sample of the entry's component near the entry and
-// as far to the side of the gate's axis as possible, so that a robot leaving the region through
-// the entry does not run into the one waiting to go in. -1 when there is none.
-int holding_node(const Setup& s, const Abstraction& a, const std::vector<int>& comp, int c, int e) {
+// to the side of the gate's axis, so that a robot leaving the region through the entry does
+// not run into the one waiting to go in. By default as far to the side as possible; with
+// `near` (short crossings) four radii to the side are enough and nearness counts more: every
+// metre between it and the entry is travelled after the token comes free. -1 when there is none.
+int holding_node(const Setup& s, const Abstraction& a, const std::vector<int>& comp, int c, int e, bool near) {
   const int n = static_cast<int>(s.roadmap.nodes.size());
   const Vec2 pc = s.roadmap.nodes[c], pe = s.roadmap.nodes[e];
   Vec2 axis = pe - pc;
   const double al = norm(axis);
   if (al > 0) axis = (1.0 / al) * axis;
+  const double side_enough = near ? 4.0 * s.radius : kInf, nearness = near ? 0.5 : 0.2;
   int hold = -1;
   double best_score = -kInf;
   for (int v = 0; v < n; ++v) {
@@ -162,8 +194,8 @@ int holding_node(const Setup& s, const Abstraction& a, const std::vector<int>& c
     const Vec2 d = s.roadmap.nodes[v] - pe;
     const double de = norm(d);
     if (de < 2.5 * s.radius || de > 8.0 * s.radius) continue;
-    const double side = std::abs(d.x * axis.y - d.y * axis.x);
-    const double score = side + 0.5 * std::min(s.clearance[v], 3.0 * s.radius) - 0.2 * de;
+    const double side = std::min(side_enough, std::abs(d.x * axis.y - d.y * axis.x));
+    const double score = side + 0.5 * std::min(s.clearance[v], 3.0 * s.radius) - nearness * de;
     if (score > best_score) best_score = score, hold = v;
   }
   return hold;
@@ -171,15 +203,15 @@ int holding_node(const Setup& s, const Abstraction& a, const std::vector<int>& c
 
 // Gates: per token its boundary gates (a lane: one at each end), plus the farthest pair for
 // wide regions; each with its col, entry and holding waypoints.
-void add_gates(const Setup& s, const std::vector<Token>& tokens, const std::vector<int>& comp, WaypointTable& table,
-               Abstraction& a) {
+void add_gates(const Setup& s, const std::vector<Token>& tokens, const std::vector<int>& comp, bool short_crossings,
+               WaypointTable& table, Abstraction& a) {
   for (int r = 0; r < a.num_regions; ++r) {
     const std::vector<int>& tnodes = *tokens[r].nodes;
     NodeGates gates;
     if (tokens[r].lane)
       add_lane_gates(s, a, tnodes, gates);
     else
-      add_boundary_gates(s, a, comp, tnodes, gates);
+      add_boundary_gates(s, a, comp, tnodes, short_crossings, gates);
     if (!tokens[r].lane && !tokens[r].narrow && tnodes.size() >= 2) add_farthest_gates(s, a, tnodes, gates);
     for (const auto& [c, e] : gates) {
       const int cw = table.add(c, "wp", kCol);
@@ -187,7 +219,7 @@ void add_gates(const Setup& s, const std::vector<Token>& tokens, const std::vect
       // A start or goal waypoint that is also a gate's entry is an entry_way (a free_way still)
       // for the domain: the move out of the region onto it is a col_to_entry_navigate.
       if (a.wps[ew].kind == kNormal) a.wps[ew].kind = kEntry;
-      const int hold = holding_node(s, a, comp, c, e);
+      const int hold = holding_node(s, a, comp, c, e, short_crossings);
       Gate gate{ew, cw, r, -1};
       if (hold >= 0) gate.hold = table.add(hold, "wp", kEntry);
       a.gates.push_back(gate);
@@ -254,51 +286,64 @@ class RegionSamples {
   std::vector<double> distance_;
 };
 
-// A path with its corners cut: from each kept node straight on as far along the path as a
-// segment stays clear of the obstacles (for the largest disc) and, with `regions` (a free
-// leg), no nearer to any region's sample than the nodes it skips were.
-std::vector<int> cut_corners(const Setup& s, RegionSamples* regions, const std::vector<int>& path) {
+// Shortest any-angle paths from `source` inside `mask` (Theta*): a node's predecessor may be
+// the predecessor of the node it is reached from, when the straight segment between them stays
+// clear of the obstacles (for the largest disc) and, with `regions` (a free leg), no nearer to
+// any region's sample than the nodes it skips were. Nodes outside `mask` are reached, not
+// expanded through, as in dijkstra_all.
+std::vector<double> any_angle_all(const Setup& s, int source, const std::vector<char>& mask, RegionSamples* regions,
+                                  std::vector<int>& prev) {
   const auto& nodes = s.roadmap.nodes;
+  const std::size_t n = nodes.size();
   auto near = [&](int v) { return regions ? regions->distance(v) : kInf; };
-  std::vector<int> out{path.front()};
-  std::size_t i = 0;
-  while (i + 1 < path.size()) {
-    std::size_t j = i + 1;
-    double keep = std::min(near(path[i]), near(path[j]));
-    while (j + 1 < path.size()) {
-      const double next_keep = std::min(keep, near(path[j + 1]));
-      const Vec2 a = nodes[path[i]], b = nodes[path[j + 1]];
-      if ((regions && !regions->keeps_away(a, b, next_keep)) || !s.world.segment_ok(a, b, s.radius)) break;
-      keep = next_keep;
-      ++j;
+  std::vector<double> d(n, kInf), keep(n, kInf);  // keep: the least `near` its segment skips
+  prev.assign(n, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  d[source] = 0;
+  queue.emplace(0.0, source);
+  while (!queue.empty()) {
+    const auto [du, u] = queue.top();
+    queue.pop();
+    if (du > d[u]) continue;
+    if (u != source && !mask[u]) continue;
+    const int p = prev[u];
+    for (const auto& [v, w] : s.roadmap.adj[u]) {
+      if (v == p) continue;
+      if (p >= 0) {
+        const double through_p = d[p] + dist(nodes[p], nodes[v]);
+        const double k = std::min(keep[u], near(v));
+        if (through_p < d[v] - 1e-9 && s.world.segment_ok(nodes[p], nodes[v], s.radius) &&
+            (!regions || regions->keeps_away(nodes[p], nodes[v], k))) {
+          d[v] = through_p, prev[v] = p, keep[v] = k;
+          queue.emplace(d[v], v);
+          continue;
+        }
+      }
+      if (du + w < d[v] - 1e-9) {
+        d[v] = du + w, prev[v] = u, keep[v] = std::min(near(u), near(v));
+        queue.emplace(d[v], v);
+      }
     }
-    out.push_back(path[j]);
-    i = j;
   }
-  return out;
+  return d;
 }
 
 // Legs from waypoint i to every later waypoint `joins` accepts, along shortest paths inside
-// `mask`; with `cut`, their corners cut (`regions`: see cut_corners).
+// `mask`; with `cut`, any-angle paths (`regions`: see any_angle_all).
 template <class Joins>
 void add_legs_from(const Setup& s, Abstraction& a, int i, const std::vector<char>& mask, Joins joins, bool cut,
                    RegionSamples* regions) {
   const int W = static_cast<int>(a.wps.size());
   std::vector<int> prev;
-  const auto d = dijkstra_all(s.roadmap, a.wps[i].node, mask, &prev);
+  const auto d =
+      cut ? any_angle_all(s, a.wps[i].node, mask, regions, prev) : dijkstra_all(s.roadmap, a.wps[i].node, mask, &prev);
   for (int j = i + 1; j < W; ++j) {
     if (!joins(j) || d[a.wps[j].node] == kInf) continue;
     std::vector<int> path;
     for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
     std::reverse(path.begin(), path.end());
-    if (!cut) {
-      add_leg(a, i, j, path, d[a.wps[j].node]);
-      continue;
-    }
-    path = cut_corners(s, regions, path);
-    double len = 0;
-    for (std::size_t k = 1; k < path.size(); ++k) len += dist(s.roadmap.nodes[path[k - 1]], s.roadmap.nodes[path[k]]);
-    add_leg(a, i, j, path, len);
+    add_leg(a, i, j, path, d[a.wps[j].node]);
   }
 }
 
@@ -334,15 +379,15 @@ void add_legs(const Setup& s, const std::vector<Token>& tokens, bool cut, Abstra
 
 }  // namespace
 
-Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions, bool cut_corners) {
+Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions, AbstractionStyle style) {
   Abstraction a;
   const std::vector<Token> tokens = make_tokens(s, regions, a);
   WaypointTable table(a);
   add_anchor_waypoints(s, table, a);
   const std::vector<int> comp = free_components(s, a);
-  add_gates(s, tokens, comp, table, a);
+  add_gates(s, tokens, comp, style.short_crossings, table, a);
   add_parking(s, table, a);
-  add_legs(s, tokens, cut_corners, a);
+  add_legs(s, tokens, style.cut_corners, a);
   return a;
 }
 

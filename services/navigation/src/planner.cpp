@@ -121,7 +121,7 @@ struct Run {
   bool* made;  // set when lanes were built (may be null)
   std::vector<RegionNodes> regions;
   std::vector<Decision> previous;  // the last task plan, the next search's first incumbent
-  bool cut = false;                // legs with their corners cut (build_abstraction)
+  AbstractionStyle style;          // the loop's, or a finishing one (build_abstraction)
 };
 
 // One iteration's outcome: the task plan's motion and its conflicts (found == false: no task plan).
@@ -265,7 +265,13 @@ class Attempt {
         if (!e.found) return;
         if (e.conflicts.empty()) {
           if (options_.leave_out_regions) leave_out_regions(*v, id, e, evaluated, evaluations, limit);
-          if (options_.cut_corners) cut_corners(*v, id, e, evaluations, limit);
+          // Every finishing style enabled, alone and together: one that is off then never
+          // shortens a plan that it would not also shorten on.
+          for (const bool cut : {false, true})
+            for (const bool short_crossings : {false, true})
+              if ((cut || short_crossings) && (!cut || options_.cut_corners) &&
+                  (!short_crossings || options_.short_crossings))
+                restyle(*v, {cut, short_crossings}, id, e, evaluations, limit);
           solved = std::min(solved, e.plan.makespan());
           keep_if_better(*v, id, e);
           return;
@@ -344,13 +350,14 @@ class Attempt {
     }
   }
 
-  // v's conflict-free plan `best` planned again on legs with their corners cut, kept when it is
+  // v's conflict-free plan `best` planned again on the abstraction of `style`, kept when it is
   // still conflict-free and shorter. Only here, not in the loop: cut paths can meet where no
   // roadmap sample lies, and such a conflict adds no region (the loop stalls).
-  void cut_corners(Run& v, int& id, Evaluation& best, int& evaluations, int limit) {
+  void restyle(Run& v, AbstractionStyle style, int& id, Evaluation& best, int& evaluations, int limit) {
     if (evaluations >= limit || options_.deadline.expired()) return;
     const std::vector<Decision> previous = v.previous;
-    v.cut = true;
+    const AbstractionStyle before = v.style;
+    v.style = style;
     const int trial_id = evaluations++;
     Evaluation e = evaluate(v, trial_id);
     if (e.found && e.conflicts.empty() && e.plan.makespan() < best.plan.makespan() - 1e-9) {
@@ -358,7 +365,7 @@ class Attempt {
       id = trial_id;
       return;
     }
-    v.cut = false;
+    v.style = before;
     v.previous = previous;
   }
 
@@ -366,7 +373,7 @@ class Attempt {
   Evaluation evaluate(Run& v, int it) {
     Evaluation e;
     auto t0 = Clock::now();
-    const Abstraction abs = finish_abstraction(v.vs, build_abstraction(v.vs, v.regions, v.cut));
+    const Abstraction abs = finish_abstraction(v.vs, build_abstraction(v.vs, v.regions, v.style));
     const Simulator sim{v.vs, abs, v.late};
     const TaskPlan tp = solve_tasks(sim, options_.task_node_limit, options_.deadline, &v.previous);
     v.previous = tp.decisions;

@@ -122,9 +122,18 @@ struct Abstraction {
   mutable std::map<std::pair<int, int>, std::vector<Route>> route_cache;
 };
 
-/// With `cut_corners`, every leg goes straight on wherever the obstacles (and, between free
-/// waypoints, the regions' samples) allow, instead of zigzagging through the roadmap.
-Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions, bool cut_corners = false);
+/// How an abstraction is drawn on a set of regions. The defaults are the loop's; the other
+/// styles are tried on a conflict-free plan's regions only.
+struct AbstractionStyle {
+  /// Legs take any-angle paths over the roadmap's nodes wherever the obstacles (and, between
+  /// free waypoints, the regions' samples) allow, instead of zigzagging along its edges.
+  bool cut_corners = false;
+  /// A region's gate on each side is the one of the shortest crossing (among entries nearly
+  /// as clear as the clearest), not the clearest entry; the holding waypoint stands a few
+  /// radii to the side, as near the entry as it can.
+  bool short_crossings = false;
+};
+Abstraction build_abstraction(const Setup& s, const std::vector<RegionNodes>& regions, AbstractionStyle style = {});
 Abstraction finish_abstraction(const Setup& s, Abstraction a);
 
 struct RobotState {

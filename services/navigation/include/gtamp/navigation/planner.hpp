@@ -53,6 +53,9 @@ struct NavigationOptions {
   /// the regions' samples allow, instead of zigzagging through the roadmap), and keep that plan
   /// when it is still conflict-free and shorter.
   bool cut_corners = true;
+  /// Then once more with each region's gates where its crossing is shortest and the holding
+  /// waypoints near their entries (on cut legs with `cut_corners`), kept on the same terms.
+  bool short_crossings = true;
   double safety_margin = 0.02;  ///< m added to the sum of radii in conflict detection
   /// Lanes per wide collision region (its capacity): a head-on or following conflict in a
   /// region that is not narrow gets up to this many parallel lanes, one token each, 2 r + 0.1 m
