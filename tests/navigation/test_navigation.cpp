@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <set>
 #include <sstream>
 #include <string>
@@ -790,18 +791,18 @@ TEST(NavigationPlanner, BranchingOverRegionSetsIsNeverWorseThanThePapersLoop) {
 }
 
 namespace {
-/// Plans seeds 1-10 of `p` on one roadmap each, with `feature` off and on (the other options
-/// as in `base`); every plan with it must validate and be no longer. Returns how many are shorter.
-int shorter_with(const gtamp::proto::NavigationProblem& p, bool nav::NavigationOptions::*feature,
-                 nav::NavigationOptions base) {
+/// Plans seeds 1-10 of `p` on one roadmap each, with `features` off and on (the other options
+/// as in `base`); every plan with them must validate and be no longer. Returns how many are shorter.
+int shorter_with(const gtamp::proto::NavigationProblem& p,
+                 std::initializer_list<bool nav::NavigationOptions::*> features, nav::NavigationOptions base) {
   int shorter = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     nav::NavigationOptions o = base;
     o.seed = seed;
     o.min_roadmaps = 1;
-    o.*feature = false;
+    for (auto feature : features) o.*feature = false;
     const auto without = nav::plan_navigation(p, o);
-    o.*feature = true;
+    for (auto feature : features) o.*feature = true;
     const auto with = nav::plan_navigation(p, o);
     EXPECT_TRUE(without.found && with.found) << without.message << with.message;
     if (!without.found || !with.found) continue;
@@ -821,24 +822,32 @@ TEST(NavigationPlanner, LeavingOutNeedlessRegionsNeverLengthensAPlan) {
   const auto p = nav::load_map_yaml(std::string(GTAMP_SOURCE_DIR) + "/examples/navigation/scalability_3.yaml", 1);
   nav::NavigationOptions base;
   base.cut_corners = false;
-  EXPECT_GE(shorter_with(p, &nav::NavigationOptions::leave_out_regions, base), 3);
+  EXPECT_GE(shorter_with(p, {&nav::NavigationOptions::leave_out_regions}, base), 3);
 }
 
 // The conflict-free plan planned once more on legs with their corners cut (any-angle paths
 // wherever obstacles and regions allow) is kept only when it is still conflict-free and
-// shorter. On one roadmap of Sample, seeds 1-10: 8 plans shorter (by 0.31-8.2 s), none longer.
+// shorter. On one roadmap of Sample, seeds 1-10 (short crossings off): 9 plans shorter (by
+// 0.22-0.81 s), none longer.
 TEST(NavigationPlanner, CuttingCornersNeverLengthensAPlan) {
   NEED_AUTHORS_MAPS();
-  EXPECT_GE(shorter_with(nav::load_map_yaml(kMaps + "Sample.yaml", 1), &nav::NavigationOptions::cut_corners, {}), 3);
+  nav::NavigationOptions base;
+  base.short_crossings = false;
+  EXPECT_GE(shorter_with(nav::load_map_yaml(kMaps + "Sample.yaml", 1), {&nav::NavigationOptions::cut_corners}, base),
+            3);
 }
 
 // Gates where a region's crossing is shortest and holding waypoints near their entries, tried
 // on the conflict-free plan's regions: kept only when still conflict-free and shorter. On one
-// roadmap of Sample, seeds 1-10: 7 plans shorter (by 0.90-7.5 s), none longer.
+// roadmap of Sample, seeds 1-10 (corners not cut): 6 plans shorter (by 0.73-6.7 s), none longer.
 TEST(NavigationPlanner, ShortCrossingsNeverLengthenAPlan) {
   NEED_AUTHORS_MAPS();
-  EXPECT_GE(shorter_with(nav::load_map_yaml(kMaps + "Sample.yaml", 1), &nav::NavigationOptions::short_crossings, {}),
-            3);
+  nav::NavigationOptions base;
+  base.cut_corners = false;
+  const auto p = nav::load_map_yaml(kMaps + "Sample.yaml", 1);
+  EXPECT_GE(shorter_with(p, {&nav::NavigationOptions::short_crossings}, base), 3);
+  // Both finishing styles on against both off.
+  EXPECT_GE(shorter_with(p, {&nav::NavigationOptions::short_crossings, &nav::NavigationOptions::cut_corners}, {}), 3);
 }
 
 // Cut legs are any-angle paths over the roadmap's nodes: never longer than the roadmap's

@@ -296,6 +296,14 @@ std::vector<double> any_angle_all(const Setup& s, int source, const std::vector<
   const auto& nodes = s.roadmap.nodes;
   const std::size_t n = nodes.size();
   auto near = [&](int v) { return regions ? regions->distance(v) : kInf; };
+  // segment_ok between roadmap nodes: their clearance is known, and a segment no longer than
+  // twice the clearance left at both ends beyond the radius is clear throughout.
+  auto clear = [&](int a, int b) {
+    const double ca = s.clearance[a] - s.radius, cb = s.clearance[b] - s.radius;
+    if (ca < 0 || cb < 0) return false;
+    return dist(nodes[a], nodes[b]) <= 2 * std::min(ca, cb) ||
+           s.world.segment_clears_obstacles(nodes[a], nodes[b], s.radius);
+  };
   std::vector<double> d(n, kInf), keep(n, kInf);  // keep: the least `near` its segment skips
   prev.assign(n, -1);
   using Item = std::pair<double, int>;
@@ -313,8 +321,7 @@ std::vector<double> any_angle_all(const Setup& s, int source, const std::vector<
       if (p >= 0) {
         const double through_p = d[p] + dist(nodes[p], nodes[v]);
         const double k = std::min(keep[u], near(v));
-        if (through_p < d[v] - 1e-9 && s.world.segment_ok(nodes[p], nodes[v], s.radius) &&
-            (!regions || regions->keeps_away(nodes[p], nodes[v], k))) {
+        if (through_p < d[v] - 1e-9 && clear(p, v) && (!regions || regions->keeps_away(nodes[p], nodes[v], k))) {
           d[v] = through_p, prev[v] = p, keep[v] = k;
           queue.emplace(d[v], v);
           continue;

@@ -52,6 +52,8 @@ class World {
   double clearance(Vec2 p) const;
   bool point_ok(Vec2 p, double r) const;
   bool segment_ok(Vec2 a, Vec2 b, double r) const;
+  /// The segment keeps r from every obstacle edge (segment_ok for valid end points).
+  bool segment_clears_obstacles(Vec2 a, Vec2 b, double r) const;
   /// Width of free space through p: clearance plus the free distance in the direction away
   /// from the nearest obstacle point (a narrow passage is narrower than two robots).
   double free_width(Vec2 p) const;
@@ -59,8 +61,12 @@ class World {
   double ray(Vec2 p, Vec2 u) const;
   /// The obstacle or bound point nearest to p (on an edge); its distance in `distance`.
   Vec2 nearest_point(Vec2 p, double* distance) const;
+  struct Box {
+    Vec2 lo, hi;
+  };
   double xmin, ymin, xmax, ymax;
-  std::vector<Polygon> obstacles;
+  std::vector<Polygon> obstacles;  // set once, with their bounding boxes
+  std::vector<Box> obstacle_boxes;
 };
 
 /// The shared PRM (Alg. 1): nodes and undirected weighted edges (length in m).

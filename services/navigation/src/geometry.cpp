@@ -81,7 +81,15 @@ World::World(const proto::NavigationProblem& problem)
       ymin(problem.environment().ymin()),
       xmax(problem.environment().xmax()),
       ymax(problem.environment().ymax()) {
-  for (const auto& o : problem.environment().obstacles()) obstacles.push_back(polygon_from_proto(o));
+  for (const auto& o : problem.environment().obstacles()) {
+    obstacles.push_back(polygon_from_proto(o));
+    Box box{obstacles.back().front(), obstacles.back().front()};
+    for (const Vec2& q : obstacles.back()) {
+      box.lo = {std::min(box.lo.x, q.x), std::min(box.lo.y, q.y)};
+      box.hi = {std::max(box.hi.x, q.x), std::max(box.hi.y, q.y)};
+    }
+    obstacle_boxes.push_back(box);
+  }
 }
 
 double World::clearance(Vec2 p) const {
@@ -144,10 +152,19 @@ double World::ray(Vec2 p, Vec2 u) const {
 bool World::point_ok(Vec2 p, double r) const { return clearance(p) >= r; }
 
 bool World::segment_ok(Vec2 a, Vec2 b, double r) const {
-  if (!point_ok(a, r) || !point_ok(b, r)) return false;  // the shrunk bounds are convex
-  for (const auto& poly : obstacles)
+  return point_ok(a, r) && point_ok(b, r) && segment_clears_obstacles(a, b, r);  // the shrunk bounds are convex
+}
+
+bool World::segment_clears_obstacles(Vec2 a, Vec2 b, double r) const {
+  const double lo_x = std::min(a.x, b.x) - r, hi_x = std::max(a.x, b.x) + r;
+  const double lo_y = std::min(a.y, b.y) - r, hi_y = std::max(a.y, b.y) + r;
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    const Box& box = obstacle_boxes[k];
+    if (box.hi.x < lo_x || box.lo.x > hi_x || box.hi.y < lo_y || box.lo.y > hi_y) continue;
+    const auto& poly = obstacles[k];
     for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
       if (segment_segment_distance(a, b, poly[j], poly[i]) < r) return false;
+  }
   return true;
 }
 

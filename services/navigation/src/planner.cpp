@@ -265,13 +265,7 @@ class Attempt {
         if (!e.found) return;
         if (e.conflicts.empty()) {
           if (options_.leave_out_regions) leave_out_regions(*v, id, e, evaluated, evaluations, limit);
-          // Every finishing style enabled, alone and together: one that is off then never
-          // shortens a plan that it would not also shorten on.
-          for (const bool cut : {false, true})
-            for (const bool short_crossings : {false, true})
-              if ((cut || short_crossings) && (!cut || options_.cut_corners) &&
-                  (!short_crossings || options_.short_crossings))
-                restyle(*v, {cut, short_crossings}, id, e, evaluations, limit);
+          finish(*v, id, e, evaluations, limit);
           solved = std::min(solved, e.plan.makespan());
           keep_if_better(*v, id, e);
           return;
@@ -350,11 +344,21 @@ class Attempt {
     }
   }
 
+  // The finishing styles that are on, all together first; each alone only when that plan was
+  // not kept (most often it is, and on the 4-6 robot maps every plan costs a task search).
+  void finish(Run& v, int& id, Evaluation& best, int& evaluations, int limit) {
+    const AbstractionStyle all{options_.cut_corners, options_.short_crossings};
+    if (!all.cut_corners && !all.short_crossings) return;
+    if (restyle(v, all, id, best, evaluations, limit) || !all.cut_corners || !all.short_crossings) return;
+    restyle(v, {true, false}, id, best, evaluations, limit);
+    restyle(v, {false, true}, id, best, evaluations, limit);
+  }
+
   // v's conflict-free plan `best` planned again on the abstraction of `style`, kept when it is
   // still conflict-free and shorter. Only here, not in the loop: cut paths can meet where no
   // roadmap sample lies, and such a conflict adds no region (the loop stalls).
-  void restyle(Run& v, AbstractionStyle style, int& id, Evaluation& best, int& evaluations, int limit) {
-    if (evaluations >= limit || options_.deadline.expired()) return;
+  bool restyle(Run& v, AbstractionStyle style, int& id, Evaluation& best, int& evaluations, int limit) {
+    if (evaluations >= limit || options_.deadline.expired()) return false;
     const std::vector<Decision> previous = v.previous;
     const AbstractionStyle before = v.style;
     v.style = style;
@@ -363,10 +367,11 @@ class Attempt {
     if (e.found && e.conflicts.empty() && e.plan.makespan() < best.plan.makespan() - 1e-9) {
       best = std::move(e);
       id = trial_id;
-      return;
+      return true;
     }
     v.style = before;
     v.previous = previous;
+    return false;
   }
 
   // Abstraction, task plan, motion and collision detection on v's regions.
