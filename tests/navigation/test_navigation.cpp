@@ -868,13 +868,9 @@ TEST(NavigationAbstraction, CutLegsAreAnyAnglePathsClearOfTheObstacles) {
       const d::Leg* before = plain.leg(static_cast<int>(i), leg.to);
       ASSERT_NE(before, nullptr);
       EXPECT_LE(leg.length, before->length + 1e-9);
-      double length = 0;
-      for (std::size_t k = 1; k < leg.path.size(); ++k) {
-        const d::Vec2 a = s.roadmap.nodes[leg.path[k - 1]], b = s.roadmap.nodes[leg.path[k]];
-        EXPECT_TRUE(s.world.segment_ok(a, b, s.radius)) << "leg " << i << " -> " << leg.to;
-        length += d::dist(a, b);
-      }
-      EXPECT_NEAR(length, leg.length, 1e-6);
+      for (std::size_t k = 1; k < leg.path.size(); ++k)
+        EXPECT_TRUE(s.world.segment_ok(s.roadmap.nodes[leg.path[k - 1]], s.roadmap.nodes[leg.path[k]], s.radius))
+            << "leg " << i << " -> " << leg.to;
       ++legs;
       const d::Vec2 from = s.roadmap.nodes[cut.wps[i].node], to = s.roadmap.nodes[cut.wps[leg.to].node];
       if (cut.wps[i].kind == d::kCol || !s.world.segment_ok(from, to, s.radius)) continue;

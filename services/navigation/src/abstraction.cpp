@@ -350,7 +350,15 @@ void add_legs_from(const Setup& s, Abstraction& a, int i, const std::vector<char
     std::vector<int> path;
     for (int v = a.wps[j].node; v != -1; v = prev[v]) path.push_back(v);
     std::reverse(path.begin(), path.end());
-    add_leg(a, i, j, path, d[a.wps[j].node]);
+    if (!cut) {
+      add_leg(a, i, j, path, d[a.wps[j].node]);
+      continue;
+    }
+    // A node's distance can fall after a later node took it as predecessor (Theta* reaches
+    // nodes through shortcuts), so the length is that of the path itself.
+    double len = 0;
+    for (std::size_t k = 1; k < path.size(); ++k) len += dist(s.roadmap.nodes[path[k - 1]], s.roadmap.nodes[path[k]]);
+    add_leg(a, i, j, path, len);
   }
 }
 
