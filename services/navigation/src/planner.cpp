@@ -265,7 +265,7 @@ class Attempt {
         if (!e.found) return;
         if (e.conflicts.empty()) {
           if (options_.leave_out_regions) leave_out_regions(*v, id, e, evaluated, evaluations, limit);
-          finish(*v, id, e, evaluations, limit);
+          try_finishing_styles(*v, id, e, evaluations, limit);
           solved = std::min(solved, e.plan.makespan());
           keep_if_better(*v, id, e);
           return;
@@ -327,17 +327,9 @@ class Attempt {
         RegionNodes left_out = std::move(*at);
         v.regions.erase(at);
         // A set planned on before (e.g. the one before the last region) is not planned again.
-        if (evaluated.insert(region_set(v.regions)).second) {
-          const std::vector<Decision> previous = v.previous;
-          const int trial_id = evaluations++;
-          Evaluation e = evaluate(v, trial_id);
-          if (e.found && e.conflicts.empty() && e.plan.makespan() < best.plan.makespan() - 1e-9) {
-            best = std::move(e);
-            id = trial_id;
-            improved = true;
-            break;
-          }
-          v.previous = previous;
+        if (evaluated.insert(region_set(v.regions)).second && replaces_best(v, id, best, evaluations)) {
+          improved = true;
+          break;
         }
         v.regions.insert(v.regions.begin() + static_cast<std::ptrdiff_t>(r), std::move(left_out));
       }
@@ -346,7 +338,7 @@ class Attempt {
 
   // The finishing styles that are on, all together first; each alone only when that plan was
   // not kept (most often it is, and on the 4-6 robot maps every plan costs a task search).
-  void finish(Run& v, int& id, Evaluation& best, int& evaluations, int limit) {
+  void try_finishing_styles(Run& v, int& id, Evaluation& best, int& evaluations, int limit) {
     const AbstractionStyle all{options_.cut_corners, options_.short_crossings};
     if (!all.cut_corners && !all.short_crossings) return;
     if (restyle(v, all, id, best, evaluations, limit) || !all.cut_corners || !all.short_crossings) return;
@@ -359,9 +351,17 @@ class Attempt {
   // roadmap sample lies, and such a conflict adds no region (the loop stalls).
   bool restyle(Run& v, AbstractionStyle style, int& id, Evaluation& best, int& evaluations, int limit) {
     if (evaluations >= limit || options_.deadline.expired()) return false;
-    const std::vector<Decision> previous = v.previous;
     const AbstractionStyle before = v.style;
     v.style = style;
+    if (replaces_best(v, id, best, evaluations)) return true;
+    v.style = before;
+    return false;
+  }
+
+  // Plans on v as it stands; a conflict-free plan shorter than `best` replaces it (and `id`),
+  // otherwise v's last task plan is put back. Counts the iteration in `evaluations`.
+  bool replaces_best(Run& v, int& id, Evaluation& best, int& evaluations) {
+    const std::vector<Decision> previous = v.previous;
     const int trial_id = evaluations++;
     Evaluation e = evaluate(v, trial_id);
     if (e.found && e.conflicts.empty() && e.plan.makespan() < best.plan.makespan() - 1e-9) {
@@ -369,7 +369,6 @@ class Attempt {
       id = trial_id;
       return true;
     }
-    v.style = before;
     v.previous = previous;
     return false;
   }
